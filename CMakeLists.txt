@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.22)
+# C is enabled because Debian's VTK config refers to MPI::MPI_C (see ARCHITECTURE.md, platform facts).
+project(LaserGrasp VERSION 0.1.0 DESCRIPTION "Assistive grasping by laser-point detection" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+option(LASERGRASP_BUILD_GUI "Build the Qt/VTK GUI" ON)
+option(LASERGRASP_BUILD_TESTS "Build the tests" ON)
+
+include(cmake/LaserGraspWarnings.cmake)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs dnn)
+find_package(assimp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PCL 1.12 REQUIRED COMPONENTS common io filters search kdtree segmentation features visualization)
+
+configure_file(cmake/Version.h.in ${CMAKE_BINARY_DIR}/generated/lasergrasp/Version.h @ONLY)
+
+add_subdirectory(core)
+if(LASERGRASP_BUILD_GUI)
+    find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets OpenGL)
+    find_package(VTK REQUIRED COMPONENTS GUISupportQt RenderingOpenGL2 RenderingCore)
+    add_subdirectory(ui)
+endif()
+add_subdirectory(app)
+
+if(LASERGRASP_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+endif()

@@ -1,0 +1,133 @@
+// lasergrasp-cli: the headless tool. Thin: parse arguments, wire objects, print results.
+#include <fstream>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "lasergrasp/Version.h"
+#include "params/ParameterTable.h"
+#include "pipeline/HeadlessRun.h"
+#include "pipeline/Pipeline.h"
+#include "sim/SceneLoader.h"
+#include "sim/SimulatedSource.h"
+
+namespace core = lasergrasp::core;
+
+namespace {
+
+/// Options shared by the commands that run the simulated world.
+struct WorldOptions {
+    std::string scene = "demo";
+    std::string params;
+    int seed = -1;
+};
+
+void addWorldOptions(CLI::App& cmd, WorldOptions& o) {
+    cmd.add_option("--scene", o.scene, "Scene: 'demo' or a scene JSON file")->capture_default_str();
+    cmd.add_option("--params", o.params, "Parameter JSON file (defaults when absent)");
+    cmd.add_option("--seed", o.seed, "Seed of the simulation (overrides sim.seed)");
+}
+
+/// Loads the parameters and the scene; problems with the scene fall back to the demo scene.
+core::ParameterSet loadParameters(const WorldOptions& o) {
+    core::ParameterSet params = o.params.empty() ? core::ParameterSet() : core::ParameterSet::load(o.params);
+    if (o.seed >= 0) params.set("sim.seed", o.seed);
+    return params;
+}
+
+core::Scene loadWorld(const WorldOptions& o) {
+    core::SceneLoadResult loaded = core::loadSceneOrDemo(o.scene);
+    if (!loaded.warning.empty()) std::cerr << "warning: " << loaded.warning << '\n';
+    return std::move(loaded.scene);
+}
+
+void writeJson(const std::string& json, const std::string& path) {
+    if (path.empty() || path == "-") {
+        std::cout << json << '\n';
+        return;
+    }
+    std::ofstream out(path);
+    out << json << '\n';
+    if (!out) throw std::runtime_error(path + ": cannot write the file");
+    std::cerr << "wrote " << path << '\n';
+}
+
+int runCommand(const WorldOptions& world, std::uint64_t frames, bool realtime,
+               const std::string& jsonPath) {
+    const core::ParameterSet params = loadParameters(world);
+    auto source = std::make_unique<core::SimulatedSource>(loadWorld(world), params, realtime);
+    const auto report =
+        core::runHeadless(std::move(source), std::make_unique<core::Pipeline>(params), frames);
+    writeJson(report.toJson(), jsonPath);
+    std::cerr << report.frames << " frames processed at " << report.fps << " fps, "
+              << report.dropped << " dropped, pipeline p50 " << report.msPerFrameP50
+              << " ms, simulation p50 " << report.sourceMsP50 << " ms\n";
+    return report.errors == 0 ? 0 : 1;
+}
+
+/// Writes the colour image, the depth in millimetres (16-bit PNG, 0 = invalid) and the
+/// ground-truth labels of simulated frame `index`.
+int snapshotCommand(const WorldOptions& world, std::uint64_t index, const std::string& prefix) {
+    core::SimulatedSource source(loadWorld(world), loadParameters(world), false);
+    std::optional<core::Frame> frame;
+    for (std::uint64_t i = 0; i <= index; ++i) frame = source.grab();
+    if (!frame) throw std::runtime_error("the simulation produced no frame: " + source.lastError());
+    cv::Mat depthMm;
+    cv::Mat valid = frame->depth == frame->depth;  // false for NaN
+    frame->depth.convertTo(depthMm, CV_16UC1, 1000.0);
+    depthMm.setTo(0, ~valid);
+    const std::pair<std::string, cv::Mat> images[] = {
+        {prefix + "color.png", frame->color},
+        {prefix + "depth.png", depthMm},
+        {prefix + "labels.png", frame->truth ? frame->truth->labels : cv::Mat()}};
+    for (const auto& [path, image] : images) {
+        if (image.empty()) continue;
+        if (!cv::imwrite(path, image)) throw std::runtime_error(path + ": cannot write the file");
+        std::cout << path << '\n';
+    }
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{std::string("lasergrasp-cli ") + lasergrasp::kVersion + ": " +
+                 lasergrasp::kDescription + " (headless tool)"};
+    app.set_version_flag("--version", std::string("lasergrasp-cli ") + lasergrasp::kVersion);
+    app.require_subcommand(1);
+
+    WorldOptions world;
+    std::uint64_t frames = 300;
+    bool realtime = false;
+    std::string jsonPath;
+    CLI::App* run = app.add_subcommand(
+        "run", "Run the source and the pipeline headless for N frames and report timings as JSON");
+    addWorldOptions(*run, world);
+    run->add_option("--frames", frames, "Number of frames")->capture_default_str()->check(
+        CLI::PositiveNumber);
+    run->add_flag("--realtime", realtime, "Pace the simulated camera at sim.fps");
+    run->add_option("--json", jsonPath, "Write the JSON report here ('-' or absent: stdout)");
+
+    std::uint64_t snapshotIndex = 0;
+    std::string prefix = "lasergrasp-";
+    CLI::App* snapshot = app.add_subcommand(
+        "snapshot", "Write one simulated frame as PNGs: colour, depth (mm, 16-bit), labels");
+    addWorldOptions(*snapshot, world);
+    snapshot->add_option("--frame", snapshotIndex, "Index of the frame")->capture_default_str();
+    snapshot->add_option("--prefix", prefix, "Path prefix of the PNG files")->capture_default_str();
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    }
+    try {
+        if (run->parsed()) return runCommand(world, frames, realtime, jsonPath);
+        if (snapshot->parsed()) return snapshotCommand(world, snapshotIndex, prefix);
+    } catch (const std::exception& e) {
+        std::cerr << "error: " << e.what() << '\n';
+        return 1;
+    }
+    return 0;
+}

@@ -1,0 +1,252 @@
+// lasergrasp: the GUI. Parses arguments, builds the simulated source and the pipeline, opens the
+// main window; with --screenshot it runs a fixed number of frames, saves the window and exits.
+
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <optional>
+
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QCoreApplication>
+#include <QFileInfo>
+#include <QRegularExpression>
+#include <QSurfaceFormat>
+#include <QTimer>
+#include <QVTKOpenGLNativeWidget.h>
+
+#include "lasergrasp/Version.h"
+#include "params/ParameterTable.h"
+#include "pipeline/Pipeline.h"
+#include "sensor/FrameLimitSource.h"
+#include "sim/SceneLoader.h"
+#include "sim/SimulatedSource.h"
+#include "ui/MainWindow.h"
+#include "ui/WorkerBridge.h"
+
+namespace {
+
+using lasergrasp::core::MessageLevel;
+
+constexpr int kExitOk = 0;
+constexpr int kExitFailure = 1;
+constexpr int kExitBadArguments = 2;
+constexpr std::uint64_t kDefaultScreenshotFrames = 30;
+constexpr int kScreenshotTimeoutMs = 120000;  ///< generous: llvmpipe on 2 busy cores is slow
+
+/// Everything the command line asks for, validated.
+struct Options {
+    QString scene = "demo";
+    QString paramsFile;
+    QString screenshot;
+    std::optional<std::uint64_t> frames;
+    std::optional<QSize> size;
+    std::optional<int> seed;
+};
+
+/// Parses the arguments. Prints help or version and returns an exit code when the program should
+/// stop (also for bad arguments, after a message on stderr).
+std::optional<int> parseArguments(const QStringList& arguments, Options& options) {
+    QCommandLineParser parser;
+    parser.setApplicationDescription(
+        QStringLiteral("%1.\nOpens the main window on a simulated tabletop; with --screenshot, "
+                       "runs N frames, saves the window as PNG, prints its path and exits.\n"
+                       "Exit codes: 0 done, 1 failed (no display, no screenshot), 2 bad "
+                       "arguments.")
+            .arg(lasergrasp::kDescription));
+    const QCommandLineOption help({"h", "help"}, "Show this help and exit.");
+    const QCommandLineOption version("version", "Show the version and exit.");
+    const QCommandLineOption scene("scene", "Scene: 'demo' or a JSON scene file (default demo).",
+                                   "demo|FILE", "demo");
+    const QCommandLineOption params("params", "Load parameters from a JSON file.", "FILE");
+    const QCommandLineOption screenshot("screenshot", "Save the window as PNG and exit.", "FILE");
+    const QCommandLineOption frames(
+        "frames", "Stop the source after N frames (default 30 with --screenshot, else endless).",
+        "N");
+    const QCommandLineOption size("size", "Window size (default 1280x800).", "WxH");
+    const QCommandLineOption seed("seed", "Seed of the simulation (parameter sim.seed).", "S");
+    parser.addOptions({help, version, scene, params, screenshot, frames, size, seed});
+
+    auto bad = [](const QString& message) {
+        std::fprintf(stderr, "lasergrasp: %s\nTry 'lasergrasp --help'.\n", qPrintable(message));
+        return kExitBadArguments;
+    };
+    if (!parser.parse(arguments)) return bad(parser.errorText());
+    if (parser.isSet(help)) {
+        std::printf("%s", qPrintable(parser.helpText()));
+        return kExitOk;
+    }
+    if (parser.isSet(version)) {
+        std::printf("lasergrasp %s\n", lasergrasp::kVersion);
+        return kExitOk;
+    }
+    if (!parser.positionalArguments().isEmpty()) {
+        return bad("unexpected argument '" + parser.positionalArguments().first() + "'");
+    }
+    options.scene = parser.value(scene);
+    options.paramsFile = parser.value(params);
+    options.screenshot = parser.value(screenshot);
+    if (parser.isSet(frames)) {
+        bool ok = false;
+        const qulonglong n = parser.value(frames).toULongLong(&ok);
+        if (!ok || n == 0) return bad("--frames needs a positive whole number, not '" +
+                                      parser.value(frames) + "'");
+        options.frames = n;
+    }
+    if (parser.isSet(size)) {
+        const auto match =
+            QRegularExpression("^(\\d{2,5})x(\\d{2,5})$").match(parser.value(size));
+        if (!match.hasMatch()) return bad("--size needs WxH, e.g. 1280x800, not '" +
+                                          parser.value(size) + "'");
+        options.size = QSize(match.captured(1).toInt(), match.captured(2).toInt());
+    }
+    if (parser.isSet(seed)) {
+        bool ok = false;
+        const int s = parser.value(seed).toInt(&ok);
+        if (!ok) return bad("--seed needs a whole number, not '" + parser.value(seed) + "'");
+        options.seed = s;
+    }
+    if (!options.screenshot.isEmpty() &&
+        QFileInfo(options.screenshot).suffix().compare("png", Qt::CaseInsensitive) != 0) {
+        return bad("--screenshot needs a file name ending in .png, not '" + options.screenshot +
+                   "'");
+    }
+    return std::nullopt;
+}
+
+/// The parameters the session starts with: defaults, then --params, then --seed.
+std::optional<lasergrasp::core::ParameterSet> startParameters(const Options& options) {
+    lasergrasp::core::ParameterSet params;
+    try {
+        if (!options.paramsFile.isEmpty()) {
+            params = lasergrasp::core::ParameterSet::load(options.paramsFile.toStdString());
+        }
+        if (options.seed) params.set("sim.seed", *options.seed);
+    } catch (const lasergrasp::core::ParameterError& e) {
+        std::fprintf(stderr, "lasergrasp: %s\n", e.what());
+        return std::nullopt;
+    }
+    return params;
+}
+
+/// The simulated source of the requested scene, or of the demo scene when that one cannot be
+/// used (`warning` then says why), ending after `frames` frames when given.
+std::unique_ptr<lasergrasp::core::FrameSource> makeSource(
+    const Options& options, const lasergrasp::core::ParameterSet& params,
+    std::optional<std::uint64_t> frames, std::string& warning) {
+    using lasergrasp::core::SimulatedSource;
+    auto loaded = lasergrasp::core::loadSceneOrDemo(options.scene.toStdString());
+    warning = loaded.warning;
+    std::unique_ptr<lasergrasp::core::FrameSource> source;
+    try {
+        source = std::make_unique<SimulatedSource>(loaded.scene, params, /*realtime=*/true);
+    } catch (const lasergrasp::core::SceneError& e) {
+        // A scene that loads but cannot be rendered is bad input like one that does not load.
+        warning = "could not use scene " + options.scene.toStdString() + ": " + e.what() +
+                  "; using the demo scene";
+        source = std::make_unique<SimulatedSource>(lasergrasp::core::demoScene(), params,
+                                                   /*realtime=*/true);
+    }
+    if (frames) {
+        source = std::make_unique<lasergrasp::core::FrameLimitSource>(std::move(source), *frames);
+    }
+    return source;
+}
+
+/// Saves the window once the source has ended and its last result is drawn, then quits.
+void scheduleScreenshot(lasergrasp::ui::MainWindow& window, lasergrasp::ui::WorkerBridge& bridge,
+                        const QString& path) {
+    auto* poll = new QTimer(&window);
+    poll->setInterval(50);
+    QObject::connect(poll, &QTimer::timeout, &window, [&window, &bridge, path, poll] {
+        if (!bridge.drained()) return;
+        poll->stop();
+        const QImage image = window.grabWindow();
+        if (!bridge.latest().result) {
+            std::fprintf(stderr, "lasergrasp: the source delivered no frame; saving the window "
+                                 "anyway\n");
+        }
+        if (!image.save(path)) {
+            std::fprintf(stderr, "lasergrasp: could not write the screenshot %s\n",
+                         qPrintable(path));
+            QCoreApplication::exit(kExitFailure);
+            return;
+        }
+        std::printf("%s\n", qPrintable(QFileInfo(path).absoluteFilePath()));
+        std::fflush(stdout);
+        QCoreApplication::exit(bridge.latest().result ? kExitOk : kExitFailure);
+    });
+    poll->start();
+    QTimer::singleShot(kScreenshotTimeoutMs, &window, [] {
+        std::fprintf(stderr, "lasergrasp: no screenshot after %d s: the source did not end\n",
+                     kScreenshotTimeoutMs / 1000);
+        QCoreApplication::exit(kExitFailure);
+    });
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    Options options;
+    {
+        // --help, --version and argument errors must work without a display, so they are
+        // handled before the QApplication (which needs one) exists.
+        QCoreApplication parsing(argc, argv);
+        QCoreApplication::setApplicationName("lasergrasp");
+        QCoreApplication::setApplicationVersion(lasergrasp::kVersion);
+        if (const auto exitCode = parseArguments(QCoreApplication::arguments(), options)) {
+            return *exitCode;
+        }
+    }
+    const auto params = startParameters(options);
+    if (!params) return kExitBadArguments;
+    if (std::getenv("DISPLAY") == nullptr && std::getenv("WAYLAND_DISPLAY") == nullptr &&
+        std::getenv("QT_QPA_PLATFORM") == nullptr) {
+        std::fprintf(stderr,
+                     "lasergrasp: no display (DISPLAY is not set). Headless, run it as\n"
+                     "  xvfb-run -a -s \"-screen 0 1280x1024x24\" lasergrasp --screenshot "
+                     "out.png\n");
+        return kExitFailure;
+    }
+
+    QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+    QApplication app(argc, argv);
+    QApplication::setOrganizationName(lasergrasp::ui::MainWindow::kOrganization);
+    QApplication::setApplicationName(lasergrasp::ui::MainWindow::kApplication);
+    QApplication::setApplicationVersion(lasergrasp::kVersion);
+    QApplication::setStyle("Fusion");  // the same look on every desktop, and in screenshots
+
+    const bool screenshotMode = !options.screenshot.isEmpty();
+    std::string sceneWarning;
+    auto source = makeSource(
+        options, *params,
+        screenshotMode ? options.frames.value_or(kDefaultScreenshotFrames) : options.frames,
+        sceneWarning);
+    lasergrasp::ui::WorkerBridge bridge(std::move(source),
+                                        std::make_unique<lasergrasp::core::Pipeline>(*params));
+
+    lasergrasp::ui::MainWindow window(bridge, *params, {screenshotMode});
+    if (options.size) {
+        window.resize(*options.size);
+    }
+    window.log(MessageLevel::Info,
+               QStringLiteral("LaserGrasp %1, source: %2")
+                   .arg(lasergrasp::kVersion, bridge.sourceName()));
+    if (!sceneWarning.empty()) {
+        window.log(MessageLevel::Warning, QString::fromStdString(sceneWarning));
+    }
+    if (!options.paramsFile.isEmpty()) {
+        window.log(MessageLevel::Info, "Parameters loaded from " + options.paramsFile);
+    }
+    if (screenshotMode) {
+        scheduleScreenshot(window, bridge, options.screenshot);
+    } else {
+        window.log(MessageLevel::Info, "Move the mouse over the image to aim the laser.");
+    }
+
+    window.show();
+    bridge.start();
+    const int code = app.exec();
+    bridge.stop();
+    return code;
+}

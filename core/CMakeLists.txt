@@ -1,0 +1,35 @@
+# lasergrasp::core: the whole pipeline, no Qt Widgets, no GUI rendering.
+# Split in two libraries so that the simulation can change without rebuilding the rest.
+
+file(GLOB CORE_BASE_SOURCES CONFIGURE_DEPENDS
+     common/*.cpp params/*.cpp sensor/*.cpp cloud/*.cpp pipeline/*.cpp)
+add_library(lasergrasp_core_base STATIC ${CORE_BASE_SOURCES})
+target_include_directories(lasergrasp_core_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                           ${CMAKE_BINARY_DIR}/generated)
+target_include_directories(lasergrasp_core_base SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
+target_compile_definitions(lasergrasp_core_base PUBLIC ${PCL_DEFINITIONS})
+target_link_libraries(lasergrasp_core_base
+    PUBLIC Eigen3::Eigen opencv_core opencv_imgproc Threads::Threads
+    PRIVATE nlohmann_json::nlohmann_json ${PCL_COMMON_LIBRARIES} ${PCL_FILTERS_LIBRARIES}
+            ${PCL_SEGMENTATION_LIBRARIES} ${PCL_SEARCH_LIBRARIES} ${PCL_KDTREE_LIBRARIES}
+            ${PCL_SAMPLE_CONSENSUS_LIBRARIES})
+lasergrasp_warnings(lasergrasp_core_base)
+
+file(GLOB CORE_SIM_SOURCES CONFIGURE_DEPENDS sim/*.cpp)
+add_library(lasergrasp_core_sim STATIC ${CORE_SIM_SOURCES})
+target_link_libraries(lasergrasp_core_sim
+    PUBLIC lasergrasp_core_base
+    PRIVATE assimp::assimp nlohmann_json::nlohmann_json opencv_imgcodecs)
+lasergrasp_warnings(lasergrasp_core_sim)
+
+file(GLOB CORE_VISION_SOURCES CONFIGURE_DEPENDS vision/*.cpp)
+add_library(lasergrasp_core_vision STATIC ${CORE_VISION_SOURCES})
+target_link_libraries(lasergrasp_core_vision
+    PUBLIC lasergrasp_core_base
+    PRIVATE opencv_dnn opencv_imgcodecs nlohmann_json::nlohmann_json)
+lasergrasp_warnings(lasergrasp_core_vision)
+
+add_library(lasergrasp_core INTERFACE)
+target_link_libraries(lasergrasp_core INTERFACE lasergrasp_core_base lasergrasp_core_sim
+                      lasergrasp_core_vision)
+add_library(lasergrasp::core ALIAS lasergrasp_core)

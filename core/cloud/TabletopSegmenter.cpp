@@ -1,0 +1,199 @@
+#include "cloud/TabletopSegmenter.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <pcl/ModelCoefficients.h>
+#include <pcl/filters/passthrough.h>
+#include <pcl/filters/statistical_outlier_removal.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+#include <pcl/segmentation/sac_segmentation.h>
+
+#include "cloud/DepthToCloud.h"
+
+namespace lasergrasp::core {
+
+namespace {
+
+using Cloud = pcl::PointCloud<pcl::PointXYZRGB>;
+using Clock = std::chrono::steady_clock;
+
+/// Times a block and appends it to the segmentation's stage timings.
+class StageTimer {
+public:
+    StageTimer(TabletopSegmentation& out, const char* stage)
+        : out_(out), stage_(stage), start_(Clock::now()) {}
+    ~StageTimer() {
+        out_.timings.push_back(
+            {stage_, std::chrono::duration<double, std::milli>(Clock::now() - start_).count()});
+    }
+
+private:
+    TabletopSegmentation& out_;
+    const char* stage_;
+    Clock::time_point start_;
+};
+
+Cloud::Ptr passThrough(const Cloud& in, const ParameterSet& p) {
+    auto out = std::make_shared<Cloud>(in);
+    const std::pair<const char*, const char*> axes[] = {{"x", "cloud.pass.x_max_m"},
+                                                         {"y", "cloud.pass.y_max_m"}};
+    pcl::PassThrough<pcl::PointXYZRGB> pass;
+    pass.setInputCloud(out);
+    pass.setFilterFieldName("z");
+    pass.setFilterLimits(p.getDouble("cloud.pass.z_min_m"), p.getDouble("cloud.pass.z_max_m"));
+    auto filtered = std::make_shared<Cloud>();
+    pass.filter(*filtered);  // also drops NaN points
+    for (const auto& [axis, key] : axes) {
+        const double limit = p.getDouble(key);
+        pass.setInputCloud(filtered);
+        pass.setFilterFieldName(axis);
+        pass.setFilterLimits(-limit, limit);
+        auto next = std::make_shared<Cloud>();
+        pass.filter(*next);
+        filtered = next;
+    }
+    return filtered;
+}
+
+Cloud::Ptr voxelize(const Cloud::Ptr& in, double leaf) {
+    pcl::VoxelGrid<pcl::PointXYZRGB> grid;
+    grid.setInputCloud(in);
+    grid.setLeafSize(leaf, leaf, leaf);
+    auto out = std::make_shared<Cloud>();
+    grid.filter(*out);
+    return out;
+}
+
+/// RANSAC plane; the normal is oriented toward the camera so "above" means positive distance.
+bool fitPlane(const Cloud::Ptr& cloud, const ParameterSet& p, Eigen::Vector4f& plane) {
+    pcl::SACSegmentation<pcl::PointXYZRGB> sac;
+    sac.setModelType(pcl::SACMODEL_PLANE);
+    sac.setMethodType(pcl::SAC_RANSAC);
+    sac.setDistanceThreshold(p.getDouble("cloud.plane.distance_m"));
+    sac.setMaxIterations(p.getInt("cloud.plane.max_iterations"));
+    sac.setInputCloud(cloud);
+    pcl::PointIndices inliers;
+    pcl::ModelCoefficients coefficients;
+    sac.segment(inliers, coefficients);
+    const double minShare = p.getDouble("cloud.plane.min_inlier_share");
+    if (coefficients.values.size() != 4 || inliers.indices.size() < minShare * cloud->size()) {
+        return false;
+    }
+    plane = Eigen::Vector4f(coefficients.values[0], coefficients.values[1], coefficients.values[2],
+                            coefficients.values[3]);
+    if (plane[3] < 0) plane = -plane;  // camera origin on the positive side
+    return true;
+}
+
+Cloud::Ptr aboveTable(const Cloud& cloud, const Eigen::Vector4f& plane, const ParameterSet& p) {
+    const float minH = static_cast<float>(p.getDouble("cloud.object.min_height_m"));
+    const float maxH = static_cast<float>(p.getDouble("cloud.object.max_height_m"));
+    auto out = std::make_shared<Cloud>();
+    for (const auto& pt : cloud.points) {
+        const float h = plane.head<3>().dot(pt.getVector3fMap()) + plane[3];
+        if (h > minH && h < maxH) out->push_back(pt);
+    }
+    return out;
+}
+
+Cloud::Ptr removeOutliers(const Cloud::Ptr& cluster, const ParameterSet& p) {
+    if (!p.getBool("cloud.outlier.enabled")) return cluster;
+    pcl::StatisticalOutlierRemoval<pcl::PointXYZRGB> sor;
+    sor.setInputCloud(cluster);
+    sor.setMeanK(p.getInt("cloud.outlier.mean_k"));
+    sor.setStddevMulThresh(p.getDouble("cloud.outlier.stddev"));
+    auto out = std::make_shared<Cloud>();
+    sor.filter(*out);
+    return out->empty() ? cluster : out;
+}
+
+ObjectCluster describeCluster(const Cloud::Ptr& cloud, const CameraIntrinsics& k) {
+    ObjectCluster c;
+    c.cloud = cloud;
+    c.points = static_cast<int>(cloud->size());
+    float u0 = 1e9f, v0 = 1e9f, u1 = -1e9f, v1 = -1e9f;
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+    for (const auto& pt : cloud->points) {
+        sum += pt.getVector3fMap();
+        const Eigen::Vector2d uv = k.project(pt.getVector3fMap().cast<double>());
+        u0 = std::min(u0, float(uv.x()));
+        v0 = std::min(v0, float(uv.y()));
+        u1 = std::max(u1, float(uv.x()));
+        v1 = std::max(v1, float(uv.y()));
+    }
+    c.centroid = sum / float(std::max(1, c.points));
+    const cv::Rect image(0, 0, k.width, k.height);
+    c.box = cv::Rect(cv::Point(int(std::floor(u0)), int(std::floor(v0))),
+                     cv::Point(int(std::ceil(u1)) + 1, int(std::ceil(v1)) + 1)) &
+            image;
+    return c;
+}
+
+}  // namespace
+
+TabletopSegmenter::TabletopSegmenter(const ParameterSet& params) : params_(params) {}
+
+TabletopSegmentation TabletopSegmenter::segment(const Frame& frame) const {
+    TabletopSegmentation out;
+    if (!frame.isValid()) {
+        out.status = "no depth image";
+        return out;
+    }
+    Cloud::Ptr cloud;
+    {
+        StageTimer t(out, "pass-through");
+        const auto organized = depthToCloud(frame, params_.getInt("cloud.stride"));
+        cloud = passThrough(*organized, params_);
+    }
+    if (cloud->size() < 100) {
+        out.status = cloud->empty() ? "no valid depth in the working range"
+                                    : "too few depth points in the working range";
+        return out;
+    }
+    {
+        StageTimer t(out, "voxel");
+        cloud = voxelize(cloud, params_.getDouble("cloud.voxel_leaf_m"));
+    }
+    {
+        StageTimer t(out, "plane");
+        out.planeFound = fitPlane(cloud, params_, out.plane);
+    }
+    if (!out.planeFound) {
+        out.status = "no table plane found";
+        return out;
+    }
+    Cloud::Ptr objects;
+    std::vector<pcl::PointIndices> clusterIndices;
+    {
+        StageTimer t(out, "clusters");
+        objects = aboveTable(*cloud, out.plane, params_);
+        if (!objects->empty()) {
+            auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZRGB>>();
+            pcl::EuclideanClusterExtraction<pcl::PointXYZRGB> ec;
+            ec.setClusterTolerance(params_.getDouble("cloud.cluster.tolerance_m"));
+            ec.setMinClusterSize(params_.getInt("cloud.cluster.min_points"));
+            ec.setMaxClusterSize(params_.getInt("cloud.cluster.max_points"));
+            ec.setSearchMethod(tree);
+            ec.setInputCloud(objects);
+            ec.extract(clusterIndices);
+        }
+    }
+    {
+        StageTimer t(out, "outliers");
+        for (const auto& indices : clusterIndices) {
+            auto cluster = std::make_shared<Cloud>(*objects, indices.indices);
+            out.clusters.push_back(describeCluster(removeOutliers(cluster, params_), frame.intrinsics));
+        }
+    }
+    out.status = out.clusters.empty() ? "table found, no objects on it"
+                                      : std::to_string(out.clusters.size()) + " objects on the table";
+    return out;
+}
+
+}  // namespace lasergrasp::core

@@ -1,0 +1,47 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "params/ParameterTable.h"
+#include "pipeline/FrameResult.h"
+#include "sensor/Frame.h"
+
+namespace lasergrasp::core {
+
+/// One object candidate on the table: a Euclidean cluster of points above the table plane.
+struct ObjectCluster {
+    Eigen::Vector3f centroid = Eigen::Vector3f::Zero();  ///< camera frame, metres
+    cv::Rect box;       ///< the cluster's points projected into the image (pixels)
+    int points = 0;
+    CloudXYZRGBConstPtr cloud;  ///< the cluster's points (camera frame)
+};
+
+/// The table plane and the objects standing on it, or why there are none.
+struct TabletopSegmentation {
+    bool planeFound = false;
+    Eigen::Vector4f plane = Eigen::Vector4f::Zero();  ///< ax + by + cz + d = 0, normal to the camera
+    std::vector<ObjectCluster> clusters;  ///< largest first
+    std::vector<StageTiming> timings;
+    std::string status;  ///< "3 objects", "no valid depth", "no table plane found", ...
+};
+
+/// The paper's cloud stage (section 3.1) with PCL: pass-through, voxel grid, RANSAC table
+/// plane, points above it, Euclidean clusters, and statistical outlier removal on each cluster
+/// only (cheaper than on the whole cloud, and it is the clusters that matter).
+class TabletopSegmenter {
+public:
+    /// Reads cloud.* from the parameter set.
+    explicit TabletopSegmenter(const ParameterSet& params = ParameterSet());
+
+    /// Segments one frame's depth; never throws for bad depth (the status says what is wrong).
+    TabletopSegmentation segment(const Frame& frame) const;
+
+private:
+    ParameterSet params_;
+};
+
+}  // namespace lasergrasp::core

@@ -1,0 +1,18 @@
+#include "sensor/FrameLimitSource.h"
+
+namespace lasergrasp::core {
+
+FrameLimitSource::FrameLimitSource(std::unique_ptr<FrameSource> inner, std::uint64_t frames)
+    : inner_(std::move(inner)), remaining_(frames) {}
+
+std::optional<Frame> FrameLimitSource::grab() {
+    if (remaining_ == 0) return std::nullopt;
+    --remaining_;
+    return inner_->grab();
+}
+
+std::string FrameLimitSource::lastError() const {
+    return remaining_ == 0 ? std::string() : inner_->lastError();
+}
+
+}  // namespace lasergrasp::core

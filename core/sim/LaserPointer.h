@@ -1,0 +1,76 @@
+#pragma once
+
+#include <optional>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "params/ParameterTable.h"
+#include "sensor/CameraIntrinsics.h"
+#include "sensor/GroundTruth.h"
+#include "sim/Scene.h"
+#include "sim/SceneRayCaster.h"
+
+namespace lasergrasp::core {
+
+/// The tunable values of the simulated laser pointer ("sim.laser.*" in the parameter table).
+struct LaserSettings {
+    bool enabled = true;
+    double tremorDeg = 0.12;      ///< per-axis standard deviation of the hand's pointing
+    double spotRadiusMm = 1.5;    ///< at the aperture
+    double divergenceMrad = 1.0;  ///< radius growth per metre travelled
+    double power = 1.0;           ///< brightness relative to a typical 5 mW red pointer
+
+    /// The settings stored in a parameter set.
+    static LaserSettings fromParameters(const ParameterSet& params);
+};
+
+/// Where the user points in one frame.
+struct LaserAim {
+    bool on = true;  ///< false while the pointer is switched off
+    Eigen::Vector3d targetWorld = Eigen::Vector3d::Zero();
+    int intendedObjectId = 0;  ///< object the user means to point at, 0 when none (sweeps)
+};
+
+/// One shot of the pointer: the ground truth and how large the dot looks in the image.
+struct LaserShot {
+    LaserTruth truth;
+    double spotRadiusPx = 0.0;  ///< radius of the saturated core, pixels
+};
+
+/// The virtual laser pointer in the user's hand (Scene::laserOriginWorld): casts its beam into
+/// the scene and draws the dot the colour camera would see.
+class LaserPointer {
+  public:
+    /// A pointer for this scene; keeps the geometry it needs (the scene may be destroyed).
+    explicit LaserPointer(const Scene& scene);
+
+    /// The world point seen at an image pixel: the ideal depth there, or where the camera ray
+    /// meets the table plane z = 0 when the pixel shows nothing; nullopt when neither exists
+    /// (the pixel is outside the image or its ray points away from the table plane).
+    std::optional<Eigen::Vector3d> targetAtPixel(const CameraIntrinsics& intrinsics,
+                                                 const cv::Mat& idealDepth,
+                                                 const cv::Point2f& pixel) const;
+
+    /// Casts the beam from the hand toward aim.targetWorld, turned by the tremor offsets
+    /// (radians about two axes perpendicular to the beam), and finds what the camera sees of the
+    /// hit: the dot is visible when it projects into the image and the ideal depth there is not
+    /// nearer than the hit (CV_32FC1, NaN = nothing).
+    LaserShot shine(const LaserAim& aim, const Eigen::Vector2d& tremorRad,
+                    const LaserSettings& settings, const CameraIntrinsics& intrinsics,
+                    const cv::Mat& idealDepth) const;
+
+    /// Adds a dot to a CV_8UC3 BGR image: a saturated near-white core of the given radius with a
+    /// red halo falling off over a few pixels, added to the image so it reads right on both white
+    /// and red surfaces.
+    static void drawDot(cv::Mat& colorBgr, const cv::Point2f& centre, double coreRadiusPx,
+                        double power);
+
+  private:
+    Eigen::Vector3d originWorld_;
+    Eigen::Isometry3d worldFromCamera_;
+    Eigen::Isometry3d cameraFromWorld_;
+    SceneRayCaster caster_;
+};
+
+}  // namespace lasergrasp::core

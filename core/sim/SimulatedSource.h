@@ -1,0 +1,81 @@
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "sensor/FrameSource.h"
+#include "sim/DepthNoiseModel.h"
+#include "sim/HandTremor.h"
+#include "sim/LaserPointer.h"
+#include "sim/LaserScript.h"
+#include "sim/Rasterizer.h"
+#include "sim/Scene.h"
+
+namespace lasergrasp::core {
+
+/// The simulated RGB-D camera looking at a Scene, with the user's laser pointer in it.
+///
+/// Each grab() renders the scene, draws the laser dot, applies the sensor noise and attaches the
+/// full ground truth. Frame i depends only on (scene, parameters, sim.seed, i, aim): its random
+/// draws come from an RNG seeded with a hash of the seed and i, and its time is the sensor clock
+/// (i / sim.fps), not the wall clock. The laser follows a LaserScript until aimLaserAt() is
+/// called, then the mouse aim. grab() runs on one thread (the capture thread); aimLaserAt(),
+/// followScript() and setParameters() may be called from any thread and take effect on the next
+/// frame.
+class SimulatedSource : public FrameSource {
+  public:
+    /// A source for the scene. realtime = true paces grab() to sim.fps (it sleeps until the next
+    /// frame is due); false delivers frames as fast as they are made. Throws SceneError when the
+    /// scene cannot be rendered (an object without mesh, an id outside 1..65535 or repeated).
+    SimulatedSource(Scene scene, const ParameterSet& params, bool realtime);
+
+    /// "simulation: " + the scene's name.
+    std::string name() const override;
+    /// The next frame; never ends.
+    std::optional<Frame> grab() override;
+    /// Aims the laser at what the camera sees at this pixel from the next frame on; false when
+    /// the pixel is outside the image.
+    bool aimLaserAt(const cv::Point2f& pixel) override;
+    /// Uses the "sim.*" values of these parameters from the next frame on.
+    void setParameters(const ParameterSet& params) override;
+    /// Returns the laser to its scripted path from the next frame on.
+    void followScript();
+
+    /// The simulated world.
+    const Scene& scene() const { return scene_; }
+    /// The camera model of every frame.
+    const CameraIntrinsics& intrinsics() const { return rasterizer_.intrinsics(); }
+
+  private:
+    /// Rebuilds everything that depends on the parameters (capture thread).
+    void applyParameters(const ParameterSet& params);
+    /// Sleeps until the current frame is due when pacing in real time.
+    void pace();
+
+    Scene scene_;
+    Rasterizer rasterizer_;
+    LaserPointer laser_;
+    bool realtime_;
+
+    // Capture-thread state.
+    DepthNoiseModel noise_;
+    LaserSettings laserSettings_;
+    std::unique_ptr<LaserScript> script_;
+    std::unique_ptr<HandTremor> tremor_;
+    double fps_ = 30.0;
+    std::uint64_t seed_ = 1;
+    std::uint64_t nextSequence_ = 0;
+    double sensorTimeS_ = 0.0;
+    std::optional<std::chrono::steady_clock::time_point> due_;
+
+    // Shared with the callers of aimLaserAt(), followScript() and setParameters().
+    std::mutex mutex_;
+    std::optional<ParameterSet> pendingParameters_;
+    std::optional<cv::Point2f> mouseAim_;
+};
+
+}  // namespace lasergrasp::core

@@ -1,0 +1,57 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(LASERGRASP_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Third-party data for tests (tests that need it skip when it is absent)")
+
+# One test executable per stage folder of tests/unit, so a stage builds and runs on its own.
+function(lasergrasp_unit_tests stage)
+    file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${stage}/*.cpp)
+    if(NOT sources)
+        return()
+    endif()
+    set(target unit_${stage})
+    add_executable(${target} ${sources})
+    target_link_libraries(${target} PRIVATE lasergrasp::core lasergrasp_test_support
+                          GTest::gtest GTest::gtest_main ${ARGN})
+    target_compile_definitions(${target} PRIVATE
+        LASERGRASP_SHARED_DATA="${LASERGRASP_SHARED_DATA}"
+        LASERGRASP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    lasergrasp_warnings(${target})
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endfunction()
+
+file(GLOB SUPPORT_SOURCES CONFIGURE_DEPENDS support/*.cpp)
+add_library(lasergrasp_test_support STATIC ${SUPPORT_SOURCES})
+target_include_directories(lasergrasp_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lasergrasp_test_support PUBLIC lasergrasp::core opencv_imgcodecs GTest::gtest)
+target_compile_definitions(lasergrasp_test_support PRIVATE
+    LASERGRASP_SHARED_DATA="${LASERGRASP_SHARED_DATA}" LASERGRASP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+lasergrasp_warnings(lasergrasp_test_support)
+
+lasergrasp_unit_tests(common)
+lasergrasp_unit_tests(params)
+lasergrasp_unit_tests(sensor)
+lasergrasp_unit_tests(pipeline)
+lasergrasp_unit_tests(sim)
+lasergrasp_unit_tests(cloud)
+lasergrasp_unit_tests(vision ${PCL_IO_LIBRARIES})  # the CNN test reads a real Kinect scene (PCD)
+
+if(LASERGRASP_BUILD_GUI)
+    add_subdirectory(gui)
+endif()
+
+# The headless tool end to end: version, a short run with a JSON report, and bad input.
+add_test(NAME cli_version COMMAND lasergrasp-cli --version)
+set_tests_properties(cli_version PROPERTIES PASS_REGULAR_EXPRESSION "lasergrasp-cli [0-9]+\\.[0-9]+")
+add_test(NAME cli_run_demo COMMAND lasergrasp-cli run --scene demo --frames 10 --json -)
+set_tests_properties(cli_run_demo PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"ms_per_frame_p50\".*\"ms_per_frame_p95\"" LABELS cli)
+add_test(NAME cli_run_missing_scene_falls_back
+         COMMAND lasergrasp-cli run --scene /nonexistent/scene.json --frames 3 --json -)
+set_tests_properties(cli_run_missing_scene_falls_back PROPERTIES
+    PASS_REGULAR_EXPRESSION "/nonexistent/scene.json.*using the demo scene" LABELS cli)
+add_test(NAME cli_bad_params_file_is_an_error
+         COMMAND lasergrasp-cli run --params /nonexistent/params.json --frames 3)
+set_tests_properties(cli_bad_params_file_is_an_error PROPERTIES
+    PASS_REGULAR_EXPRESSION "error: /nonexistent/params.json: cannot open the file" LABELS cli)

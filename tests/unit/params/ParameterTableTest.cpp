@@ -1,0 +1,110 @@
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "params/ParameterTable.h"
+
+using namespace lasergrasp::core;
+
+namespace {
+std::string tempPath(const std::string& name) {
+    return (std::filesystem::temp_directory_path() / name).string();
+}
+}  // namespace
+
+TEST(ParameterTable, RowsAreWellFormed) {
+    std::set<std::string> keys;
+    for (const auto& spec : parameterTable()) {
+        EXPECT_TRUE(keys.insert(spec.key).second) << "duplicate key " << spec.key;
+        EXPECT_FALSE(spec.doc.empty()) << spec.key;
+        EXPECT_NE(spec.key.find('.'), std::string::npos) << spec.key << " has no stage prefix";
+        if (spec.type == ParameterType::Int || spec.type == ParameterType::Double) {
+            EXPECT_LT(spec.min, spec.max) << spec.key;
+        }
+        // Every default must pass its own validation.
+        ParameterSet set;
+        EXPECT_NO_THROW(set.set(spec.key, spec.defaultValue)) << spec.key;
+    }
+}
+
+TEST(ParameterSet, StartsAtDefaultsAndSetsValidValues) {
+    ParameterSet p;
+    EXPECT_DOUBLE_EQ(p.getDouble("sim.noise.sigma_z0_mm"), 0.93);
+    p.set("sim.noise.sigma_z0_mm", 1.5);
+    EXPECT_DOUBLE_EQ(p.getDouble("sim.noise.sigma_z0_mm"), 1.5);
+    p.set("sim.fps", 25);  // an int is accepted for a double
+    EXPECT_DOUBLE_EQ(p.getDouble("sim.fps"), 25.0);
+    p.set("sim.noise.enabled", false);
+    EXPECT_FALSE(p.getBool("sim.noise.enabled"));
+}
+
+TEST(ParameterSet, RejectsOutOfRangeWrongTypeAndUnknownKeysWithMessages) {
+    ParameterSet p;
+    try {
+        p.set("sim.fps", 1000.0);
+        FAIL() << "out of range accepted";
+    } catch (const ParameterError& e) {
+        EXPECT_NE(std::string(e.what()).find("sim.fps"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("outside"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(p.set("sim.fps", std::string("fast")), ParameterError);
+    EXPECT_THROW(p.set("sim.seed", 2.5), ParameterError);
+    EXPECT_THROW(p.set("no.such.key", 1), ParameterError);
+    EXPECT_THROW(p.set("sim.fps", std::nan("")), ParameterError);
+    EXPECT_DOUBLE_EQ(p.getDouble("sim.fps"), 30.0) << "a rejected value must change nothing";
+}
+
+TEST(ParameterSet, JsonRoundTrip) {
+    ParameterSet p;
+    p.set("sim.seed", 42);
+    p.set("sim.laser.tremor_deg", 0.5);
+    p.set("sim.noise.enabled", false);
+    const ParameterSet back = ParameterSet::fromJson(p.toJson());
+    EXPECT_TRUE(back == p);
+    EXPECT_FALSE(back == ParameterSet());
+}
+
+TEST(ParameterSet, MissingKeysKeepDefaults) {
+    const auto p = ParameterSet::fromJson(R"({"schema": 1, "parameters": {"sim.seed": 7}})");
+    EXPECT_EQ(p.getInt("sim.seed"), 7);
+    EXPECT_DOUBLE_EQ(p.getDouble("sim.fps"), 30.0);
+}
+
+TEST(ParameterSet, BadJsonListsEveryProblem) {
+    EXPECT_THROW(ParameterSet::fromJson("{not json"), ParameterError);
+    EXPECT_THROW(ParameterSet::fromJson(R"({"schema": 1})"), ParameterError);
+    EXPECT_THROW(ParameterSet::fromJson(R"({"schema": 99, "parameters": {}})"), ParameterError);
+    try {
+        ParameterSet::fromJson(
+            R"({"schema": 1, "parameters": {"sim.fps": -1, "sim.typo": 3, "sim.seed": [1]}})");
+        FAIL() << "bad values accepted";
+    } catch (const ParameterError& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find("sim.fps"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("sim.typo"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("unsupported JSON value"), std::string::npos) << msg;
+    }
+}
+
+TEST(ParameterSet, FileSaveLoadAndErrorsNameTheFile) {
+    const std::string path = tempPath("lasergrasp_params_test.json");
+    ParameterSet p;
+    p.set("cloud.display_stride", 3);
+    p.save(path);
+    EXPECT_TRUE(ParameterSet::load(path) == p);
+    EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+
+    std::ofstream(path) << "{\"schema\": 1, \"parameters\": {\"cloud.display_stride\": 99}}";
+    try {
+        ParameterSet::load(path);
+        FAIL() << "out of range file accepted";
+    } catch (const ParameterError& e) {
+        EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+    std::remove(path.c_str());
+    EXPECT_THROW(ParameterSet::load(path), ParameterError);
+}

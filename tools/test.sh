@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# README command 2: install, build and run every test (GUI tests under Xvfb). Non-zero on failure.
+# Usage: tools/test.sh [PRESET]   (dev by default; asan for the sanitizer build)
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+preset="${1:-dev}"
+"$root/tools/build.sh" "$preset"
+cd "$root"
+if [ -n "${DISPLAY:-}" ]; then
+    ctest --preset "$preset" -j 2
+else
+    xvfb-run -a -s "-screen 0 1280x1024x24" ctest --preset "$preset" -j 2
+fi

@@ -1,0 +1,10 @@
+#include "ui/HintLabel.h"
+
+namespace lasergrasp::ui {
+
+HintLabel::HintLabel(const QString& text, QWidget* parent) : QLabel(text, parent) {
+    setWordWrap(true);
+    setEnabled(false);
+}
+
+}  // namespace lasergrasp::ui

@@ -1,0 +1,246 @@
+#include "ui/MainWindow.h"
+
+#include <cstdio>
+
+#include <QAction>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDockWidget>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QPainter>
+#include <QSettings>
+#include <QSplitter>
+#include <QStatusBar>
+
+#include "lasergrasp/Version.h"
+#include "ui/CloudView.h"
+#include "ui/GraspPanel.h"
+#include "ui/ImageView.h"
+#include "ui/LogPanel.h"
+#include "ui/ParameterPanel.h"
+#include "ui/TemplatePanel.h"
+
+namespace lasergrasp::ui {
+
+namespace {
+constexpr int kStatusIntervalMs = 250;
+const QSize kDefaultSize(1280, 800);
+const QString kDash = QStringLiteral("\u2013");  ///< shown for values hidden in screenshots
+}  // namespace
+
+MainWindow::MainWindow(WorkerBridge& bridge, const core::ParameterSet& params,
+                       MainWindowOptions options, QWidget* parent)
+    : QMainWindow(parent),
+      bridge_(bridge),
+      options_(options),
+      splitter_(new QSplitter(Qt::Horizontal, this)),
+      imageView_(new ImageView),
+      cloudView_(new CloudView),
+      templatePanel_(new TemplatePanel),
+      graspPanel_(new GraspPanel),
+      parameterPanel_(new ParameterPanel),
+      logPanel_(new LogPanel),
+      resultStatus_(new QLabel),
+      sourceLabel_(new QLabel),
+      fpsLabel_(new QLabel),
+      droppedLabel_(new QLabel),
+      processedLabel_(new QLabel) {
+    setWindowTitle(QStringLiteral("LaserGrasp %1 \u2014 %2").arg(kVersion, bridge_.sourceName()));
+    setDockOptions(AnimatedDocks | AllowTabbedDocks);
+
+    imageView_->setObjectName("imageView");
+    cloudView_->setObjectName("cloudView");
+    splitter_->setObjectName("views");
+    splitter_->addWidget(imageView_);
+    splitter_->addWidget(cloudView_);
+    splitter_->setChildrenCollapsible(false);
+    splitter_->setHandleWidth(6);
+    setCentralWidget(splitter_);
+
+    // The right column runs the full height; the log sits under the two views only.
+    setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
+    QDockWidget* templates =
+        addPanel(tr("Templates"), "templatesDock", templatePanel_, Qt::RightDockWidgetArea);
+    QDockWidget* grasp = addPanel(tr("Grasp"), "graspDock", graspPanel_, Qt::RightDockWidgetArea);
+    QDockWidget* parameters =
+        addPanel(tr("Parameters"), "parametersDock", parameterPanel_, Qt::RightDockWidgetArea);
+    QDockWidget* logDock = addPanel(tr("Log"), "logDock", logPanel_, Qt::BottomDockWidgetArea);
+    parameterPanel_->setMinimumWidth(300);
+    logPanel_->setMinimumHeight(90);
+    createMenus();
+
+    for (QLabel* label : {sourceLabel_, fpsLabel_, droppedLabel_, processedLabel_}) {
+        label->setContentsMargins(8, 0, 8, 0);
+        statusBar()->addPermanentWidget(label);
+    }
+    statusBar()->addWidget(resultStatus_, 1);
+    fpsLabel_->setToolTip(tr("Pipeline results per second over the last second"));
+    droppedLabel_->setToolTip(
+        tr("Frames replaced by a newer one before the pipeline could take them"));
+    processedLabel_->setToolTip(tr("Frames the pipeline has run on"));
+
+    resize(kDefaultSize);
+    // Shares of the default 1280 x 800 layout; restoreLayout() replaces them with the user's.
+    resizeDocks({parameters}, {340}, Qt::Horizontal);
+    resizeDocks({templates, grasp, parameters}, {170, 125, 480}, Qt::Vertical);
+    resizeDocks({logDock}, {150}, Qt::Vertical);
+    splitter_->setSizes({1, 1});
+    if (!options_.screenshotMode) restoreLayout();
+
+    logPanel_->setTimestampsShown(!options_.screenshotMode);
+    parameterPanel_->setParameters(params);  // before connecting: the worker has them already
+    connect(parameterPanel_, &ParameterPanel::parametersChanged, &bridge_,
+            &WorkerBridge::setParameters);
+    connect(parameterPanel_, &ParameterPanel::logMessage, this, &MainWindow::log);
+    connect(&bridge_, &WorkerBridge::resultReady, this, &MainWindow::showResult);
+    connect(&bridge_, &WorkerBridge::message, this, &MainWindow::workerMessage);
+    if (!options_.screenshotMode) {
+        // In screenshots the pointer of the X server may sit anywhere over the window.
+        connect(imageView_, &ImageView::imagePointHovered, &bridge_, &WorkerBridge::aimLaserAt);
+    }
+
+    statusTimer_.setInterval(kStatusIntervalMs);
+    connect(&statusTimer_, &QTimer::timeout, this, &MainWindow::updateStatus);
+    statusTimer_.start();
+    updateStatus();
+}
+
+MainWindow::~MainWindow() = default;
+
+QDockWidget* MainWindow::addPanel(const QString& title, const QString& name, QWidget* panel,
+                                  Qt::DockWidgetArea area) {
+    auto* dock = new QDockWidget(title, this);
+    dock->setObjectName(name);  // saveState() needs a name per dock
+    panel->setParent(dock);
+    dock->setWidget(panel);
+    addDockWidget(area, dock);
+    return dock;
+}
+
+void MainWindow::createMenus() {
+    QMenu* file = menuBar()->addMenu(tr("&File"));
+    QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
+    quit->setShortcut(QKeySequence::Quit);
+
+    QMenu* view = menuBar()->addMenu(tr("&View"));
+    view->addAction(tr("Reset 3D view"), cloudView_, &CloudView::resetCamera);
+    view->addSeparator();
+    for (QDockWidget* dock : findChildren<QDockWidget*>()) {
+        view->addAction(dock->toggleViewAction());
+    }
+
+    QMenu* help = menuBar()->addMenu(tr("&Help"));
+    help->addAction(tr("&About LaserGrasp"), this, [this] {
+        QMessageBox::about(this, tr("About LaserGrasp"),
+                           tr("<b>LaserGrasp %1</b><p>%2</p>").arg(kVersion, kDescription));
+    });
+}
+
+QImage MainWindow::grabWindow() {
+    if (options_.screenshotMode && focusWidget()) {
+        focusWidget()->clearFocus();  // a text cursor blinks: with it no two screenshots match
+    }
+    updateStatus();  // the status bar's timer may not have seen the newest state yet
+    // Labels whose text just changed have asked for a new layout; grab() would not wait for it.
+    QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+    QImage image = grab().toImage();
+    // QWidget::grab() leaves QOpenGLWidgets blank under some platforms; the 3D view's own
+    // framebuffer is the reliable copy, so it is drawn over its place.
+    QPainter painter(&image);
+    painter.drawImage(cloudView_->mapTo(this, QPoint(0, 0)), cloudView_->grabFramebuffer());
+    painter.end();
+    return image;
+}
+
+void MainWindow::log(core::MessageLevel level, const QString& text) {
+    logPanel_->append(level, text);
+    if (level != core::MessageLevel::Info) {
+        std::fprintf(stderr, "lasergrasp: %s: %s\n", LogPanel::levelName(level), qPrintable(text));
+    }
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+    if (!options_.screenshotMode) saveLayout();
+    bridge_.stop();  // no result may arrive for widgets that are about to go
+    statusTimer_.stop();
+    event->accept();
+}
+
+void MainWindow::showResult(const DisplayResult& display) {
+    const core::FrameResult& result = *display.result;
+    if (!display.image.isNull()) imageView_->setImage(display.image);
+    cloudView_->setCloud(result.cloud);
+
+    const std::uint64_t sequence = result.frame ? result.frame->sequence : 0;
+    if (options_.screenshotMode) {
+        imageView_->setOverlayLines(
+            {tr("frame %1").arg(sequence),
+             tr("FPS %1  latency %1 ms (hidden in screenshots)").arg(kDash)});
+    } else {
+        const BridgeStats stats = bridge_.stats();
+        imageView_->setOverlayLines({tr("frame %1").arg(sequence),
+                                     tr("FPS %1  latency %2 ms")
+                                         .arg(stats.fps, 0, 'f', 1)
+                                         .arg(result.latencyMs, 0, 'f', 1)});
+    }
+
+    const QString error = QString::fromStdString(result.error);
+    resultStatus_->setText(result.ok() ? QString::fromStdString(result.status) : error);
+    if (error != lastResultError_ && !error.isEmpty()) log(core::MessageLevel::Error, error);
+    lastResultError_ = error;  // logged once per distinct error, not once per frame
+    updateImageMessage();
+}
+
+void MainWindow::workerMessage(core::MessageLevel level, const QString& text) {
+    log(level, text);
+    if (level != core::MessageLevel::Info) sourceProblem_ = text;
+    updateImageMessage();
+}
+
+void MainWindow::updateImageMessage() {
+    const BridgeStats stats = bridge_.stats();
+    QString message;
+    if (!lastResultError_.isEmpty()) {
+        message = tr("Pipeline error: %1").arg(lastResultError_);
+    } else if (stats.sourceEnded && !sourceProblem_.isEmpty()) {
+        message = sourceProblem_;
+    } else if (imageView_->image().isNull()) {
+        message = stats.sourceEnded
+                      ? tr("The source ended before delivering a frame")
+                      : tr("Waiting for the camera (%1)...").arg(bridge_.sourceName());
+    }
+    imageView_->setMessage(message);
+}
+
+void MainWindow::updateStatus() {
+    const BridgeStats stats = bridge_.stats();
+    sourceLabel_->setText(stats.sourceEnded ? tr("Source: %1 (ended)").arg(bridge_.sourceName())
+                                            : tr("Source: %1").arg(bridge_.sourceName()));
+    if (options_.screenshotMode) {
+        fpsLabel_->setText(tr("FPS %1").arg(kDash));
+        droppedLabel_->setText(tr("Dropped %1").arg(kDash));
+        processedLabel_->setText(tr("Processed %1").arg(kDash));
+    } else {
+        fpsLabel_->setText(tr("FPS %1").arg(stats.fps, 0, 'f', 1));
+        droppedLabel_->setText(tr("Dropped %1").arg(stats.worker.dropped));
+        processedLabel_->setText(tr("Processed %1").arg(stats.worker.processed));
+    }
+    updateImageMessage();  // the source may have ended since the last result
+}
+
+void MainWindow::restoreLayout() {
+    const QSettings settings(kOrganization, kApplication);
+    restoreGeometry(settings.value("window/geometry").toByteArray());
+    restoreState(settings.value("window/state").toByteArray());
+    splitter_->restoreState(settings.value("window/splitter").toByteArray());
+}
+
+void MainWindow::saveLayout() const {
+    QSettings settings(kOrganization, kApplication);
+    settings.setValue("window/geometry", saveGeometry());
+    settings.setValue("window/state", saveState());
+    settings.setValue("window/splitter", splitter_->saveState());
+}
+
+}  // namespace lasergrasp::ui

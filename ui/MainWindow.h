@@ -1,0 +1,91 @@
+#pragma once
+
+#include <QImage>
+#include <QLabel>
+#include <QMainWindow>
+#include <QTimer>
+
+#include "params/ParameterTable.h"
+#include "ui/DisplayResult.h"
+#include "ui/WorkerBridge.h"
+
+class QDockWidget;
+class QSplitter;
+
+namespace lasergrasp::ui {
+
+class CloudView;
+class GraspPanel;
+class ImageView;
+class LogPanel;
+class ParameterPanel;
+class TemplatePanel;
+
+/// How the main window behaves.
+struct MainWindowOptions {
+    /// Reproducible screenshots: QSettings are neither read nor written, run-dependent text
+    /// (rates, latencies, drop counts, timestamps) is hidden, the mouse does not aim the laser.
+    bool screenshotMode = false;
+};
+
+/// The application window: live image (left) and 3D cloud (right) in a splitter, docks for
+/// templates, grasp, parameters and the log, and a status bar with source, rate and frame
+/// counters. Window geometry and dock layout persist in QSettings.
+class MainWindow : public QMainWindow {
+    Q_OBJECT
+public:
+    static constexpr const char* kOrganization = "LaserGrasp";
+    static constexpr const char* kApplication = "lasergrasp";
+
+    /// Shows `bridge`'s results; `params` are the values the session started with. The bridge
+    /// must outlive the window.
+    MainWindow(WorkerBridge& bridge, const core::ParameterSet& params,
+               MainWindowOptions options = {}, QWidget* parent = nullptr);
+    ~MainWindow() override;
+
+    /// An image of the whole window as on screen, the 3D view included.
+    QImage grabWindow();
+    /// Adds a message of the window's own to the log (and to stderr for warnings and errors).
+    void log(core::MessageLevel level, const QString& text);
+
+    ImageView* imageView() const { return imageView_; }
+    CloudView* cloudView() const { return cloudView_; }
+    ParameterPanel* parameterPanel() const { return parameterPanel_; }
+    TemplatePanel* templatePanel() const { return templatePanel_; }
+    GraspPanel* graspPanel() const { return graspPanel_; }
+    LogPanel* logPanel() const { return logPanel_; }
+
+protected:
+    void closeEvent(QCloseEvent* event) override;
+
+private:
+    QDockWidget* addPanel(const QString& title, const QString& name, QWidget* panel,
+                          Qt::DockWidgetArea area);
+    void createMenus();
+    void showResult(const DisplayResult& display);
+    void workerMessage(core::MessageLevel level, const QString& text);
+    void updateStatus();
+    void updateImageMessage();
+    void restoreLayout();
+    void saveLayout() const;
+
+    WorkerBridge& bridge_;
+    MainWindowOptions options_;
+    QSplitter* splitter_;
+    ImageView* imageView_;
+    CloudView* cloudView_;
+    TemplatePanel* templatePanel_;
+    GraspPanel* graspPanel_;
+    ParameterPanel* parameterPanel_;
+    LogPanel* logPanel_;
+    QLabel* resultStatus_;
+    QLabel* sourceLabel_;
+    QLabel* fpsLabel_;
+    QLabel* droppedLabel_;
+    QLabel* processedLabel_;
+    QTimer statusTimer_;
+    QString sourceProblem_;  ///< the worker's last warning or error, shown once the source ended
+    QString lastResultError_;
+};
+
+}  // namespace lasergrasp::ui

@@ -1,0 +1,108 @@
+#include "ui/WorkerBridge.h"
+
+namespace lasergrasp::ui {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+constexpr auto kRateWindow = std::chrono::seconds(1);
+}  // namespace
+
+WorkerBridge::WorkerBridge(std::unique_ptr<core::FrameSource> source,
+                           std::unique_ptr<core::FrameProcessor> processor, QObject* parent)
+    : QObject(parent) {
+    registerMetaTypes();
+    coalesceTimer_.setSingleShot(true);
+    coalesceTimer_.setInterval(kCoalesceMs);
+    connect(&coalesceTimer_, &QTimer::timeout, this, [this] { emit resultReady(latest_); });
+
+    core::Worker::Callbacks callbacks;
+    callbacks.onResult = [this](core::FrameResultPtr result) { onWorkerResult(std::move(result)); };
+    // Emitted on the processing thread: receivers living on the GUI thread get it queued.
+    callbacks.onMessage = [this](core::MessageLevel level, const std::string& text) {
+        emit message(level, QString::fromStdString(text));
+    };
+    worker_ = std::make_unique<core::Worker>(std::move(source), std::move(processor),
+                                             std::move(callbacks));
+}
+
+WorkerBridge::~WorkerBridge() { stop(); }
+
+void WorkerBridge::start() { worker_->start(); }
+
+void WorkerBridge::stop() { worker_->stop(); }
+
+QString WorkerBridge::sourceName() const { return QString::fromStdString(worker_->sourceName()); }
+
+BridgeStats WorkerBridge::stats() const {
+    BridgeStats s;
+    s.worker = worker_->stats();
+    s.sourceEnded = worker_->sourceEnded();
+    if (rateSamples_.size() >= 2) {
+        const auto& [t0, n0] = rateSamples_.front();
+        const auto& [t1, n1] = rateSamples_.back();
+        const double seconds = std::chrono::duration<double>(t1 - t0).count();
+        if (seconds > 0.0) s.fps = double(n1 - n0) / seconds;
+    }
+    if (latest_.result) s.latencyMs = latest_.result->latencyMs;
+    return s;
+}
+
+bool WorkerBridge::drained() const {
+    // The worker calls onResult before it reports itself idle, so once it is drained the last
+    // result is either waiting for takePending(), waiting in the coalesce timer, or emitted.
+    return worker_->waitUntilDrained(std::chrono::milliseconds(0)) && !wakePosted_ &&
+           !coalesceTimer_.isActive();
+}
+
+QImage WorkerBridge::toQImage(const cv::Mat& bgr) {
+    if (bgr.empty() || bgr.type() != CV_8UC3) return {};
+    const QImage view(bgr.data, bgr.cols, bgr.rows, static_cast<int>(bgr.step),
+                      QImage::Format_BGR888);
+    // convertToFormat allocates and copies: the QImage no longer refers to the cv::Mat, and RGB32
+    // is the format QPainter draws fastest.
+    return view.convertToFormat(QImage::Format_RGB32);
+}
+
+void WorkerBridge::setParameters(const core::ParameterSet& params) {
+    worker_->setParameters(params);
+}
+
+void WorkerBridge::aimLaserAt(const QPointF& pixel) {
+    worker_->aimLaserAt(cv::Point2f(float(pixel.x()), float(pixel.y())));
+}
+
+void WorkerBridge::onWorkerResult(core::FrameResultPtr result) {
+    DisplayResult display;
+    if (result->frame) display.image = toQImage(result->frame->color);
+    display.result = std::move(result);
+    {
+        std::lock_guard<std::mutex> lock(pendingMutex_);
+        pending_ = std::move(display);
+    }
+    ++results_;
+    // At most one wake-up is queued at a time, so a fast worker cannot fill the event queue.
+    if (!wakePosted_.exchange(true)) {
+        QMetaObject::invokeMethod(this, [this] { takePending(); }, Qt::QueuedConnection);
+    }
+}
+
+void WorkerBridge::takePending() {
+    // Cleared before taking: a result published from here on posts a new wake-up instead of
+    // waiting unseen in pending_ (which would lose the last frame of a finite source).
+    wakePosted_ = false;
+    {
+        std::lock_guard<std::mutex> lock(pendingMutex_);
+        if (!pending_.result) return;  // an earlier wake-up already took it
+        latest_ = std::move(pending_);
+        pending_ = {};
+    }
+    if (!coalesceTimer_.isActive()) coalesceTimer_.start();
+
+    const auto now = Clock::now();
+    rateSamples_.emplace_back(now, results_.load());
+    while (rateSamples_.size() > 2 && now - rateSamples_.front().first > kRateWindow) {
+        rateSamples_.pop_front();
+    }
+}
+
+}  // namespace lasergrasp::ui

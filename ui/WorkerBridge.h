@@ -1,0 +1,96 @@
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <utility>
+
+#include <QImage>
+#include <QObject>
+#include <QPointF>
+#include <QString>
+#include <QTimer>
+
+#include "pipeline/Worker.h"
+#include "ui/DisplayResult.h"
+#include "ui/MetaTypes.h"
+
+namespace lasergrasp::ui {
+
+/// Result rate and latency measured on the GUI side, for the status bar and the overlay.
+struct BridgeStats {
+    core::WorkerStats worker;
+    double fps = 0.0;        ///< pipeline results per second over about the last second
+    double latencyMs = 0.0;  ///< latency of the newest result (grab to publication)
+    bool sourceEnded = false;  ///< no more frames will come
+};
+
+/// The one QObject that talks to the core Worker.
+///
+/// Owns the Worker. Its callbacks run on the worker's processing thread; the bridge turns them
+/// into queued signals on the GUI thread. Results are coalesced: the worker thread only replaces
+/// a "newest result" slot and posts at most one wake-up at a time, and the GUI side waits a short
+/// single-shot timer before emitting resultReady, so however fast the worker runs, the GUI draws
+/// at most one result per interval and always the newest.
+class WorkerBridge : public QObject {
+    Q_OBJECT
+public:
+    /// Redraws are at most this often (about 66 Hz): faster than any camera we drive.
+    static constexpr int kCoalesceMs = 15;
+
+    WorkerBridge(std::unique_ptr<core::FrameSource> source,
+                 std::unique_ptr<core::FrameProcessor> processor, QObject* parent = nullptr);
+    /// Stops the worker (joins its threads) before anything it calls back into is destroyed.
+    ~WorkerBridge() override;
+
+    /// Starts the worker threads.
+    void start();
+    /// Stops the worker; returns within one grab and one pipeline run. Safe to call twice.
+    void stop();
+
+    /// Name of the source for the status bar.
+    QString sourceName() const;
+    /// Counters of the worker plus the GUI-side rate; call from the GUI thread.
+    BridgeStats stats() const;
+    /// Whether the source has ended, every frame has been processed and the newest result has
+    /// already been emitted: nothing more will arrive.
+    bool drained() const;
+    /// The newest result emitted by resultReady (null before the first).
+    const DisplayResult& latest() const { return latest_; }
+
+    /// Converts a BGR cv::Mat into an RGB32 QImage that owns its pixels (deep copy).
+    static QImage toQImage(const cv::Mat& bgr);
+
+public slots:
+    /// Applies new parameters to the source at once and to the pipeline between frames.
+    void setParameters(const core::ParameterSet& params);
+    /// Aims the simulated laser at an image pixel (OpenCV convention, pixel centres at
+    /// integers); does nothing for sources without a laser.
+    void aimLaserAt(const QPointF& pixel);
+
+signals:
+    /// The newest result, at most once per kCoalesceMs.
+    void resultReady(const lasergrasp::ui::DisplayResult& result);
+    /// A message of the worker (errors of stages, end of the source) for the log.
+    void message(lasergrasp::core::MessageLevel level, const QString& text);
+
+private:
+    void onWorkerResult(core::FrameResultPtr result);  // processing thread
+    void takePending();                               // GUI thread
+
+    std::unique_ptr<core::Worker> worker_;
+
+    std::mutex pendingMutex_;
+    DisplayResult pending_;  ///< newest result not yet taken by the GUI thread
+    std::atomic<bool> wakePosted_{false};  ///< a takePending() call is queued
+
+    QTimer coalesceTimer_;
+    DisplayResult latest_;
+    std::atomic<std::uint64_t> results_{0};  ///< results published by the worker
+    /// (time, results_) samples of about the last second, for the fps estimate.
+    std::deque<std::pair<std::chrono::steady_clock::time_point, std::uint64_t>> rateSamples_;
+};
+
+}  // namespace lasergrasp::ui
