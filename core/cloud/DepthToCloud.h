@@ -1,6 +1,6 @@
 #pragma once
 
-#include "pipeline/FrameResult.h"
+#include "cloud/CloudTypes.h"
 #include "sensor/Frame.h"
 
 namespace lasergrasp::core {

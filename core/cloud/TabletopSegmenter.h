@@ -7,7 +7,8 @@
 #include <opencv2/core.hpp>
 
 #include "params/ParameterTable.h"
-#include "pipeline/FrameResult.h"
+#include "cloud/CloudTypes.h"
+#include "common/StageTiming.h"
 #include "sensor/Frame.h"
 
 namespace lasergrasp::core {

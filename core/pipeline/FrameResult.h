@@ -4,25 +4,11 @@
 #include <string>
 #include <vector>
 
+#include "cloud/CloudTypes.h"
+#include "common/StageTiming.h"
 #include "sensor/Frame.h"
 
-namespace pcl {
-struct PointXYZRGB;
-template <typename PointT>
-class PointCloud;
-}  // namespace pcl
-
 namespace lasergrasp::core {
-
-/// Coloured point cloud in the camera frame (metres); PCL is included only where it is used.
-using CloudXYZRGB = pcl::PointCloud<pcl::PointXYZRGB>;
-using CloudXYZRGBConstPtr = std::shared_ptr<const CloudXYZRGB>;
-
-/// Time one pipeline stage took on one frame.
-struct StageTiming {
-    std::string stage;
-    double ms = 0.0;
-};
 
 /// What the pipeline made of one frame. Immutable once published by the worker.
 struct FrameResult {

@@ -51,31 +51,29 @@ cv::Mat DepthNoiseModel::edgeShadowMask(const cv::Mat& ideal) const {
     cv::Mat mask = cv::Mat::zeros(ideal.size(), CV_8UC1);
     const int n = settings_.edgeInvalidPx;
     if (n <= 0) return mask;
-    const float jump = float(settings_.edgeJumpM);
-    const int w = ideal.cols;
-    const int h = ideal.rows;
-    // NaN compares false, so a surface next to "nothing" is no edge: that side is invalid anyway.
-    auto markRow = [&](int y, int from, int to) {
-        uchar* m = mask.ptr<uchar>(y);
-        for (int x = std::max(0, from); x <= std::min(w - 1, to); ++x) m[x] = 1;
-    };
-    auto markColumn = [&](int x, int from, int to) {
-        for (int y = std::max(0, from); y <= std::min(h - 1, to); ++y) mask.at<uchar>(y, x) = 1;
-    };
-    for (int y = 0; y < h; ++y) {
-        const float* z = ideal.ptr<float>(y);
-        const float* below = y + 1 < h ? ideal.ptr<float>(y + 1) : nullptr;
-        for (int x = 0; x < w; ++x) {
-            if (x + 1 < w) {
-                if (z[x + 1] - z[x] > jump) markRow(y, x + 1, x + n);
-                if (z[x] - z[x + 1] > jump) markRow(y, x - n + 1, x);
-            }
-            if (below) {
-                if (below[x] - z[x] > jump) markColumn(x, y + 1, y + n);
-                if (z[x] - below[x] > jump) markColumn(x, y - n + 1, y);
-            }
+    const double jump = settings_.edgeJumpM;
+    // Along each axis: the difference of neighbours a (first) and b (second). b - a > jump marks
+    // b and the n - 1 pixels after it; a - b > jump marks a and the n - 1 before it. NaN
+    // compares false, so a surface next to "nothing" is no edge: that side is invalid anyway.
+    // Whole-image OpenCV operations (vectorised) rather than a loop over pixels.
+    auto markAlong = [&](bool columns) {
+        const int length = columns ? ideal.cols : ideal.rows;
+        if (length < 2) return;
+        auto span = [columns](const cv::Mat& m, int from, int to) {
+            return columns ? m.colRange(from, to) : m.rowRange(from, to);
+        };
+        const cv::Mat diff = span(ideal, 1, length) - span(ideal, 0, length - 1);
+        const cv::Mat farAfter = diff > jump;    // at index i: pixel i + 1 is far
+        const cv::Mat farBefore = diff < -jump;  // at index i: pixel i is far
+        for (int k = 0; k < n && k < length - 1; ++k) {
+            cv::Mat after = span(mask, 1 + k, length);
+            cv::bitwise_or(after, span(farAfter, 0, length - 1 - k), after);
+            cv::Mat before = span(mask, 0, length - 1 - k);
+            cv::bitwise_or(before, span(farBefore, k, length - 1), before);
         }
-    }
+    };
+    markAlong(true);
+    markAlong(false);
     return mask;
 }
 
@@ -89,52 +87,48 @@ cv::Mat DepthNoiseModel::applyDepth(const cv::Mat& idealDepth, const cv::Mat& co
         throw std::invalid_argument(
             "DepthNoiseModel: incidence image must be CV_32FC1 of the depth image's size");
     }
-    const float nan = std::numeric_limits<float>::quiet_NaN();
-    const float minZ = float(settings_.minDepthM);
-    const float maxZ = float(settings_.maxDepthM);
-    cv::Mat out = idealDepth.clone();
+    cv::Mat invalid;
+    cv::compare(idealDepth, idealDepth, invalid, cv::CMP_NE);  // NaN: no surface
+    cv::Mat out;
     if (settings_.depthNoise) {
-        const cv::Mat shadow = edgeShadowMask(idealDepth);
+        // Whole-image operations: NaN pixels compute garbage that the mask discards.
         cv::Mat gauss(idealDepth.size(), CV_32FC1);
         rng.fill(gauss, cv::RNG::NORMAL, 0.0, 1.0);
-        const float a = float(1e-3 * settings_.sigmaZ0Mm);
-        const float b = float(1e-3 * settings_.sigmaZ2Mm);
-        const float q = float(1e-3 * settings_.quantizationMm);
-        // Below a micrometre a step is finer than float resolution at metres (and z / q could
-        // overflow cvRound's int).
-        const bool quantize = q >= 1e-6f;
+        cv::Mat sigma;
+        cv::multiply(idealDepth, idealDepth, sigma, 1e-3 * settings_.sigmaZ2Mm);
+        sigma += 1e-3 * settings_.sigmaZ0Mm;
+        cv::multiply(sigma, gauss, sigma);
+        cv::add(idealDepth, sigma, out);
+        // Below a micrometre a step is finer than float resolution at metres.
+        const double q = 1e-3 * settings_.quantizationMm;
+        if (q >= 1e-6) {
+            cv::Mat steps;
+            out.convertTo(steps, CV_32S, 1.0 / q);  // rounds to nearest, saturates
+            steps.convertTo(out, CV_32F, q);
+        }
+        invalid |= edgeShadowMask(idealDepth);
         const float cosStart = float(std::cos(settings_.obliqueDeg * CV_PI / 180.0));
         const float dropout = float(settings_.obliqueDropout);
-        const bool grazing = !cosIncidence.empty() && dropout > 0.0f && cosStart > 0.0f;
-        for (int y = 0; y < out.rows; ++y) {
-            float* z = out.ptr<float>(y);
-            const float* g = gauss.ptr<float>(y);
-            const uchar* s = shadow.ptr<uchar>(y);
-            const float* c = grazing ? cosIncidence.ptr<float>(y) : nullptr;
-            for (int x = 0; x < out.cols; ++x) {
-                if (!std::isfinite(z[x]) || s[x]) {
-                    z[x] = nan;
-                    continue;
+        if (!cosIncidence.empty() && dropout > 0.0f && cosStart > 0.0f) {
+            // Ramps from 0 at the start angle to the maximum at grazing incidence; the uniform
+            // draws happen only for such pixels, in scan order, so they stay deterministic.
+            for (int y = 0; y < out.rows; ++y) {
+                const float* c = cosIncidence.ptr<float>(y);
+                uchar* bad = invalid.ptr<uchar>(y);
+                for (int x = 0; x < out.cols; ++x) {
+                    if (c[x] < cosStart && !bad[x] &&
+                        rng.uniform(0.0f, 1.0f) < dropout * (1.0f - c[x] / cosStart)) {
+                        bad[x] = 255;
+                    }
                 }
-                // The dropout ramps from 0 at the start angle to its maximum at grazing incidence;
-                // the uniform draw happens only for such pixels, in scan order (deterministic).
-                if (c && c[x] < cosStart &&
-                    rng.uniform(0.0f, 1.0f) < dropout * (1.0f - c[x] / cosStart)) {
-                    z[x] = nan;
-                    continue;
-                }
-                float noisy = z[x] + (a + b * z[x] * z[x]) * g[x];
-                if (quantize) noisy = float(cvRound(noisy / q)) * q;
-                z[x] = noisy;
             }
         }
+    } else {
+        out = idealDepth.clone();
     }
-    for (int y = 0; y < out.rows; ++y) {
-        float* z = out.ptr<float>(y);
-        for (int x = 0; x < out.cols; ++x) {
-            if (!(z[x] >= minZ && z[x] <= maxZ)) z[x] = nan;  // also keeps NaN as NaN
-        }
-    }
+    invalid |= out < settings_.minDepthM;
+    invalid |= out > settings_.maxDepthM;
+    out.setTo(std::numeric_limits<float>::quiet_NaN(), invalid);
     return out;
 }
 

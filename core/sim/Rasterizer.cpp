@@ -510,6 +510,13 @@ RenderOutput Rasterizer::render(const Scene& scene) const {
                           ShadowMap::build(scene, light.positionWorld)});
     }
     const float* woodTexels = woodTexture().ptr<float>();  // continuous kWoodSize^2
+    // Texel coordinates of a table point seen at depth z through the pixel ray r:
+    // woodOrigin + z * woodFromRay * r, shifted by half a tile so that the wrap seam falls
+    // outside a table up to 1.5 m wide, and by many whole tiles so that truncation floors.
+    const Eigen::Matrix3f woodFromRay = worldFromCamera.linear() / kWoodTexelM;
+    const Eigen::Vector2f woodOrigin = worldFromCamera.translation().head<2>() / kWoodTexelM +
+                                       Eigen::Vector2f::Constant(64.5f * kWoodSize);
+    constexpr float kWoodLimit = 129.0f * kWoodSize;
     auto toSrgb = [this](float c) {
         if (!(c > 0.0f)) return linearToSrgb_[0];  // also NaN
         if (c >= 1.0f) return linearToSrgb_[kLutSize - 1];
@@ -533,6 +540,8 @@ RenderOutput Rasterizer::render(const Scene& scene) const {
         auto* labelRow = out.labels.ptr<std::uint16_t>(v);
         auto* cosRow = out.cosIncidence.ptr<float>(v);
         const std::size_t rowStart = std::size_t(v) * width;
+        const float woodRowX = woodFromRay(0, 1) * rayY_[v] + woodFromRay(0, 2);
+        const float woodRowY = woodFromRay(1, 1) * rayY_[v] + woodFromRay(1, 2);
         row.count = 0;
         for (int u = 0; u < width; ++u) {
             const int id = buffer.triangle[rowStart + u];
@@ -566,16 +575,11 @@ RenderOutput Rasterizer::render(const Scene& scene) const {
             }
             Eigen::Vector3f albedo = surface.material.albedoRgb;
             if (surface.textured) {
-                const Eigen::Vector3f world = worldFromCamera * point;
-                // Shifted by half a tile, so the wrap seam falls outside a table up to 1.5 m wide,
-                // and by many whole tiles, so that truncation floors (cheaper than std::floor).
-                constexpr float kShift = 64.5f * kWoodSize;
-                const float x =
-                    std::clamp(world.x() / kWoodTexelM, -64.0f * kWoodSize, 64.0f * kWoodSize);
-                const float y =
-                    std::clamp(world.y() / kWoodTexelM, -64.0f * kWoodSize, 64.0f * kWoodSize);
-                albedo *= woodTexels[(int(y + kShift) & (kWoodSize - 1)) * kWoodSize +
-                                     (int(x + kShift) & (kWoodSize - 1))];
+                const float tx = woodOrigin.x() + z * (woodFromRay(0, 0) * rayX_[u] + woodRowX);
+                const float ty = woodOrigin.y() + z * (woodFromRay(1, 0) * rayX_[u] + woodRowY);
+                const int col = int(std::clamp(tx, 0.0f, kWoodLimit)) & (kWoodSize - 1);
+                const int row = int(std::clamp(ty, 0.0f, kWoodLimit)) & (kWoodSize - 1);
+                albedo *= woodTexels[row * kWoodSize + col];
             }
             depthRow[u] = z;
             labelRow[u] = surface.label;

@@ -2,15 +2,17 @@
 
 // Design decision: the simulated RGB-D camera is a CPU z-buffer rasterizer written for the
 // project, not VTK offscreen rendering. It needs no display (VTK here is built for X only, so
-// offscreen VTK would need Xvfb even in headless tests and benchmarks), it is deterministic bit
-// for bit on every machine (no GPU driver in the loop), and one pass gives colour, metric depth
-// and per-pixel object labels together, which the ground truth needs. The single laser ray per
-// frame is cast against the meshes by hand (SceneRayCaster: Möller–Trumbore with a bounding-box
-// test per object). Budget: render + noise + laser + ground truth well under 20 ms at 640x480 on
-// one core, so the rasterizer transforms each vertex once, culls back faces, walks each triangle
-// row by row over the exact span its edge functions allow, keeps only the nearest triangle per
-// pixel (a visibility buffer), and shades every visible pixel once afterwards with Blinn-Phong,
-// interpolating normals perspective-correctly.
+// offscreen VTK would need Xvfb even in headless tests and benchmarks), a given build renders
+// the same scene to the same bits every time (no GPU driver in the loop), and one pass gives
+// colour, metric depth and per-pixel object labels together, which the ground truth needs. The
+// single laser ray per frame is cast against the meshes by hand (SceneRayCaster: Möller–Trumbore
+// with a bounding-box test per object). Budget: render + noise + laser + ground truth well under
+// 20 ms at 640x480 on one core, so the rasterizer transforms each vertex once, culls back faces,
+// walks each triangle row by row over the exact span its edge functions allow, keeps only the
+// nearest triangle per pixel (a visibility buffer), and shades every visible pixel once
+// afterwards: normalised Blinn-Phong with perspective-correct normals, the lights' square roots
+// and divisions four pixels at a time (OpenCV universal intrinsics), and a 256 x 256 shadow map
+// of the objects per light.
 
 #include <array>
 #include <cstdint>
@@ -35,19 +37,20 @@ struct RenderOutput {
 
 /// Renders a Scene as the simulated registered RGB-D camera sees it (pose scene.worldFromCamera).
 class Rasterizer {
-  public:
+public:
     /// A rasterizer for a camera with these intrinsics.
     explicit Rasterizer(CameraIntrinsics intrinsics);
 
     /// Draws the table box and every object with its material, lit by the scene's point lights
-    /// and ambient term; pixels that see nothing get a dark background. Thread-safe (const).
-    /// Triangles with bad indices or non-finite vertices are skipped, never read out of range.
+    /// (objects cast shadows) and ambient term; pixels that see nothing get a dark background.
+    /// Thread-safe (const). Triangles with bad indices or non-finite vertices are skipped, never
+    /// read out of range.
     RenderOutput render(const Scene& scene) const;
 
     /// The camera this rasterizer renders for.
     const CameraIntrinsics& intrinsics() const { return intrinsics_; }
 
-  private:
+private:
     CameraIntrinsics intrinsics_;
     std::vector<float> rayX_;  ///< (u - cx) / fx per column: the pixel ray at depth 1
     std::vector<float> rayY_;  ///< (v - cy) / fy per row

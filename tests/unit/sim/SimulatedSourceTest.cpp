@@ -210,7 +210,12 @@ TEST(SimulatedSource, DemoSceneShowsAllEightObjectsAndALaserDot) {
     // Frame 29 of the script dwells on the first object: the dot is on it and visible.
     EXPECT_TRUE(frame->truth->laser.visible);
     EXPECT_GT(frame->truth->laser.hitObjectId, 0);
-    const std::string path = (std::filesystem::current_path() / "sim_demo_frame.png").string();
+    // Next to the test executable, i.e. in the build tree wherever the test is started from.
+    std::error_code error;
+    const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
+    const std::filesystem::path folder =
+        error ? std::filesystem::current_path() : exe.parent_path();
+    const std::string path = (folder / "sim_demo_frame.png").string();
     ASSERT_TRUE(cv::imwrite(path, frame->color)) << path;
     std::cout << "[ artifact ] " << path << "\n";
 }
