@@ -2,12 +2,14 @@
 # Split in two libraries so that the simulation can change without rebuilding the rest.
 
 file(GLOB CORE_BASE_SOURCES CONFIGURE_DEPENDS
-     common/*.cpp params/*.cpp sensor/*.cpp cloud/*.cpp pipeline/*.cpp)
+     common/*.cpp params/*.cpp sensor/*.cpp cloud/*.cpp)
+list(APPEND CORE_BASE_SOURCES pipeline/Worker.cpp pipeline/HeadlessRun.cpp)
 add_library(lasergrasp_core_base STATIC ${CORE_BASE_SOURCES})
 target_include_directories(lasergrasp_core_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${CMAKE_BINARY_DIR}/generated)
 target_include_directories(lasergrasp_core_base SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
-target_compile_definitions(lasergrasp_core_base PUBLIC ${PCL_DEFINITIONS})
+target_compile_definitions(lasergrasp_core_base PUBLIC ${PCL_DEFINITIONS}
+                           PRIVATE LASERGRASP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(lasergrasp_core_base
     PUBLIC Eigen3::Eigen opencv_core opencv_imgproc Threads::Threads
     PRIVATE nlohmann_json::nlohmann_json ${PCL_COMMON_LIBRARIES} ${PCL_FILTERS_LIBRARIES}
@@ -29,7 +31,17 @@ target_link_libraries(lasergrasp_core_vision
     PRIVATE opencv_dnn opencv_imgcodecs nlohmann_json::nlohmann_json)
 lasergrasp_warnings(lasergrasp_core_vision)
 
+# The composed pipeline and its evaluations: every stage together.
+file(GLOB CORE_PIPELINE_SOURCES CONFIGURE_DEPENDS pipeline/*.cpp)
+list(REMOVE_ITEM CORE_PIPELINE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/Worker.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/HeadlessRun.cpp)
+add_library(lasergrasp_core_pipeline STATIC ${CORE_PIPELINE_SOURCES})
+target_link_libraries(lasergrasp_core_pipeline
+    PUBLIC lasergrasp_core_base lasergrasp_core_vision lasergrasp_core_sim
+    PRIVATE nlohmann_json::nlohmann_json ${PCL_COMMON_LIBRARIES})
+lasergrasp_warnings(lasergrasp_core_pipeline)
+
 add_library(lasergrasp_core INTERFACE)
-target_link_libraries(lasergrasp_core INTERFACE lasergrasp_core_base lasergrasp_core_sim
-                      lasergrasp_core_vision)
+target_link_libraries(lasergrasp_core INTERFACE lasergrasp_core_pipeline lasergrasp_core_base
+                      lasergrasp_core_sim lasergrasp_core_vision)
 add_library(lasergrasp::core ALIAS lasergrasp_core)

@@ -35,6 +35,16 @@ void ImageView::setMessage(const QString& text) {
     update();
 }
 
+void ImageView::setDetections(const core::Detections& detections, const core::LockState& lock) {
+    detections_.setResult(detections, lock);
+    update();
+}
+
+void ImageView::setLockDwellFrames(int frames) {
+    detections_.setDwellFrames(frames);
+    update();
+}
+
 QTransform ImageView::imageToWidget() const {
     if (image_.isNull()) return {};
     const double scale =
@@ -66,9 +76,15 @@ void ImageView::paintEvent(QPaintEvent*) {
         painter.setTransform(imageToWidget());
         painter.drawImage(QPointF(0, 0), image_);
         painter.restore();
+        detections_.paint(painter, imageToWidget());
+        detections_.paintStatus(painter, imageArea(), rect());
     }
     paintOverlay(painter);
     paintMessage(painter);
+}
+
+QRectF ImageView::imageArea() const {
+    return imageToWidget().mapRect(QRectF(0, 0, image_.width(), image_.height()));
 }
 
 void ImageView::paintOverlay(QPainter& painter) const {
@@ -76,13 +92,17 @@ void ImageView::paintOverlay(QPainter& painter) const {
     QFont font = QFontDatabase::systemFont(QFontDatabase::FixedFont);
     painter.setFont(font);
     const QFontMetrics metrics(font);
+    const QRectF area = imageArea();
+    // Long lines (a detector's error) are cut to the image's width rather than covering the view.
+    const int maxTextWidth = std::max(0, int(area.width()) - 2 * (kMargin + kPadding));
+    QStringList lines;
     int textWidth = 0;
     for (const QString& line : overlay_) {
-        textWidth = std::max(textWidth, metrics.horizontalAdvance(line));
+        lines << metrics.elidedText(line, Qt::ElideRight, maxTextWidth);
+        textWidth = std::max(textWidth, metrics.horizontalAdvance(lines.back()));
     }
-    const QRectF imageArea = imageToWidget().mapRect(QRectF(0, 0, image_.width(), image_.height()));
-    const QRectF box(imageArea.left() + kMargin, imageArea.top() + kMargin,
-                     textWidth + 2 * kPadding, overlay_.size() * metrics.height() + 2 * kPadding);
+    const QRectF box(area.left() + kMargin, area.top() + kMargin, textWidth + 2 * kPadding,
+                     overlay_.size() * metrics.height() + 2 * kPadding);
     painter.setPen(Qt::NoPen);
     painter.setBrush(QColor(0, 0, 0, 160));
     painter.drawRoundedRect(box, 4, 4);
@@ -90,7 +110,7 @@ void ImageView::paintOverlay(QPainter& painter) const {
     for (int i = 0; i < overlay_.size(); ++i) {
         painter.drawText(QPointF(box.left() + kPadding,
                                  box.top() + kPadding + i * metrics.height() + metrics.ascent()),
-                         overlay_[i]);
+                         lines[i]);
     }
 }
 
@@ -111,6 +131,11 @@ void ImageView::paintMessage(QPainter& painter) const {
     QRect box = textRect.adjusted(-kPadding, -kPadding, kPadding, kPadding);
     box.moveBottom(height() - kMargin);
     box.moveLeft((width() - box.width()) / 2);
+    // Above the lock status bar, which would otherwise hide it or be hidden.
+    const QRectF status = detections_.statusRect(imageArea(), rect(), painter.font());
+    if (!status.isNull() && status.intersects(box)) {
+        box.moveBottom(int(status.top()) - kMargin);
+    }
     painter.setPen(Qt::NoPen);
     painter.setBrush(QColor(0, 0, 0, 170));
     painter.drawRoundedRect(box, 4, 4);

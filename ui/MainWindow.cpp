@@ -15,6 +15,7 @@
 
 #include "lasergrasp/Version.h"
 #include "ui/CloudView.h"
+#include "ui/DetectionOverlay.h"
 #include "ui/GraspPanel.h"
 #include "ui/ImageView.h"
 #include "ui/LogPanel.h"
@@ -27,6 +28,8 @@ namespace {
 constexpr int kStatusIntervalMs = 250;
 const QSize kDefaultSize(1280, 800);
 const QString kDash = QStringLiteral("\u2013");  ///< shown for values hidden in screenshots
+const char* const kShowPreprocessedKey = "view/showPreprocessed";
+const char* const kDwellFramesKey = "vision.lock.dwell_frames";
 }  // namespace
 
 MainWindow::MainWindow(WorkerBridge& bridge, const core::ParameterSet& params,
@@ -75,6 +78,7 @@ MainWindow::MainWindow(WorkerBridge& bridge, const core::ParameterSet& params,
         statusBar()->addPermanentWidget(label);
     }
     statusBar()->addWidget(resultStatus_, 1);
+    resultStatus_->setObjectName("resultStatus");
     fpsLabel_->setToolTip(tr("Pipeline results per second over the last second"));
     droppedLabel_->setToolTip(
         tr("Frames replaced by a newer one before the pipeline could take them"));
@@ -90,8 +94,13 @@ MainWindow::MainWindow(WorkerBridge& bridge, const core::ParameterSet& params,
 
     logPanel_->setTimestampsShown(!options_.screenshotMode);
     parameterPanel_->setParameters(params);  // before connecting: the worker has them already
+    imageView_->setLockDwellFrames(params.getInt(kDwellFramesKey));
     connect(parameterPanel_, &ParameterPanel::parametersChanged, &bridge_,
             &WorkerBridge::setParameters);
+    connect(parameterPanel_, &ParameterPanel::parametersChanged, this,
+            [this](const core::ParameterSet& changed) {
+                imageView_->setLockDwellFrames(changed.getInt(kDwellFramesKey));
+            });
     connect(parameterPanel_, &ParameterPanel::logMessage, this, &MainWindow::log);
     connect(&bridge_, &WorkerBridge::resultReady, this, &MainWindow::showResult);
     connect(&bridge_, &WorkerBridge::message, this, &MainWindow::workerMessage);
@@ -124,6 +133,16 @@ void MainWindow::createMenus() {
     quit->setShortcut(QKeySequence::Quit);
 
     QMenu* view = menuBar()->addMenu(tr("&View"));
+    showPreprocessed_ = view->addAction(tr("Show &pre-processed image"));
+    showPreprocessed_->setObjectName("showPreprocessed");
+    showPreprocessed_->setCheckable(true);
+    showPreprocessed_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_P));
+    showPreprocessed_->setStatusTip(
+        tr("Show the image the detectors see (median filter, saturation boost) instead of the "
+           "camera's"));
+    connect(showPreprocessed_, &QAction::toggled, this, [this] {
+        if (bridge_.latest().result) showImage(bridge_.latest());
+    });
     view->addAction(tr("Reset 3D view"), cloudView_, &CloudView::resetCamera);
     view->addSeparator();
     for (QDockWidget* dock : findChildren<QDockWidget*>()) {
@@ -169,27 +188,50 @@ void MainWindow::closeEvent(QCloseEvent* event) {
 
 void MainWindow::showResult(const DisplayResult& display) {
     const core::FrameResult& result = *display.result;
-    if (!display.image.isNull()) imageView_->setImage(display.image);
+    showImage(display);
     cloudView_->setCloud(result.cloud);
-
-    const std::uint64_t sequence = result.frame ? result.frame->sequence : 0;
-    if (options_.screenshotMode) {
-        imageView_->setOverlayLines(
-            {tr("frame %1").arg(sequence),
-             tr("FPS %1  latency %1 ms (hidden in screenshots)").arg(kDash)});
-    } else {
-        const BridgeStats stats = bridge_.stats();
-        imageView_->setOverlayLines({tr("frame %1").arg(sequence),
-                                     tr("FPS %1  latency %2 ms")
-                                         .arg(stats.fps, 0, 'f', 1)
-                                         .arg(result.latencyMs, 0, 'f', 1)});
-    }
 
     const QString error = QString::fromStdString(result.error);
     resultStatus_->setText(result.ok() ? QString::fromStdString(result.status) : error);
+    // The lock is what the user is after: blue like its frame while it holds. Set on change
+    // only, since a style sheet re-polishes the label.
+    const QString style =
+        result.lock.locked
+            ? QStringLiteral("color: %1; font-weight: bold").arg(DetectionOverlay::kLocked.name())
+            : QString();
+    if (resultStatus_->styleSheet() != style) resultStatus_->setStyleSheet(style);
     if (error != lastResultError_ && !error.isEmpty()) log(core::MessageLevel::Error, error);
     lastResultError_ = error;  // logged once per distinct error, not once per frame
     updateImageMessage();
+}
+
+void MainWindow::showImage(const DisplayResult& display) {
+    const core::FrameResult& result = *display.result;
+    const bool wantPreprocessed = showPreprocessed_->isChecked();
+    const bool preprocessed = wantPreprocessed && !display.preprocessed.isNull();
+    const QImage& image = preprocessed ? display.preprocessed : display.image;
+    if (!image.isNull()) imageView_->setImage(image);
+    imageView_->setDetections(result.detections, result.lock);
+
+    const std::uint64_t sequence = result.frame ? result.frame->sequence : 0;
+    QString frameLine = tr("frame %1").arg(sequence);
+    if (preprocessed) {
+        frameLine += tr(", pre-processed");
+    } else if (wantPreprocessed) {
+        frameLine += tr(", raw (no pre-processed image)");
+    }
+    QStringList lines{frameLine};
+    if (options_.screenshotMode) {
+        lines << tr("FPS %1  latency %1 ms (hidden in screenshots)").arg(kDash);
+    } else {
+        lines << tr("FPS %1  latency %2 ms")
+                     .arg(bridge_.stats().fps, 0, 'f', 1)
+                     .arg(result.latencyMs, 0, 'f', 1);
+    }
+    if (!result.detections.status.empty()) {
+        lines << tr("objects: %1").arg(QString::fromStdString(result.detections.status));
+    }
+    imageView_->setOverlayLines(lines);
 }
 
 void MainWindow::workerMessage(core::MessageLevel level, const QString& text) {
@@ -234,6 +276,7 @@ void MainWindow::restoreLayout() {
     restoreGeometry(settings.value("window/geometry").toByteArray());
     restoreState(settings.value("window/state").toByteArray());
     splitter_->restoreState(settings.value("window/splitter").toByteArray());
+    showPreprocessed_->setChecked(settings.value(kShowPreprocessedKey, false).toBool());
 }
 
 void MainWindow::saveLayout() const {
@@ -241,6 +284,7 @@ void MainWindow::saveLayout() const {
     settings.setValue("window/geometry", saveGeometry());
     settings.setValue("window/state", saveState());
     settings.setValue("window/splitter", splitter_->saveState());
+    settings.setValue(kShowPreprocessedKey, showPreprocessed_->isChecked());
 }
 
 }  // namespace lasergrasp::ui

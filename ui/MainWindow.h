@@ -1,5 +1,6 @@
 #pragma once
 
+#include <QAction>
 #include <QImage>
 #include <QLabel>
 #include <QMainWindow>
@@ -28,9 +29,10 @@ struct MainWindowOptions {
     bool screenshotMode = false;
 };
 
-/// The application window: live image (left) and 3D cloud (right) in a splitter, docks for
-/// templates, grasp, parameters and the log, and a status bar with source, rate and frame
-/// counters. Window geometry and dock layout persist in QSettings.
+/// The application window: live image with detections and lock (left) and 3D cloud (right) in a
+/// splitter, docks for templates, grasp, parameters and the log, and a status bar with the lock
+/// status, source, rate and frame counters. Window geometry, dock layout and the choice of raw
+/// or pre-processed image persist in QSettings.
 class MainWindow : public QMainWindow {
     Q_OBJECT
 public:
@@ -48,6 +50,9 @@ public:
     /// Adds a message of the window's own to the log (and to stderr for warnings and errors).
     void log(core::MessageLevel level, const QString& text);
 
+    /// View > "Show pre-processed image": the image view shows the detectors' input instead of
+    /// the camera's image. Persists in QSettings (not in screenshot mode).
+    QAction* showPreprocessedAction() const { return showPreprocessed_; }
     ImageView* imageView() const { return imageView_; }
     CloudView* cloudView() const { return cloudView_; }
     ParameterPanel* parameterPanel() const { return parameterPanel_; }
@@ -63,6 +68,8 @@ private:
                           Qt::DockWidgetArea area);
     void createMenus();
     void showResult(const DisplayResult& display);
+    /// The image, detections and overlay text of `display` in the image view.
+    void showImage(const DisplayResult& display);
     void workerMessage(core::MessageLevel level, const QString& text);
     void updateStatus();
     void updateImageMessage();
@@ -78,6 +85,7 @@ private:
     GraspPanel* graspPanel_;
     ParameterPanel* parameterPanel_;
     LogPanel* logPanel_;
+    QAction* showPreprocessed_ = nullptr;
     QLabel* resultStatus_;
     QLabel* sourceLabel_;
     QLabel* fpsLabel_;

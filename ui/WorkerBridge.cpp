@@ -63,6 +63,20 @@ QImage WorkerBridge::toQImage(const cv::Mat& bgr) {
     return view.convertToFormat(QImage::Format_RGB32);
 }
 
+QString WorkerBridge::describeLockEvent(core::LockEvent event, const core::FrameResult& result) {
+    QString text = QStringLiteral("lock: ") + QString::fromStdString(core::lockEventName(event));
+    const core::LockState& lock = result.lock;
+    if (event == core::LockEvent::Locked && lock.target) {
+        text += QStringLiteral(" %1 %2")
+                    .arg(QString::fromStdString(lock.target->label()))
+                    .arg(double(lock.target->score), 0, 'f', 2);
+    } else if (event == core::LockEvent::Unlocked) {
+        text += result.detections.laser ? QStringLiteral(" (the laser is elsewhere)")
+                                        : QStringLiteral(" (no laser)");
+    }
+    return text;
+}
+
 void WorkerBridge::setParameters(const core::ParameterSet& params) {
     worker_->setParameters(params);
 }
@@ -72,8 +86,14 @@ void WorkerBridge::aimLaserAt(const QPointF& pixel) {
 }
 
 void WorkerBridge::onWorkerResult(core::FrameResultPtr result) {
+    // Lock events are reported here, where every result passes: the GUI sees only the newest
+    // result of each redraw interval and could miss the frame an event happened in.
+    for (const core::LockEvent event : result->lock.events) {
+        emit message(core::MessageLevel::Info, describeLockEvent(event, *result));
+    }
     DisplayResult display;
     if (result->frame) display.image = toQImage(result->frame->color);
+    display.preprocessed = toQImage(result->preprocessed);
     display.result = std::move(result);
     {
         std::lock_guard<std::mutex> lock(pendingMutex_);

@@ -62,6 +62,8 @@ public:
 
     /// Converts a BGR cv::Mat into an RGB32 QImage that owns its pixels (deep copy).
     static QImage toQImage(const cv::Mat& bgr);
+    /// The log line of a lock event of `result` ("lock: locked cup 0.93").
+    static QString describeLockEvent(core::LockEvent event, const core::FrameResult& result);
 
 public slots:
     /// Applies new parameters to the source at once and to the pipeline between frames.
@@ -73,7 +75,7 @@ public slots:
 signals:
     /// The newest result, at most once per kCoalesceMs.
     void resultReady(const lasergrasp::ui::DisplayResult& result);
-    /// A message of the worker (errors of stages, end of the source) for the log.
+    /// A message of the worker (errors of stages, end of the source, lock events) for the log.
     void message(lasergrasp::core::MessageLevel level, const QString& text);
 
 private:

@@ -7,6 +7,7 @@
 
 #include "lasergrasp/Version.h"
 #include "params/ParameterTable.h"
+#include "pipeline/DetectionEvaluation.h"
 #include "pipeline/HeadlessRun.h"
 #include "pipeline/Pipeline.h"
 #include "sim/SceneLoader.h"
@@ -89,6 +90,39 @@ int snapshotCommand(const WorldOptions& world, std::uint64_t index, const std::s
     return 0;
 }
 
+/// The detector configurations eval-detection compares; the first is the app's default.
+std::vector<core::DetectorVariant> detectionVariants(const core::ParameterSet& base,
+                                                     const std::string& model) {
+    std::vector<core::DetectorVariant> variants;
+    variants.push_back({"classic+depth", base});
+    core::ParameterSet preprocessed = base;
+    preprocessed.set("vision.laser.input", std::string("preprocessed"));
+    variants.push_back({"classic-on-preprocessed+depth", preprocessed});
+    if (!model.empty()) {
+        core::ParameterSet cnn = base;
+        cnn.set("vision.objects.source", std::string("cnn"));
+        cnn.set("vision.cnn.enabled", true);
+        cnn.set("vision.cnn.model_config", model);
+        variants.push_back({"classic+cnn", cnn});
+        cnn.set("vision.preprocess.median_enabled", false);
+        cnn.set("vision.preprocess.saturation_enabled", false);
+        variants.push_back({"classic+cnn-no-preprocess", cnn});
+    }
+    return variants;
+}
+
+int evalDetectionCommand(const WorldOptions& world, int frames, const std::string& model,
+                         const std::string& jsonPath) {
+    const core::ParameterSet params = loadParameters(world);
+    core::DetectionEvalOptions options;
+    options.frames = frames;
+    options.seed = static_cast<std::uint64_t>(params.getInt("sim.seed"));
+    options.variants = detectionVariants(params, model);
+    options.defaultVariant = options.variants.front().name;
+    writeJson(core::runDetectionEvaluation(loadWorld(world), params, options), jsonPath);
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -117,6 +151,19 @@ int main(int argc, char** argv) {
     snapshot->add_option("--frame", snapshotIndex, "Index of the frame")->capture_default_str();
     snapshot->add_option("--prefix", prefix, "Path prefix of the PNG files")->capture_default_str();
 
+    int evalFrames = 1000;
+    std::string model;
+    CLI::App* evalDetection = app.add_subcommand(
+        "eval-detection",
+        "Laser detection and lock accuracy on labelled simulated frames with hard cases");
+    addWorldOptions(*evalDetection, world);
+    evalDetection->add_option("--frames", evalFrames, "Number of frames")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+    evalDetection->add_option("--model", model,
+                              "Also evaluate CNN object boxes from this model (.json, .cfg, .onnx)");
+    evalDetection->add_option("--json", jsonPath, "Write the JSON report here ('-' or absent: stdout)");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -125,6 +172,7 @@ int main(int argc, char** argv) {
     try {
         if (run->parsed()) return runCommand(world, frames, realtime, jsonPath);
         if (snapshot->parsed()) return snapshotCommand(world, snapshotIndex, prefix);
+        if (evalDetection->parsed()) return evalDetectionCommand(world, evalFrames, model, jsonPath);
     } catch (const std::exception& e) {
         std::cerr << "error: " << e.what() << '\n';
         return 1;

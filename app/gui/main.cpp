@@ -1,5 +1,6 @@
 // lasergrasp: the GUI. Parses arguments, builds the simulated source and the pipeline, opens the
-// main window; with --screenshot it runs a fixed number of frames, saves the window and exits.
+// main window; with --screenshot it runs a fixed number of frames (every one processed, so the
+// picture does not depend on the machine's speed), saves the window and exits.
 
 #include <cstdio>
 #include <cstdlib>
@@ -10,11 +11,13 @@
 #include <QCommandLineParser>
 #include <QCoreApplication>
 #include <QFileInfo>
+#include <QPointF>
 #include <QRegularExpression>
 #include <QSurfaceFormat>
 #include <QTimer>
 #include <QVTKOpenGLNativeWidget.h>
 
+#include "LockstepGate.h"
 #include "lasergrasp/Version.h"
 #include "params/ParameterTable.h"
 #include "pipeline/Pipeline.h"
@@ -42,6 +45,7 @@ struct Options {
     std::optional<std::uint64_t> frames;
     std::optional<QSize> size;
     std::optional<int> seed;
+    std::optional<QPointF> aim;  ///< image pixel the laser points at for the whole run
 };
 
 /// Parses the arguments. Prints help or version and returns an exit code when the program should
@@ -65,7 +69,12 @@ std::optional<int> parseArguments(const QStringList& arguments, Options& options
         "N");
     const QCommandLineOption size("size", "Window size (default 1280x800).", "WxH");
     const QCommandLineOption seed("seed", "Seed of the simulation (parameter sim.seed).", "S");
-    parser.addOptions({help, version, scene, params, screenshot, frames, size, seed});
+    const QCommandLineOption aim(
+        "aim",
+        "Aim the simulated laser at image pixel X,Y from the first frame on, instead of its "
+        "scripted path (until the mouse moves over the image).",
+        "X,Y");
+    parser.addOptions({help, version, scene, params, screenshot, frames, size, seed, aim});
 
     auto bad = [](const QString& message) {
         std::fprintf(stderr, "lasergrasp: %s\nTry 'lasergrasp --help'.\n", qPrintable(message));
@@ -105,6 +114,16 @@ std::optional<int> parseArguments(const QStringList& arguments, Options& options
         const int s = parser.value(seed).toInt(&ok);
         if (!ok) return bad("--seed needs a whole number, not '" + parser.value(seed) + "'");
         options.seed = s;
+    }
+    if (parser.isSet(aim)) {
+        const QString number = QStringLiteral("([0-9]+(?:\\.[0-9]*)?)");
+        const auto match = QRegularExpression("^" + number + "\\s*,\\s*" + number + "$")
+                               .match(parser.value(aim).trimmed());
+        if (!match.hasMatch()) {
+            return bad("--aim needs an image pixel X,Y, e.g. 320,240, not '" + parser.value(aim) +
+                       "'");
+        }
+        options.aim = QPointF(match.captured(1).toDouble(), match.captured(2).toDouble());
     }
     if (!options.screenshot.isEmpty() &&
         QFileInfo(options.screenshot).suffix().compare("png", Qt::CaseInsensitive) != 0) {
@@ -222,8 +241,23 @@ int main(int argc, char** argv) {
         options, *params,
         screenshotMode ? options.frames.value_or(kDefaultScreenshotFrames) : options.frames,
         sceneWarning);
-    lasergrasp::ui::WorkerBridge bridge(std::move(source),
-                                        std::make_unique<lasergrasp::core::Pipeline>(*params));
+    if (options.aim &&
+        !source->aimLaserAt(cv::Point2f(float(options.aim->x()), float(options.aim->y())))) {
+        std::fprintf(stderr, "lasergrasp: --aim %g,%g is outside the camera image\n",
+                     options.aim->x(), options.aim->y());
+        return kExitBadArguments;
+    }
+    std::unique_ptr<lasergrasp::core::FrameProcessor> pipeline =
+        std::make_unique<lasergrasp::core::Pipeline>(*params);
+    std::shared_ptr<lasergrasp::app::LockstepGate> gate;
+    if (screenshotMode) {
+        // A screenshot shows the lock's history and the log: with dropped frames it would
+        // depend on the machine's load.
+        gate = std::make_shared<lasergrasp::app::LockstepGate>();
+        source = gate->wrap(std::move(source));
+        pipeline = gate->wrap(std::move(pipeline));
+    }
+    lasergrasp::ui::WorkerBridge bridge(std::move(source), std::move(pipeline));
 
     lasergrasp::ui::MainWindow window(bridge, *params, {screenshotMode});
     if (options.size) {
@@ -238,6 +272,11 @@ int main(int argc, char** argv) {
     if (!options.paramsFile.isEmpty()) {
         window.log(MessageLevel::Info, "Parameters loaded from " + options.paramsFile);
     }
+    if (options.aim) {
+        window.log(MessageLevel::Info, QStringLiteral("Laser aimed at pixel %1,%2 (--aim)")
+                                           .arg(options.aim->x())
+                                           .arg(options.aim->y()));
+    }
     if (screenshotMode) {
         scheduleScreenshot(window, bridge, options.screenshot);
     } else {
@@ -247,6 +286,7 @@ int main(int argc, char** argv) {
     window.show();
     bridge.start();
     const int code = app.exec();
+    if (gate) gate->open();  // a source waiting for the pipeline must not hold up the stop
     bridge.stop();
     return code;
 }

@@ -5,19 +5,26 @@
 #include <vector>
 
 #include "cloud/CloudTypes.h"
+#include "cloud/TabletopSegmenter.h"
 #include "common/StageTiming.h"
 #include "sensor/Frame.h"
+#include "vision/Detection.h"
+#include "vision/LockTracker.h"
 
 namespace lasergrasp::core {
 
 /// What the pipeline made of one frame. Immutable once published by the worker.
 struct FrameResult {
     FramePtr frame;
+    cv::Mat preprocessed;       ///< the detectors' input image (BGR), when pre-processing ran
+    Detections detections;      ///< object boxes and the laser dot
+    LockState lock;             ///< which object the laser has locked, and why (not)
+    std::shared_ptr<const TabletopSegmentation> segmentation;  ///< table and clusters, if run
     CloudXYZRGBConstPtr cloud;  ///< display cloud of the frame (may be decimated)
     std::vector<StageTiming> timings;
     double pipelineMs = 0.0;  ///< time spent in the pipeline
     double latencyMs = 0.0;   ///< from the end of grab() to publication
-    std::string status;       ///< what happened, for the user ("cloud: 76800 points")
+    std::string status;       ///< what happened, for the user ("locked: cup 0.93")
     std::string error;        ///< why the pipeline stopped on this frame; empty when it did not
 
     bool ok() const { return error.empty(); }

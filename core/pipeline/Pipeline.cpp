@@ -7,6 +7,10 @@
 #include <pcl/point_types.h>
 
 #include "cloud/DepthToCloud.h"
+#include "common/Paths.h"
+#include "vision/CnnDetector.h"
+#include "vision/CnnModelConfig.h"
+#include "vision/LaserDetector.h"
 
 namespace lasergrasp::core {
 
@@ -29,7 +33,90 @@ std::size_t countValid(const CloudXYZRGB& cloud) {
     return n;
 }
 
+/// The model a path names; a bare .cfg/.onnx borrows the class map of the shipped description.
+CnnModelConfig modelConfig(const std::string& path) {
+    const std::string dataRoot = sharedDataRoot(repositoryRoot());
+    const std::string resolved = resolveResourcePath(path);
+    if (resolved.size() >= 5 && resolved.compare(resolved.size() - 5, 5, ".json") == 0) {
+        return loadCnnModelConfig(resolved, dataRoot);
+    }
+    const auto& shipped = std::get<std::string>(parameterSpec("vision.cnn.model_config").defaultValue);
+    return cnnModelConfigForFile(resolved, dataRoot,
+                                 loadCnnModelConfig(resolveResourcePath(shipped), dataRoot));
+}
+
 }  // namespace
+
+Detections proposalsFromClusters(const TabletopSegmentation& segmentation) {
+    Detections d;
+    for (const auto& cluster : segmentation.clusters) {
+        if (cluster.box.empty()) continue;
+        Detection object;
+        object.box = cv::Rect2f(cluster.box);
+        object.score = 1.0f;  // a cluster is there or not; its kind is unknown
+        object.source = "depth";
+        d.objects.push_back(object);
+    }
+    d.status = segmentation.status;
+    return d;
+}
+
+Pipeline::Pipeline(const ParameterSet& params)
+    : params_(params), preprocessor_(params), segmenter_(params), lock_(params) {
+    configure(params, true);
+}
+
+Pipeline::~Pipeline() = default;
+
+void Pipeline::setParameters(const ParameterSet& params) {
+    const bool reload =
+        params.getChoice("vision.objects.source") != params_.getChoice("vision.objects.source") ||
+        params.getText("vision.cnn.model_config") != params_.getText("vision.cnn.model_config") ||
+        params.getBool("vision.cnn.enabled") != params_.getBool("vision.cnn.enabled") ||
+        params.getInt("vision.cnn.input_size") != params_.getInt("vision.cnn.input_size") ||
+        params.getDouble("vision.cnn.score_threshold") !=
+            params_.getDouble("vision.cnn.score_threshold") ||
+        params.getDouble("vision.cnn.nms_threshold") != params_.getDouble("vision.cnn.nms_threshold");
+    configure(params, reload);
+}
+
+void Pipeline::configure(const ParameterSet& params, bool reloadCnn) {
+    params_ = params;
+    preprocessor_ = Preprocessor(params);
+    laser_ = std::make_unique<LaserDetector>(params);
+    segmenter_ = TabletopSegmenter(params);
+    lock_ = LockTracker(params);
+    if (!reloadCnn) return;
+    cnn_.reset();
+    cnnError_.clear();
+    if (params.getChoice("vision.objects.source") == "depth") {
+        cnnError_ = "not used: object boxes come from depth proposals";
+        return;
+    }
+    if (!params.getBool("vision.cnn.enabled")) {
+        cnnError_ = "disabled (vision.cnn.enabled)";
+        return;
+    }
+    try {
+        cnn_ = std::make_unique<CnnDetector>(
+            applyCnnParameters(modelConfig(params.getText("vision.cnn.model_config")), params));
+    } catch (const std::exception& e) {
+        cnnError_ = e.what();
+    }
+}
+
+Detections Pipeline::detectObjects(const Frame& frame, const cv::Mat& image, FrameResult& result) {
+    if (cnn_) return timed(result, "objects (cnn)", [&] { return cnn_->detect(image); });
+    auto segmentation = timed(result, "proposals", [&] {
+        return std::make_shared<const TabletopSegmentation>(segmenter_.segment(frame));
+    });
+    result.segmentation = segmentation;
+    Detections proposals = proposalsFromClusters(*segmentation);
+    if (params_.getChoice("vision.objects.source") == "cnn") {
+        proposals.status = "CNN unavailable (" + cnnError_ + "); boxes from depth: " + proposals.status;
+    }
+    return proposals;
+}
 
 FrameResult Pipeline::process(const FramePtr& frame) {
     FrameResult result;
@@ -38,12 +125,19 @@ FrameResult Pipeline::process(const FramePtr& frame) {
         result.error = "the frame has no colour or depth image of the camera's size";
         return result;
     }
+    result.preprocessed = timed(result, "preprocess", [&] { return preprocessor_.apply(frame->color); });
+    const bool laserOnRaw = params_.getChoice("vision.laser.input") == "raw";
+    LaserResult laser = timed(result, "laser", [&] {
+        return laser_->detect(laserOnRaw ? frame->color : result.preprocessed);
+    });
+    result.detections = detectObjects(*frame, result.preprocessed, result);
+    result.detections.laser = laser.laser;
+    result.lock = timed(result, "lock", [&] { return lock_.update(result.detections); });
     result.cloud = timed(result, "cloud", [&] {
         return depthToCloud(*frame, params_.getInt("cloud.display_stride"));
     });
-    const std::size_t valid = countValid(*result.cloud);
-    result.status = valid == 0 ? "no valid depth in this frame"
-                               : "cloud: " + std::to_string(valid) + " points";
+    result.status = countValid(*result.cloud) == 0 ? "no valid depth in this frame"
+                                                   : result.lock.status;
     return result;
 }
 

@@ -1,21 +1,51 @@
 #pragma once
 
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "cloud/TabletopSegmenter.h"
 #include "pipeline/FrameProcessor.h"
+#include "vision/LockTracker.h"
+#include "vision/Preprocessor.h"
 
 namespace lasergrasp::core {
 
-/// The per-frame pipeline of the app. Today: frame check and display cloud; detection, lock,
-/// segmentation and pose join as their stages land.
+class CnnDetector;
+class LaserDetectorStage;
+
+/// The per-frame pipeline of the app: pre-processing, laser detection, object boxes (from the
+/// CNN or from depth proposals), the lock, and the display cloud. Later stages (object cloud,
+/// pose, grasp) join here as their issues land.
 class Pipeline : public FrameProcessor {
 public:
-    Pipeline() = default;
-    explicit Pipeline(const ParameterSet& params) : params_(params) {}
+    /// Builds every stage from the parameters; a CNN model that fails to load is reported in
+    /// cnnError() and the pipeline goes on with depth proposals.
+    explicit Pipeline(const ParameterSet& params = ParameterSet());
+    ~Pipeline() override;
 
     FrameResult process(const FramePtr& frame) override;
-    void setParameters(const ParameterSet& params) override { params_ = params; }
+    void setParameters(const ParameterSet& params) override;
+
+    /// Why the CNN is not in use ("", "disabled", or the load error).
+    const std::string& cnnError() const { return cnnError_; }
+    /// Whether object boxes currently come from the CNN.
+    bool usesCnn() const { return cnn_ != nullptr; }
 
 private:
+    void configure(const ParameterSet& params, bool reloadCnn);
+    Detections detectObjects(const Frame& frame, const cv::Mat& image, FrameResult& result);
+
     ParameterSet params_;
+    Preprocessor preprocessor_;
+    std::unique_ptr<LaserDetectorStage> laser_;
+    std::unique_ptr<CnnDetector> cnn_;
+    std::string cnnError_;
+    TabletopSegmenter segmenter_;
+    LockTracker lock_;
 };
+
+/// Object boxes (kind unknown, source "depth") from the tabletop clusters.
+Detections proposalsFromClusters(const TabletopSegmentation& segmentation);
 
 }  // namespace lasergrasp::core

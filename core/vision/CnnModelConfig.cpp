@@ -132,6 +132,33 @@ CnnModelConfig loadCnnModelConfig(const std::string& jsonPath, const std::string
     return config;
 }
 
+CnnModelConfig cnnModelConfigForFile(const std::string& path, const std::string& dataRoot,
+                                     const CnnModelConfig& defaults) {
+    const fs::path file(path);
+    const std::string ext = file.extension().string();
+    if (ext == ".json") return loadCnnModelConfig(path, dataRoot);
+    if (ext != ".cfg" && ext != ".onnx") {
+        throw CnnModelError(path + ": expected a .json model description, a Darknet .cfg or an .onnx file");
+    }
+    if (!fs::exists(file)) throw CnnModelError(path + ": file not found");
+    CnnModelConfig config = defaults;
+    config.configPath = path;
+    config.name = file.stem().string();
+    config.modelPath = path;
+    config.format = ext == ".cfg" ? CnnModelFormat::Darknet : CnnModelFormat::Onnx;
+    config.weightsPath = ext == ".cfg" ? fs::path(file).replace_extension(".weights").string() : "";
+    config.namesPath.clear();
+    for (const auto& entry : fs::directory_iterator(file.parent_path().empty() ? "." : file.parent_path())) {
+        if (entry.path().extension() != ".names") continue;
+        if (!config.namesPath.empty()) {
+            throw CnnModelError(path + ": more than one .names file beside the model; give a .json description");
+        }
+        config.namesPath = entry.path().string();
+    }
+    if (config.namesPath.empty()) throw CnnModelError(path + ": no .names file beside the model");
+    return config;
+}
+
 std::string sharedDataRoot(const std::string& repositoryRoot) {
     const char* env = std::getenv("LASERGRASP_SHARED_DATA");
     if (env != nullptr && *env != '\0') return fs::path(env).lexically_normal().string();

@@ -54,6 +54,12 @@ struct CnnModelConfig {
 /// naming the JSON file (missing file, bad JSON, missing or mistyped key, unknown key).
 CnnModelConfig loadCnnModelConfig(const std::string& jsonPath, const std::string& dataRoot);
 
+/// A model given by file: a JSON description (as loadCnnModelConfig), or a bare Darknet .cfg
+/// (weights: the same name with .weights) or .onnx file, whose names file is the one *.names
+/// file beside it and whose class map and thresholds come from `defaults`. Throws CnnModelError.
+CnnModelConfig cnnModelConfigForFile(const std::string& path, const std::string& dataRoot,
+                                     const CnnModelConfig& defaults);
+
 /// The folder of third-party data: $LASERGRASP_SHARED_DATA when set, else
 /// <repositoryRoot>/../shared/data.
 std::string sharedDataRoot(const std::string& repositoryRoot);

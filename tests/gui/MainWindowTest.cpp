@@ -1,4 +1,7 @@
+#include <array>
+#include <atomic>
 #include <filesystem>
+#include <functional>
 
 #include <QDir>
 #include <QMouseEvent>
@@ -13,9 +16,12 @@
 #include "lasergrasp/Version.h"
 #include "pipeline/Pipeline.h"
 #include "ui/CloudView.h"
+#include "ui/DetectionOverlay.h"
 #include "ui/ImageView.h"
+#include "ui/LogPanel.h"
 #include "ui/MainWindow.h"
 #include "ui/ParameterPanel.h"
+#include "vision/LockTracker.h"
 
 namespace lasergrasp::ui {
 namespace {
@@ -45,6 +51,45 @@ protected:
     }
 
     fs::path settingsDir_;
+};
+
+/// A pipeline whose lock events the test knows: the real LockTracker on scripted detections
+/// (one cup, with the laser dot in it on the frames `laserOn` says), and a white pre-processed
+/// image. Counts the events it produced.
+class ScriptedLockProcessor : public core::FrameProcessor {
+public:
+    ScriptedLockProcessor(std::function<bool(std::uint64_t)> laserOn,
+                          const core::ParameterSet& params)
+        : laserOn_(std::move(laserOn)), tracker_(params) {}
+
+    core::FrameResult process(const core::FramePtr& frame) override {
+        core::FrameResult result;
+        result.frame = frame;
+        result.preprocessed = cv::Mat(frame->color.size(), CV_8UC3, cv::Scalar::all(255));
+        core::Detection cup;
+        cup.box = cv::Rect2f(30, 40, 30, 30);
+        cup.kind = core::ObjectKind::Cup;
+        cup.score = 0.93f;
+        result.detections.objects = {cup};
+        if (laserOn_(frame->sequence)) {
+            core::Detection laser;
+            laser.box = cv::Rect2f(44, 54, 3, 3);
+            laser.laser = true;
+            result.detections.laser = laser;
+        }
+        result.lock = tracker_.update(result.detections);
+        result.status = result.lock.status;
+        for (const core::LockEvent event : result.lock.events) ++events_[int(event)];
+        return result;
+    }
+
+    /// How often the tracker reported `event` so far.
+    int events(core::LockEvent event) const { return events_[int(event)]; }
+
+private:
+    std::function<bool(std::uint64_t)> laserOn_;
+    core::LockTracker tracker_;
+    std::array<std::atomic<int>, 4> events_{};
 };
 
 /// Colours in a region of an image: a blank 3D view has one or two, a drawn cloud many.
@@ -134,6 +179,82 @@ TEST_F(MainWindowTest, ASourceWithoutFramesSaysSo) {
     ASSERT_TRUE(QTest::qWaitFor(
         [&] { return window.imageView()->message().contains("ended"); }, 5000))
         << window.imageView()->message().toStdString();
+}
+
+TEST_F(MainWindowTest, EachLockEventIsLoggedOnceAndTheStatusFollowsTheLock) {
+    core::ParameterSet params;
+    params.set("vision.lock.release_frames", 2);
+    // Laser on the cup, away for two frames (released), back on it until the end (locked again).
+    auto processor = std::make_unique<ScriptedLockProcessor>(
+        [](std::uint64_t frame) { return (frame >= 2 && frame <= 6) || frame >= 9; }, params);
+    ScriptedLockProcessor* script = processor.get();  // owned by the worker
+    // Paced, so that the worker drops no frame and the lock sees the whole script.
+    WorkerBridge bridge(std::make_unique<SyntheticSource>(16, std::chrono::milliseconds(10)),
+                        std::move(processor));
+    MainWindow window(bridge, params, {/*screenshotMode=*/true});
+    window.show();
+    bridge.start();
+    ASSERT_TRUE(QTest::qWaitFor([&] { return bridge.drained(); }, 30000));
+
+    ASSERT_EQ(script->events(core::LockEvent::Locked), 2);
+    ASSERT_EQ(script->events(core::LockEvent::Unlocked), 1);
+    const QString log = window.logPanel()->text();
+    // Once per event, although the lock held for many frames.
+    EXPECT_EQ(log.count("lock: locked cup 0.93"), 2) << log.toStdString();
+    EXPECT_EQ(log.count("lock: unlocked (no laser)"), 1) << log.toStdString();
+    EXPECT_EQ(log.count("lock: laser lost"), script->events(core::LockEvent::LaserLost));
+    EXPECT_EQ(log.count("lock: laser found"), script->events(core::LockEvent::LaserFound));
+    int events = 0;
+    for (const auto event : {core::LockEvent::Locked, core::LockEvent::Unlocked,
+                             core::LockEvent::LaserLost, core::LockEvent::LaserFound}) {
+        events += script->events(event);
+    }
+    EXPECT_EQ(log.count("lock: "), events);  // and never one line per frame
+
+    EXPECT_EQ(window.imageView()->lockStatus(), "locked: cup 0.93");
+    auto* status = window.findChild<QLabel*>("resultStatus");
+    ASSERT_NE(status, nullptr);
+    EXPECT_EQ(status->text(), "locked: cup 0.93");
+    EXPECT_TRUE(status->styleSheet().contains(DetectionOverlay::kLocked.name()));
+    window.close();
+}
+
+TEST_F(MainWindowTest, ThePreprocessedImageCanBeShownAndTheChoicePersistsOutsideScreenshots) {
+    const auto never = [](std::uint64_t) { return false; };
+    const auto bridgeWithScript = [&] {
+        return std::make_unique<WorkerBridge>(
+            std::make_unique<SyntheticSource>(2),
+            std::make_unique<ScriptedLockProcessor>(never, core::ParameterSet()));
+    };
+    const QColor white(Qt::white);
+    {
+        auto bridge = bridgeWithScript();
+        MainWindow window(*bridge, core::ParameterSet(), {/*screenshotMode=*/true});
+        window.show();
+        bridge->start();
+        ASSERT_TRUE(QTest::qWaitFor([&] { return bridge->drained(); }, 10000));
+        ASSERT_FALSE(window.showPreprocessedAction()->isChecked());
+        EXPECT_NE(window.imageView()->image().pixelColor(0, 0), white);  // the camera's ramp
+        window.showPreprocessedAction()->trigger();
+        const QImage& shown = window.imageView()->image();
+        EXPECT_EQ(shown.pixelColor(0, 0), white);
+        EXPECT_EQ(shown.pixelColor(shown.width() - 1, shown.height() - 1), white);
+        window.close();
+    }
+    EXPECT_FALSE(QSettings(MainWindow::kOrganization, MainWindow::kApplication)
+                     .contains("view/showPreprocessed"));
+    {
+        auto bridge = bridgeWithScript();
+        MainWindow window(*bridge, core::ParameterSet(), {false});
+        window.show();
+        window.showPreprocessedAction()->trigger();
+        window.close();
+    }
+    auto bridge = bridgeWithScript();
+    MainWindow restored(*bridge, core::ParameterSet(), {false});
+    EXPECT_TRUE(restored.showPreprocessedAction()->isChecked());
+    MainWindow screenshot(*bridge, core::ParameterSet(), {true});
+    EXPECT_FALSE(screenshot.showPreprocessedAction()->isChecked());
 }
 
 TEST_F(MainWindowTest, LayoutPersistsExceptInScreenshotMode) {

@@ -4,10 +4,12 @@
 #include <QProcess>
 #include <QProcessEnvironment>
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "lasergrasp/Version.h"
 #include "support/ImageCompare.h"
+#include "ui/DetectionOverlay.h"
 
 namespace lasergrasp::test {
 namespace {
@@ -16,15 +18,19 @@ namespace fs = std::filesystem;
 
 // Metric: SSIM (grey, Gaussian 11x11, sigma 1.5) of the whole 1280x800 window >= 0.97, and of
 // every 80x80 tile >= 0.90. Two runs on this machine give 1.0 for both: the simulation is seeded,
-// run-dependent text is hidden in screenshot mode, anti-aliasing is off. The thresholds leave
+// every frame is processed in screenshot mode (so the lock's history and the log do not depend
+// on the load: measured 1.0 at a load average of 7 on 2 cores), run-dependent text is hidden in
+// screenshot mode, anti-aliasing is off. The thresholds leave
 // room for another Mesa or FreeType build drawing points and glyphs slightly differently, and
 // were checked against real regressions (measured against the baseline: SSIM / worst tile):
 //   another seed 0.953 / 0.34     another frame (laser elsewhere) 0.954 / 0.35
 //   blank 3D view 0.873 / 0.06    blank image view 0.886 / 0.18    shifted 4 px 0.822 / 0.23
 //   empty right panels 0.911 / 0.41   empty log 0.976 / 0.56   image overlay gone 0.985 / 0.53
-//   status bar text gone 0.994 / 0.81
+//   status bar text gone 0.994 / 0.81   detection overlay gone (issue 2's window) 0.947 / 0.32
+//   yellow scene against the locked one (detection_yellow vs detection_locked) 0.980 / 0.63
 // The whole-window mean alone misses a lost log, overlay or status text; the tile check
-// catches them.
+// catches them. The detection tests also count the overlay's exact colours, which say what the
+// SSIM cannot: blue means locked.
 constexpr double kMinSsim = 0.97;
 constexpr double kMinTileSsim = 0.90;
 constexpr int kTimeoutMs = 240000;  // llvmpipe on two cores shared with a build can be slow
@@ -69,21 +75,78 @@ std::string outputPath(const std::string& name) {
     return path.string();
 }
 
-TEST(ScreenshotTest, MainWindowMatchesTheBaseline) {
-    const std::string path = outputPath("main_window.png");
-    const GuiRun run = runGui({"--screenshot", QString::fromStdString(path), "--frames", "30",
-                            "--seed", "1", "--size", "1280x800"});
-    ASSERT_EQ(run.exitCode, 0) << run.err.toStdString();
+/// Screenshots the real window (1280 x 800, seed 1) on the demo scene with `arguments` added,
+/// checks it against tests/baselines/<name>.png and returns it (empty when the run failed).
+cv::Mat screenshotMatchingBaseline(const std::string& name, const QStringList& arguments) {
+    const std::string path = outputPath(name + ".png");
+    const GuiRun run = runGui(QStringList{"--screenshot", QString::fromStdString(path), "--seed",
+                                          "1", "--size", "1280x800"} +
+                              arguments);
+    EXPECT_EQ(run.exitCode, 0) << run.err.toStdString();
     EXPECT_TRUE(run.out.contains(QString::fromStdString(path))) << run.out.toStdString();
     const cv::Mat actual = cv::imread(path, cv::IMREAD_COLOR);
-    ASSERT_FALSE(actual.empty()) << path;
+    EXPECT_FALSE(actual.empty()) << path;
+    if (actual.empty()) return actual;
     EXPECT_EQ(actual.cols, 1280);
     EXPECT_EQ(actual.rows, 800);
     const auto result =
-        compareWithBaseline(actual, LASERGRASP_SOURCE_DIR "/tests/baselines/main_window.png",
+        compareWithBaseline(actual, LASERGRASP_SOURCE_DIR "/tests/baselines/" + name + ".png",
                             LASERGRASP_GUI_TEST_OUTPUT, kMinSsim, kMinTileSsim);
     EXPECT_TRUE(result);
-    std::cout << "main window against its baseline: " << result.message() << "\n";
+    std::cout << name << " against its baseline: " << result.message() << "\n";
+    return actual;
+}
+
+/// Pixels of exactly `colour` (the overlay draws without anti-aliasing, so its frames keep
+/// their colour exactly, where rendered objects almost never hit it).
+int countColour(const cv::Mat& bgr, const QColor& colour) {
+    cv::Mat mask;
+    cv::inRange(bgr, cv::Scalar(colour.blue(), colour.green(), colour.red()),
+                cv::Scalar(colour.blue(), colour.green(), colour.red()), mask);
+    return cv::countNonZero(mask);
+}
+
+// Enough frames for the lock (vision.lock.dwell_frames, 3 by default) even when the worker
+// drops some, on a machine busy with a build.
+const QString kDetectionFrames = "20";
+// Image pixels of the demo scene: the table between the banana and the mouse, inside no
+// object's box; and the cup's body.
+const QString kAimAtTable = "330,290";
+const QString kAimAtCup = "175,165";
+// A frame of the overlay is some hundreds of pixels; a few exact hits of the rendered scene
+// (the blue cup, the yellow banana) stay far below.
+constexpr int kFramePixels = 300;
+constexpr int kStrayPixels = 60;
+
+TEST(ScreenshotTest, MainWindowMatchesTheBaseline) {
+    screenshotMatchingBaseline("main_window", {"--frames", "30"});
+}
+
+TEST(ScreenshotTest, TheLaserOnTheTableShowsYellowFramesOnly) {
+    const cv::Mat shot = screenshotMatchingBaseline(
+        "detection_yellow", {"--frames", kDetectionFrames, "--aim", kAimAtTable});
+    ASSERT_FALSE(shot.empty());
+    EXPECT_GT(countColour(shot, ui::DetectionOverlay::kDetected), kFramePixels);
+    EXPECT_LT(countColour(shot, ui::DetectionOverlay::kLocked), kStrayPixels);
+    EXPECT_GT(countColour(shot, ui::DetectionOverlay::kLaser), 20) << "no laser marker";
+}
+
+TEST(ScreenshotTest, TheLaserOnTheCupLocksItInBlue) {
+    const cv::Mat shot = screenshotMatchingBaseline(
+        "detection_locked", {"--frames", kDetectionFrames, "--aim", kAimAtCup});
+    ASSERT_FALSE(shot.empty());
+    EXPECT_GT(countColour(shot, ui::DetectionOverlay::kDetected), kFramePixels);
+    // The locked frame and the status bar under the image.
+    EXPECT_GT(countColour(shot, ui::DetectionOverlay::kLocked), 10 * kFramePixels);
+    EXPECT_GT(countColour(shot, ui::DetectionOverlay::kLaser), 20) << "no laser marker";
+}
+
+TEST(ScreenshotTest, AnAimOutsideTheImageIsABadArgument) {
+    const GuiRun run = runGui(
+        {"--aim", "5000,10", "--screenshot", QString::fromStdString(outputPath("never.png"))});
+    EXPECT_EQ(run.exitCode, 2) << run.err.toStdString();
+    EXPECT_TRUE(run.err.contains("--aim 5000,10 is outside the camera image"))
+        << run.err.toStdString();
 }
 
 TEST(ScreenshotTest, AMissingSceneFallsBackToTheDemoWithAWarning) {
@@ -104,7 +167,7 @@ TEST(ArgumentsTest, HelpAndVersionWorkWithoutADisplay) {
     const GuiRun help = runGui({"--help"}, false);
     EXPECT_EQ(help.exitCode, 0);
     for (const char* option : {"--scene", "--params", "--screenshot", "--frames", "--size",
-                               "--seed", "--version"}) {
+                               "--seed", "--aim", "--version"}) {
         EXPECT_TRUE(help.out.contains(option)) << option;
     }
 }
@@ -114,6 +177,9 @@ TEST(ArgumentsTest, BadArgumentsExitWithCode2AndAMessage) {
                                     {"--frames", "0"},
                                     {"--size", "big"},
                                     {"--seed", "x"},
+                                    {"--aim", "x"},
+                                    {"--aim", "12"},
+                                    {"--aim", "-3,4"},
                                     {"--bogus"},
                                     {"stray"},
                                     {"--screenshot", "out.bmpx"},

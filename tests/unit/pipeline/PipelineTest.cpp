@@ -6,16 +6,52 @@
 #include <pcl/point_types.h>
 
 #include "pipeline/Pipeline.h"
+#include "sim/SceneLoader.h"
+#include "sim/SimulatedSource.h"
 
 using namespace lasergrasp::core;
 
 namespace {
+
 FramePtr makeFrame(float depth) {
     Frame f;
     f.color = cv::Mat(480, 640, CV_8UC3, cv::Scalar(10, 20, 30));
     f.depth = cv::Mat(480, 640, CV_32FC1, cv::Scalar(depth));
     return std::make_shared<const Frame>(std::move(f));
 }
+
+double stageMs(const FrameResult& r, const std::string& stage) {
+    for (const auto& t : r.timings) {
+        if (t.stage == stage) return t.ms;
+    }
+    return -1.0;
+}
+
+/// Runs the pipeline on `frames` simulated demo frames with the laser aimed at `pixel`.
+FrameResult runAimed(Pipeline& pipeline, std::optional<cv::Point2f> pixel, int frames,
+                     FramePtr* last = nullptr) {
+    ParameterSet params;
+    params.set("sim.laser.enabled", pixel.has_value());
+    SimulatedSource source(demoScene(), params, false);
+    if (pixel) source.aimLaserAt(*pixel);
+    FrameResult result;
+    for (int i = 0; i < frames; ++i) {
+        auto frame = std::make_shared<const Frame>(*source.grab());
+        result = pipeline.process(frame);
+        if (last) *last = frame;
+    }
+    return result;
+}
+
+cv::Point2f boxCentreOf(ObjectKind kind) {
+    SimulatedSource source(demoScene(), ParameterSet(), false);
+    const auto frame = source.grab();
+    for (const auto& o : frame->truth->objects) {
+        if (o.kind == kind) return {o.box.x + o.box.width / 2.0f, o.box.y + o.box.height / 2.0f};
+    }
+    return {};
+}
+
 }  // namespace
 
 TEST(Pipeline, BuildsTheDisplayCloudAtTheConfiguredStride) {
@@ -27,9 +63,9 @@ TEST(Pipeline, BuildsTheDisplayCloudAtTheConfiguredStride) {
     ASSERT_TRUE(r.cloud);
     EXPECT_EQ(r.cloud->width, 320u);
     EXPECT_EQ(r.cloud->height, 240u);
-    EXPECT_EQ(r.status, "cloud: 76800 points");
-    ASSERT_EQ(r.timings.size(), 1u);
-    EXPECT_EQ(r.timings[0].stage, "cloud");
+    for (const char* stage : {"preprocess", "laser", "proposals", "lock", "cloud"}) {
+        EXPECT_GE(stageMs(r, stage), 0.0) << stage << " was not timed";
+    }
 }
 
 TEST(Pipeline, AllNanDepthIsAClearStateNotAnError) {
@@ -37,13 +73,50 @@ TEST(Pipeline, AllNanDepthIsAClearStateNotAnError) {
     const FrameResult r = pipeline.process(makeFrame(std::numeric_limits<float>::quiet_NaN()));
     EXPECT_TRUE(r.ok());
     EXPECT_EQ(r.status, "no valid depth in this frame");
+    ASSERT_TRUE(r.segmentation);
+    EXPECT_EQ(r.segmentation->status, "no valid depth in the working range");
 }
 
 TEST(Pipeline, InvalidFrameIsAnErrorWithAMessage) {
     Pipeline pipeline;
-    Frame empty;
-    const FrameResult r = pipeline.process(std::make_shared<const Frame>(empty));
+    const FrameResult r = pipeline.process(std::make_shared<const Frame>(Frame{}));
     EXPECT_FALSE(r.ok());
     EXPECT_NE(r.error.find("colour or depth"), std::string::npos);
     EXPECT_FALSE(pipeline.process(nullptr).ok());
+}
+
+TEST(Pipeline, LocksTheObjectUnderTheLaserAfterTheDwell) {
+    Pipeline pipeline;
+    FramePtr last;
+    const FrameResult r = runAimed(pipeline, boxCentreOf(ObjectKind::Orange), 8, &last);
+    ASSERT_TRUE(r.lock.locked) << r.status;
+    EXPECT_EQ(r.status.rfind("locked: object", 0), 0u) << r.status;
+    const ObjectTruth* orange = nullptr;
+    for (const auto& o : last->truth->objects) orange = o.kind == ObjectKind::Orange ? &o : orange;
+    ASSERT_NE(orange, nullptr);
+    const cv::Rect2f truth(orange->box);
+    const double iou = (r.lock.target->box & truth).area() / (r.lock.target->box | truth).area();
+    EXPECT_GT(iou, 0.6) << "locked box " << r.lock.target->box << " vs orange " << truth;
+}
+
+TEST(Pipeline, SaysWhereTheLaserIsWhenNothingLocks) {
+    Pipeline onTable;
+    EXPECT_EQ(runAimed(onTable, cv::Point2f(600, 450), 6).status, "laser on the table");
+    Pipeline off;
+    const FrameResult r = runAimed(off, std::nullopt, 3);
+    EXPECT_EQ(r.status, "no laser");
+    EXPECT_FALSE(r.detections.laser);
+}
+
+TEST(Pipeline, AMissingModelIsReportedAndDepthProposalsTakeOver) {
+    ParameterSet params;
+    params.set("vision.objects.source", std::string("cnn"));
+    params.set("vision.cnn.model_config", std::string("/nonexistent/model.json"));
+    Pipeline pipeline(params);
+    EXPECT_FALSE(pipeline.usesCnn());
+    EXPECT_NE(pipeline.cnnError().find("/nonexistent/model.json"), std::string::npos)
+        << pipeline.cnnError();
+    const FrameResult r = runAimed(pipeline, boxCentreOf(ObjectKind::Ball), 6);
+    EXPECT_TRUE(r.lock.locked) << r.status;
+    EXPECT_NE(r.detections.status.find("CNN unavailable"), std::string::npos) << r.detections.status;
 }

@@ -1,0 +1,84 @@
+#include "LockstepGate.h"
+
+#include <utility>
+
+namespace lasergrasp::app {
+
+class LockstepGate::Source : public core::FrameSource {
+public:
+    Source(std::unique_ptr<core::FrameSource> inner, std::shared_ptr<LockstepGate> gate)
+        : inner_(std::move(inner)), gate_(std::move(gate)) {}
+
+    std::string name() const override { return inner_->name(); }
+    std::optional<core::Frame> grab() override {
+        gate_->waitForPipeline();
+        std::optional<core::Frame> frame = inner_->grab();
+        if (frame) gate_->frameHandedOut();
+        return frame;
+    }
+    std::string lastError() const override { return inner_->lastError(); }
+    bool aimLaserAt(const cv::Point2f& pixel) override { return inner_->aimLaserAt(pixel); }
+    void setParameters(const core::ParameterSet& params) override { inner_->setParameters(params); }
+
+private:
+    std::unique_ptr<core::FrameSource> inner_;
+    std::shared_ptr<LockstepGate> gate_;
+};
+
+class LockstepGate::Processor : public core::FrameProcessor {
+public:
+    Processor(std::unique_ptr<core::FrameProcessor> inner, std::shared_ptr<LockstepGate> gate)
+        : inner_(std::move(inner)), gate_(std::move(gate)) {}
+
+    core::FrameResult process(const core::FramePtr& frame) override {
+        // Released on return and on a throw alike: the worker turns a throw into an error result
+        // and goes on, and so must the source.
+        struct Release {
+            LockstepGate& gate;
+            ~Release() { gate.frameDone(); }
+        } release{*gate_};
+        return inner_->process(frame);
+    }
+    void setParameters(const core::ParameterSet& params) override { inner_->setParameters(params); }
+
+private:
+    std::unique_ptr<core::FrameProcessor> inner_;
+    std::shared_ptr<LockstepGate> gate_;
+};
+
+std::unique_ptr<core::FrameSource> LockstepGate::wrap(std::unique_ptr<core::FrameSource> source) {
+    return std::make_unique<Source>(std::move(source), shared_from_this());
+}
+
+std::unique_ptr<core::FrameProcessor> LockstepGate::wrap(
+    std::unique_ptr<core::FrameProcessor> processor) {
+    return std::make_unique<Processor>(std::move(processor), shared_from_this());
+}
+
+void LockstepGate::open() {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        open_ = true;
+    }
+    done_.notify_all();
+}
+
+void LockstepGate::waitForPipeline() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_.wait_for(lock, kStallTimeout, [this] { return open_ || !pending_; });
+}
+
+void LockstepGate::frameHandedOut() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pending_ = true;
+}
+
+void LockstepGate::frameDone() {
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        pending_ = false;
+    }
+    done_.notify_all();
+}
+
+}  // namespace lasergrasp::app

@@ -1,0 +1,25 @@
+#include "common/Paths.h"
+
+#include <cstdlib>
+#include <filesystem>
+
+#ifndef LASERGRASP_SOURCE_DIR
+#error "LASERGRASP_SOURCE_DIR must be defined by the build"
+#endif
+
+namespace lasergrasp::core {
+
+namespace fs = std::filesystem;
+
+std::string repositoryRoot() {
+    const char* env = std::getenv("LASERGRASP_ROOT");
+    return env != nullptr && *env != '\0' ? std::string(env) : std::string(LASERGRASP_SOURCE_DIR);
+}
+
+std::string resolveResourcePath(const std::string& path) {
+    const fs::path p(path);
+    if (p.empty() || p.is_absolute() || fs::exists(p)) return path;
+    return (fs::path(repositoryRoot()) / p).lexically_normal().string();
+}
+
+}  // namespace lasergrasp::core

@@ -1,0 +1,288 @@
+#include "pipeline/DetectionEvaluation.h"
+
+#include <algorithm>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "common/Percentiles.h"
+#include "pipeline/Pipeline.h"
+#include "sim/SimulatedSource.h"
+
+namespace lasergrasp::core {
+
+namespace {
+
+/// The stated proportions of the hard cases (glossy highlights, the red toy, hand tremor and
+/// camera noise are in every frame of the demo scene).
+struct CaseShare {
+    LaserCase laserCase;
+    double share;
+};
+constexpr CaseShare kCaseShares[] = {{LaserCase::ObjectInterior, 0.45},
+                                     {LaserCase::ObjectEdge, 0.15},
+                                     {LaserCase::Table, 0.15},
+                                     {LaserCase::Absent, 0.10},
+                                     {LaserCase::Sweep, 0.15}};
+
+LaserCase drawCase(cv::RNG& rng) {
+    double u = rng.uniform(0.0, 1.0);
+    for (const auto& c : kCaseShares) {
+        if ((u -= c.share) < 0) return c.laserCase;
+    }
+    return LaserCase::Sweep;
+}
+
+/// Pixels to aim at, taken from the ground-truth labels of a reference frame.
+struct AimTargets {
+    std::vector<int> objectIds;
+    std::map<int, std::vector<cv::Point>> interior;
+    std::map<int, std::vector<cv::Point>> edge;
+    std::vector<cv::Point> table;
+};
+
+std::vector<cv::Point> nonZero(const cv::Mat& mask) {
+    std::vector<cv::Point> points;
+    if (cv::countNonZero(mask) > 0) cv::findNonZero(mask, points);
+    return points;
+}
+
+AimTargets aimTargets(const Frame& reference) {
+    AimTargets t;
+    const cv::Mat& labels = reference.truth->labels;
+    const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5});
+    for (const auto& object : reference.truth->objects) {
+        const cv::Mat mask = labels == object.id;
+        cv::Mat inner;
+        cv::erode(mask, inner, kernel);
+        auto interior = nonZero(inner);
+        if (interior.empty()) continue;
+        t.objectIds.push_back(object.id);
+        t.interior[object.id] = std::move(interior);
+        cv::Mat thin;
+        cv::erode(mask, thin, cv::Mat());
+        t.edge[object.id] = nonZero(mask & ~thin);
+    }
+    cv::Mat nearObjects;
+    cv::dilate(labels > 0, nearObjects, cv::getStructuringElement(cv::MORPH_RECT, {31, 31}));
+    const cv::Mat validDepth = reference.depth == reference.depth;  // false for NaN
+    t.table = nonZero(~nearObjects & validDepth);
+    return t;
+}
+
+template <typename T>
+const T& pick(const std::vector<T>& v, cv::RNG& rng) {
+    return v[static_cast<std::size_t>(rng.uniform(0, static_cast<int>(v.size())))];
+}
+
+/// Points the simulated user's laser for one episode of the given case.
+void startEpisode(LaserCase c, const AimTargets& targets, const ParameterSet& simParams,
+                  SimulatedSource& source, cv::RNG& rng) {
+    ParameterSet params = simParams;
+    params.set("sim.laser.enabled", c != LaserCase::Absent);
+    source.setParameters(params);
+    switch (c) {
+        case LaserCase::ObjectInterior:
+            source.aimLaserAt(pick(targets.interior.at(pick(targets.objectIds, rng)), rng));
+            break;
+        case LaserCase::ObjectEdge:
+            source.aimLaserAt(pick(targets.edge.at(pick(targets.objectIds, rng)), rng));
+            break;
+        case LaserCase::Table: source.aimLaserAt(pick(targets.table, rng)); break;
+        case LaserCase::Absent:
+        case LaserCase::Sweep: source.followScript(); break;
+    }
+}
+
+/// The object id whose ground-truth box best overlaps `box` (0 when none overlaps enough).
+int matchObject(const cv::Rect2f& box, const GroundTruth& truth) {
+    int best = 0;
+    double bestIou = 0.3;
+    for (const auto& o : truth.objects) {
+        const cv::Rect2f r(o.box);
+        const double inter = (r & box).area();
+        const double iou = inter / (r.area() + box.area() - inter);
+        if (iou >= bestIou) {
+            bestIou = iou;
+            best = o.id;
+        }
+    }
+    return best;
+}
+
+/// Detections as a perfect detector would report them, for the ideal lock.
+Detections truthDetections(const GroundTruth& truth) {
+    Detections d;
+    for (const auto& o : truth.objects) {
+        if (o.box.empty()) continue;
+        Detection object;
+        object.box = cv::Rect2f(o.box);
+        object.kind = o.kind;
+        object.score = 1.0f;
+        d.objects.push_back(object);
+    }
+    if (truth.laser.visible) {
+        Detection laser;
+        laser.laser = true;
+        laser.box = {truth.laser.pixel.x - 3.0f, truth.laser.pixel.y - 3.0f, 6.0f, 6.0f};
+        d.laser = laser;
+    }
+    return d;
+}
+
+int lockedId(const LockState& lock, const GroundTruth& truth) {
+    return lock.locked && lock.target ? matchObject(lock.target->box, truth) : 0;
+}
+
+double detectionMs(const FrameResult& r) {
+    double ms = 0;
+    for (const auto& t : r.timings) {
+        if (t.stage != "proposals" && t.stage != "cloud") ms += t.ms;
+    }
+    return ms;
+}
+
+double proposalMs(const FrameResult& r) {
+    for (const auto& t : r.timings) {
+        if (t.stage == "proposals") return t.ms;
+    }
+    return -1.0;
+}
+
+void score(DetectorScore& s, const FrameResult& r, const GroundTruth& truth, int idealId,
+           const std::string& caseName, double hitRadius) {
+    ++s.frames;
+    const auto& laser = r.detections.laser;
+    const bool visible = truth.laser.visible;
+    bool correct = false;
+    if (laser) {
+        ++s.laserDetections;
+        const cv::Point2f centre(laser->box.x + laser->box.width / 2,
+                                 laser->box.y + laser->box.height / 2);
+        const double error = cv::norm(centre - truth.laser.pixel);
+        correct = visible && error <= hitRadius;
+        if (correct) {
+            ++s.laserCorrect;
+            s.laserPxErrors.push_back(error);
+        }
+    }
+    if (visible) {
+        ++s.visibleLaserFrames;
+        auto& [found, total] = s.laserRecallByCase[caseName];
+        found += correct ? 1 : 0;
+        ++total;
+    }
+    const int predicted = lockedId(r.lock, truth);
+    const bool lockOk = predicted == idealId;
+    s.lockCorrect += lockOk ? 1 : 0;
+    s.falseLocks += (predicted != 0 && !lockOk) ? 1 : 0;
+    auto& [ok, frames] = s.lockByCase[caseName];
+    ok += lockOk ? 1 : 0;
+    ++frames;
+    s.msPerFrame.push_back(detectionMs(r));
+    if (const double p = proposalMs(r); p >= 0) s.proposalMs.push_back(p);
+}
+
+double ratio(int a, int b) { return b > 0 ? double(a) / b : 0.0; }
+
+nlohmann::json toJson(const DetectorScore& s) {
+    nlohmann::json byCase = nlohmann::json::object();
+    for (const auto& [name, counts] : s.lockByCase) {
+        const auto laser = s.laserRecallByCase.count(name) ? s.laserRecallByCase.at(name)
+                                                           : std::pair<int, int>{0, 0};
+        byCase[name] = {{"frames", counts.second},
+                        {"lock_accuracy", ratio(counts.first, counts.second)},
+                        {"laser_visible_frames", laser.second},
+                        {"laser_recall", ratio(laser.first, laser.second)}};
+    }
+    return {{"frames", s.frames},
+            {"laser_visible_frames", s.visibleLaserFrames},
+            {"laser_detections", s.laserDetections},
+            {"laser_recall", ratio(s.laserCorrect, s.visibleLaserFrames)},
+            {"laser_precision", ratio(s.laserCorrect, s.laserDetections)},
+            {"laser_px_error_p50", percentile(s.laserPxErrors, 50)},
+            {"lock_accuracy", ratio(s.lockCorrect, s.frames)},
+            {"false_lock_rate", ratio(s.falseLocks, s.frames)},
+            {"ms_per_frame_p50", percentile(s.msPerFrame, 50)},
+            {"ms_per_frame_p95", percentile(s.msPerFrame, 95)},
+            {"proposal_ms_p50", s.proposalMs.empty() ? nlohmann::json(nullptr)
+                                                      : nlohmann::json(percentile(s.proposalMs, 50))},
+            {"cases", byCase}};
+}
+
+}  // namespace
+
+std::string laserCaseName(LaserCase c) {
+    switch (c) {
+        case LaserCase::ObjectInterior: return "object_interior";
+        case LaserCase::ObjectEdge: return "object_edge";
+        case LaserCase::Table: return "table";
+        case LaserCase::Absent: return "absent";
+        case LaserCase::Sweep: return "sweep";
+    }
+    return "?";
+}
+
+std::string runDetectionEvaluation(const Scene& scene, const ParameterSet& simParams,
+                                   const DetectionEvalOptions& options) {
+    ParameterSet params = simParams;
+    params.set("sim.seed", static_cast<int>(options.seed % 1000000000));
+    SimulatedSource source(scene, params, false);
+    source.setParameters(params);
+    const auto reference = source.grab();
+    if (!reference || !reference->truth) throw std::runtime_error("the simulation gave no frame");
+    const AimTargets targets = aimTargets(*reference);
+    if (targets.objectIds.empty() || targets.table.empty()) {
+        throw std::runtime_error("the scene shows no object or no free table to aim at");
+    }
+
+    std::vector<std::unique_ptr<Pipeline>> pipelines;
+    std::vector<DetectorScore> scores(options.variants.size());
+    for (const auto& v : options.variants) pipelines.push_back(std::make_unique<Pipeline>(v.params));
+    LockTracker ideal(params);
+    cv::RNG rng(options.seed * 7919 + 17);
+    std::map<std::string, int> caseFrames;
+    LaserCase current = LaserCase::Sweep;
+    for (int i = 0; i < options.frames; ++i) {
+        if (i % options.episodeFrames == 0) {
+            current = drawCase(rng);
+            startEpisode(current, targets, params, source, rng);
+        }
+        const auto frame = source.grab();
+        if (!frame || !frame->truth) throw std::runtime_error("the simulation stopped");
+        const FramePtr shared = std::make_shared<const Frame>(*frame);
+        const GroundTruth& truth = *shared->truth;
+        const int idealId = lockedId(ideal.update(truthDetections(truth)), truth);
+        const std::string caseName = laserCaseName(current);
+        ++caseFrames[caseName];
+        for (std::size_t v = 0; v < pipelines.size(); ++v) {
+            const FrameResult r = pipelines[v]->process(shared);
+            score(scores[v], r, truth, idealId, caseName, options.laserHitRadiusPx);
+        }
+    }
+
+    nlohmann::json cases = nlohmann::json::object();
+    for (const auto& c : kCaseShares) {
+        cases[laserCaseName(c.laserCase)] = {{"stated_share", c.share},
+                                             {"frames", caseFrames[laserCaseName(c.laserCase)]}};
+    }
+    nlohmann::json detectors = nlohmann::json::object();
+    for (std::size_t v = 0; v < scores.size(); ++v) {
+        detectors[options.variants[v].name] = toJson(scores[v]);
+        if (!pipelines[v]->cnnError().empty() &&
+            options.variants[v].params.getChoice("vision.objects.source") == "cnn") {
+            detectors[options.variants[v].name]["cnn_error"] = pipelines[v]->cnnError();
+        }
+    }
+    return nlohmann::json{{"default", options.defaultVariant},
+                          {"frames", options.frames},
+                          {"seed", options.seed},
+                          {"episode_frames", options.episodeFrames},
+                          {"laser_hit_radius_px", options.laserHitRadiusPx},
+                          {"cases", cases},
+                          {"detectors", detectors}}
+        .dump(2);
+}
+
+}  // namespace lasergrasp::core

@@ -1,0 +1,514 @@
+#include "vision/LaserDetector.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+namespace lasergrasp::core {
+
+namespace {
+
+constexpr int kRays = 16;
+/// An 8-bit channel at or above this is clipped: the sensor's true value is unknown.
+constexpr int kClipped = 250;
+/// Slack of the halo test (levels): inside the ring the laser channel may be this much darker,
+/// and the other channels that much darker, than one halo reach further out (sensor noise,
+/// shading of the surface) before a ray counts against a halo.
+constexpr double kLaserSlack = 10.0;
+constexpr double kOtherSlack = 20.0;
+/// Halo width for a core of half-contrast radius r: sigma = 1.5 r + 0.5 (the scattered light
+/// spreads in proportion to the spot); d2 lies 1.5 sigma beyond d1.
+constexpr double kHaloPerCoreRadius = 1.5;
+constexpr double kHaloOffsetPx = 0.5;
+constexpr double kHaloReach = 1.5;
+
+/// A candidate re-centred on a halo beside a highlight is only taken when the white around it is
+/// irregular (rays leave the white at different radii): an isolated round blob is a highlight.
+constexpr double kMergedMaxRoundness = 0.85;
+
+/// Logistic weights of the features, fitted (class-balanced logistic regression) on the
+/// candidates of 1100 simulated demo-scene frames (scripted paths of seeds 1 and 2, the laser
+/// off, the laser aimed at every object) that passed the gates. A fitted linear score rather
+/// than hand-set thresholds because the cues trade off: on a bright table the halo is faint but
+/// the core is perfectly round; on a yellow banana the halo is invisible (clipped) but the
+/// clipping itself is the evidence.
+struct Weights {
+    double haloMedian;     // per level
+    double haloUpper;      // per level
+    double roundness;
+    double saturatedNear;
+    double saturatedFar;
+    double bias;
+};
+constexpr Weights kWeights{0.1239, 0.1910, 10.188, 12.164, 10.912, -15.478};
+/// The same for a core merged with a highlight (found by haloCentre()), whose roundness is the
+/// highlight's and so is left out. Its bias is 2 lower than the fit's: the edge of a highlight on
+/// a coloured surface can look like part of a halo, so these need stronger evidence.
+constexpr Weights kMergedWeights{0.1382, 0.1706, 0.0, 16.125, 1.802, -10.76};
+
+/// Value at fraction q (0..1) of sorted values, interpolated like numpy.percentile.
+double quantile(std::array<double, kRays> values, double q) {
+    std::sort(values.begin(), values.end());
+    const double pos = q * (kRays - 1);
+    const int lo = int(std::floor(pos));
+    const int hi = std::min(kRays - 1, lo + 1);
+    return values[lo] + (pos - lo) * (values[hi] - values[lo]);
+}
+
+/// First radius (linear interpolation between samples) where a profile falls below `level`;
+/// the profile's length when it never does.
+double crossing(const double* profile, int length, double level) {
+    if (profile[0] < level) return 0.0;
+    for (int j = 1; j < length; ++j) {
+        if (profile[j] < level) {
+            const double drop = std::max(1e-6, profile[j - 1] - profile[j]);
+            return j - 1 + (profile[j - 1] - level) / drop;
+        }
+    }
+    return double(length);
+}
+
+/// Bilinear sample of the three channels at (x, y); the image edge is replicated, so that a dot
+/// at the border can still be measured. Written out because cv::remap allocates maps per call,
+/// which cost more than the few hundred samples of a candidate.
+cv::Vec3f sampleBgr(const cv::Mat& bgr, float x, float y) {
+    x = std::clamp(x, 0.0f, float(bgr.cols - 1));
+    y = std::clamp(y, 0.0f, float(bgr.rows - 1));
+    const int x0 = int(x), y0 = int(y);
+    const int x1 = std::min(x0 + 1, bgr.cols - 1);
+    const int y1 = std::min(y0 + 1, bgr.rows - 1);
+    const float fx = x - x0, fy = y - y0;
+    const cv::Vec3b* r0 = bgr.ptr<cv::Vec3b>(y0);
+    const cv::Vec3b* r1 = bgr.ptr<cv::Vec3b>(y1);
+    cv::Vec3f out;
+    for (int k = 0; k < 3; ++k) {
+        const float top = r0[x0][k] + fx * (r0[x1][k] - r0[x0][k]);
+        const float bottom = r1[x0][k] + fx * (r1[x1][k] - r1[x0][k]);
+        out[k] = top + fy * (bottom - top);
+    }
+    return out;
+}
+
+double logistic(double x) {
+    return 1.0 / (1.0 + std::exp(-x));
+}
+
+std::string formatPoint(const cv::Point2f& p) {
+    char text[64];
+    std::snprintf(text, sizeof text, "(%.1f, %.1f)", p.x, p.y);
+    return text;
+}
+
+std::string formatNumber(double value, const char* format) {
+    char text[32];
+    std::snprintf(text, sizeof text, format, value);
+    return text;
+}
+
+/// The strongest reason a gated candidate failed, in words, or "no <colour> halo" for one that
+/// passed the gates but scored low.
+std::string reasonOf(const LaserCandidate& c, LaserColor color) {
+    return c.rejection.empty() ? "no " + laserColorName(color) + " halo" : c.rejection;
+}
+
+}  // namespace
+
+int laserChannel(LaserColor color) {
+    switch (color) {
+        case LaserColor::Blue: return 0;
+        case LaserColor::Green: return 1;
+        case LaserColor::Red: break;
+    }
+    return 2;
+}
+
+std::string laserColorName(LaserColor color) {
+    switch (color) {
+        case LaserColor::Blue: return "blue";
+        case LaserColor::Green: return "green";
+        case LaserColor::Red: break;
+    }
+    return "red";
+}
+
+LaserDetectorSettings LaserDetectorSettings::fromParameters(const ParameterSet& params) {
+    LaserDetectorSettings s;
+    const std::string color = params.getChoice("vision.laser.color");
+    s.color = color == "green" ? LaserColor::Green
+              : color == "blue" ? LaserColor::Blue
+                                : LaserColor::Red;
+    s.minCoreContrast = params.getInt("vision.laser.min_core_contrast");
+    s.minCoreLevel = params.getInt("vision.laser.min_core_level");
+    s.minCoreRadiusPx = params.getDouble("vision.laser.min_core_radius_px");
+    s.maxCoreRadiusPx = params.getDouble("vision.laser.max_core_radius_px");
+    s.minRoundness = params.getDouble("vision.laser.min_roundness");
+    s.minConfidence = params.getDouble("vision.laser.min_confidence");
+    s.maxCandidates = params.getInt("vision.laser.max_candidates");
+    s.priorEnabled = params.getBool("vision.laser.prior_enabled");
+    s.priorRadiusPx = params.getDouble("vision.laser.prior_radius_px");
+    s.priorBonus = params.getDouble("vision.laser.prior_bonus");
+    s.priorFrames = params.getInt("vision.laser.prior_frames");
+    return s;
+}
+
+LaserDetector::LaserDetector(const ParameterSet& params)
+    : LaserDetector(LaserDetectorSettings::fromParameters(params)) {}
+
+LaserDetector::LaserDetector(const LaserDetectorSettings& settings) : settings_(settings) {
+    const double r = std::max(0.5, settings_.maxCoreRadiusPx);
+    topHatAperture_ = 2 * int(std::lround(1.6 * r)) + 1;
+    rayLength_ = std::max(8, int(std::ceil(5.5 * r)) + 1);
+    surroundPx_ = std::max(3, int(std::lround(2.3 * r)));
+    centroidPx_ = std::max(2, int(std::lround(r + 0.5)));
+    rayOffsetX_.create(kRays, rayLength_, CV_32FC1);
+    rayOffsetY_.create(kRays, rayLength_, CV_32FC1);
+    for (int t = 0; t < kRays; ++t) {
+        const double angle = 2.0 * CV_PI * t / kRays;
+        for (int d = 0; d < rayLength_; ++d) {
+            rayOffsetX_.at<float>(t, d) = float(d * std::cos(angle));
+            rayOffsetY_.at<float>(t, d) = float(d * std::sin(angle));
+        }
+    }
+    // The halo ring haloCentre() looks at: from just outside the largest core to about one halo
+    // width beyond it.
+    const double inner = 0.8 * r, outer = 2.0 * r;
+    const int half = int(std::ceil(outer));
+    for (int y = -half; y <= half; ++y) {
+        for (int x = -half; x <= half; ++x) {
+            const double d = std::hypot(x, y);
+            if (d >= inner && d <= outer) annulus_.emplace_back(x, y);
+        }
+    }
+}
+
+std::string LaserDetector::name() const {
+    return "laser-classic";
+}
+
+void LaserDetector::reset() {
+    prior_.reset();
+    framesSincePrior_ = 0;
+    candidates_.clear();
+}
+
+cv::Point2f LaserDetector::centreOf(const cv::Mat& topHat, const cv::Point& seed) const {
+    // Top-hat-weighted centroid of the upper half of the peak, in a disc (so that a bright line
+    // through the core barely pulls it). The seed may sit at the rim of a flat, clipped core, so
+    // the disc is re-centred on the centroid once.
+    const int w = centroidPx_;
+    const double peak = topHat.at<uchar>(seed);
+    cv::Point2f centre(seed);
+    for (int pass = 0; pass < 2; ++pass) {
+        const cv::Point at(int(std::lround(centre.x)), int(std::lround(centre.y)));
+        double sum = 0.0, sx = 0.0, sy = 0.0;
+        for (int dy = -w; dy <= w; ++dy) {
+            const int y = at.y + dy;
+            if (y < 0 || y >= topHat.rows) continue;
+            const uchar* row = topHat.ptr<uchar>(y);
+            for (int dx = -w; dx <= w; ++dx) {
+                const int x = at.x + dx;
+                if (x < 0 || x >= topHat.cols || dx * dx + dy * dy > w * w) continue;
+                const double t = row[x];
+                if (t < 0.5 * peak) continue;
+                sum += t;
+                sx += t * dx;
+                sy += t * dy;
+            }
+        }
+        if (!(sum > 0.0)) break;
+        centre = cv::Point2f(float(at.x + sx / sum), float(at.y + sy / sum));
+    }
+    return centre;
+}
+
+std::optional<cv::Point2f> LaserDetector::haloCentre(const cv::Mat& bgr, const cv::Mat& white,
+                                                     const cv::Point& seed) const {
+    // A core that touches a highlight merges with it into one white region; the halo around
+    // the core still shows where the dot is. The white pixel whose surrounding annulus is the
+    // most laser-coloured is taken as the core (the highlight's own pixels see white around
+    // them, pixels at its far edge see the dull surface). Summed by hand over the white pixels
+    // only: they are few, and filter2D would convolve the whole window (by DFT at this size).
+    const int reach = rayLength_;
+    const cv::Rect roi = cv::Rect(seed.x - reach, seed.y - reach, 2 * reach + 1, 2 * reach + 1) &
+                         cv::Rect(0, 0, bgr.cols, bgr.rows);
+    const int laser = laserChannel(settings_.color);
+    auto excessAt = [&](int x, int y) {
+        const cv::Vec3b& v = bgr.at<cv::Vec3b>(std::clamp(y, 0, bgr.rows - 1),
+                                                std::clamp(x, 0, bgr.cols - 1));
+        return std::max(0, int(v[laser]) - int(std::max(v[(laser + 1) % 3], v[(laser + 2) % 3])));
+    };
+    auto supportAt = [&](int x, int y) {
+        long support = 0;
+        for (const cv::Point& o : annulus_) support += excessAt(x + o.x, y + o.y);
+        return support;
+    };
+    long best = 0;
+    cv::Point at;
+    for (int y = roi.y; y < roi.y + roi.height; ++y) {
+        const uchar* row = white.ptr<uchar>(y);
+        for (int x = roi.x; x < roi.x + roi.width; ++x) {
+            if (row[x] < settings_.minCoreLevel) continue;
+            const long support = supportAt(x, y);
+            if (support > best) {
+                best = support;
+                at = {x, y};
+            }
+        }
+    }
+    if (best <= 0) return std::nullopt;
+    // Sub-pixel: centroid of the near-best white pixels next to the best one.
+    double sum = 0.0, sx = 0.0, sy = 0.0;
+    for (int y = std::max(0, at.y - 2); y <= std::min(bgr.rows - 1, at.y + 2); ++y) {
+        for (int x = std::max(0, at.x - 2); x <= std::min(bgr.cols - 1, at.x + 2); ++x) {
+            if (white.at<uchar>(y, x) < settings_.minCoreLevel) continue;
+            const double weight = double(supportAt(x, y)) - 0.8 * double(best);
+            if (weight <= 0.0) continue;
+            sum += weight;
+            sx += weight * x;
+            sy += weight * y;
+        }
+    }
+    return cv::Point2f(float(sx / sum), float(sy / sum));
+}
+
+LaserCandidate LaserDetector::measureAt(const cv::Mat& bgr, const cv::Point2f& centre) const {
+    LaserCandidate c;
+    c.centre = centre;
+    // Most seeds are off-white highlights: the core level settles them before the rays. It is
+    // the whitest of the four pixels around the centre, since a core of 1 px radius between
+    // pixels is blurred below clipping by any interpolation.
+    const int x0 = std::clamp(int(std::floor(centre.x)), 0, white_.cols - 1);
+    const int y0 = std::clamp(int(std::floor(centre.y)), 0, white_.rows - 1);
+    const int x1 = std::min(x0 + 1, white_.cols - 1), y1 = std::min(y0 + 1, white_.rows - 1);
+    c.coreLevel = std::max({white_.at<uchar>(y0, x0), white_.at<uchar>(y0, x1),
+                            white_.at<uchar>(y1, x0), white_.at<uchar>(y1, x1)});
+    if (c.coreLevel < settings_.minCoreLevel) return c;
+
+    const int n = rayLength_;
+    const int laser = laserChannel(settings_.color);
+    const int other1 = (laser + 1) % 3;
+    const int other2 = (laser + 2) % 3;
+    std::vector<double> m(std::size_t(kRays) * n), lasr(m.size()), other(m.size());
+    for (int t = 0; t < kRays; ++t) {
+        const float* ox = rayOffsetX_.ptr<float>(t);
+        const float* oy = rayOffsetY_.ptr<float>(t);
+        for (int d = 0; d < n; ++d) {
+            const cv::Vec3f v = sampleBgr(bgr, centre.x + ox[d], centre.y + oy[d]);
+            const std::size_t i = std::size_t(t) * n + d;
+            m[i] = std::min({v[0], v[1], v[2]});
+            lasr[i] = v[laser];
+            other[i] = std::max(v[other1], v[other2]);
+        }
+    }
+    // Median profile of the darkest channel (robust to the few rays that cross an edge): the
+    // core's contrast and radius.
+    std::vector<double> median(n);
+    for (int d = 0; d < n; ++d) {
+        std::array<double, kRays> column;
+        for (int t = 0; t < kRays; ++t) column[t] = m[std::size_t(t) * n + d];
+        median[d] = quantile(column, 0.5);
+    }
+    const double surround = median[std::min(surroundPx_, n - 1)];
+    c.coreContrast = c.coreLevel - surround;
+    const double half = 0.5 * (c.coreLevel + surround);
+    c.coreRadiusPx = crossing(median.data(), n, half);
+    c.edgeWidthPx = crossing(median.data(), n, surround + 0.25 * c.coreContrast) -
+                    crossing(median.data(), n, surround + 0.75 * c.coreContrast);
+    int round = 0;
+    for (int t = 0; t < kRays; ++t) {
+        const double r = crossing(&m[std::size_t(t) * n], n, half);
+        if (std::abs(r - c.coreRadiusPx) <= std::max(1.0, 0.5 * c.coreRadiusPx)) ++round;
+    }
+    c.roundness = double(round) / kRays;
+
+    // Halo evidence between d1 (just outside the core) and d2 (one halo reach further out).
+    const double sigma = kHaloPerCoreRadius * c.coreRadiusPx + kHaloOffsetPx;
+    const int d1 = std::min(n - 3, int(std::ceil(c.coreRadiusPx + 0.5)));
+    const int d2 = std::min(n - 1, std::max(d1 + 2, int(std::lround(d1 + kHaloReach * sigma))));
+    std::array<double, kRays> evidence;
+    int clippedNear = 0, clippedFar = 0, whiteNear = 0;
+    for (int t = 0; t < kRays; ++t) {
+        const std::size_t i1 = std::size_t(t) * n + d1, i2 = std::size_t(t) * n + d2;
+        if (m[i1] >= settings_.minCoreLevel) ++whiteNear;
+        const double excess = (lasr[i1] - other[i1]) - (lasr[i2] - other[i2]);
+        evidence[t] = std::min({excess, lasr[i1] - lasr[i2] + kLaserSlack,
+                                other[i1] - other[i2] + kOtherSlack});
+        if (lasr[i1] >= kClipped) {
+            ++clippedNear;
+            if (lasr[i2] >= kClipped) ++clippedFar;
+        }
+    }
+    c.haloMedian = quantile(evidence, 0.5);
+    c.haloUpper = quantile(evidence, 0.75);
+    c.saturatedNear = double(clippedNear) / kRays;
+    c.saturatedFar = double(clippedFar) / kRays;
+    c.whiteBeyondCore = double(whiteNear) / kRays;
+
+    return c;
+}
+
+std::string LaserDetector::gate(const LaserCandidate& c) const {
+    if (c.coreLevel < settings_.minCoreLevel) {
+        return "core not white (" + formatNumber(c.coreLevel, "%.0f") + " < " +
+               std::to_string(settings_.minCoreLevel) + ")";
+    }
+    if (c.mergedCore) {
+        // Its contrast and size are the highlight's. But white all round it is a highlight of its
+        // own, not a core touching one (a glint on the red toy looks like a large dot).
+        if (c.roundness >= kMergedMaxRoundness) return "a round highlight, no dot beside it";
+        return "";
+    }
+    if (c.coreContrast < settings_.minCoreContrast) {
+        return "core too faint (contrast " + formatNumber(c.coreContrast, "%.0f") + ")";
+    }
+    if (c.coreRadiusPx > settings_.maxCoreRadiusPx) {
+        return "too large (" + formatNumber(c.coreRadiusPx, "%.1f") + " px)";
+    }
+    if (c.coreRadiusPx < settings_.minCoreRadiusPx) {
+        return "too small (" + formatNumber(c.coreRadiusPx, "%.1f") + " px)";
+    }
+    if (c.roundness < settings_.minRoundness) {
+        return "not round (" + formatNumber(c.roundness, "%.2f") + ")";
+    }
+    return "";
+}
+
+std::vector<cv::Point> LaserDetector::seeds(const cv::Mat& bgr) {
+    // White (all channels high) and narrower than the top-hat aperture. The buffers are
+    // members: reusing them avoids fresh pages (and their faults) every frame.
+    cv::split(bgr, channels_);
+    cv::min(channels_[0], channels_[1], white_);
+    cv::min(white_, channels_[2], white_);
+    const cv::Mat aperture =
+        cv::getStructuringElement(cv::MORPH_RECT, {topHatAperture_, topHatAperture_});
+    cv::morphologyEx(white_, topHat_, cv::MORPH_TOPHAT, aperture);
+    // Seeds are looser than the core gate (the seed pixel need not be the centre).
+    constexpr int kSeedLevelSlack = 25;
+    cv::threshold(white_, bright_, settings_.minCoreLevel - kSeedLevelSlack - 1, 255,
+                  cv::THRESH_BINARY);
+    cv::threshold(topHat_, strong_, settings_.minCoreContrast - 1, 255, cv::THRESH_BINARY);
+    cv::bitwise_and(bright_, strong_, mask_);
+    std::vector<cv::Point>& points = points_;
+    cv::findNonZero(mask_, points);
+    const cv::Mat& topHat = topHat_;
+    // Local maxima of the top-hat among those few pixels (cheaper than a dense dilation).
+    const int nms = std::max(1, topHatAperture_ / 4);
+    auto isPeak = [&](const cv::Point& p) {
+        const uchar t = topHat.at<uchar>(p);
+        for (int y = std::max(0, p.y - nms); y <= std::min(topHat.rows - 1, p.y + nms); ++y) {
+            const uchar* row = topHat.ptr<uchar>(y);
+            for (int x = std::max(0, p.x - nms); x <= std::min(topHat.cols - 1, p.x + nms); ++x) {
+                if (row[x] > t) return false;
+            }
+        }
+        return true;
+    };
+    points.erase(std::remove_if(points.begin(), points.end(),
+                                [&](const cv::Point& p) { return !isPeak(p); }),
+                 points.end());
+    std::sort(points.begin(), points.end(), [&](const cv::Point& a, const cv::Point& b) {
+        return topHat.at<uchar>(a) > topHat.at<uchar>(b);
+    });
+    // A flat peak (a clipped core) is many equal maxima: keep one per peak.
+    std::vector<cv::Point> kept;
+    const int minSpacing2 = (nms + 1) * (nms + 1);
+    for (const cv::Point& p : points) {
+        if (int(kept.size()) >= settings_.maxCandidates) break;
+        const bool duplicate = std::any_of(kept.begin(), kept.end(), [&](const cv::Point& k) {
+            const cv::Point d = p - k;
+            return d.dot(d) <= minSpacing2;
+        });
+        if (!duplicate) kept.push_back(p);
+    }
+    return kept;
+}
+
+void LaserDetector::score(LaserCandidate& c) const {
+    c.rejection = gate(c);
+    const Weights& w = c.mergedCore ? kMergedWeights : kWeights;
+    c.score = w.haloMedian * c.haloMedian + w.haloUpper * c.haloUpper +
+              w.roundness * c.roundness + w.saturatedNear * c.saturatedNear +
+              w.saturatedFar * c.saturatedFar + w.bias;
+    if (settings_.priorEnabled && prior_ &&
+        cv::norm(c.centre - *prior_) <= settings_.priorRadiusPx) {
+        c.nearPrior = true;
+        c.score += settings_.priorBonus;
+    }
+    c.confidence = logistic(c.score);
+}
+
+LaserResult LaserDetector::detect(const cv::Mat& bgr) {
+    if (bgr.empty() || bgr.type() != CV_8UC3) {
+        throw std::invalid_argument("laser detector: the image must be 8-bit BGR (CV_8UC3), got " +
+                                    (bgr.empty() ? std::string("an empty image")
+                                                 : "type " + std::to_string(bgr.type())));
+    }
+    candidates_.clear();
+    std::vector<cv::Point2f> mergedCentres;
+    for (const cv::Point& p : seeds(bgr)) {
+        LaserCandidate c = measureAt(bgr, centreOf(topHat_, p));
+        // A white region too large or too irregular for a core may be a core merged with a
+        // highlight.
+        const bool mayBeMerged = c.coreLevel >= settings_.minCoreLevel &&
+                                 (c.coreRadiusPx > settings_.maxCoreRadiusPx ||
+                                  c.roundness < settings_.minRoundness);
+        score(c);
+        candidates_.push_back(std::move(c));
+        if (!mayBeMerged) continue;
+        const auto centre = haloCentre(bgr, white_, p);
+        if (!centre) continue;
+        const bool seen =
+            std::any_of(mergedCentres.begin(), mergedCentres.end(),
+                        [&](const cv::Point2f& q) { return cv::norm(q - *centre) < 2.0; });
+        if (seen) continue;
+        mergedCentres.push_back(*centre);
+        LaserCandidate merged = measureAt(bgr, *centre);
+        merged.mergedCore = true;
+        score(merged);
+        candidates_.push_back(std::move(merged));
+    }
+    // Gated candidates first, then by score.
+    std::sort(candidates_.begin(), candidates_.end(),
+              [](const LaserCandidate& a, const LaserCandidate& b) {
+                  if (a.rejection.empty() != b.rejection.empty()) return a.rejection.empty();
+                  return a.score > b.score;
+              });
+
+    LaserResult result;
+    result.candidates = int(candidates_.size());
+    const LaserCandidate* best = candidates_.empty() ? nullptr : &candidates_.front();
+    if (best && best->rejection.empty() && best->confidence >= settings_.minConfidence) {
+        Detection d;
+        d.laser = true;
+        d.score = float(best->confidence);
+        d.source = name();
+        // A box just larger than the core, centred on the dot (the lock tests box-in-box).
+        const double core = std::min(best->coreRadiusPx, settings_.maxCoreRadiusPx);
+        const float halfSide = float(std::max(2.0, core + 1.0));
+        d.box = cv::Rect2f(best->centre.x - halfSide, best->centre.y - halfSide, 2 * halfSide,
+                           2 * halfSide);
+        result.laser = d;
+        result.status = laserFoundStatus(best->centre, best->confidence);
+        prior_ = best->centre;
+        framesSincePrior_ = 0;
+        return result;
+    }
+    if (prior_ && ++framesSincePrior_ >= settings_.priorFrames) prior_.reset();
+    if (!best) {
+        result.status = "no laser: no bright spot";
+    } else {
+        result.status = "no laser: " + std::to_string(result.candidates) + " bright spot" +
+                        (result.candidates == 1 ? "" : "s") + ", best at " +
+                        formatPoint(best->centre) + ": " + reasonOf(*best, settings_.color);
+        if (best->rejection.empty()) {
+            result.status += " (confidence " + formatNumber(best->confidence, "%.2f") + ")";
+        }
+    }
+    return result;
+}
+
+}  // namespace lasergrasp::core

@@ -1,0 +1,136 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "params/ParameterTable.h"
+#include "vision/LaserDetectorStage.h"
+
+namespace lasergrasp::core {
+
+/// The colour of the pointer's light: which BGR channel its halo lifts.
+enum class LaserColor { Red, Green, Blue };
+
+/// The tunable values of the classical detector ("vision.laser.*" in the parameter table).
+struct LaserDetectorSettings {
+    LaserColor color = LaserColor::Red;
+    int minCoreContrast = 40;  ///< core brighter than its surroundings by this (8-bit levels)
+    int minCoreLevel = 245;    ///< darkest channel at the core centre at least this (near white)
+    double minCoreRadiusPx = 0.8;  ///< half-contrast radius of the white core
+    double maxCoreRadiusPx = 2.6;  ///< also sets the scale of every window (see LaserDetector)
+    double minRoundness = 0.6;     ///< share of rays whose core edge is near the median radius
+    double minConfidence = 0.5;    ///< a candidate below this is no detection
+    int maxCandidates = 400;       ///< bright spots examined per frame, highest contrast first
+    bool priorEnabled = true;      ///< favour candidates near the last detection
+    double priorRadiusPx = 10.0;   ///< how far the dot may move between frames
+    double priorBonus = 1.5;       ///< added to the score (log-odds) of a candidate near it
+    int priorFrames = 3;           ///< frames without a detection before the prior is dropped
+
+    /// The settings stored in a parameter set.
+    static LaserDetectorSettings fromParameters(const ParameterSet& params);
+};
+
+/// What the detector measured on one bright spot (for tests, tuning and a debug overlay).
+struct LaserCandidate {
+    cv::Point2f centre;          ///< sub-pixel centre of the core
+    double coreLevel = 0.0;      ///< darkest channel at the centre (8-bit levels)
+    double coreContrast = 0.0;   ///< coreLevel minus the median at the surround radius
+    double coreRadiusPx = 0.0;   ///< median radius where the core falls to half its contrast
+    double edgeWidthPx = 0.0;    ///< from 75 % to 25 % of the contrast: a clipped core is sharp
+    double roundness = 0.0;      ///< share of rays whose half-contrast radius is near that
+    double haloMedian = 0.0;     ///< median over rays of the halo evidence (levels)
+    double haloUpper = 0.0;      ///< upper quartile of the same
+    double saturatedNear = 0.0;  ///< share of rays with the laser channel clipped next to the core
+    double saturatedFar = 0.0;   ///< ... clipped next to the core and one halo width further out
+    double whiteBeyondCore = 0.0;  ///< share of rays still white just outside the core
+    double score = 0.0;          ///< log-odds that this is the dot (prior bonus included)
+    double confidence = 0.0;     ///< logistic of the score, 0..1
+    bool nearPrior = false;      ///< within the temporal prior's radius of the last detection
+    bool mergedCore = false;     ///< the core touches a highlight; centre found from the halo
+    std::string rejection;       ///< why it failed a gate ("core too large (3.4 px)"), or ""
+};
+
+/// The classical laser-dot detector: finds the pointer's saturated white core and checks the
+/// coloured halo around it, so that glossy highlights (white, no halo, usually larger and
+/// softer) and red objects (red, but no white core, or a pinkish one) are not taken for it.
+///
+/// 1. Whole image, vectorised: the darkest channel m = min(B, G, R) is high only where all
+///    channels are, i.e. on white. A morphological top-hat of m keeps bright structures narrower
+///    than the aperture; its local maxima above the contrast and level thresholds are the seeds.
+/// 2. Per seed, on 16 rays of samples around the T-weighted centre: the median profile of m gives
+///    the core's half-contrast radius, contrast and roundness (size and shape gates); the laser
+///    channel L and the other two O give the halo evidence, per ray, between a radius just
+///    outside the core (d1) and one halo width further out (d2):
+///      min( excess(d1) - excess(d2), L(d1) - L(d2) + 10, maxO(d1) - maxO(d2) + 20 ),
+///    with excess = L - max(O): the halo must make the ring more laser-coloured, brighter in L and
+///    not darker in O (added light never darkens). Medians over rays ignore the few rays that
+///    cross an edge of the surface. Where L is clipped around the core (a red dot on a bright,
+///    yellow or red surface) the halo cannot be seen that way, and the share of clipped rays
+///    stands in for it.
+/// 3. A logistic score of those features (weights fitted on simulated frames, see the .cpp),
+///    plus a bonus near the previous detection (temporal prior), gives the confidence. The best
+///    candidate above vision.laser.min_confidence is the dot.
+///
+/// Every window scales with maxCoreRadiusPx (top-hat aperture 2 round(1.6 r) + 1, rays of
+/// ~5.5 r, surround at ~2.3 r), so a close-up camera only needs that one size changed.
+class LaserDetector : public LaserDetectorStage {
+public:
+    /// Reads vision.laser.* from the parameter set.
+    explicit LaserDetector(const ParameterSet& params = ParameterSet());
+    /// A detector with these settings (tests, tools).
+    explicit LaserDetector(const LaserDetectorSettings& settings);
+
+    /// "laser-classic".
+    std::string name() const override;
+    /// Finds the dot. Throws std::invalid_argument for an empty or non-CV_8UC3 image.
+    LaserResult detect(const cv::Mat& bgr) override;
+    /// Drops the temporal prior.
+    void reset() override;
+
+    /// Every candidate of the last detect() call, best score first.
+    const std::vector<LaserCandidate>& lastCandidates() const { return candidates_; }
+    /// The settings in use.
+    const LaserDetectorSettings& settings() const { return settings_; }
+
+private:
+    /// Dense stage: the top-hat peaks that may be the core, highest first (fills the buffers).
+    std::vector<cv::Point> seeds(const cv::Mat& bgr);
+    /// Sub-pixel centre of the top-hat peak at `seed`.
+    cv::Point2f centreOf(const cv::Mat& topHat, const cv::Point& seed) const;
+    /// For a core merged with a highlight: the white pixel near `seed` with the most
+    /// laser-coloured surroundings, or nullopt when there is no white pixel.
+    std::optional<cv::Point2f> haloCentre(const cv::Mat& bgr, const cv::Mat& white,
+                                          const cv::Point& seed) const;
+    /// The ray measurements (core, halo) of a candidate centred at `centre` (uses the white
+    /// image that seeds() made of the same frame).
+    LaserCandidate measureAt(const cv::Mat& bgr, const cv::Point2f& centre) const;
+    /// Why a measured candidate cannot be the dot, or "" when it may be.
+    std::string gate(const LaserCandidate& c) const;
+    /// Fills rejection, score (with the temporal prior) and confidence.
+    void score(LaserCandidate& c) const;
+
+    LaserDetectorSettings settings_;
+    int topHatAperture_;
+    int rayLength_;      ///< samples per ray, 0 .. rayLength_-1 px from the centre
+    int surroundPx_;     ///< radius where the core's surroundings are measured
+    int centroidPx_;     ///< radius of the window that refines the centre
+    cv::Mat rayOffsetX_;  ///< CV_32FC1 rays x samples: offsets of the ray samples
+    cv::Mat rayOffsetY_;
+    std::vector<cv::Point> annulus_;  ///< pixel offsets of the ring haloCentre() sums
+    std::vector<LaserCandidate> candidates_;
+    // Per-frame working images, kept between frames so that their memory is reused.
+    cv::Mat channels_[3], white_, topHat_, bright_, strong_, mask_;
+    std::vector<cv::Point> points_;
+    std::optional<cv::Point2f> prior_;
+    int framesSincePrior_ = 0;
+};
+
+/// The channel index (0 = B, 1 = G, 2 = R) a laser of this colour lifts most.
+int laserChannel(LaserColor color);
+/// "red", "green", "blue".
+std::string laserColorName(LaserColor color);
+
+}  // namespace lasergrasp::core

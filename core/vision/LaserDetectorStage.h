@@ -1,0 +1,46 @@
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "vision/Detection.h"
+
+namespace lasergrasp::core {
+
+/// What a laser-dot detector found in one frame, and why it found nothing when it did not.
+struct LaserResult {
+    /// The dot: laser = true, kind empty, a small box centred on the dot, score = confidence
+    /// 0..1, source = the detector's name.
+    std::optional<Detection> laser;
+    /// One line for the user: "laser at (312.4, 201.7), confidence 0.97", "no laser: no bright
+    /// spot", "no laser: 3 bright spots, none laser-like (best 0.21: no red halo)".
+    std::string status;
+    int candidates = 0;  ///< bright spots examined (0 for a detector that does not count them)
+};
+
+/// The laser-dot stage of the pipeline: one BGR frame in, the dot (or the reason there is none)
+/// out. The classical LaserDetector implements it today; a trained CNN drops in behind the same
+/// signature (CnnLaserStage adapts a CnnDetector whose model has a "laser" class), so the
+/// pipeline, the lock and the evaluation never know which one runs.
+///
+/// detect() may keep state between frames (a temporal prior), so a stage belongs to one frame
+/// stream; reset() forgets that state when the stream jumps (new scene, new source).
+class LaserDetectorStage {
+public:
+    virtual ~LaserDetectorStage() = default;
+
+    /// Name written into Detection::source ("laser-classic", the CNN model's name, ...).
+    virtual std::string name() const = 0;
+    /// Finds the dot in an 8-bit BGR image of any size. Throws std::invalid_argument for an
+    /// image that is empty or not CV_8UC3.
+    virtual LaserResult detect(const cv::Mat& bgr) = 0;
+    /// Forgets everything learnt from earlier frames.
+    virtual void reset() {}
+};
+
+/// "laser at (x, y), confidence c": the status line of a stage that found the dot.
+std::string laserFoundStatus(const cv::Point2f& centre, double confidence);
+
+}  // namespace lasergrasp::core
