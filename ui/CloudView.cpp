@@ -36,15 +36,14 @@ CloudView::~CloudView() = default;
 
 void CloudView::setCloud(core::CloudXYZRGBConstPtr cloud) {
     cloud_ = std::move(cloud);
-    if (!cloud_) {
-        viewer_->removePointCloud(kCloudId);
-    } else {
+    // Replaced rather than updated: PCL 1.13's updatePointCloud casts the actor's
+    // vtkDataSetMapper to vtkPolyDataMapper (undefined behaviour that UBSan reports).
+    viewer_->removePointCloud(kCloudId);
+    if (cloud_) {
         const pcl::visualization::PointCloudColorHandlerRGBField<pcl::PointXYZRGB> colors(cloud_);
-        if (!viewer_->updatePointCloud<pcl::PointXYZRGB>(cloud_, colors, kCloudId)) {
-            viewer_->addPointCloud<pcl::PointXYZRGB>(cloud_, colors, kCloudId);
-            viewer_->setPointCloudRenderingProperties(pcl::visualization::PCL_VISUALIZER_POINT_SIZE,
-                                                      kPointSize, kCloudId);
-        }
+        viewer_->addPointCloud<pcl::PointXYZRGB>(cloud_, colors, kCloudId);
+        viewer_->setPointCloudRenderingProperties(pcl::visualization::PCL_VISUALIZER_POINT_SIZE,
+                                                  kPointSize, kCloudId);
     }
     render();
 }

@@ -30,25 +30,25 @@ constexpr double kHaloReach = 1.5;
 /// irregular (rays leave the white at different radii): an isolated round blob is a highlight.
 constexpr double kMergedMaxRoundness = 0.85;
 
-/// Logistic weights of the features, fitted (class-balanced logistic regression) on the
-/// candidates of 1100 simulated demo-scene frames (scripted paths of seeds 1 and 2, the laser
-/// off, the laser aimed at every object) that passed the gates. A fitted linear score rather
-/// than hand-set thresholds because the cues trade off: on a bright table the halo is faint but
-/// the core is perfectly round; on a yellow banana the halo is invisible (clipped) but the
-/// clipping itself is the evidence.
+/// Logistic weights of the features, fitted by class-balanced logistic regression on the
+/// lastCandidates() that passed the gates in labelled simulated demo-scene frames: scripted paths
+/// of seeds 1 and 2, the laser off, the laser aimed at each object and at random points inside the
+/// objects; checked on seeds 3 to 8. A fitted linear score rather than hand-set thresholds because
+/// the cues trade off: on a bright table the halo is faint but the core is perfectly round; on a
+/// yellow banana the halo is invisible (clipped) but the clipping itself is the evidence.
 struct Weights {
-    double haloMedian;     // per level
-    double haloUpper;      // per level
+    double haloMedian;  // per level
+    double haloUpper;   // per level
     double roundness;
     double saturatedNear;
     double saturatedFar;
     double bias;
 };
-constexpr Weights kWeights{0.1239, 0.1910, 10.188, 12.164, 10.912, -15.478};
+constexpr Weights kWeights{-0.00632, 0.3195, 17.12, 17.12, 7.742, -22.21};
 /// The same for a core merged with a highlight (found by haloCentre()), whose roundness is the
-/// highlight's and so is left out. Its bias is 2 lower than the fit's: the edge of a highlight on
-/// a coloured surface can look like part of a halo, so these need stronger evidence.
-constexpr Weights kMergedWeights{0.1382, 0.1706, 0.0, 16.125, 1.802, -10.76};
+/// highlight's and so is left out. Its bias is 1 lower than the fit's: the edge of a highlight on
+/// a coloured surface can look like part of a halo, so these need a little more evidence.
+constexpr Weights kMergedWeights{-0.08507, 0.3946, 0.0, 19.35, -11.43, -11.66};
 
 /// Value at fraction q (0..1) of sorted values, interpolated like numpy.percentile.
 double quantile(std::array<double, kRays> values, double q) {
@@ -119,18 +119,24 @@ std::string reasonOf(const LaserCandidate& c, LaserColor color) {
 
 int laserChannel(LaserColor color) {
     switch (color) {
-        case LaserColor::Blue: return 0;
-        case LaserColor::Green: return 1;
-        case LaserColor::Red: break;
+        case LaserColor::Blue:
+            return 0;
+        case LaserColor::Green:
+            return 1;
+        case LaserColor::Red:
+            break;
     }
     return 2;
 }
 
 std::string laserColorName(LaserColor color) {
     switch (color) {
-        case LaserColor::Blue: return "blue";
-        case LaserColor::Green: return "green";
-        case LaserColor::Red: break;
+        case LaserColor::Blue:
+            return "blue";
+        case LaserColor::Green:
+            return "green";
+        case LaserColor::Red:
+            break;
     }
     return "red";
 }
@@ -138,13 +144,14 @@ std::string laserColorName(LaserColor color) {
 LaserDetectorSettings LaserDetectorSettings::fromParameters(const ParameterSet& params) {
     LaserDetectorSettings s;
     const std::string color = params.getChoice("vision.laser.color");
-    s.color = color == "green" ? LaserColor::Green
+    s.color = color == "green"  ? LaserColor::Green
               : color == "blue" ? LaserColor::Blue
                                 : LaserColor::Red;
     s.minCoreContrast = params.getInt("vision.laser.min_core_contrast");
     s.minCoreLevel = params.getInt("vision.laser.min_core_level");
     s.minCoreRadiusPx = params.getDouble("vision.laser.min_core_radius_px");
     s.maxCoreRadiusPx = params.getDouble("vision.laser.max_core_radius_px");
+    s.windowScalePx = params.getDouble("vision.laser.window_scale_px");
     s.minRoundness = params.getDouble("vision.laser.min_roundness");
     s.minConfidence = params.getDouble("vision.laser.min_confidence");
     s.maxCandidates = params.getInt("vision.laser.max_candidates");
@@ -159,7 +166,7 @@ LaserDetector::LaserDetector(const ParameterSet& params)
     : LaserDetector(LaserDetectorSettings::fromParameters(params)) {}
 
 LaserDetector::LaserDetector(const LaserDetectorSettings& settings) : settings_(settings) {
-    const double r = std::max(0.5, settings_.maxCoreRadiusPx);
+    const double r = std::max(0.5, settings_.windowScalePx);
     topHatAperture_ = 2 * int(std::lround(1.6 * r)) + 1;
     rayLength_ = std::max(8, int(std::ceil(5.5 * r)) + 1);
     surroundPx_ = std::max(3, int(std::lround(2.3 * r)));
@@ -198,11 +205,11 @@ void LaserDetector::reset() {
 cv::Point2f LaserDetector::centreOf(const cv::Mat& topHat, const cv::Point& seed) const {
     // Top-hat-weighted centroid of the upper half of the peak, in a disc (so that a bright line
     // through the core barely pulls it). The seed may sit at the rim of a flat, clipped core, so
-    // the disc is re-centred on the centroid once.
+    // the disc follows the centroid until it settles.
     const int w = centroidPx_;
     const double peak = topHat.at<uchar>(seed);
     cv::Point2f centre(seed);
-    for (int pass = 0; pass < 2; ++pass) {
+    for (int pass = 0; pass < 4; ++pass) {
         const cv::Point at(int(std::lround(centre.x)), int(std::lround(centre.y)));
         double sum = 0.0, sx = 0.0, sy = 0.0;
         for (int dy = -w; dy <= w; ++dy) {
@@ -220,7 +227,10 @@ cv::Point2f LaserDetector::centreOf(const cv::Mat& topHat, const cv::Point& seed
             }
         }
         if (!(sum > 0.0)) break;
-        centre = cv::Point2f(float(at.x + sx / sum), float(at.y + sy / sum));
+        const cv::Point2f next(float(at.x + sx / sum), float(at.y + sy / sum));
+        const bool settled = cv::norm(next - centre) < 0.5;
+        centre = next;
+        if (settled) break;
     }
     return centre;
 }
@@ -237,8 +247,8 @@ std::optional<cv::Point2f> LaserDetector::haloCentre(const cv::Mat& bgr, const c
                          cv::Rect(0, 0, bgr.cols, bgr.rows);
     const int laser = laserChannel(settings_.color);
     auto excessAt = [&](int x, int y) {
-        const cv::Vec3b& v = bgr.at<cv::Vec3b>(std::clamp(y, 0, bgr.rows - 1),
-                                                std::clamp(x, 0, bgr.cols - 1));
+        const cv::Vec3b& v =
+            bgr.at<cv::Vec3b>(std::clamp(y, 0, bgr.rows - 1), std::clamp(x, 0, bgr.cols - 1));
         return std::max(0, int(v[laser]) - int(std::max(v[(laser + 1) % 3], v[(laser + 2) % 3])));
     };
     auto supportAt = [&](int x, int y) {
@@ -278,14 +288,9 @@ std::optional<cv::Point2f> LaserDetector::haloCentre(const cv::Mat& bgr, const c
 LaserCandidate LaserDetector::measureAt(const cv::Mat& bgr, const cv::Point2f& centre) const {
     LaserCandidate c;
     c.centre = centre;
-    // Most seeds are off-white highlights: the core level settles them before the rays. It is
-    // the whitest of the four pixels around the centre, since a core of 1 px radius between
-    // pixels is blurred below clipping by any interpolation.
-    const int x0 = std::clamp(int(std::floor(centre.x)), 0, white_.cols - 1);
-    const int y0 = std::clamp(int(std::floor(centre.y)), 0, white_.rows - 1);
-    const int x1 = std::min(x0 + 1, white_.cols - 1), y1 = std::min(y0 + 1, white_.rows - 1);
-    c.coreLevel = std::max({white_.at<uchar>(y0, x0), white_.at<uchar>(y0, x1),
-                            white_.at<uchar>(y1, x0), white_.at<uchar>(y1, x1)});
+    // Most seeds are off-white highlights: the core level settles them before the rays.
+    const cv::Vec3f v0 = sampleBgr(bgr, centre.x, centre.y);
+    c.coreLevel = std::min({v0[0], v0[1], v0[2]});
     if (c.coreLevel < settings_.minCoreLevel) return c;
 
     const int n = rayLength_;
@@ -316,8 +321,6 @@ LaserCandidate LaserDetector::measureAt(const cv::Mat& bgr, const cv::Point2f& c
     c.coreContrast = c.coreLevel - surround;
     const double half = 0.5 * (c.coreLevel + surround);
     c.coreRadiusPx = crossing(median.data(), n, half);
-    c.edgeWidthPx = crossing(median.data(), n, surround + 0.25 * c.coreContrast) -
-                    crossing(median.data(), n, surround + 0.75 * c.coreContrast);
     int round = 0;
     for (int t = 0; t < kRays; ++t) {
         const double r = crossing(&m[std::size_t(t) * n], n, half);
@@ -325,18 +328,33 @@ LaserCandidate LaserDetector::measureAt(const cv::Mat& bgr, const cv::Point2f& c
     }
     c.roundness = double(round) / kRays;
 
-    // Halo evidence between d1 (just outside the core) and d2 (one halo reach further out).
+    // Halo evidence between d1, where the median halo colour peaks within one halo width outside
+    // the core (right at its edge in the simulation; further out where a real camera's core
+    // blooms), and d2, one halo reach further out.
     const double sigma = kHaloPerCoreRadius * c.coreRadiusPx + kHaloOffsetPx;
-    const int d1 = std::min(n - 3, int(std::ceil(c.coreRadiusPx + 0.5)));
+    const int edge = std::min(n - 3, int(std::ceil(c.coreRadiusPx + 0.5)));
+    int d1 = edge;
+    double peak = -1e9;
+    for (int d = edge; d <= std::min(n - 3, int(std::lround(edge + sigma))); ++d) {
+        std::array<double, kRays> column;
+        for (int t = 0; t < kRays; ++t) {
+            const std::size_t i = std::size_t(t) * n + d;
+            column[t] = lasr[i] - other[i];
+        }
+        const double excess = quantile(column, 0.5);
+        if (excess > peak) {
+            peak = excess;
+            d1 = d;
+        }
+    }
     const int d2 = std::min(n - 1, std::max(d1 + 2, int(std::lround(d1 + kHaloReach * sigma))));
     std::array<double, kRays> evidence;
-    int clippedNear = 0, clippedFar = 0, whiteNear = 0;
+    int clippedNear = 0, clippedFar = 0;
     for (int t = 0; t < kRays; ++t) {
         const std::size_t i1 = std::size_t(t) * n + d1, i2 = std::size_t(t) * n + d2;
-        if (m[i1] >= settings_.minCoreLevel) ++whiteNear;
         const double excess = (lasr[i1] - other[i1]) - (lasr[i2] - other[i2]);
-        evidence[t] = std::min({excess, lasr[i1] - lasr[i2] + kLaserSlack,
-                                other[i1] - other[i2] + kOtherSlack});
+        evidence[t] = std::min(
+            {excess, lasr[i1] - lasr[i2] + kLaserSlack, other[i1] - other[i2] + kOtherSlack});
         if (lasr[i1] >= kClipped) {
             ++clippedNear;
             if (lasr[i2] >= kClipped) ++clippedFar;
@@ -346,14 +364,13 @@ LaserCandidate LaserDetector::measureAt(const cv::Mat& bgr, const cv::Point2f& c
     c.haloUpper = quantile(evidence, 0.75);
     c.saturatedNear = double(clippedNear) / kRays;
     c.saturatedFar = double(clippedFar) / kRays;
-    c.whiteBeyondCore = double(whiteNear) / kRays;
 
     return c;
 }
 
 std::string LaserDetector::gate(const LaserCandidate& c) const {
     if (c.coreLevel < settings_.minCoreLevel) {
-        return "core not white (" + formatNumber(c.coreLevel, "%.0f") + " < " +
+        return "core not white (" + formatNumber(c.coreLevel, "%.1f") + " < " +
                std::to_string(settings_.minCoreLevel) + ")";
     }
     if (c.mergedCore) {
@@ -430,9 +447,8 @@ std::vector<cv::Point> LaserDetector::seeds(const cv::Mat& bgr) {
 void LaserDetector::score(LaserCandidate& c) const {
     c.rejection = gate(c);
     const Weights& w = c.mergedCore ? kMergedWeights : kWeights;
-    c.score = w.haloMedian * c.haloMedian + w.haloUpper * c.haloUpper +
-              w.roundness * c.roundness + w.saturatedNear * c.saturatedNear +
-              w.saturatedFar * c.saturatedFar + w.bias;
+    c.score = w.haloMedian * c.haloMedian + w.haloUpper * c.haloUpper + w.roundness * c.roundness +
+              w.saturatedNear * c.saturatedNear + w.saturatedFar * c.saturatedFar + w.bias;
     if (settings_.priorEnabled && prior_ &&
         cv::norm(c.centre - *prior_) <= settings_.priorRadiusPx) {
         c.nearPrior = true;
@@ -443,19 +459,19 @@ void LaserDetector::score(LaserCandidate& c) const {
 
 LaserResult LaserDetector::detect(const cv::Mat& bgr) {
     if (bgr.empty() || bgr.type() != CV_8UC3) {
-        throw std::invalid_argument("laser detector: the image must be 8-bit BGR (CV_8UC3), got " +
-                                    (bgr.empty() ? std::string("an empty image")
-                                                 : "type " + std::to_string(bgr.type())));
+        throw std::invalid_argument(
+            "laser detector: the image must be 8-bit BGR (CV_8UC3), got " +
+            (bgr.empty() ? std::string("an empty image") : "type " + std::to_string(bgr.type())));
     }
     candidates_.clear();
     std::vector<cv::Point2f> mergedCentres;
     for (const cv::Point& p : seeds(bgr)) {
         LaserCandidate c = measureAt(bgr, centreOf(topHat_, p));
         // A white region too large or too irregular for a core may be a core merged with a
-        // highlight.
-        const bool mayBeMerged = c.coreLevel >= settings_.minCoreLevel &&
-                                 (c.coreRadiusPx > settings_.maxCoreRadiusPx ||
-                                  c.roundness < settings_.minRoundness);
+        // highlight; a round one is a highlight (or a dot too large) of its own.
+        const bool mayBeMerged =
+            c.coreLevel >= settings_.minCoreLevel && c.roundness < kMergedMaxRoundness &&
+            (c.coreRadiusPx > settings_.maxCoreRadiusPx || c.roundness < settings_.minRoundness);
         score(c);
         candidates_.push_back(std::move(c));
         if (!mayBeMerged) continue;

@@ -17,10 +17,11 @@ enum class LaserColor { Red, Green, Blue };
 /// The tunable values of the classical detector ("vision.laser.*" in the parameter table).
 struct LaserDetectorSettings {
     LaserColor color = LaserColor::Red;
-    int minCoreContrast = 40;  ///< core brighter than its surroundings by this (8-bit levels)
+    int minCoreContrast = 25;  ///< core brighter than its surroundings by this (8-bit levels)
     int minCoreLevel = 245;    ///< darkest channel at the core centre at least this (near white)
     double minCoreRadiusPx = 0.8;  ///< half-contrast radius of the white core
-    double maxCoreRadiusPx = 2.6;  ///< also sets the scale of every window (see LaserDetector)
+    double maxCoreRadiusPx = 3.0;  ///< larger white spots are highlights (or need the merged path)
+    double windowScalePx = 2.6;    ///< sets the size of every window (see LaserDetector)
     double minRoundness = 0.6;     ///< share of rays whose core edge is near the median radius
     double minConfidence = 0.5;    ///< a candidate below this is no detection
     int maxCandidates = 400;       ///< bright spots examined per frame, highest contrast first
@@ -39,18 +40,16 @@ struct LaserCandidate {
     double coreLevel = 0.0;      ///< darkest channel at the centre (8-bit levels)
     double coreContrast = 0.0;   ///< coreLevel minus the median at the surround radius
     double coreRadiusPx = 0.0;   ///< median radius where the core falls to half its contrast
-    double edgeWidthPx = 0.0;    ///< from 75 % to 25 % of the contrast: a clipped core is sharp
     double roundness = 0.0;      ///< share of rays whose half-contrast radius is near that
     double haloMedian = 0.0;     ///< median over rays of the halo evidence (levels)
     double haloUpper = 0.0;      ///< upper quartile of the same
     double saturatedNear = 0.0;  ///< share of rays with the laser channel clipped next to the core
     double saturatedFar = 0.0;   ///< ... clipped next to the core and one halo width further out
-    double whiteBeyondCore = 0.0;  ///< share of rays still white just outside the core
     double score = 0.0;          ///< log-odds that this is the dot (prior bonus included)
     double confidence = 0.0;     ///< logistic of the score, 0..1
     bool nearPrior = false;      ///< within the temporal prior's radius of the last detection
     bool mergedCore = false;     ///< the core touches a highlight; centre found from the halo
-    std::string rejection;       ///< why it failed a gate ("core too large (3.4 px)"), or ""
+    std::string rejection;       ///< why it failed a gate ("too large (3.4 px)"), or ""
 };
 
 /// The classical laser-dot detector: finds the pointer's saturated white core and checks the
@@ -62,20 +61,26 @@ struct LaserCandidate {
 ///    than the aperture; its local maxima above the contrast and level thresholds are the seeds.
 /// 2. Per seed, on 16 rays of samples around the T-weighted centre: the median profile of m gives
 ///    the core's half-contrast radius, contrast and roundness (size and shape gates); the laser
-///    channel L and the other two O give the halo evidence, per ray, between a radius just
-///    outside the core (d1) and one halo width further out (d2):
-///      min( excess(d1) - excess(d2), L(d1) - L(d2) + 10, maxO(d1) - maxO(d2) + 20 ),
-///    with excess = L - max(O): the halo must make the ring more laser-coloured, brighter in L and
-///    not darker in O (added light never darkens). Medians over rays ignore the few rays that
-///    cross an edge of the surface. Where L is clipped around the core (a red dot on a bright,
-///    yellow or red surface) the halo cannot be seen that way, and the share of clipped rays
-///    stands in for it.
+///    channel L and the other two O give the halo evidence, per ray, between d1, where the median
+///    of excess = L - max(O) peaks just outside the core, and d2, one halo reach further out:
+///      min( excess(d1) - excess(d2), L(d1) - L(d2) + 10, maxO(d1) - maxO(d2) + 20 ):
+///    the halo must make the ring more laser-coloured, brighter in L and not darker in O (added
+///    light never darkens). Medians over rays ignore the few rays that cross an edge of the
+///    surface. Where L is clipped around the core (a red dot on a bright, yellow or red surface)
+///    the halo cannot be seen that way, and the share of clipped rays stands in for it.
+///    A white region too large or irregular for a core may be a core merged with a highlight
+///    (the dot on the glossy mouse or spoon): it is measured again at the white pixel whose
+///    surrounding ring is the most laser-coloured, and scored with its own weights.
 /// 3. A logistic score of those features (weights fitted on simulated frames, see the .cpp),
 ///    plus a bonus near the previous detection (temporal prior), gives the confidence. The best
 ///    candidate above vision.laser.min_confidence is the dot.
 ///
-/// Every window scales with maxCoreRadiusPx (top-hat aperture 2 round(1.6 r) + 1, rays of
-/// ~5.5 r, surround at ~2.3 r), so a close-up camera only needs that one size changed.
+/// It needs the camera's own pixels: the paper's saturation lift (Preprocessor) turns white
+/// highlights pink and so makes them look like dots (vision.laser.input = raw).
+///
+/// Every window scales with windowScalePx = s (top-hat aperture 2 round(1.6 s) + 1, rays of
+/// ~5.5 s, surround at ~2.3 s), so a close-up camera only needs that and the core radius range
+/// changed.
 class LaserDetector : public LaserDetectorStage {
 public:
     /// Reads vision.laser.* from the parameter set.
@@ -104,8 +109,7 @@ private:
     /// laser-coloured surroundings, or nullopt when there is no white pixel.
     std::optional<cv::Point2f> haloCentre(const cv::Mat& bgr, const cv::Mat& white,
                                           const cv::Point& seed) const;
-    /// The ray measurements (core, halo) of a candidate centred at `centre` (uses the white
-    /// image that seeds() made of the same frame).
+    /// The ray measurements (core, halo) of a candidate centred at `centre`.
     LaserCandidate measureAt(const cv::Mat& bgr, const cv::Point2f& centre) const;
     /// Why a measured candidate cannot be the dot, or "" when it may be.
     std::string gate(const LaserCandidate& c) const;
@@ -114,9 +118,9 @@ private:
 
     LaserDetectorSettings settings_;
     int topHatAperture_;
-    int rayLength_;      ///< samples per ray, 0 .. rayLength_-1 px from the centre
-    int surroundPx_;     ///< radius where the core's surroundings are measured
-    int centroidPx_;     ///< radius of the window that refines the centre
+    int rayLength_;       ///< samples per ray, 0 .. rayLength_-1 px from the centre
+    int surroundPx_;      ///< radius where the core's surroundings are measured
+    int centroidPx_;      ///< radius of the window that refines the centre
     cv::Mat rayOffsetX_;  ///< CV_32FC1 rays x samples: offsets of the ray samples
     cv::Mat rayOffsetY_;
     std::vector<cv::Point> annulus_;  ///< pixel offsets of the ring haloCentre() sums

@@ -20,5 +20,10 @@ lasergrasp_warnings(gui_tests)
 
 # RESOURCE_LOCK: each test may start its own Xvfb, and parallel `xvfb-run -a` can race for
 # the same display number.
+# Leak checking is off for the GUI tests in the asan preset (address and UB checks stay on):
+# the GUI stack (Mesa llvmpipe, VTK, PCLVisualizer, D-Bus) keeps allocations until exit, some from
+# libraries already unmapped when LeakSanitizer reports, so no suppression can name them. The
+# unit tests run with leak checking on.
 gtest_discover_tests(gui_tests DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS gui RESOURCE_LOCK xvfb TIMEOUT 300)
+    PROPERTIES LABELS gui RESOURCE_LOCK xvfb TIMEOUT 300
+               ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
