@@ -23,8 +23,8 @@ CloudView::CloudView(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
     setRenderWindow(window);
     vtkNew<vtkRenderer> renderer;
     window->AddRenderer(renderer);
-    viewer_ = std::make_unique<pcl::visualization::PCLVisualizer>(
-        renderer, renderWindow(), "cloud", /*create_interactor=*/false);
+    viewer_ = std::make_unique<pcl::visualization::PCLVisualizer>(renderer, renderWindow(), "cloud",
+                                                                  /*create_interactor=*/false);
     viewer_->setupInteractor(interactor(), renderWindow());
     viewer_->setShowFPS(false);  // the window shows the pipeline's rate; this one is run-dependent
     viewer_->setBackgroundColor(0.118, 0.122, 0.133);
@@ -48,7 +48,9 @@ void CloudView::setCloud(core::CloudXYZRGBConstPtr cloud) {
     render();
 }
 
-std::size_t CloudView::pointCount() const { return cloud_ ? cloud_->size() : 0; }
+std::size_t CloudView::pointCount() const {
+    return cloud_ ? cloud_->size() : 0;
+}
 
 void CloudView::resetCamera() {
     // Behind and slightly above the sensor, looking along +z with y down: the cloud appears as
@@ -68,8 +70,12 @@ void CloudView::render() {
     }
 }
 
-QSize CloudView::sizeHint() const { return {640, 480}; }
+QSize CloudView::sizeHint() const {
+    return {640, 480};
+}
 
-QSize CloudView::minimumSizeHint() const { return {320, 240}; }
+QSize CloudView::minimumSizeHint() const {
+    return {320, 240};
+}
 
 }  // namespace lasergrasp::ui

@@ -11,7 +11,7 @@ namespace lasergrasp::ui {
 /// the GUI thread never reads a cv::Mat and never converts).
 struct DisplayResult {
     core::FrameResultPtr result;
-    QImage image;  ///< RGB32 copy of result->frame->color; null when the frame had none
+    QImage image;         ///< RGB32 copy of result->frame->color; null when the frame had none
     QImage preprocessed;  ///< RGB32 copy of result->preprocessed; null when it is empty
 };
 

@@ -63,9 +63,13 @@ std::optional<QPointF> ImageView::widgetToImage(const QPointF& widgetPos) const 
     return edge - QPointF(0.5, 0.5);
 }
 
-QSize ImageView::sizeHint() const { return {640, 480}; }
+QSize ImageView::sizeHint() const {
+    return {640, 480};
+}
 
-QSize ImageView::minimumSizeHint() const { return {320, 240}; }
+QSize ImageView::minimumSizeHint() const {
+    return {320, 240};
+}
 
 void ImageView::paintEvent(QPaintEvent*) {
     QPainter painter(this);

@@ -13,9 +13,12 @@ namespace {
 /// Colours readable on the default light and dark palettes alike.
 const char* levelColor(core::MessageLevel level) {
     switch (level) {
-        case core::MessageLevel::Info: return "#3b7fc4";
-        case core::MessageLevel::Warning: return "#c77700";
-        case core::MessageLevel::Error: return "#d32f2f";
+        case core::MessageLevel::Info:
+            return "#3b7fc4";
+        case core::MessageLevel::Warning:
+            return "#c77700";
+        case core::MessageLevel::Error:
+            return "#d32f2f";
     }
     return "#000000";
 }
@@ -24,9 +27,12 @@ const char* levelColor(core::MessageLevel level) {
 
 const char* LogPanel::levelName(core::MessageLevel level) {
     switch (level) {
-        case core::MessageLevel::Info: return "info";
-        case core::MessageLevel::Warning: return "warning";
-        case core::MessageLevel::Error: return "error";
+        case core::MessageLevel::Info:
+            return "info";
+        case core::MessageLevel::Warning:
+            return "warning";
+        case core::MessageLevel::Error:
+            return "error";
     }
     return "?";
 }
@@ -53,9 +59,13 @@ LogPanel::LogPanel(QWidget* parent) : QWidget(parent), view_(new QPlainTextEdit(
     layout->addLayout(buttons);
 }
 
-int LogPanel::lineCount() const { return std::min(lines_, kMaxLines); }
+int LogPanel::lineCount() const {
+    return std::min(lines_, kMaxLines);
+}
 
-QString LogPanel::text() const { return view_->toPlainText(); }
+QString LogPanel::text() const {
+    return view_->toPlainText();
+}
 
 void LogPanel::append(core::MessageLevel level, const QString& text) {
     QString html;

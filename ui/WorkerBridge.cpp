@@ -25,13 +25,21 @@ WorkerBridge::WorkerBridge(std::unique_ptr<core::FrameSource> source,
                                              std::move(callbacks));
 }
 
-WorkerBridge::~WorkerBridge() { stop(); }
+WorkerBridge::~WorkerBridge() {
+    stop();
+}
 
-void WorkerBridge::start() { worker_->start(); }
+void WorkerBridge::start() {
+    worker_->start();
+}
 
-void WorkerBridge::stop() { worker_->stop(); }
+void WorkerBridge::stop() {
+    worker_->stop();
+}
 
-QString WorkerBridge::sourceName() const { return QString::fromStdString(worker_->sourceName()); }
+QString WorkerBridge::sourceName() const {
+    return QString::fromStdString(worker_->sourceName());
+}
 
 BridgeStats WorkerBridge::stats() const {
     BridgeStats s;
@@ -102,7 +110,8 @@ void WorkerBridge::onWorkerResult(core::FrameResultPtr result) {
     ++results_;
     // At most one wake-up is queued at a time, so a fast worker cannot fill the event queue.
     if (!wakePosted_.exchange(true)) {
-        QMetaObject::invokeMethod(this, [this] { takePending(); }, Qt::QueuedConnection);
+        QMetaObject::invokeMethod(
+            this, [this] { takePending(); }, Qt::QueuedConnection);
     }
 }
 

@@ -22,8 +22,8 @@ namespace lasergrasp::ui {
 /// Result rate and latency measured on the GUI side, for the status bar and the overlay.
 struct BridgeStats {
     core::WorkerStats worker;
-    double fps = 0.0;        ///< pipeline results per second over about the last second
-    double latencyMs = 0.0;  ///< latency of the newest result (grab to publication)
+    double fps = 0.0;          ///< pipeline results per second over about the last second
+    double latencyMs = 0.0;    ///< latency of the newest result (grab to publication)
     bool sourceEnded = false;  ///< no more frames will come
 };
 
@@ -80,12 +80,12 @@ signals:
 
 private:
     void onWorkerResult(core::FrameResultPtr result);  // processing thread
-    void takePending();                               // GUI thread
+    void takePending();                                // GUI thread
 
     std::unique_ptr<core::Worker> worker_;
 
     std::mutex pendingMutex_;
-    DisplayResult pending_;  ///< newest result not yet taken by the GUI thread
+    DisplayResult pending_;                ///< newest result not yet taken by the GUI thread
     std::atomic<bool> wakePosted_{false};  ///< a takePending() call is queued
 
     QTimer coalesceTimer_;

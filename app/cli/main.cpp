@@ -32,7 +32,8 @@ void addWorldOptions(CLI::App& cmd, WorldOptions& o) {
 
 /// Loads the parameters and the scene; problems with the scene fall back to the demo scene.
 core::ParameterSet loadParameters(const WorldOptions& o) {
-    core::ParameterSet params = o.params.empty() ? core::ParameterSet() : core::ParameterSet::load(o.params);
+    core::ParameterSet params =
+        o.params.empty() ? core::ParameterSet() : core::ParameterSet::load(o.params);
     if (o.seed >= 0) params.set("sim.seed", o.seed);
     return params;
 }
@@ -138,8 +139,9 @@ int main(int argc, char** argv) {
     CLI::App* run = app.add_subcommand(
         "run", "Run the source and the pipeline headless for N frames and report timings as JSON");
     addWorldOptions(*run, world);
-    run->add_option("--frames", frames, "Number of frames")->capture_default_str()->check(
-        CLI::PositiveNumber);
+    run->add_option("--frames", frames, "Number of frames")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
     run->add_flag("--realtime", realtime, "Pace the simulated camera at sim.fps");
     run->add_option("--json", jsonPath, "Write the JSON report here ('-' or absent: stdout)");
 
@@ -160,9 +162,10 @@ int main(int argc, char** argv) {
     evalDetection->add_option("--frames", evalFrames, "Number of frames")
         ->capture_default_str()
         ->check(CLI::PositiveNumber);
-    evalDetection->add_option("--model", model,
-                              "Also evaluate CNN object boxes from this model (.json, .cfg, .onnx)");
-    evalDetection->add_option("--json", jsonPath, "Write the JSON report here ('-' or absent: stdout)");
+    evalDetection->add_option(
+        "--model", model, "Also evaluate CNN object boxes from this model (.json, .cfg, .onnx)");
+    evalDetection->add_option("--json", jsonPath,
+                              "Write the JSON report here ('-' or absent: stdout)");
 
     try {
         app.parse(argc, argv);
@@ -172,7 +175,8 @@ int main(int argc, char** argv) {
     try {
         if (run->parsed()) return runCommand(world, frames, realtime, jsonPath);
         if (snapshot->parsed()) return snapshotCommand(world, snapshotIndex, prefix);
-        if (evalDetection->parsed()) return evalDetectionCommand(world, evalFrames, model, jsonPath);
+        if (evalDetection->parsed())
+            return evalDetectionCommand(world, evalFrames, model, jsonPath);
     } catch (const std::exception& e) {
         std::cerr << "error: " << e.what() << '\n';
         return 1;

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 
+#include <QVTKOpenGLNativeWidget.h>
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QCoreApplication>
@@ -15,7 +16,6 @@
 #include <QRegularExpression>
 #include <QSurfaceFormat>
 #include <QTimer>
-#include <QVTKOpenGLNativeWidget.h>
 
 #include "LockstepGate.h"
 #include "lasergrasp/Version.h"
@@ -98,15 +98,15 @@ std::optional<int> parseArguments(const QStringList& arguments, Options& options
     if (parser.isSet(frames)) {
         bool ok = false;
         const qulonglong n = parser.value(frames).toULongLong(&ok);
-        if (!ok || n == 0) return bad("--frames needs a positive whole number, not '" +
-                                      parser.value(frames) + "'");
+        if (!ok || n == 0)
+            return bad("--frames needs a positive whole number, not '" + parser.value(frames) +
+                       "'");
         options.frames = n;
     }
     if (parser.isSet(size)) {
-        const auto match =
-            QRegularExpression("^(\\d{2,5})x(\\d{2,5})$").match(parser.value(size));
-        if (!match.hasMatch()) return bad("--size needs WxH, e.g. 1280x800, not '" +
-                                          parser.value(size) + "'");
+        const auto match = QRegularExpression("^(\\d{2,5})x(\\d{2,5})$").match(parser.value(size));
+        if (!match.hasMatch())
+            return bad("--size needs WxH, e.g. 1280x800, not '" + parser.value(size) + "'");
         options.size = QSize(match.captured(1).toInt(), match.captured(2).toInt());
     }
     if (parser.isSet(seed)) {
@@ -182,8 +182,9 @@ void scheduleScreenshot(lasergrasp::ui::MainWindow& window, lasergrasp::ui::Work
         poll->stop();
         const QImage image = window.grabWindow();
         if (!bridge.latest().result) {
-            std::fprintf(stderr, "lasergrasp: the source delivered no frame; saving the window "
-                                 "anyway\n");
+            std::fprintf(stderr,
+                         "lasergrasp: the source delivered no frame; saving the window "
+                         "anyway\n");
         }
         if (!image.save(path)) {
             std::fprintf(stderr, "lasergrasp: could not write the screenshot %s\n",
@@ -263,9 +264,9 @@ int main(int argc, char** argv) {
     if (options.size) {
         window.resize(*options.size);
     }
-    window.log(MessageLevel::Info,
-               QStringLiteral("LaserGrasp %1, source: %2")
-                   .arg(lasergrasp::kVersion, bridge.sourceName()));
+    window.log(
+        MessageLevel::Info,
+        QStringLiteral("LaserGrasp %1, source: %2").arg(lasergrasp::kVersion, bridge.sourceName()));
     if (!sceneWarning.empty()) {
         window.log(MessageLevel::Warning, QString::fromStdString(sceneWarning));
     }

@@ -42,7 +42,7 @@ private:
 Cloud::Ptr passThrough(const Cloud& in, const ParameterSet& p) {
     auto out = std::make_shared<Cloud>(in);
     const std::pair<const char*, const char*> axes[] = {{"x", "cloud.pass.x_max_m"},
-                                                         {"y", "cloud.pass.y_max_m"}};
+                                                        {"y", "cloud.pass.y_max_m"}};
     pcl::PassThrough<pcl::PointXYZRGB> pass;
     pass.setInputCloud(out);
     pass.setFilterFieldName("z");
@@ -188,11 +188,13 @@ TabletopSegmentation TabletopSegmenter::segment(const Frame& frame) const {
         StageTimer t(out, "outliers");
         for (const auto& indices : clusterIndices) {
             auto cluster = std::make_shared<Cloud>(*objects, indices.indices);
-            out.clusters.push_back(describeCluster(removeOutliers(cluster, params_), frame.intrinsics));
+            out.clusters.push_back(
+                describeCluster(removeOutliers(cluster, params_), frame.intrinsics));
         }
     }
-    out.status = out.clusters.empty() ? "table found, no objects on it"
-                                      : std::to_string(out.clusters.size()) + " objects on the table";
+    out.status = out.clusters.empty()
+                     ? "table found, no objects on it"
+                     : std::to_string(out.clusters.size()) + " objects on the table";
     return out;
 }
 

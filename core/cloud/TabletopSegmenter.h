@@ -6,9 +6,9 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
-#include "params/ParameterTable.h"
 #include "cloud/CloudTypes.h"
 #include "common/StageTiming.h"
+#include "params/ParameterTable.h"
 #include "sensor/Frame.h"
 
 namespace lasergrasp::core {
@@ -16,7 +16,7 @@ namespace lasergrasp::core {
 /// One object candidate on the table: a Euclidean cluster of points above the table plane.
 struct ObjectCluster {
     Eigen::Vector3f centroid = Eigen::Vector3f::Zero();  ///< camera frame, metres
-    cv::Rect box;       ///< the cluster's points projected into the image (pixels)
+    cv::Rect box;  ///< the cluster's points projected into the image (pixels)
     int points = 0;
     CloudXYZRGBConstPtr cloud;  ///< the cluster's points (camera frame)
 };
@@ -24,7 +24,8 @@ struct ObjectCluster {
 /// The table plane and the objects standing on it, or why there are none.
 struct TabletopSegmentation {
     bool planeFound = false;
-    Eigen::Vector4f plane = Eigen::Vector4f::Zero();  ///< ax + by + cz + d = 0, normal to the camera
+    Eigen::Vector4f plane =
+        Eigen::Vector4f::Zero();          ///< ax + by + cz + d = 0, normal to the camera
     std::vector<ObjectCluster> clusters;  ///< largest first
     std::vector<StageTiming> timings;
     std::string status;  ///< "3 objects", "no valid depth", "no table plane found", ...

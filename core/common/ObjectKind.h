@@ -12,8 +12,8 @@ enum class ObjectKind { Banana, Orange, Ball, Toy, Mouse, Cup, Fork, Spoon };
 
 /// All kinds, in the paper's order.
 inline constexpr std::array<ObjectKind, 8> kAllObjectKinds = {
-    ObjectKind::Banana, ObjectKind::Orange, ObjectKind::Ball,  ObjectKind::Toy,
-    ObjectKind::Mouse,  ObjectKind::Cup,    ObjectKind::Fork,  ObjectKind::Spoon};
+    ObjectKind::Banana, ObjectKind::Orange, ObjectKind::Ball, ObjectKind::Toy,
+    ObjectKind::Mouse,  ObjectKind::Cup,    ObjectKind::Fork, ObjectKind::Spoon};
 
 /// Lower-case name of a kind ("banana", ...).
 std::string kindName(ObjectKind kind);

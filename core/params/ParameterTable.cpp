@@ -16,21 +16,23 @@ constexpr int kSchemaVersion = 1;
 ParameterSpec boolParam(std::string key, bool def, std::string doc) {
     return {std::move(key), ParameterType::Bool, def, "", 0, 1, std::move(doc), {}};
 }
-ParameterSpec intParam(std::string key, int def, std::string unit, int lo, int hi, std::string doc) {
-    return {std::move(key), ParameterType::Int, def, std::move(unit), double(lo), double(hi),
-            std::move(doc), {}};
+ParameterSpec intParam(std::string key, int def, std::string unit, int lo, int hi,
+                       std::string doc) {
+    return {std::move(key), ParameterType::Int, def, std::move(unit), double(lo),
+            double(hi),     std::move(doc),     {}};
 }
 ParameterSpec doubleParam(std::string key, double def, std::string unit, double lo, double hi,
                           std::string doc) {
-    return {std::move(key), ParameterType::Double, def, std::move(unit), lo, hi, std::move(doc), {}};
+    return {
+        std::move(key), ParameterType::Double, def, std::move(unit), lo, hi, std::move(doc), {}};
 }
 ParameterSpec textParam(std::string key, std::string def, std::string doc) {
     return {std::move(key), ParameterType::Text, std::move(def), "", 0, 0, std::move(doc), {}};
 }
 ParameterSpec choiceParam(std::string key, std::string def, std::vector<std::string> choices,
                           std::string doc) {
-    return {std::move(key), ParameterType::Choice, std::move(def), "", 0, 0, std::move(doc),
-            std::move(choices)};
+    return {std::move(key), ParameterType::Choice, std::move(def), "", 0, 0,
+            std::move(doc), std::move(choices)};
 }
 
 std::vector<ParameterSpec> makeTable() {
@@ -161,8 +163,7 @@ std::vector<ParameterSpec> makeTable() {
                     "Euclidean clustering: neighbour distance"),
         intParam("cloud.cluster.min_points", 25, "", 1, 100000, "Smallest cluster kept"),
         intParam("cloud.cluster.max_points", 40000, "", 10, 1000000, "Largest cluster kept"),
-        boolParam("cloud.outlier.enabled", true,
-                  "Statistical outlier removal on each cluster"),
+        boolParam("cloud.outlier.enabled", true, "Statistical outlier removal on each cluster"),
         intParam("cloud.outlier.mean_k", 16, "", 2, 200, "Outlier removal: neighbours considered"),
         doubleParam("cloud.outlier.stddev", 1.5, "sigma", 0.1, 10.0,
                     "Outlier removal: points farther than mean + this x stddev are removed"),
@@ -174,23 +175,30 @@ std::vector<ParameterSpec> makeTable() {
 
 bool sameType(const ParameterSpec& spec, const ParameterValue& v) {
     switch (spec.type) {
-        case ParameterType::Bool: return std::holds_alternative<bool>(v);
-        case ParameterType::Int: return std::holds_alternative<int>(v);
+        case ParameterType::Bool:
+            return std::holds_alternative<bool>(v);
+        case ParameterType::Int:
+            return std::holds_alternative<int>(v);
         case ParameterType::Double:
             return std::holds_alternative<double>(v) || std::holds_alternative<int>(v);
         case ParameterType::Choice:
-        case ParameterType::Text: return std::holds_alternative<std::string>(v);
+        case ParameterType::Text:
+            return std::holds_alternative<std::string>(v);
     }
     return false;
 }
 
 const char* typeName(ParameterType type) {
     switch (type) {
-        case ParameterType::Bool: return "a boolean";
-        case ParameterType::Int: return "an integer";
-        case ParameterType::Double: return "a number";
+        case ParameterType::Bool:
+            return "a boolean";
+        case ParameterType::Int:
+            return "an integer";
+        case ParameterType::Double:
+            return "a number";
         case ParameterType::Choice:
-        case ParameterType::Text: return "a string";
+        case ParameterType::Text:
+            return "a string";
     }
     return "?";
 }
@@ -281,9 +289,15 @@ const ParameterValue& ParameterSet::get(const std::string& key) const {
     return values_[indexOf(key)];
 }
 
-bool ParameterSet::getBool(const std::string& key) const { return std::get<bool>(get(key)); }
-int ParameterSet::getInt(const std::string& key) const { return std::get<int>(get(key)); }
-double ParameterSet::getDouble(const std::string& key) const { return std::get<double>(get(key)); }
+bool ParameterSet::getBool(const std::string& key) const {
+    return std::get<bool>(get(key));
+}
+int ParameterSet::getInt(const std::string& key) const {
+    return std::get<int>(get(key));
+}
+double ParameterSet::getDouble(const std::string& key) const {
+    return std::get<double>(get(key));
+}
 std::string ParameterSet::getChoice(const std::string& key) const {
     return std::get<std::string>(get(key));
 }
@@ -313,8 +327,9 @@ ParameterSet ParameterSet::fromJson(const std::string& text) {
         throw ParameterError("expected an object with a \"parameters\" object");
     }
     if (root.value("schema", 0) != kSchemaVersion) {
-        throw ParameterError("unsupported schema version " + root.value("schema", nlohmann::json()).dump() +
-                             " (this build reads " + std::to_string(kSchemaVersion) + ")");
+        throw ParameterError("unsupported schema version " +
+                             root.value("schema", nlohmann::json()).dump() + " (this build reads " +
+                             std::to_string(kSchemaVersion) + ")");
     }
     ParameterSet result;
     std::string problems;

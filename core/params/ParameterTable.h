@@ -21,7 +21,7 @@ struct ParameterSpec {
     std::string unit;  ///< "mm", "px", "Hz", "" for unitless
     double min = 0.0;  ///< inclusive range for Int and Double
     double max = 0.0;
-    std::string doc;   ///< one line: what it does
+    std::string doc;                   ///< one line: what it does
     std::vector<std::string> choices;  ///< allowed values of a Choice
 };
 

@@ -89,9 +89,13 @@ void startEpisode(LaserCase c, const AimTargets& targets, const ParameterSet& si
         case LaserCase::ObjectEdge:
             source.aimLaserAt(pick(targets.edge.at(pick(targets.objectIds, rng)), rng));
             break;
-        case LaserCase::Table: source.aimLaserAt(pick(targets.table, rng)); break;
+        case LaserCase::Table:
+            source.aimLaserAt(pick(targets.table, rng));
+            break;
         case LaserCase::Absent:
-        case LaserCase::Sweep: source.followScript(); break;
+        case LaserCase::Sweep:
+            source.followScript();
+            break;
     }
 }
 
@@ -184,7 +188,9 @@ void score(DetectorScore& s, const FrameResult& r, const GroundTruth& truth, int
     if (const double p = proposalMs(r); p >= 0) s.proposalMs.push_back(p);
 }
 
-double ratio(int a, int b) { return b > 0 ? double(a) / b : 0.0; }
+double ratio(int a, int b) {
+    return b > 0 ? double(a) / b : 0.0;
+}
 
 nlohmann::json toJson(const DetectorScore& s) {
     nlohmann::json byCase = nlohmann::json::object();
@@ -196,30 +202,36 @@ nlohmann::json toJson(const DetectorScore& s) {
                         {"laser_visible_frames", laser.second},
                         {"laser_recall", ratio(laser.first, laser.second)}};
     }
-    return {{"frames", s.frames},
-            {"laser_visible_frames", s.visibleLaserFrames},
-            {"laser_detections", s.laserDetections},
-            {"laser_recall", ratio(s.laserCorrect, s.visibleLaserFrames)},
-            {"laser_precision", ratio(s.laserCorrect, s.laserDetections)},
-            {"laser_px_error_p50", percentile(s.laserPxErrors, 50)},
-            {"lock_accuracy", ratio(s.lockCorrect, s.frames)},
-            {"false_lock_rate", ratio(s.falseLocks, s.frames)},
-            {"ms_per_frame_p50", percentile(s.msPerFrame, 50)},
-            {"ms_per_frame_p95", percentile(s.msPerFrame, 95)},
-            {"proposal_ms_p50", s.proposalMs.empty() ? nlohmann::json(nullptr)
-                                                      : nlohmann::json(percentile(s.proposalMs, 50))},
-            {"cases", byCase}};
+    return {
+        {"frames", s.frames},
+        {"laser_visible_frames", s.visibleLaserFrames},
+        {"laser_detections", s.laserDetections},
+        {"laser_recall", ratio(s.laserCorrect, s.visibleLaserFrames)},
+        {"laser_precision", ratio(s.laserCorrect, s.laserDetections)},
+        {"laser_px_error_p50", percentile(s.laserPxErrors, 50)},
+        {"lock_accuracy", ratio(s.lockCorrect, s.frames)},
+        {"false_lock_rate", ratio(s.falseLocks, s.frames)},
+        {"ms_per_frame_p50", percentile(s.msPerFrame, 50)},
+        {"ms_per_frame_p95", percentile(s.msPerFrame, 95)},
+        {"proposal_ms_p50", s.proposalMs.empty() ? nlohmann::json(nullptr)
+                                                 : nlohmann::json(percentile(s.proposalMs, 50))},
+        {"cases", byCase}};
 }
 
 }  // namespace
 
 std::string laserCaseName(LaserCase c) {
     switch (c) {
-        case LaserCase::ObjectInterior: return "object_interior";
-        case LaserCase::ObjectEdge: return "object_edge";
-        case LaserCase::Table: return "table";
-        case LaserCase::Absent: return "absent";
-        case LaserCase::Sweep: return "sweep";
+        case LaserCase::ObjectInterior:
+            return "object_interior";
+        case LaserCase::ObjectEdge:
+            return "object_edge";
+        case LaserCase::Table:
+            return "table";
+        case LaserCase::Absent:
+            return "absent";
+        case LaserCase::Sweep:
+            return "sweep";
     }
     return "?";
 }
@@ -239,7 +251,8 @@ std::string runDetectionEvaluation(const Scene& scene, const ParameterSet& simPa
 
     std::vector<std::unique_ptr<Pipeline>> pipelines;
     std::vector<DetectorScore> scores(options.variants.size());
-    for (const auto& v : options.variants) pipelines.push_back(std::make_unique<Pipeline>(v.params));
+    for (const auto& v : options.variants)
+        pipelines.push_back(std::make_unique<Pipeline>(v.params));
     LockTracker ideal(params);
     cv::RNG rng(options.seed * 7919 + 17);
     std::map<std::string, int> caseFrames;

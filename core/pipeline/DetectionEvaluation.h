@@ -26,7 +26,7 @@ struct DetectorVariant {
 struct DetectionEvalOptions {
     int frames = 1000;
     std::uint64_t seed = 1;
-    int episodeFrames = 20;  ///< frames per scripted case
+    int episodeFrames = 20;         ///< frames per scripted case
     double laserHitRadiusPx = 4.0;  ///< a detection this close to the true dot is correct
     std::vector<DetectorVariant> variants;
     std::string defaultVariant;
@@ -41,8 +41,8 @@ struct DetectorScore {
     std::vector<double> laserPxErrors;
     int lockCorrect = 0;
     int falseLocks = 0;
-    std::vector<double> msPerFrame;   ///< preprocess + laser + CNN objects (when used) + lock
-    std::vector<double> proposalMs;   ///< depth proposals, timed on their own
+    std::vector<double> msPerFrame;  ///< preprocess + laser + CNN objects (when used) + lock
+    std::vector<double> proposalMs;  ///< depth proposals, timed on their own
     std::map<std::string, std::pair<int, int>> laserRecallByCase;  ///< case -> (found, visible)
     std::map<std::string, std::pair<int, int>> lockByCase;         ///< case -> (correct, frames)
 };

@@ -16,9 +16,9 @@ namespace lasergrasp::core {
 /// What the pipeline made of one frame. Immutable once published by the worker.
 struct FrameResult {
     FramePtr frame;
-    cv::Mat preprocessed;       ///< the detectors' input image (BGR), when pre-processing ran
-    Detections detections;      ///< object boxes and the laser dot
-    LockState lock;             ///< which object the laser has locked, and why (not)
+    cv::Mat preprocessed;   ///< the detectors' input image (BGR), when pre-processing ran
+    Detections detections;  ///< object boxes and the laser dot
+    LockState lock;         ///< which object the laser has locked, and why (not)
     std::shared_ptr<const TabletopSegmentation> segmentation;  ///< table and clusters, if run
     CloudXYZRGBConstPtr cloud;  ///< display cloud of the frame (may be decimated)
     std::vector<StageTiming> timings;

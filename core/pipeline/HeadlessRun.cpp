@@ -27,7 +27,8 @@ public:
         const auto start = Clock::now();
         auto frame = inner_->grab();
         if (frame) {
-            grabMs_.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+            grabMs_.push_back(
+                std::chrono::duration<double, std::milli>(Clock::now() - start).count());
         }
         return frame;
     }
@@ -40,15 +41,22 @@ private:
 }  // namespace
 
 std::string HeadlessRunReport::toJson() const {
-    const nlohmann::json j = {
-        {"source", source},           {"frames", frames},
-        {"grabbed", grabbed},         {"dropped", dropped},
-        {"errors", errors},           {"wall_s", wallS},
-        {"fps", fps},                 {"source_fps", sourceFps},
-        {"ms_per_frame_p50", msPerFrameP50}, {"ms_per_frame_p95", msPerFrameP95},
-        {"source_ms_p50", sourceMsP50},      {"source_ms_p95", sourceMsP95},
-        {"latency_ms_p50", latencyMsP50},    {"latency_ms_p95", latencyMsP95},
-        {"last_status", lastStatus},  {"last_error", lastError}};
+    const nlohmann::json j = {{"source", source},
+                              {"frames", frames},
+                              {"grabbed", grabbed},
+                              {"dropped", dropped},
+                              {"errors", errors},
+                              {"wall_s", wallS},
+                              {"fps", fps},
+                              {"source_fps", sourceFps},
+                              {"ms_per_frame_p50", msPerFrameP50},
+                              {"ms_per_frame_p95", msPerFrameP95},
+                              {"source_ms_p50", sourceMsP50},
+                              {"source_ms_p95", sourceMsP95},
+                              {"latency_ms_p50", latencyMsP50},
+                              {"latency_ms_p95", latencyMsP95},
+                              {"last_status", lastStatus},
+                              {"last_error", lastError}};
     return j.dump(2);
 }
 
@@ -58,18 +66,17 @@ HeadlessRunReport runHeadless(std::unique_ptr<FrameSource> source,
     report.source = source->name();
     std::vector<double> grabMs, pipelineMs, latencyMs;
     std::mutex mutex;
-    Worker::Callbacks callbacks{
-        [&](FrameResultPtr r) {
-            std::lock_guard<std::mutex> lock(mutex);
-            pipelineMs.push_back(r->pipelineMs);
-            latencyMs.push_back(r->latencyMs);
-            report.lastStatus = r->status;
-            if (!r->ok()) report.lastError = r->error;
-        },
-        [&](MessageLevel level, const std::string& text) {
-            std::lock_guard<std::mutex> lock(mutex);
-            if (level != MessageLevel::Info) report.lastError = text;
-        }};
+    Worker::Callbacks callbacks{[&](FrameResultPtr r) {
+                                    std::lock_guard<std::mutex> lock(mutex);
+                                    pipelineMs.push_back(r->pipelineMs);
+                                    latencyMs.push_back(r->latencyMs);
+                                    report.lastStatus = r->status;
+                                    if (!r->ok()) report.lastError = r->error;
+                                },
+                                [&](MessageLevel level, const std::string& text) {
+                                    std::lock_guard<std::mutex> lock(mutex);
+                                    if (level != MessageLevel::Info) report.lastError = text;
+                                }};
     auto timed = std::make_unique<TimedSource>(std::move(source), grabMs);
     Worker worker(std::make_unique<FrameLimitSource>(std::move(timed), frames),
                   std::move(processor), std::move(callbacks));

@@ -40,7 +40,8 @@ CnnModelConfig modelConfig(const std::string& path) {
     if (resolved.size() >= 5 && resolved.compare(resolved.size() - 5, 5, ".json") == 0) {
         return loadCnnModelConfig(resolved, dataRoot);
     }
-    const auto& shipped = std::get<std::string>(parameterSpec("vision.cnn.model_config").defaultValue);
+    const auto& shipped =
+        std::get<std::string>(parameterSpec("vision.cnn.model_config").defaultValue);
     return cnnModelConfigForFile(resolved, dataRoot,
                                  loadCnnModelConfig(resolveResourcePath(shipped), dataRoot));
 }
@@ -76,7 +77,8 @@ void Pipeline::setParameters(const ParameterSet& params) {
         params.getInt("vision.cnn.input_size") != params_.getInt("vision.cnn.input_size") ||
         params.getDouble("vision.cnn.score_threshold") !=
             params_.getDouble("vision.cnn.score_threshold") ||
-        params.getDouble("vision.cnn.nms_threshold") != params_.getDouble("vision.cnn.nms_threshold");
+        params.getDouble("vision.cnn.nms_threshold") !=
+            params_.getDouble("vision.cnn.nms_threshold");
     configure(params, reload);
 }
 
@@ -113,7 +115,8 @@ Detections Pipeline::detectObjects(const Frame& frame, const cv::Mat& image, Fra
     result.segmentation = segmentation;
     Detections proposals = proposalsFromClusters(*segmentation);
     if (params_.getChoice("vision.objects.source") == "cnn") {
-        proposals.status = "CNN unavailable (" + cnnError_ + "); boxes from depth: " + proposals.status;
+        proposals.status =
+            "CNN unavailable (" + cnnError_ + "); boxes from depth: " + proposals.status;
     }
     return proposals;
 }
@@ -125,7 +128,8 @@ FrameResult Pipeline::process(const FramePtr& frame) {
         result.error = "the frame has no colour or depth image of the camera's size";
         return result;
     }
-    result.preprocessed = timed(result, "preprocess", [&] { return preprocessor_.apply(frame->color); });
+    result.preprocessed =
+        timed(result, "preprocess", [&] { return preprocessor_.apply(frame->color); });
     const bool laserOnRaw = params_.getChoice("vision.laser.input") == "raw";
     LaserResult laser = timed(result, "laser", [&] {
         return laser_->detect(laserOnRaw ? frame->color : result.preprocessed);
@@ -136,8 +140,8 @@ FrameResult Pipeline::process(const FramePtr& frame) {
     result.cloud = timed(result, "cloud", [&] {
         return depthToCloud(*frame, params_.getInt("cloud.display_stride"));
     });
-    result.status = countValid(*result.cloud) == 0 ? "no valid depth in this frame"
-                                                   : result.lock.status;
+    result.status =
+        countValid(*result.cloud) == 0 ? "no valid depth in this frame" : result.lock.status;
     return result;
 }
 

@@ -20,7 +20,9 @@ Worker::Worker(std::unique_ptr<FrameSource> source, std::unique_ptr<FrameProcess
       callbacks_(std::move(callbacks)),
       sourceName_(source_ ? source_->name() : std::string("no source")) {}
 
-Worker::~Worker() { stop(); }
+Worker::~Worker() {
+    stop();
+}
 
 void Worker::start() {
     if (running_.exchange(true)) return;
@@ -131,9 +133,8 @@ void Worker::processLoop() {
 
 bool Worker::waitUntilDrained(std::chrono::milliseconds timeout) {
     std::unique_lock<std::mutex> lock(mutex_);
-    return idle_.wait_for(lock, timeout, [&] {
-        return sourceEnded_ && !mailbox_ && !busy_ && commands_.empty();
-    });
+    return idle_.wait_for(lock, timeout,
+                          [&] { return sourceEnded_ && !mailbox_ && !busy_ && commands_.empty(); });
 }
 
 void Worker::runCommand(const WorkerCommand& command) {

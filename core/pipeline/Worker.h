@@ -94,7 +94,7 @@ private:
     mutable std::mutex mutex_;
     std::condition_variable wake_;
     std::condition_variable idle_;  ///< signalled when the processing thread finishes an item
-    bool busy_ = false;              ///< the processing thread is running a frame or command
+    bool busy_ = false;             ///< the processing thread is running a frame or command
     FramePtr mailbox_;
     std::chrono::steady_clock::time_point mailboxTime_;
     std::deque<WorkerCommand> commands_;

@@ -37,7 +37,7 @@ struct SensorNoiseSettings {
 /// comes from the cv::RNG passed in, in a fixed order, so a given RNG state gives identical
 /// images.
 class DepthNoiseModel {
-  public:
+public:
     /// A model with these settings.
     explicit DepthNoiseModel(SensorNoiseSettings settings);
 
@@ -60,7 +60,7 @@ class DepthNoiseModel {
     /// unchanged (making it takes a few milliseconds, too long for every parameter change).
     DepthNoiseModel withSettings(const SensorNoiseSettings& settings) const;
 
-  private:
+private:
     /// Marks the pixels in the projector's shadow next to depth edges of the ideal depth.
     cv::Mat edgeShadowMask(const cv::Mat& idealDepth) const;
 

@@ -13,14 +13,14 @@ namespace lasergrasp::core {
 /// of a hertz plus a weaker 8-12 Hz physiological tremor). A function of time alone, so frame i
 /// needs no history and consecutive frames move a little, as a real hand does.
 class HandTremor {
-  public:
+public:
     /// Tremor whose angle has the given standard deviation per axis (degrees).
     HandTremor(std::uint64_t seed, double stdDevDeg);
 
     /// Angular offsets of the beam (radians, two perpendicular axes) at a time in seconds.
     Eigen::Vector2d offsetRad(double timeS) const;
 
-  private:
+private:
     struct Component {
         double amplitudeRad;
         double frequencyHz;

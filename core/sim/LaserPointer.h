@@ -41,7 +41,7 @@ struct LaserShot {
 /// The virtual laser pointer in the user's hand (Scene::laserOriginWorld): casts its beam into
 /// the scene and draws the dot the colour camera would see.
 class LaserPointer {
-  public:
+public:
     /// A pointer for this scene; keeps the geometry it needs (the scene may be destroyed).
     explicit LaserPointer(const Scene& scene);
 
@@ -66,7 +66,7 @@ class LaserPointer {
     static void drawDot(cv::Mat& colorBgr, const cv::Point2f& centre, double coreRadiusPx,
                         double power);
 
-  private:
+private:
     Eigen::Vector3d originWorld_;
     Eigen::Isometry3d worldFromCamera_;
     Eigen::Isometry3d cameraFromWorld_;

@@ -26,7 +26,7 @@ struct LaserScriptSettings {
 /// it, and after about one dwell in three switching the pointer off for a while. The aim of
 /// frame i is computed directly from (scene, settings, seed, i), without history.
 class LaserScript {
-  public:
+public:
     /// A script over the scene's objects (or over four table points when it has none).
     LaserScript(const Scene& scene, LaserScriptSettings settings, std::uint64_t seed);
 
@@ -36,7 +36,7 @@ class LaserScript {
     /// Frames of one visit (sweep, dwell, then off or a longer dwell).
     std::uint64_t visitFrames() const;
 
-  private:
+private:
     struct Target {
         Eigen::Vector3d pointWorld;
         int objectId;

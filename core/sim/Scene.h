@@ -31,8 +31,8 @@ struct SceneObject {
 
 /// The table: a box whose top face is the world plane z = 0, centred on the world origin.
 struct Table {
-    double width = 1.2;   ///< along world x, metres
-    double depth = 0.8;   ///< along world y
+    double width = 1.2;  ///< along world x, metres
+    double depth = 0.8;  ///< along world y
     double thickness = 0.04;
     Material material{{0.55f, 0.45f, 0.35f}, 0.05f, 10.0f};
 };

@@ -7,7 +7,7 @@ namespace lasergrasp::core {
 
 /// A scene or mesh file that cannot be used; the message names the file and the problem.
 class SceneError : public std::runtime_error {
-  public:
+public:
     using std::runtime_error::runtime_error;
 };
 

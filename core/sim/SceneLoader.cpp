@@ -83,7 +83,7 @@ std::string formatNumber(double value) {
 
 /// One JSON value and where it is in the file ("objects[2].class"), for error messages.
 class Field {
-  public:
+public:
     Field(const json& value, std::string where, const std::string& file)
         : value_(value), where_(std::move(where)), file_(file) {}
 
@@ -170,7 +170,7 @@ class Field {
         return v;
     }
 
-  private:
+private:
     [[noreturn]] void raise(const std::string& text) const {
         throw SceneError(file_ + ": " + (where_.empty() ? "the top level" : where_) + text);
     }

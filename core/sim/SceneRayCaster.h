@@ -24,7 +24,7 @@ struct RayHit {
 /// One ray per frame does not pay for an acceleration structure: a bounding-box test per object
 /// and Möller–Trumbore on the triangles of the boxes the ray crosses.
 class SceneRayCaster {
-  public:
+public:
     /// Keeps the scene's meshes (shared) and their poses; the scene may be destroyed afterwards.
     explicit SceneRayCaster(const Scene& scene);
 
@@ -33,7 +33,7 @@ class SceneRayCaster {
     std::optional<RayHit> cast(const Eigen::Vector3d& originWorld,
                                const Eigen::Vector3d& directionWorld) const;
 
-  private:
+private:
     struct Target {
         int objectId = 0;
         bool table = false;

@@ -27,7 +27,7 @@ namespace lasergrasp::core {
 /// followScript() and setParameters() may be called from any thread and take effect on the next
 /// frame.
 class SimulatedSource : public FrameSource {
-  public:
+public:
     /// A source for the scene. realtime = true paces grab() to sim.fps (it sleeps until the next
     /// frame is due); false delivers frames as fast as they are made. Throws SceneError when the
     /// scene cannot be rendered (an object without mesh, an id outside 1..65535 or repeated).
@@ -50,7 +50,7 @@ class SimulatedSource : public FrameSource {
     /// The camera model of every frame.
     const CameraIntrinsics& intrinsics() const { return rasterizer_.intrinsics(); }
 
-  private:
+private:
     /// Rebuilds everything that depends on the parameters (capture thread).
     void applyParameters(const ParameterSet& params);
     /// Sleeps until the current frame is due when pacing in real time.

@@ -188,7 +188,10 @@ Detections CnnDetector::detect(const cv::Mat& bgr) const {
     Detections result;
     for (const YoloCandidate& c :
          suppressNonMaxima(candidates, config_.scoreThreshold, config_.nmsThreshold)) {
-        Detection d{c.box, c.score, classMap_.kind(c.classId), config_.name,
+        Detection d{c.box,
+                    c.score,
+                    classMap_.kind(c.classId),
+                    config_.name,
                     classMap_.names()[static_cast<std::size_t>(c.classId)],
                     classMap_.laser(c.classId)};
         if (!d.isLaser()) {

@@ -138,7 +138,8 @@ CnnModelConfig cnnModelConfigForFile(const std::string& path, const std::string&
     const std::string ext = file.extension().string();
     if (ext == ".json") return loadCnnModelConfig(path, dataRoot);
     if (ext != ".cfg" && ext != ".onnx") {
-        throw CnnModelError(path + ": expected a .json model description, a Darknet .cfg or an .onnx file");
+        throw CnnModelError(
+            path + ": expected a .json model description, a Darknet .cfg or an .onnx file");
     }
     if (!fs::exists(file)) throw CnnModelError(path + ": file not found");
     CnnModelConfig config = defaults;
@@ -148,10 +149,12 @@ CnnModelConfig cnnModelConfigForFile(const std::string& path, const std::string&
     config.format = ext == ".cfg" ? CnnModelFormat::Darknet : CnnModelFormat::Onnx;
     config.weightsPath = ext == ".cfg" ? fs::path(file).replace_extension(".weights").string() : "";
     config.namesPath.clear();
-    for (const auto& entry : fs::directory_iterator(file.parent_path().empty() ? "." : file.parent_path())) {
+    for (const auto& entry :
+         fs::directory_iterator(file.parent_path().empty() ? "." : file.parent_path())) {
         if (entry.path().extension() != ".names") continue;
         if (!config.namesPath.empty()) {
-            throw CnnModelError(path + ": more than one .names file beside the model; give a .json description");
+            throw CnnModelError(
+                path + ": more than one .names file beside the model; give a .json description");
         }
         config.namesPath = entry.path().string();
     }

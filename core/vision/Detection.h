@@ -12,12 +12,12 @@ namespace lasergrasp::core {
 
 /// One box found in the image: an object of one of the 8 kinds, or the laser dot.
 struct Detection {
-    cv::Rect2f box;                   ///< image pixels (x, y, width, height)
-    float score = 0.0f;               ///< confidence 0..1
-    std::optional<ObjectKind> kind;   ///< the object's kind when known (empty for depth proposals)
-    std::string source;               ///< which detector made it ("yolo-fastest", "laser-classic", ...)
-    std::string modelLabel;           ///< the model's own class name ("sports ball"), if any
-    bool laser = false;               ///< the laser dot rather than an object
+    cv::Rect2f box;                  ///< image pixels (x, y, width, height)
+    float score = 0.0f;              ///< confidence 0..1
+    std::optional<ObjectKind> kind;  ///< the object's kind when known (empty for depth proposals)
+    std::string source;      ///< which detector made it ("yolo-fastest", "laser-classic", ...)
+    std::string modelLabel;  ///< the model's own class name ("sports ball"), if any
+    bool laser = false;      ///< the laser dot rather than an object
 
     bool isLaser() const { return laser; }
     /// "laser", the kind's name, or "object" when the kind is unknown.

@@ -28,10 +28,14 @@ std::string scored(const Detection& d) {
 
 std::string lockEventName(LockEvent event) {
     switch (event) {
-        case LockEvent::Locked: return "locked";
-        case LockEvent::Unlocked: return "unlocked";
-        case LockEvent::LaserLost: return "laser lost";
-        case LockEvent::LaserFound: return "laser found";
+        case LockEvent::Locked:
+            return "locked";
+        case LockEvent::Unlocked:
+            return "unlocked";
+        case LockEvent::LaserLost:
+            return "laser lost";
+        case LockEvent::LaserFound:
+            return "laser found";
     }
     return "?";
 }
@@ -80,7 +84,8 @@ const LockState& LockTracker::update(const Detections& detections) {
 }
 
 void LockTracker::updateUnlocked(const std::optional<Detection>& candidate) {
-    const bool continues = candidate && state_.candidate && sameObject(*candidate, *state_.candidate);
+    const bool continues =
+        candidate && state_.candidate && sameObject(*candidate, *state_.candidate);
     state_.dwell = candidate ? (continues ? state_.dwell + 1 : 1) : 0;
     if (candidate && state_.dwell >= lockFrames_) {
         state_.locked = true;
@@ -123,8 +128,8 @@ std::string LockTracker::describe(const Detections& detections) const {
     }
     if (!detections.laser) return "no laser";
     if (!state_.candidate) return "laser on the table";
-    return "locking: " + state_.candidate->label() + " " + std::to_string(state_.dwell) +
-           "/" + std::to_string(lockFrames_);
+    return "locking: " + state_.candidate->label() + " " + std::to_string(state_.dwell) + "/" +
+           std::to_string(lockFrames_);
 }
 
 }  // namespace lasergrasp::core

@@ -20,10 +20,11 @@ struct LockState {
     bool locked = false;
     std::optional<Detection> target;     ///< the locked object's box (while locked)
     std::optional<Detection> candidate;  ///< the object under the laser this frame, if any
-    int dwell = 0;        ///< consecutive frames the candidate has been under the laser
-    int misses = 0;       ///< consecutive frames the locked object has not been under the laser
+    int dwell = 0;   ///< consecutive frames the candidate has been under the laser
+    int misses = 0;  ///< consecutive frames the locked object has not been under the laser
     std::vector<LockEvent> events;  ///< what changed in this frame
-    std::string status;   ///< "no laser", "laser on the table", "locking: cup 2/3", "locked: cup 0.93"
+    std::string
+        status;  ///< "no laser", "laser on the table", "locking: cup 2/3", "locked: cup 0.93"
 };
 
 /// The paper's lock rule with hysteresis: an object is locked when the laser box lies inside

@@ -6,18 +6,17 @@
 
 #include <unistd.h>
 
-#include <QApplication>
-#include <QSurfaceFormat>
 #include <QVTKOpenGLNativeWidget.h>
 #include <gtest/gtest.h>
+#include <QApplication>
+#include <QSurfaceFormat>
 
 namespace {
 
 /// Runs this same command under xvfb-run; returns only when that fails.
 int reexecUnderXvfb(const std::vector<char*>& originalArgv) {
     std::vector<char*> args{const_cast<char*>("xvfb-run"), const_cast<char*>("-a"),
-                            const_cast<char*>("-s"),
-                            const_cast<char*>("-screen 0 1280x1024x24")};
+                            const_cast<char*>("-s"), const_cast<char*>("-screen 0 1280x1024x24")};
     args.insert(args.end(), originalArgv.begin(), originalArgv.end());
     args.push_back(nullptr);
     execvp(args[0], args.data());

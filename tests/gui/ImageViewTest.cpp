@@ -1,8 +1,8 @@
+#include <gtest/gtest.h>
 #include <QCoreApplication>
 #include <QImage>
 #include <QMouseEvent>
 #include <QSignalSpy>
-#include <gtest/gtest.h>
 
 #include "ui/ImageView.h"
 
@@ -15,7 +15,9 @@ void hover(ImageView& view, const QPointF& pos) {
     QCoreApplication::sendEvent(&view, &move);
 }
 
-QPointF hovered(const QSignalSpy& spy) { return spy.last().at(0).toPointF(); }
+QPointF hovered(const QSignalSpy& spy) {
+    return spy.last().at(0).toPointF();
+}
 
 TEST(ImageViewTest, MapsTheMouseToTheImagePixelUnderItInAWideView) {
     ImageView view;

@@ -3,14 +3,14 @@
 #include <filesystem>
 #include <functional>
 
+#include <gtest/gtest.h>
 #include <QDir>
 #include <QMouseEvent>
-#include <QSpinBox>
 #include <QPushButton>
 #include <QSettings>
+#include <QSpinBox>
 #include <QStatusBar>
 #include <QTest>
-#include <gtest/gtest.h>
 
 #include "SyntheticSource.h"
 #include "lasergrasp/Version.h"
@@ -150,8 +150,7 @@ TEST_F(MainWindowTest, TheMouseAimsTheLaserAndEditedParametersReachTheSource) {
 
     ImageView* view = window.imageView();
     const QPointF centreOfPixel = view->imageToWidget().map(QPointF(40.5, 60.5));
-    QMouseEvent move(QEvent::MouseMove, centreOfPixel, Qt::NoButton, Qt::NoButton,
-                     Qt::NoModifier);
+    QMouseEvent move(QEvent::MouseMove, centreOfPixel, Qt::NoButton, Qt::NoButton, Qt::NoModifier);
     QCoreApplication::sendEvent(view, &move);
     ASSERT_TRUE(raw->lastAim().has_value());
     EXPECT_NEAR(raw->lastAim()->x, 40.0, 1e-3);
@@ -176,8 +175,8 @@ TEST_F(MainWindowTest, ASourceWithoutFramesSaysSo) {
     window.show();
     bridge->start();
     ASSERT_TRUE(QTest::qWaitFor([&] { return bridge->drained(); }, 10000));
-    ASSERT_TRUE(QTest::qWaitFor(
-        [&] { return window.imageView()->message().contains("ended"); }, 5000))
+    ASSERT_TRUE(
+        QTest::qWaitFor([&] { return window.imageView()->message().contains("ended"); }, 5000))
         << window.imageView()->message().toStdString();
 }
 

@@ -1,7 +1,7 @@
+#include <gtest/gtest.h>
 #include <QCoreApplication>
 #include <QHelpEvent>
 #include <QToolTip>
-#include <gtest/gtest.h>
 
 #include "ui/GraspPanel.h"
 #include "ui/TemplatePanel.h"

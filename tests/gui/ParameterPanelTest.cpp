@@ -2,13 +2,13 @@
 #include <filesystem>
 #include <fstream>
 
+#include <gtest/gtest.h>
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLineEdit>
 #include <QSignalSpy>
 #include <QSpinBox>
-#include <gtest/gtest.h>
 
 #include "ui/ParameterPanel.h"
 

@@ -1,9 +1,9 @@
 #include <filesystem>
 #include <iostream>
 
+#include <gtest/gtest.h>
 #include <QProcess>
 #include <QProcessEnvironment>
-#include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -152,7 +152,7 @@ TEST(ScreenshotTest, AnAimOutsideTheImageIsABadArgument) {
 TEST(ScreenshotTest, AMissingSceneFallsBackToTheDemoWithAWarning) {
     const std::string path = outputPath("missing_scene.png");
     const GuiRun run = runGui({"--screenshot", QString::fromStdString(path), "--frames", "2",
-                            "--scene", "/nonexistent/scene.json"});
+                               "--scene", "/nonexistent/scene.json"});
     ASSERT_EQ(run.exitCode, 0) << run.err.toStdString();
     EXPECT_TRUE(run.err.contains("/nonexistent/scene.json")) << run.err.toStdString();
     EXPECT_TRUE(run.err.contains("demo")) << run.err.toStdString();

@@ -1,9 +1,9 @@
+#include <gtest/gtest.h>
 #include <QElapsedTimer>
 #include <QEventLoop>
-#include <QTimer>
 #include <QSignalSpy>
 #include <QTest>
-#include <gtest/gtest.h>
+#include <QTimer>
 
 #include "SyntheticSource.h"
 #include "pipeline/Pipeline.h"
@@ -88,9 +88,8 @@ TEST(WorkerBridgeTest, ForwardsLaserAimAndWorkerMessages) {
 }
 
 TEST(WorkerBridgeTest, StopsAnEndlessSourcePromptly) {
-    WorkerBridge bridge(
-        std::make_unique<SyntheticSource>(UINT64_MAX, std::chrono::milliseconds(5)),
-        std::make_unique<core::Pipeline>());
+    WorkerBridge bridge(std::make_unique<SyntheticSource>(UINT64_MAX, std::chrono::milliseconds(5)),
+                        std::make_unique<core::Pipeline>());
     QSignalSpy results(&bridge, &WorkerBridge::resultReady);
     bridge.start();
     ASSERT_TRUE(QTest::qWaitFor([&] { return results.count() >= 2; }, 10000));

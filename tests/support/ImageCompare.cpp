@@ -20,8 +20,8 @@ void checkPair(const cv::Mat& a, const cv::Mat& b) {
     }
     if (a.size() != b.size()) {
         std::ostringstream out;
-        out << "image compare: sizes differ (" << a.cols << "x" << a.rows << " vs " << b.cols
-            << "x" << b.rows << ")";
+        out << "image compare: sizes differ (" << a.cols << "x" << a.rows << " vs " << b.cols << "x"
+            << b.rows << ")";
         throw std::invalid_argument(out.str());
     }
 }
@@ -29,10 +29,17 @@ void checkPair(const cv::Mat& a, const cv::Mat& b) {
 cv::Mat toGreyFloat(const cv::Mat& image) {
     cv::Mat grey;
     switch (image.channels()) {
-        case 1: grey = image; break;
-        case 3: cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY); break;
-        case 4: cv::cvtColor(image, grey, cv::COLOR_BGRA2GRAY); break;
-        default: throw std::invalid_argument("image compare: expected 1, 3 or 4 channels");
+        case 1:
+            grey = image;
+            break;
+        case 3:
+            cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+            break;
+        case 4:
+            cv::cvtColor(image, grey, cv::COLOR_BGRA2GRAY);
+            break;
+        default:
+            throw std::invalid_argument("image compare: expected 1, 3 or 4 channels");
     }
     cv::Mat out;
     grey.convertTo(out, CV_64F);
@@ -83,7 +90,9 @@ cv::Mat ssimMap(const cv::Mat& a, const cv::Mat& b) {
 
 }  // namespace
 
-double ssim(const cv::Mat& a, const cv::Mat& b) { return cv::mean(ssimMap(a, b))[0]; }
+double ssim(const cv::Mat& a, const cv::Mat& b) {
+    return cv::mean(ssimMap(a, b))[0];
+}
 
 TileSsim worstTileSsim(const cv::Mat& a, const cv::Mat& b, int tile) {
     if (tile <= 0) throw std::invalid_argument("image compare: the tile size must be positive");

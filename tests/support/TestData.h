@@ -18,11 +18,11 @@ std::string sourcePath(const std::string& relative);
 }  // namespace lasergrasp::test
 
 /// Skips the current test with a clear message when a shared-data file is absent.
-#define LASERGRASP_REQUIRE_SHARED_DATA(relative)                                          \
-    do {                                                                                  \
-        if (!::lasergrasp::test::hasSharedData(relative)) {                               \
-            GTEST_SKIP() << "shared data not found: " << ::lasergrasp::test::sharedDataPath( \
-                                                              relative)                  \
-                         << " (../shared/data is optional; this test needs it)";          \
-        }                                                                                 \
+#define LASERGRASP_REQUIRE_SHARED_DATA(relative)                                 \
+    do {                                                                         \
+        if (!::lasergrasp::test::hasSharedData(relative)) {                      \
+            GTEST_SKIP() << "shared data not found: "                            \
+                         << ::lasergrasp::test::sharedDataPath(relative)         \
+                         << " (../shared/data is optional; this test needs it)"; \
+        }                                                                        \
     } while (0)

@@ -91,7 +91,8 @@ TEST(TabletopSegmenter, FindsEveryObjectOfTheSimulatedDemoScene) {
     for (const auto& object : frame->truth->objects) {
         double best = 0;
         for (const auto& c : s.clusters) {
-            best = std::max(best, double((c.box & object.box).area()) / (c.box | object.box).area());
+            best =
+                std::max(best, double((c.box & object.box).area()) / (c.box | object.box).area());
         }
         // Flat cutlery lies within a few mm of the table: its thinnest parts fall under the
         // height threshold, so its cluster box is smaller than the true one.

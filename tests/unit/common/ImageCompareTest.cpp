@@ -95,8 +95,8 @@ TEST_F(ImageCompareTest, SameImagePassesAgainstItsBaseline) {
     ASSERT_TRUE(cv::imwrite((dir / "view.png").string(), image));
     fs::create_directories(dir / "out");
     std::ofstream(dir / "out" / "view.actual.png") << "left by an earlier failure";
-    EXPECT_TRUE(compareWithBaseline(image, (dir / "view.png").string(), (dir / "out").string(),
-                                    0.97));
+    EXPECT_TRUE(
+        compareWithBaseline(image, (dir / "view.png").string(), (dir / "out").string(), 0.97));
     EXPECT_FALSE(fs::exists(dir / "out" / "view.actual.png"));
 }
 
@@ -154,8 +154,8 @@ TEST_F(ImageCompareTest, UpdateModeWritesTheBaseline) {
     const fs::path dir = scratchDir("update");
     setenv("LASERGRASP_UPDATE_BASELINES", "1", 1);
     const cv::Mat image = texturedImage();
-    EXPECT_TRUE(compareWithBaseline(image, (dir / "new.png").string(), (dir / "out").string(),
-                                    0.97));
+    EXPECT_TRUE(
+        compareWithBaseline(image, (dir / "new.png").string(), (dir / "out").string(), 0.97));
     unsetenv("LASERGRASP_UPDATE_BASELINES");
     const cv::Mat written = cv::imread((dir / "new.png").string());
     ASSERT_FALSE(written.empty());

@@ -118,5 +118,6 @@ TEST(Pipeline, AMissingModelIsReportedAndDepthProposalsTakeOver) {
         << pipeline.cnnError();
     const FrameResult r = runAimed(pipeline, boxCentreOf(ObjectKind::Ball), 6);
     EXPECT_TRUE(r.lock.locked) << r.status;
-    EXPECT_NE(r.detections.status.find("CNN unavailable"), std::string::npos) << r.detections.status;
+    EXPECT_NE(r.detections.status.find("CNN unavailable"), std::string::npos)
+        << r.detections.status;
 }

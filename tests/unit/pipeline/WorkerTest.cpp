@@ -101,7 +101,8 @@ TEST(Worker, StopsPromptly) {
     std::this_thread::sleep_for(50ms);
     const auto t0 = std::chrono::steady_clock::now();
     worker.stop();
-    const auto ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0);
+    const auto ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0);
     EXPECT_LT(ms.count(), 200.0);
     EXPECT_FALSE(worker.isRunning());
 }

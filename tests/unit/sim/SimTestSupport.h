@@ -36,7 +36,7 @@ inline std::string boxObj(double sx, double sy, double sz) {
 
 /// A fresh folder per test for the scene and mesh files it writes; removed afterwards.
 class SceneFilesTest : public ::testing::Test {
-  protected:
+protected:
     void SetUp() override {
         const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
         dir_ = std::filesystem::temp_directory_path() /
@@ -57,7 +57,7 @@ class SceneFilesTest : public ::testing::Test {
     /// The path a file of the folder has (whether or not it exists).
     std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
-  private:
+private:
     std::filesystem::path dir_;
 };
 
