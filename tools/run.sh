@@ -10,6 +10,6 @@ if [ -n "${DISPLAY:-}" ]; then
     exec "$app" "$@"
 fi
 shot="$root/build/dev/lasergrasp-screenshot.png"
-echo "run: no DISPLAY, running under xvfb-run and saving a screenshot"
-xvfb-run -a -s "-screen 0 1280x1024x24" "$app" --screenshot "$shot" "$@"
+echo "run: no DISPLAY, running under Xvfb and saving a screenshot"
+"$root/tools/with-display.sh" "$app" --screenshot "$shot" "$@"
 echo "screenshot: $shot"

@@ -6,8 +6,4 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 preset="${1:-dev}"
 "$root/tools/build.sh" "$preset"
 cd "$root"
-if [ -n "${DISPLAY:-}" ]; then
-    ctest --preset "$preset" -j 2
-else
-    xvfb-run -a -s "-screen 0 1280x1024x24" ctest --preset "$preset" -j 2
-fi
+"$root/tools/with-display.sh" ctest --preset "$preset" -j 2
