@@ -37,6 +37,7 @@ std::size_t countValid(const CloudXYZRGB& cloud) {
 CnnModelConfig modelConfig(const std::string& path) {
     const std::string dataRoot = sharedDataRoot(repositoryRoot());
     const std::string resolved = resolveResourcePath(path);
+    // A .json description needs no defaults; load the shipped one only for a bare model file.
     if (resolved.size() >= 5 && resolved.compare(resolved.size() - 5, 5, ".json") == 0) {
         return loadCnnModelConfig(resolved, dataRoot);
     }
@@ -70,15 +71,12 @@ Pipeline::Pipeline(const ParameterSet& params)
 Pipeline::~Pipeline() = default;
 
 void Pipeline::setParameters(const ParameterSet& params) {
-    const bool reload =
-        params.getChoice("vision.objects.source") != params_.getChoice("vision.objects.source") ||
-        params.getText("vision.cnn.model_config") != params_.getText("vision.cnn.model_config") ||
-        params.getBool("vision.cnn.enabled") != params_.getBool("vision.cnn.enabled") ||
-        params.getInt("vision.cnn.input_size") != params_.getInt("vision.cnn.input_size") ||
-        params.getDouble("vision.cnn.score_threshold") !=
-            params_.getDouble("vision.cnn.score_threshold") ||
-        params.getDouble("vision.cnn.nms_threshold") !=
-            params_.getDouble("vision.cnn.nms_threshold");
+    // Reloading the model is slow: only when a value the CNN is built from has changed.
+    static const char* const kCnnKeys[] = {
+        "vision.objects.source", "vision.cnn.model_config",    "vision.cnn.enabled",
+        "vision.cnn.input_size", "vision.cnn.score_threshold", "vision.cnn.nms_threshold"};
+    bool reload = false;
+    for (const char* key : kCnnKeys) reload = reload || params.get(key) != params_.get(key);
     configure(params, reload);
 }
 
