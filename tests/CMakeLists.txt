@@ -55,3 +55,15 @@ add_test(NAME cli_bad_params_file_is_an_error
          COMMAND lasergrasp-cli run --params /nonexistent/params.json --frames 3)
 set_tests_properties(cli_bad_params_file_is_an_error PROPERTIES
     PASS_REGULAR_EXPRESSION "error: /nonexistent/params.json: cannot open the file" LABELS cli)
+add_test(NAME cli_snapshot_for_detect_laser
+         COMMAND lasergrasp-cli snapshot --frame 5 --prefix ${CMAKE_CURRENT_BINARY_DIR}/cli-snap-)
+set_tests_properties(cli_snapshot_for_detect_laser PROPERTIES
+    FIXTURES_SETUP cli_snapshot LABELS cli)
+add_test(NAME cli_detect_laser_on_a_simulated_frame
+         COMMAND lasergrasp-cli detect-laser --image ${CMAKE_CURRENT_BINARY_DIR}/cli-snap-color.png)
+set_tests_properties(cli_detect_laser_on_a_simulated_frame PROPERTIES FIXTURES_REQUIRED cli_snapshot
+    PASS_REGULAR_EXPRESSION "\"status\": \"laser at \\(29[0-9]\\.[0-9], 22[0-9]\\.[0-9]\\)" LABELS cli)
+add_test(NAME cli_detect_laser_not_an_image
+         COMMAND lasergrasp-cli detect-laser --image ${CMAKE_SOURCE_DIR}/CMakeLists.txt)
+set_tests_properties(cli_detect_laser_not_an_image PROPERTIES
+    PASS_REGULAR_EXPRESSION "CMakeLists.txt: not a readable image" LABELS cli)

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "lasergrasp/Version.h"
@@ -12,6 +13,7 @@
 #include "pipeline/Pipeline.h"
 #include "sim/SceneLoader.h"
 #include "sim/SimulatedSource.h"
+#include "vision/LaserDetector.h"
 
 namespace core = lasergrasp::core;
 
@@ -113,14 +115,54 @@ std::vector<core::DetectorVariant> detectionVariants(const core::ParameterSet& b
 }
 
 int evalDetectionCommand(const WorldOptions& world, int frames, const std::string& model,
-                         const std::string& jsonPath) {
+                         const std::string& missesDir, const std::string& jsonPath) {
     const core::ParameterSet params = loadParameters(world);
     core::DetectionEvalOptions options;
     options.frames = frames;
     options.seed = static_cast<std::uint64_t>(params.getInt("sim.seed"));
     options.variants = detectionVariants(params, model);
     options.defaultVariant = options.variants.front().name;
+    options.missesDir = missesDir;
     writeJson(core::runDetectionEvaluation(loadWorld(world), params, options), jsonPath);
+    return 0;
+}
+
+/// Runs the classical laser detector on one image file and reports its decision and its best
+/// candidates with every feature, to see why a dot was missed or a glint taken.
+int detectLaserCommand(const std::string& imagePath, const std::string& paramsPath, int top,
+                       const std::string& jsonPath) {
+    const cv::Mat image = cv::imread(imagePath, cv::IMREAD_COLOR);
+    if (image.empty()) throw std::runtime_error(imagePath + ": not a readable image");
+    const core::ParameterSet params =
+        paramsPath.empty() ? core::ParameterSet() : core::ParameterSet::load(paramsPath);
+    core::LaserDetector detector(params);
+    const core::LaserResult result = detector.detect(image);
+    nlohmann::json candidates = nlohmann::json::array();
+    for (const auto& c : detector.lastCandidates()) {
+        if (static_cast<int>(candidates.size()) >= top) break;
+        candidates.push_back({{"centre", {c.centre.x, c.centre.y}},
+                              {"rejection", c.rejection},
+                              {"confidence", c.confidence},
+                              {"core_level", c.coreLevel},
+                              {"core_contrast", c.coreContrast},
+                              {"core_radius_px", c.coreRadiusPx},
+                              {"roundness", c.roundness},
+                              {"halo_median", c.haloMedian},
+                              {"halo_upper", c.haloUpper},
+                              {"saturated_near", c.saturatedNear},
+                              {"saturated_far", c.saturatedFar},
+                              {"merged_core", c.mergedCore}});
+    }
+    nlohmann::json report = {{"image", imagePath},
+                             {"status", result.status},
+                             {"candidates_examined", result.candidates},
+                             {"candidates", candidates}};
+    if (result.laser) {
+        const cv::Rect2f& box = result.laser->box;
+        report["laser"] = {{"centre", {box.x + box.width / 2, box.y + box.height / 2}},
+                           {"confidence", result.laser->score}};
+    }
+    writeJson(report.dump(2), jsonPath);
     return 0;
 }
 
@@ -164,8 +206,25 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     evalDetection->add_option(
         "--model", model, "Also evaluate CNN object boxes from this model (.json, .cfg, .onnx)");
+    std::string missesDir;
+    evalDetection
+        ->add_option("--misses", missesDir,
+                     "Save the frames where the default detector got the laser wrong here")
+        ->check(CLI::ExistingDirectory);
     evalDetection->add_option("--json", jsonPath,
                               "Write the JSON report here ('-' or absent: stdout)");
+
+    std::string imagePath;
+    int top = 5;
+    CLI::App* detectLaser = app.add_subcommand(
+        "detect-laser", "Run the laser detector on an image file and explain its decision");
+    detectLaser->add_option("--image", imagePath, "Colour image (PNG, JPEG)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    detectLaser->add_option("--params", world.params, "Parameter JSON file (defaults when absent)");
+    detectLaser->add_option("--top", top, "Candidates to list")->capture_default_str();
+    detectLaser->add_option("--json", jsonPath,
+                            "Write the JSON report here ('-' or absent: stdout)");
 
     try {
         app.parse(argc, argv);
@@ -176,7 +235,9 @@ int main(int argc, char** argv) {
         if (run->parsed()) return runCommand(world, frames, realtime, jsonPath);
         if (snapshot->parsed()) return snapshotCommand(world, snapshotIndex, prefix);
         if (evalDetection->parsed())
-            return evalDetectionCommand(world, evalFrames, model, jsonPath);
+            return evalDetectionCommand(world, evalFrames, model, missesDir, jsonPath);
+        if (detectLaser->parsed())
+            return detectLaserCommand(imagePath, world.params, top, jsonPath);
     } catch (const std::exception& e) {
         std::cerr << "error: " << e.what() << '\n';
         return 1;

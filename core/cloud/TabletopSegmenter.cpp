@@ -1,7 +1,6 @@
 #include "cloud/TabletopSegmenter.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include <pcl/ModelCoefficients.h>
@@ -14,6 +13,7 @@
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
+#include "cloud/ClusterFootprint.h"
 #include "cloud/DepthToCloud.h"
 
 namespace lasergrasp::core {
@@ -21,24 +21,6 @@ namespace lasergrasp::core {
 namespace {
 
 using Cloud = pcl::PointCloud<pcl::PointXYZRGB>;
-using Clock = std::chrono::steady_clock;
-
-/// Times a block and appends it to the segmentation's stage timings.
-class StageTimer {
-public:
-    StageTimer(TabletopSegmentation& out, const char* stage)
-        : out_(out), stage_(stage), start_(Clock::now()) {}
-    ~StageTimer() {
-        out_.timings.push_back(
-            {stage_, std::chrono::duration<double, std::milli>(Clock::now() - start_).count()});
-    }
-
-private:
-    TabletopSegmentation& out_;
-    const char* stage_;
-    Clock::time_point start_;
-};
-
 Cloud::Ptr passThrough(const Cloud& in, const ParameterSet& p) {
     auto out = std::make_shared<Cloud>(in);
     const std::pair<const char*, const char*> axes[] = {{"x", "cloud.pass.x_max_m"},
@@ -135,6 +117,20 @@ ObjectCluster describeCluster(const Cloud::Ptr& cloud, const CameraIntrinsics& k
     return c;
 }
 
+std::vector<pcl::PointIndices> euclideanClusters(const Cloud::Ptr& objects, const ParameterSet& p) {
+    std::vector<pcl::PointIndices> clusters;
+    if (objects->empty()) return clusters;
+    auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZRGB>>();
+    pcl::EuclideanClusterExtraction<pcl::PointXYZRGB> ec;
+    ec.setClusterTolerance(p.getDouble("cloud.cluster.tolerance_m"));
+    ec.setMinClusterSize(p.getInt("cloud.cluster.min_points"));
+    ec.setMaxClusterSize(p.getInt("cloud.cluster.max_points"));
+    ec.setSearchMethod(tree);
+    ec.setInputCloud(objects);
+    ec.extract(clusters);
+    return clusters;
+}
+
 }  // namespace
 
 TabletopSegmenter::TabletopSegmenter(const ParameterSet& params) : params_(params) {}
@@ -145,53 +141,36 @@ TabletopSegmentation TabletopSegmenter::segment(const Frame& frame) const {
         out.status = "no depth image";
         return out;
     }
-    Cloud::Ptr cloud;
-    {
-        StageTimer t(out, "pass-through");
-        const auto organized = depthToCloud(frame, params_.getInt("cloud.stride"));
-        cloud = passThrough(*organized, params_);
-    }
+    Cloud::Ptr cloud = timeStage(out.timings, "pass-through", [&] {
+        return passThrough(*depthToCloud(frame, params_.getInt("cloud.stride")), params_);
+    });
     if (cloud->size() < 100) {
         out.status = cloud->empty() ? "no valid depth in the working range"
                                     : "too few depth points in the working range";
         return out;
     }
-    {
-        StageTimer t(out, "voxel");
-        cloud = voxelize(cloud, params_.getDouble("cloud.voxel_leaf_m"));
-    }
-    {
-        StageTimer t(out, "plane");
-        out.planeFound = fitPlane(cloud, params_, out.plane);
-    }
+    cloud = timeStage(out.timings, "voxel",
+                      [&] { return voxelize(cloud, params_.getDouble("cloud.voxel_leaf_m")); });
+    out.planeFound =
+        timeStage(out.timings, "plane", [&] { return fitPlane(cloud, params_, out.plane); });
     if (!out.planeFound) {
         out.status = "no table plane found";
         return out;
     }
     Cloud::Ptr objects;
-    std::vector<pcl::PointIndices> clusterIndices;
-    {
-        StageTimer t(out, "clusters");
+    const auto clusterIndices = timeStage(out.timings, "clusters", [&] {
         objects = aboveTable(*cloud, out.plane, params_);
-        if (!objects->empty()) {
-            auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZRGB>>();
-            pcl::EuclideanClusterExtraction<pcl::PointXYZRGB> ec;
-            ec.setClusterTolerance(params_.getDouble("cloud.cluster.tolerance_m"));
-            ec.setMinClusterSize(params_.getInt("cloud.cluster.min_points"));
-            ec.setMaxClusterSize(params_.getInt("cloud.cluster.max_points"));
-            ec.setSearchMethod(tree);
-            ec.setInputCloud(objects);
-            ec.extract(clusterIndices);
-        }
-    }
-    {
-        StageTimer t(out, "outliers");
+        return euclideanClusters(objects, params_);
+    });
+    timeStage(out.timings, "outliers", [&] {
         for (const auto& indices : clusterIndices) {
             auto cluster = std::make_shared<Cloud>(*objects, indices.indices);
             out.clusters.push_back(
                 describeCluster(removeOutliers(cluster, params_), frame.intrinsics));
         }
-    }
+    });
+    timeStage(out.timings, "box growth",
+              [&] { growClusterBoxes(frame, out.plane, params_, out.clusters); });
     out.status = out.clusters.empty()
                      ? "table found, no objects on it"
                      : std::to_string(out.clusters.size()) + " objects on the table";

@@ -1,9 +1,11 @@
 #include "pipeline/DetectionEvaluation.h"
 
 #include <algorithm>
+#include <fstream>
 #include <memory>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "common/Percentiles.h"
@@ -154,21 +156,45 @@ double proposalMs(const FrameResult& r) {
     return -1.0;
 }
 
+bool laserCorrect(const FrameResult& r, const GroundTruth& truth, double hitRadius) {
+    if (!r.detections.laser || !truth.laser.visible) return false;
+    const cv::Rect2f& box = r.detections.laser->box;
+    const cv::Point2f centre(box.x + box.width / 2, box.y + box.height / 2);
+    return cv::norm(centre - truth.laser.pixel) <= hitRadius;
+}
+
+/// Writes a frame whose laser was missed or misplaced (the raw colour image) and appends a line
+/// with the truth and the detection to misses.jsonl beside it, so that a failure can be replayed.
+void saveMiss(const std::string& dir, int index, const std::string& caseName, const FrameResult& r,
+              const GroundTruth& truth) {
+    const std::string image = std::to_string(index) + "-" + caseName + ".png";
+    if (!cv::imwrite(dir + "/" + image, r.frame->color)) {
+        throw std::runtime_error(dir + "/" + image + ": cannot write the file");
+    }
+    nlohmann::json line = {{"image", image}, {"case", caseName}, {"status", r.status}};
+    if (truth.laser.visible) line["truth"] = {truth.laser.pixel.x, truth.laser.pixel.y};
+    if (const auto& laser = r.detections.laser) {
+        line["detected"] = {laser->box.x + laser->box.width / 2,
+                            laser->box.y + laser->box.height / 2};
+    }
+    std::ofstream log(dir + "/misses.jsonl", std::ios::app);
+    log << line.dump() << '\n';
+    if (!log) throw std::runtime_error(dir + "/misses.jsonl: cannot write the file");
+}
+
 void score(DetectorScore& s, const FrameResult& r, const GroundTruth& truth, int idealId,
            const std::string& caseName, double hitRadius) {
     ++s.frames;
     const auto& laser = r.detections.laser;
     const bool visible = truth.laser.visible;
-    bool correct = false;
+    const bool correct = laserCorrect(r, truth, hitRadius);
     if (laser) {
         ++s.laserDetections;
-        const cv::Point2f centre(laser->box.x + laser->box.width / 2,
-                                 laser->box.y + laser->box.height / 2);
-        const double error = cv::norm(centre - truth.laser.pixel);
-        correct = visible && error <= hitRadius;
         if (correct) {
             ++s.laserCorrect;
-            s.laserPxErrors.push_back(error);
+            const cv::Point2f centre(laser->box.x + laser->box.width / 2,
+                                     laser->box.y + laser->box.height / 2);
+            s.laserPxErrors.push_back(cv::norm(centre - truth.laser.pixel));
         }
     }
     if (visible) {
@@ -272,6 +298,11 @@ std::string runDetectionEvaluation(const Scene& scene, const ParameterSet& simPa
         for (std::size_t v = 0; v < pipelines.size(); ++v) {
             const FrameResult r = pipelines[v]->process(shared);
             score(scores[v], r, truth, idealId, caseName, options.laserHitRadiusPx);
+            const bool miss = (truth.laser.visible || r.detections.laser) &&
+                              !laserCorrect(r, truth, options.laserHitRadiusPx);
+            if (v == 0 && miss && !options.missesDir.empty()) {
+                saveMiss(options.missesDir, i, caseName, r, truth);
+            }
         }
     }
 

@@ -30,6 +30,7 @@ struct DetectionEvalOptions {
     double laserHitRadiusPx = 4.0;  ///< a detection this close to the true dot is correct
     std::vector<DetectorVariant> variants;
     std::string defaultVariant;
+    std::string missesDir;  ///< when set, the default variant's laser misses are saved here
 };
 
 /// Figures of one detector over the benchmark (see toJson for the keys).

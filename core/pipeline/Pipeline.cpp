@@ -1,6 +1,5 @@
 #include "pipeline/Pipeline.h"
 
-#include <chrono>
 #include <cmath>
 
 #include <pcl/point_cloud.h>
@@ -15,17 +14,6 @@
 namespace lasergrasp::core {
 
 namespace {
-
-/// Runs one stage and records its time in the result.
-template <typename F>
-auto timed(FrameResult& result, const char* stage, F&& f) {
-    const auto start = std::chrono::steady_clock::now();
-    auto value = f();
-    result.timings.push_back(
-        {stage, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-                    .count()});
-    return value;
-}
 
 std::size_t countValid(const CloudXYZRGB& cloud) {
     std::size_t n = 0;
@@ -106,8 +94,9 @@ void Pipeline::configure(const ParameterSet& params, bool reloadCnn) {
 }
 
 Detections Pipeline::detectObjects(const Frame& frame, const cv::Mat& image, FrameResult& result) {
-    if (cnn_) return timed(result, "objects (cnn)", [&] { return cnn_->detect(image); });
-    auto segmentation = timed(result, "proposals", [&] {
+    if (cnn_)
+        return timeStage(result.timings, "objects (cnn)", [&] { return cnn_->detect(image); });
+    auto segmentation = timeStage(result.timings, "proposals", [&] {
         return std::make_shared<const TabletopSegmentation>(segmenter_.segment(frame));
     });
     result.segmentation = segmentation;
@@ -127,15 +116,16 @@ FrameResult Pipeline::process(const FramePtr& frame) {
         return result;
     }
     result.preprocessed =
-        timed(result, "preprocess", [&] { return preprocessor_.apply(frame->color); });
+        timeStage(result.timings, "preprocess", [&] { return preprocessor_.apply(frame->color); });
     const bool laserOnRaw = params_.getChoice("vision.laser.input") == "raw";
-    LaserResult laser = timed(result, "laser", [&] {
+    LaserResult laser = timeStage(result.timings, "laser", [&] {
         return laser_->detect(laserOnRaw ? frame->color : result.preprocessed);
     });
     result.detections = detectObjects(*frame, result.preprocessed, result);
     result.detections.laser = laser.laser;
-    result.lock = timed(result, "lock", [&] { return lock_.update(result.detections); });
-    result.cloud = timed(result, "cloud", [&] {
+    result.lock =
+        timeStage(result.timings, "lock", [&] { return lock_.update(result.detections); });
+    result.cloud = timeStage(result.timings, "cloud", [&] {
         return depthToCloud(*frame, params_.getInt("cloud.display_stride"));
     });
     result.status =

@@ -26,6 +26,14 @@ constexpr double kHaloPerCoreRadius = 1.5;
 constexpr double kHaloOffsetPx = 0.5;
 constexpr double kHaloReach = 1.5;
 
+/// A bright-surround candidate needs this much halo evidence (levels) and at most this share of
+/// rays clipped one halo reach out (see gate()); set from the misses of eval-detection --misses.
+constexpr double kBrightMinHalo = 5.0;
+constexpr double kBrightMaxClippedFar = 0.35;
+/// Least top-hat contrast of a seed on a bright surround (the gate then asks for half the
+/// headroom).
+constexpr int kBrightSeedContrast = 8;
+
 /// A candidate re-centred on a halo beside a highlight is only taken when the white around it is
 /// irregular (rays leave the white at different radii): an isolated round blob is a highlight.
 constexpr double kMergedMaxRoundness = 0.85;
@@ -151,6 +159,8 @@ LaserDetectorSettings LaserDetectorSettings::fromParameters(const ParameterSet& 
     s.minCoreLevel = params.getInt("vision.laser.min_core_level");
     s.minCoreRadiusPx = params.getDouble("vision.laser.min_core_radius_px");
     s.maxCoreRadiusPx = params.getDouble("vision.laser.max_core_radius_px");
+    s.brightSurroundLevel = params.getInt("vision.laser.bright_surround_level");
+    s.brightMaxCoreRadiusPx = params.getDouble("vision.laser.bright_max_core_radius_px");
     s.windowScalePx = params.getDouble("vision.laser.window_scale_px");
     s.minRoundness = params.getDouble("vision.laser.min_roundness");
     s.minConfidence = params.getDouble("vision.laser.min_confidence");
@@ -379,10 +389,21 @@ std::string LaserDetector::gate(const LaserCandidate& c) const {
         if (c.roundness >= kMergedMaxRoundness) return "a round highlight, no dot beside it";
         return "";
     }
-    if (c.coreContrast < settings_.minCoreContrast) {
+    // On a bright surface (brushed steel, white) the halo's added light lifts the surround to
+    // near white: the core cannot stand out by more than the headroom left, and the half-contrast
+    // edge moves out into the halo. Only for a spot with a compact red halo: a highlight on a
+    // red or orange surface has the laser channel clipped far out and no halo step.
+    const double surround = c.coreLevel - c.coreContrast;
+    const bool bright = surround >= settings_.brightSurroundLevel &&
+                        c.haloMedian >= kBrightMinHalo && c.saturatedFar <= kBrightMaxClippedFar;
+    const double minContrast =
+        bright ? std::min<double>(settings_.minCoreContrast, 0.5 * (255.0 - surround))
+               : settings_.minCoreContrast;
+    const double maxRadius = bright ? settings_.brightMaxCoreRadiusPx : settings_.maxCoreRadiusPx;
+    if (c.coreContrast < minContrast) {
         return "core too faint (contrast " + formatNumber(c.coreContrast, "%.0f") + ")";
     }
-    if (c.coreRadiusPx > settings_.maxCoreRadiusPx) {
+    if (c.coreRadiusPx > maxRadius) {
         return "too large (" + formatNumber(c.coreRadiusPx, "%.1f") + " px)";
     }
     if (c.coreRadiusPx < settings_.minCoreRadiusPx) {
@@ -408,6 +429,13 @@ std::vector<cv::Point> LaserDetector::seeds(const cv::Mat& bgr) {
     cv::threshold(white_, bright_, settings_.minCoreLevel - kSeedLevelSlack - 1, 255,
                   cv::THRESH_BINARY);
     cv::threshold(topHat_, strong_, settings_.minCoreContrast - 1, 255, cv::THRESH_BINARY);
+    // On a bright surround (the opening, white - top-hat) a dot stands out by less: see gate().
+    cv::subtract(white_, topHat_, opening_);
+    cv::threshold(opening_, brightSurround_, settings_.brightSurroundLevel - 1, 255,
+                  cv::THRESH_BINARY);
+    cv::threshold(topHat_, faint_, kBrightSeedContrast - 1, 255, cv::THRESH_BINARY);
+    cv::bitwise_and(brightSurround_, faint_, faint_);
+    cv::bitwise_or(strong_, faint_, strong_);
     cv::bitwise_and(bright_, strong_, mask_);
     std::vector<cv::Point>& points = points_;
     cv::findNonZero(mask_, points);

@@ -19,16 +19,18 @@ struct LaserDetectorSettings {
     LaserColor color = LaserColor::Red;
     int minCoreContrast = 25;  ///< core brighter than its surroundings by this (8-bit levels)
     int minCoreLevel = 245;    ///< darkest channel at the core centre at least this (near white)
-    double minCoreRadiusPx = 0.8;  ///< half-contrast radius of the white core
-    double maxCoreRadiusPx = 3.0;  ///< larger white spots are highlights (or need the merged path)
-    double windowScalePx = 2.6;    ///< sets the size of every window (see LaserDetector)
-    double minRoundness = 0.6;     ///< share of rays whose core edge is near the median radius
-    double minConfidence = 0.5;    ///< a candidate below this is no detection
-    int maxCandidates = 400;       ///< bright spots examined per frame, highest contrast first
-    bool priorEnabled = true;      ///< favour candidates near the last detection
-    double priorRadiusPx = 10.0;   ///< how far the dot may move between frames
-    double priorBonus = 1.5;       ///< added to the score (log-odds) of a candidate near it
-    int priorFrames = 3;           ///< frames without a detection before the prior is dropped
+    double minCoreRadiusPx = 0.8;   ///< half-contrast radius of the white core
+    double maxCoreRadiusPx = 3.0;   ///< larger white spots are highlights (or need the merged path)
+    int brightSurroundLevel = 200;  ///< surround this bright (steel, white): relaxed core gates
+    double brightMaxCoreRadiusPx = 5.0;  ///< largest core radius on such a bright surround
+    double windowScalePx = 2.6;          ///< sets the size of every window (see LaserDetector)
+    double minRoundness = 0.6;    ///< share of rays whose core edge is near the median radius
+    double minConfidence = 0.5;   ///< a candidate below this is no detection
+    int maxCandidates = 400;      ///< bright spots examined per frame, highest contrast first
+    bool priorEnabled = true;     ///< favour candidates near the last detection
+    double priorRadiusPx = 10.0;  ///< how far the dot may move between frames
+    double priorBonus = 1.5;      ///< added to the score (log-odds) of a candidate near it
+    int priorFrames = 3;          ///< frames without a detection before the prior is dropped
 
     /// The settings stored in a parameter set.
     static LaserDetectorSettings fromParameters(const ParameterSet& params);
@@ -126,7 +128,8 @@ private:
     std::vector<cv::Point> annulus_;  ///< pixel offsets of the ring haloCentre() sums
     std::vector<LaserCandidate> candidates_;
     // Per-frame working images, kept between frames so that their memory is reused.
-    cv::Mat channels_[3], white_, topHat_, bright_, strong_, mask_;
+    cv::Mat channels_[3], white_, topHat_, bright_, strong_, mask_, opening_, brightSurround_,
+        faint_;
     std::vector<cv::Point> points_;
     std::optional<cv::Point2f> prior_;
     int framesSincePrior_ = 0;

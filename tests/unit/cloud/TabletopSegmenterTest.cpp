@@ -12,13 +12,21 @@ using namespace lasergrasp::core;
 
 namespace {
 
+constexpr double kCameraHeight = 0.5;
+constexpr double kTilt = 0.8;
+
+/// The world up axis seen by the camera tilted down by `tilt` radians.
+Eigen::Vector3d upAxis(double tilt) {
+    return {0.0, -std::cos(tilt), -std::sin(tilt)};
+}
+
 /// Depth of a horizontal table seen by a camera tilted down by `tilt` radians, `height` above.
-Frame tableFrame(double height = 0.5, double tilt = 0.8) {
+Frame tableFrame(double height = kCameraHeight, double tilt = kTilt) {
     Frame f;
     f.color = cv::Mat(480, 640, CV_8UC3, cv::Scalar(90, 110, 140));
     f.depth = cv::Mat(480, 640, CV_32FC1, cv::Scalar(std::numeric_limits<float>::quiet_NaN()));
     // Plane n . p = height in the camera frame, with n the world up axis seen by the camera.
-    const Eigen::Vector3d up(0.0, -std::cos(tilt), -std::sin(tilt));
+    const Eigen::Vector3d up = upAxis(tilt);
     for (int v = 0; v < 480; ++v) {
         for (int u = 0; u < 640; ++u) {
             const Eigen::Vector3d ray = f.intrinsics.unproject(u, v, 1.0);
@@ -34,6 +42,28 @@ void addBlock(Frame& f, const cv::Rect& r, double shift) {
     for (int v = r.y; v < r.y + r.height; ++v) {
         for (int u = r.x; u < r.x + r.width; ++u) f.depth.at<float>(v, u) -= float(shift);
     }
+}
+
+/// Raises the surface seen in an image rectangle to `h` metres above the table of tableFrame().
+void raise(Frame& f, const cv::Rect& r, double h) {
+    const Eigen::Vector3d up = upAxis(kTilt);
+    for (int v = r.y; v < r.y + r.height; ++v) {
+        for (int u = r.x; u < r.x + r.width; ++u) {
+            const double denom = -up.dot(f.intrinsics.unproject(u, v, 1.0));
+            f.depth.at<float>(v, u) = float((kCameraHeight - h) / denom);
+        }
+    }
+}
+
+/// Gaussian depth noise of a structured-light camera at half a metre (1.5 mm).
+void addNoise(Frame& f) {
+    cv::Mat noise(f.depth.size(), CV_32FC1);
+    cv::RNG(7).fill(noise, cv::RNG::NORMAL, 0.0, 0.0015);
+    f.depth += noise;
+}
+
+double coveredShare(const cv::Rect& box, const cv::Rect& part) {
+    return double((box & part).area()) / part.area();
 }
 
 }  // namespace
@@ -94,8 +124,44 @@ TEST(TabletopSegmenter, FindsEveryObjectOfTheSimulatedDemoScene) {
             best =
                 std::max(best, double((c.box & object.box).area()) / (c.box | object.box).area());
         }
-        // Flat cutlery lies within a few mm of the table: its thinnest parts fall under the
-        // height threshold, so its cluster box is smaller than the true one.
-        EXPECT_GT(best, 0.5) << object.name << " box " << object.box << " has no matching cluster";
+        // Box growth brings back the flat handles of the cutlery.
+        EXPECT_GT(best, 0.8) << object.name << " box " << object.box << " has no matching cluster";
+    }
+}
+
+TEST(TabletopSegmenter, ObjectBoxesGrowOverFlatPartsNearTheTable) {
+    // A fork: a head 2 cm high and a 3 mm thin handle, under the 5 mm object threshold.
+    Frame f = tableFrame();
+    const cv::Rect head(300, 260, 30, 20), handle(330, 265, 80, 10);
+    raise(f, head, 0.02);
+    raise(f, handle, 0.003);
+    addNoise(f);
+    ParameterSet params;
+    const auto grown = TabletopSegmenter(params).segment(f);
+    ASSERT_EQ(grown.clusters.size(), 1u) << grown.status;
+    EXPECT_GT(coveredShare(grown.clusters[0].box, handle), 0.9) << grown.clusters[0].box;
+    // No growth over the noisy table: the box stays within a few pixels of head and handle.
+    const cv::Rect object = head | handle;
+    EXPECT_LT(grown.clusters[0].box.area(), 1.3 * object.area()) << grown.clusters[0].box;
+
+    params.set("cloud.object.grow_enabled", false);
+    const auto plain = TabletopSegmenter(params).segment(f);
+    ASSERT_EQ(plain.clusters.size(), 1u) << plain.status;
+    EXPECT_LT(coveredShare(plain.clusters[0].box, handle), 0.5) << plain.clusters[0].box;
+}
+
+TEST(TabletopSegmenter, GrowthNeverJoinsTwoObjectsThroughALowPartTheyShare) {
+    // Two heads joined by one thin strip: the strip belongs to neither box.
+    Frame f = tableFrame();
+    const cv::Rect left(200, 260, 30, 20), right(400, 260, 30, 20), strip(230, 265, 170, 10);
+    raise(f, left, 0.02);
+    raise(f, right, 0.02);
+    raise(f, strip, 0.003);
+    addNoise(f);
+    const auto s = TabletopSegmenter().segment(f);
+    ASSERT_EQ(s.clusters.size(), 2u) << s.status;
+    for (const auto& c : s.clusters) {
+        EXPECT_LT(coveredShare(c.box, strip), 0.3) << c.box;
+        EXPECT_TRUE(coveredShare(c.box, left) > 0.9 || coveredShare(c.box, right) > 0.9) << c.box;
     }
 }

@@ -213,6 +213,35 @@ TEST(LaserDetector, IgnoresGlossyHighlightsOnGreyAndOnRed) {
     }
 }
 
+TEST(LaserDetector, FindsTheDotOnBrightSteel) {
+    // On brushed steel the halo lifts the near-white surround: the core stands out by little
+    // and its half-contrast edge lies in the halo (the fork and spoon misses of eval-detection).
+    for (const int level : {215, 225, 235}) {
+        for (const double radius : {1.6, 1.9, 2.2}) {
+            cv::Mat image = surface(cv::Scalar(level, level, level - 4));
+            const cv::Point2f at(320.4f, 240.7f);
+            LaserPointer::drawDot(image, at, radius, 1.0);
+            const LaserResult r = LaserDetector().detect(image);
+            SCOPED_TRACE("steel " + std::to_string(level) + ", core radius " +
+                         std::to_string(radius) + ": " + r.status);
+            ASSERT_TRUE(r.laser.has_value());
+            EXPECT_LT(cv::norm(centreOf(*r.laser) - at), 1.5);
+        }
+    }
+}
+
+TEST(LaserDetector, IgnoresHighlightsOnBrightSteel) {
+    for (const int level : {215, 235}) {
+        for (const double sigma : {1.5, 2.5, 3.5}) {
+            cv::Mat image = surface(cv::Scalar(level, level, level - 4));
+            addHighlight(image, {300.5f, 200.5f}, sigma, 0.5);
+            const LaserResult r = LaserDetector().detect(image);
+            EXPECT_FALSE(r.laser.has_value())
+                << "steel " << level << ", sigma " << sigma << ": " << r.status;
+        }
+    }
+}
+
 TEST(LaserDetector, IgnoresRedObjectsWithoutADot) {
     for (const Background& bg : backgrounds()) {
         if (bg.name == "red") continue;

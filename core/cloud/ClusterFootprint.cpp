@@ -1,0 +1,80 @@
+#include "cloud/ClusterFootprint.h"
+
+#include <cmath>
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <opencv2/imgproc.hpp>
+
+#include "cloud/TabletopSegmenter.h"
+
+namespace lasergrasp::core {
+
+namespace {
+
+constexpr int kUnowned = -1;
+constexpr int kShared = -2;
+
+/// For each connected low region, the one cluster whose points fall in it, or kUnowned/kShared.
+std::vector<int> regionOwners(const cv::Mat& regions, int regionCount,
+                              const std::vector<ObjectCluster>& clusters,
+                              const CameraIntrinsics& k) {
+    std::vector<int> owner(static_cast<std::size_t>(regionCount), kUnowned);
+    const cv::Rect image(0, 0, regions.cols, regions.rows);
+    for (int i = 0; i < static_cast<int>(clusters.size()); ++i) {
+        if (!clusters[i].cloud) continue;
+        for (const auto& pt : clusters[i].cloud->points) {
+            const Eigen::Vector2d uv = k.project(pt.getVector3fMap().cast<double>());
+            const cv::Point pixel(int(std::lround(uv.x())), int(std::lround(uv.y())));
+            if (!image.contains(pixel)) continue;
+            const int region = regions.at<int>(pixel);
+            if (region == 0) continue;
+            int& o = owner[static_cast<std::size_t>(region)];
+            o = (o == kUnowned || o == i) ? i : kShared;
+        }
+    }
+    return owner;
+}
+
+}  // namespace
+
+cv::Mat smoothedHeightAboveTable(const Frame& frame, const Eigen::Vector4f& plane) {
+    const auto& k = frame.intrinsics;
+    cv::Mat height(frame.depth.size(), CV_32F, cv::Scalar(0));
+    for (int v = 0; v < frame.depth.rows; ++v) {
+        const float* depthRow = frame.depth.ptr<float>(v);
+        float* heightRow = height.ptr<float>(v);
+        const float rayY = plane[1] * float((v - k.cy) / k.fy);
+        for (int u = 0; u < frame.depth.cols; ++u) {
+            const float z = depthRow[u];
+            if (!std::isfinite(z) || z <= 0.0f) continue;
+            const float rayX = plane[0] * float((u - k.cx) / k.fx);
+            heightRow[u] = (rayX + rayY + plane[2]) * z + plane[3];
+        }
+    }
+    cv::Mat smoothed;
+    cv::medianBlur(height, smoothed, 5);
+    return smoothed;
+}
+
+void growClusterBoxes(const Frame& frame, const Eigen::Vector4f& plane, const ParameterSet& params,
+                      std::vector<ObjectCluster>& clusters) {
+    if (!params.getBool("cloud.object.grow_enabled") || clusters.empty()) return;
+    const cv::Mat height = smoothedHeightAboveTable(frame, plane);
+    cv::Mat low = (height > params.getDouble("cloud.object.grow_height_m")) &
+                  (height < params.getDouble("cloud.object.max_height_m"));
+    cv::morphologyEx(low, low, cv::MORPH_OPEN, cv::Mat());  // drops single noisy pixels
+    cv::Mat regions, stats, centroids;
+    const int count = cv::connectedComponentsWithStats(low, regions, stats, centroids, 8, CV_32S);
+    const std::vector<int> owner = regionOwners(regions, count, clusters, frame.intrinsics);
+    for (int region = 1; region < count; ++region) {
+        const int o = owner[static_cast<std::size_t>(region)];
+        if (o < 0) continue;
+        const cv::Rect box(
+            stats.at<int>(region, cv::CC_STAT_LEFT), stats.at<int>(region, cv::CC_STAT_TOP),
+            stats.at<int>(region, cv::CC_STAT_WIDTH), stats.at<int>(region, cv::CC_STAT_HEIGHT));
+        clusters[static_cast<std::size_t>(o)].box |= box;
+    }
+}
+
+}  // namespace lasergrasp::core
