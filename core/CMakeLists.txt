@@ -38,7 +38,8 @@ list(REMOVE_ITEM CORE_PIPELINE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/Work
 add_library(lasergrasp_core_pipeline STATIC ${CORE_PIPELINE_SOURCES})
 target_link_libraries(lasergrasp_core_pipeline
     PUBLIC lasergrasp_core_base lasergrasp_core_vision lasergrasp_core_sim
-    PRIVATE nlohmann_json::nlohmann_json ${PCL_COMMON_LIBRARIES})
+    PRIVATE nlohmann_json::nlohmann_json ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES}
+            ${PCL_KDTREE_LIBRARIES})
 lasergrasp_warnings(lasergrasp_core_pipeline)
 
 add_library(lasergrasp_core INTERFACE)

@@ -32,9 +32,9 @@ lasergrasp_warnings(lasergrasp_test_support)
 lasergrasp_unit_tests(common)
 lasergrasp_unit_tests(params)
 lasergrasp_unit_tests(sensor)
-lasergrasp_unit_tests(pipeline)
+lasergrasp_unit_tests(pipeline ${PCL_IO_LIBRARIES})  # mOSD scenes are PCD files
 lasergrasp_unit_tests(sim)
-lasergrasp_unit_tests(cloud)
+lasergrasp_unit_tests(cloud ${PCL_IO_LIBRARIES})  # the Kinect-frame check reads a PCD
 lasergrasp_unit_tests(vision ${PCL_IO_LIBRARIES})  # the CNN test reads a real Kinect scene (PCD)
 
 if(LASERGRASP_BUILD_GUI)
@@ -63,6 +63,12 @@ add_test(NAME cli_detect_laser_on_a_simulated_frame
          COMMAND lasergrasp-cli detect-laser --image ${CMAKE_CURRENT_BINARY_DIR}/cli-snap-color.png)
 set_tests_properties(cli_detect_laser_on_a_simulated_frame PROPERTIES FIXTURES_REQUIRED cli_snapshot
     PASS_REGULAR_EXPRESSION "\"status\": \"laser at \\(29[0-9]\\.[0-9], 22[0-9]\\.[0-9]\\)" LABELS cli)
+add_test(NAME cli_eval_segmentation_sim COMMAND lasergrasp-cli eval-segmentation --sim 1 --seed 2)
+set_tests_properties(cli_eval_segmentation_sim PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"determination\".*\"mean_iou\"" LABELS cli)
+add_test(NAME cli_eval_segmentation_needs_a_source COMMAND lasergrasp-cli eval-segmentation)
+set_tests_properties(cli_eval_segmentation_needs_a_source PROPERTIES
+    PASS_REGULAR_EXPRESSION "give --mosd or --sim" LABELS cli)
 add_test(NAME cli_detect_laser_not_an_image
          COMMAND lasergrasp-cli detect-laser --image ${CMAKE_SOURCE_DIR}/CMakeLists.txt)
 set_tests_properties(cli_detect_laser_not_an_image PROPERTIES

@@ -11,6 +11,7 @@
 #include "pipeline/DetectionEvaluation.h"
 #include "pipeline/HeadlessRun.h"
 #include "pipeline/Pipeline.h"
+#include "pipeline/SegmentationEvaluation.h"
 #include "sim/SceneLoader.h"
 #include "sim/SimulatedSource.h"
 #include "vision/LaserDetector.h"
@@ -127,6 +128,22 @@ int evalDetectionCommand(const WorldOptions& world, int frames, const std::strin
     return 0;
 }
 
+/// Segmentation figures on mOSD scenes or on random simulated table-tops.
+int evalSegmentationCommand(const WorldOptions& world, const std::string& mosdDir, int simScenes,
+                            const std::string& jsonPath) {
+    const core::ParameterSet params = loadParameters(world);
+    if (!mosdDir.empty()) {
+        writeJson(core::runMosdSegmentationEvaluation(core::mosdScenePaths(mosdDir), params),
+                  jsonPath);
+        return 0;
+    }
+    core::SimSegmentationOptions options;
+    options.scenes = simScenes;
+    options.seed = static_cast<std::uint64_t>(params.getInt("sim.seed"));
+    writeJson(core::runSimSegmentationEvaluation(options, params), jsonPath);
+    return 0;
+}
+
 /// Runs the classical laser detector on one image file and reports its decision and its best
 /// candidates with every feature, to see why a dot was missed or a glint taken.
 int detectLaserCommand(const std::string& imagePath, const std::string& paramsPath, int top,
@@ -214,6 +231,26 @@ int main(int argc, char** argv) {
     evalDetection->add_option("--json", jsonPath,
                               "Write the JSON report here ('-' or absent: stdout)");
 
+    std::string mosdDir;
+    int simScenes = 0;
+    CLI::App* evalSegmentation = app.add_subcommand(
+        "eval-segmentation",
+        "Table-top segmentation IoU and timing on mOSD scenes or simulated scenes (with Eq. (1))");
+    evalSegmentation->add_option("--params", world.params, "Parameter JSON file");
+    evalSegmentation->add_option("--seed", world.seed, "Seed of the simulated scenes");
+    auto* mosd =
+        evalSegmentation->add_option("--mosd", mosdDir, "Folder of mOSD scenes (*.pcd with labels)")
+            ->check(CLI::ExistingDirectory);
+    auto* sim =
+        evalSegmentation->add_option("--sim", simScenes, "Number of random simulated scenes")
+            ->check(CLI::PositiveNumber);
+    mosd->excludes(sim);
+    evalSegmentation->add_option("--json", jsonPath,
+                                 "Write the JSON report here ('-' or absent: stdout)");
+    evalSegmentation->callback([&] {
+        if (mosdDir.empty() && simScenes == 0) throw CLI::ValidationError("give --mosd or --sim");
+    });
+
     std::string imagePath;
     int top = 5;
     CLI::App* detectLaser = app.add_subcommand(
@@ -236,6 +273,8 @@ int main(int argc, char** argv) {
         if (snapshot->parsed()) return snapshotCommand(world, snapshotIndex, prefix);
         if (evalDetection->parsed())
             return evalDetectionCommand(world, evalFrames, model, missesDir, jsonPath);
+        if (evalSegmentation->parsed())
+            return evalSegmentationCommand(world, mosdDir, simScenes, jsonPath);
         if (detectLaser->parsed())
             return detectLaserCommand(imagePath, world.params, top, jsonPath);
     } catch (const std::exception& e) {

@@ -1,5 +1,6 @@
 #include "cloud/ClusterFootprint.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <pcl/point_cloud.h>
@@ -57,9 +58,11 @@ cv::Mat smoothedHeightAboveTable(const Frame& frame, const Eigen::Vector4f& plan
     return smoothed;
 }
 
-void growClusterBoxes(const Frame& frame, const Eigen::Vector4f& plane, const ParameterSet& params,
-                      std::vector<ObjectCluster>& clusters) {
-    if (!params.getBool("cloud.object.grow_enabled") || clusters.empty()) return;
+std::vector<LowPart> findLowParts(const Frame& frame, const Eigen::Vector4f& plane,
+                                  const ParameterSet& params,
+                                  const std::vector<ObjectCluster>& clusters) {
+    std::vector<LowPart> parts(clusters.size());
+    if (!params.getBool("cloud.object.grow_enabled") || clusters.empty()) return parts;
     const cv::Mat height = smoothedHeightAboveTable(frame, plane);
     cv::Mat low = (height > params.getDouble("cloud.object.grow_height_m")) &
                   (height < params.getDouble("cloud.object.max_height_m"));
@@ -67,14 +70,38 @@ void growClusterBoxes(const Frame& frame, const Eigen::Vector4f& plane, const Pa
     cv::Mat regions, stats, centroids;
     const int count = cv::connectedComponentsWithStats(low, regions, stats, centroids, 8, CV_32S);
     const std::vector<int> owner = regionOwners(regions, count, clusters, frame.intrinsics);
+    const int stride = std::max(1, params.getInt("cloud.stride"));
+    const float minHeight = float(params.getDouble("cloud.object.min_height_m"));
+    const auto& k = frame.intrinsics;
     for (int region = 1; region < count; ++region) {
         const int o = owner[static_cast<std::size_t>(region)];
         if (o < 0) continue;
         const cv::Rect box(
             stats.at<int>(region, cv::CC_STAT_LEFT), stats.at<int>(region, cv::CC_STAT_TOP),
             stats.at<int>(region, cv::CC_STAT_WIDTH), stats.at<int>(region, cv::CC_STAT_HEIGHT));
-        clusters[static_cast<std::size_t>(o)].box |= box;
+        LowPart& part = parts[static_cast<std::size_t>(o)];
+        part.box |= box;
+        if (!part.points) part.points = std::make_shared<CloudXYZRGB>();
+        // The cluster already has the points above the object threshold; add the ones below it,
+        // on the cloud stage's pixel grid.
+        for (int v = box.y - box.y % stride; v < box.y + box.height; v += stride) {
+            for (int u = box.x - box.x % stride; u < box.x + box.width; u += stride) {
+                if (v < box.y || u < box.x || regions.at<int>(v, u) != region) continue;
+                const float z = frame.depth.at<float>(v, u);
+                if (!std::isfinite(z) || z <= 0.0f) continue;
+                const Eigen::Vector3d p = k.unproject(u, v, z);
+                if (plane.head<3>().dot(p.cast<float>()) + plane[3] >= minHeight) continue;
+                pcl::PointXYZRGB point;
+                point.getVector3fMap() = p.cast<float>();
+                const cv::Vec3b bgr = frame.color.at<cv::Vec3b>(v, u);
+                point.r = bgr[2];
+                point.g = bgr[1];
+                point.b = bgr[0];
+                part.points->push_back(point);
+            }
+        }
     }
+    return parts;
 }
 
 }  // namespace lasergrasp::core

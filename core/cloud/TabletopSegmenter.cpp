@@ -151,6 +151,7 @@ TabletopSegmentation TabletopSegmenter::segment(const Frame& frame) const {
     }
     cloud = timeStage(out.timings, "voxel",
                       [&] { return voxelize(cloud, params_.getDouble("cloud.voxel_leaf_m")); });
+    out.filtered = cloud;
     out.planeFound =
         timeStage(out.timings, "plane", [&] { return fitPlane(cloud, params_, out.plane); });
     if (!out.planeFound) {
@@ -169,8 +170,18 @@ TabletopSegmentation TabletopSegmenter::segment(const Frame& frame) const {
                 describeCluster(removeOutliers(cluster, params_), frame.intrinsics));
         }
     });
-    timeStage(out.timings, "box growth",
-              [&] { growClusterBoxes(frame, out.plane, params_, out.clusters); });
+    timeStage(out.timings, "low parts", [&] {
+        const auto parts = findLowParts(frame, out.plane, params_, out.clusters);
+        for (std::size_t i = 0; i < parts.size(); ++i) {
+            if (!parts[i].points || parts[i].points->empty()) continue;
+            auto merged = std::make_shared<Cloud>(*out.clusters[i].cloud);
+            *merged += *parts[i].points;
+            const cv::Rect box = out.clusters[i].box | parts[i].box;
+            out.clusters[i] = describeCluster(
+                voxelize(merged, params_.getDouble("cloud.voxel_leaf_m")), frame.intrinsics);
+            out.clusters[i].box |= box;
+        }
+    });
     out.status = out.clusters.empty()
                      ? "table found, no objects on it"
                      : std::to_string(out.clusters.size()) + " objects on the table";

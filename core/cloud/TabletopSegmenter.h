@@ -27,6 +27,7 @@ struct TabletopSegmentation {
     Eigen::Vector4f plane =
         Eigen::Vector4f::Zero();          ///< ax + by + cz + d = 0, normal to the camera
     std::vector<ObjectCluster> clusters;  ///< largest first
+    CloudXYZRGBConstPtr filtered;  ///< the pass-through and voxel-grid cloud the plane was fit to
     std::vector<StageTiming> timings;
     std::string status;  ///< "3 objects", "no valid depth", "no table plane found", ...
 };

@@ -171,6 +171,8 @@ std::vector<ParameterSpec> makeTable() {
                     "Euclidean clustering: neighbour distance"),
         intParam("cloud.cluster.min_points", 25, "", 1, 100000, "Smallest cluster kept"),
         intParam("cloud.cluster.max_points", 40000, "", 10, 1000000, "Largest cluster kept"),
+        doubleParam("cloud.determination.threshold", 0.06, "", 0.001, 1.0,
+                    "Eq. (1): largest normalised distance from locked box centre to centroid"),
         boolParam("cloud.outlier.enabled", true, "Statistical outlier removal on each cluster"),
         intParam("cloud.outlier.mean_k", 16, "", 2, 200, "Outlier removal: neighbours considered"),
         doubleParam("cloud.outlier.stddev", 1.5, "sigma", 0.1, 10.0,

@@ -53,12 +53,9 @@ std::vector<cv::Point> nonZero(const cv::Mat& mask) {
 AimTargets aimTargets(const Frame& reference) {
     AimTargets t;
     const cv::Mat& labels = reference.truth->labels;
-    const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5});
     for (const auto& object : reference.truth->objects) {
         const cv::Mat mask = labels == object.id;
-        cv::Mat inner;
-        cv::erode(mask, inner, kernel);
-        auto interior = nonZero(inner);
+        auto interior = interiorPixels(*reference.truth, object.id);
         if (interior.empty()) continue;
         t.objectIds.push_back(object.id);
         t.interior[object.id] = std::move(interior);
@@ -144,14 +141,16 @@ int lockedId(const LockState& lock, const GroundTruth& truth) {
 double detectionMs(const FrameResult& r) {
     double ms = 0;
     for (const auto& t : r.timings) {
-        if (t.stage != "proposals" && t.stage != "cloud") ms += t.ms;
+        if (t.stage != "segmentation" && t.stage != "determination" && t.stage != "cloud") {
+            ms += t.ms;
+        }
     }
     return ms;
 }
 
 double proposalMs(const FrameResult& r) {
     for (const auto& t : r.timings) {
-        if (t.stage == "proposals") return t.ms;
+        if (t.stage == "segmentation") return t.ms;
     }
     return -1.0;
 }

@@ -93,19 +93,25 @@ void Pipeline::configure(const ParameterSet& params, bool reloadCnn) {
     }
 }
 
-Detections Pipeline::detectObjects(const Frame& frame, const cv::Mat& image, FrameResult& result) {
+Detections Pipeline::detectObjects(const cv::Mat& image, FrameResult& result) {
     if (cnn_)
         return timeStage(result.timings, "objects (cnn)", [&] { return cnn_->detect(image); });
-    auto segmentation = timeStage(result.timings, "proposals", [&] {
-        return std::make_shared<const TabletopSegmentation>(segmenter_.segment(frame));
-    });
-    result.segmentation = segmentation;
-    Detections proposals = proposalsFromClusters(*segmentation);
+    Detections proposals = proposalsFromClusters(*result.segmentation);
     if (params_.getChoice("vision.objects.source") == "cnn") {
         proposals.status =
             "CNN unavailable (" + cnnError_ + "); boxes from depth: " + proposals.status;
     }
     return proposals;
+}
+
+ObjectDetermination Pipeline::determine(const FrameResult& result) const {
+    if (!result.lock.locked || !result.lock.target) {
+        ObjectDetermination none;
+        none.status = "no object locked";
+        return none;
+    }
+    return determineObject(result.lock.target->box, *result.segmentation, result.frame->intrinsics,
+                           params_.getDouble("cloud.determination.threshold"));
 }
 
 FrameResult Pipeline::process(const FramePtr& frame) {
@@ -121,10 +127,17 @@ FrameResult Pipeline::process(const FramePtr& frame) {
     LaserResult laser = timeStage(result.timings, "laser", [&] {
         return laser_->detect(laserOnRaw ? frame->color : result.preprocessed);
     });
-    result.detections = detectObjects(*frame, result.preprocessed, result);
+    // The cloud stage runs on every frame: it gives the depth proposals, and the locked object's
+    // points whichever detector drew its box.
+    result.segmentation = timeStage(result.timings, "segmentation", [&] {
+        return std::make_shared<const TabletopSegmentation>(segmenter_.segment(*frame));
+    });
+    result.detections = detectObjects(result.preprocessed, result);
     result.detections.laser = laser.laser;
     result.lock =
         timeStage(result.timings, "lock", [&] { return lock_.update(result.detections); });
+    result.determination =
+        timeStage(result.timings, "determination", [&] { return determine(result); });
     result.cloud = timeStage(result.timings, "cloud", [&] {
         return depthToCloud(*frame, params_.getInt("cloud.display_stride"));
     });

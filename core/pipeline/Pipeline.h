@@ -34,7 +34,8 @@ public:
 
 private:
     void configure(const ParameterSet& params, bool reloadCnn);
-    Detections detectObjects(const Frame& frame, const cv::Mat& image, FrameResult& result);
+    Detections detectObjects(const cv::Mat& image, FrameResult& result);
+    ObjectDetermination determine(const FrameResult& result) const;
 
     ParameterSet params_;
     Preprocessor preprocessor_;

@@ -37,4 +37,8 @@ struct GroundTruth {
     cv::Mat labels;  ///< CV_16UC1 object id per pixel, 0 = table or background
 };
 
+/// Pixels of object `id` at least two pixels inside its visible outline (where a laser aimed at
+/// the object surely hits it), in row order; empty when the object shows no such pixel.
+std::vector<cv::Point> interiorPixels(const GroundTruth& truth, int id);
+
 }  // namespace lasergrasp::core

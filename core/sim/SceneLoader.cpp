@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 
 #include "sim/MeshLoader.h"
 #include "sim/ProceduralMeshes.h"
@@ -353,6 +354,48 @@ Scene demoScene() {
     for (const Placement& p : placements) {
         scene.objects.push_back(
             makeObject(id++, p.kind, objectPose({p.x, p.y, 0.0}, p.yawDeg, 0, 0)));
+    }
+    return scene;
+}
+
+Scene randomTabletopScene(std::uint64_t seed) {
+    // Rejection sampling of footprints (circles around each mesh's box in the table plane) in the
+    // part of the table the camera sees well, tall objects not required at the back: occlusions
+    // are part of the test.
+    cv::RNG rng(seed * 2654435761ULL + 11);
+    std::vector<ObjectKind> kinds(kAllObjectKinds.begin(), kAllObjectKinds.end());
+    for (std::size_t i = kinds.size() - 1; i > 0; --i) {
+        std::swap(kinds[i], kinds[std::size_t(rng.uniform(0, int(i) + 1))]);
+    }
+    kinds.resize(std::size_t(rng.uniform(4, int(kinds.size()) + 1)));
+    struct Footprint {
+        Eigen::Vector2d centre;
+        double radius;
+    };
+    std::vector<Footprint> placed;
+    Scene scene = demoWorld();
+    scene.name = "random-" + std::to_string(seed);
+    int id = 1;
+    for (const ObjectKind kind : kinds) {
+        const auto mesh = proceduralMesh(kind);
+        const Eigen::Vector3f lo = mesh->minCorner(), hi = mesh->maxCorner();
+        // The mesh origin is not its box centre (a fork's is at its handle end).
+        const Eigen::Vector2d boxCentre(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()));
+        const double radius = 0.5 * Eigen::Vector2d(hi.x() - lo.x(), hi.y() - lo.y()).norm();
+        for (int attempt = 0; attempt < 200; ++attempt) {
+            const double yaw = rng.uniform(-180.0, 180.0);
+            const Eigen::Vector2d centre(rng.uniform(-0.26, 0.26), rng.uniform(-0.20, 0.16));
+            const bool free = std::all_of(placed.begin(), placed.end(), [&](const Footprint& f) {
+                return (f.centre - centre).norm() > f.radius + radius + 0.02;
+            });
+            if (!free) continue;
+            placed.push_back({centre, radius});
+            const Eigen::Rotation2Dd turn(yaw * kDegToRad);
+            const Eigen::Vector2d origin = centre - turn * boxCentre;
+            scene.objects.push_back(
+                makeObject(id++, kind, objectPose({origin.x(), origin.y(), 0.0}, yaw, 0, 0)));
+            break;
+        }
     }
     return scene;
 }

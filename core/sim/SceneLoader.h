@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "sim/Scene.h"
@@ -12,6 +13,10 @@ namespace lasergrasp::core {
 /// edge looking down 42 degrees at objects 0.5-0.9 m away, and the laser in the user's hand.
 /// resources/scenes/demo.json is the same scene as a file.
 Scene demoScene();
+
+/// The demo world with a random set of 4 to 8 of the object kinds at random positions and yaws on
+/// the visible part of the table, never overlapping; the same seed gives the same scene.
+Scene randomTabletopScene(std::uint64_t seed);
 
 /// Loads a JSON scene file. World frame: metres, table top is z = 0 centred on the origin, x to
 /// the right and y away from the user. Schema 1 (fields marked * are required, the others take

@@ -1,11 +1,16 @@
+#include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <limits>
 
 #include <gtest/gtest.h>
+#include <pcl/io/pcd_io.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include "cloud/DepthToCloud.h"
+#include "support/TestData.h"
 
 using namespace lasergrasp::core;
 
@@ -39,4 +44,44 @@ TEST(DepthToCloud, StrideDecimatesButStaysOrganized) {
     const auto expected = f.intrinsics.unproject(3 * 5, 3 * 7, 1.0);
     EXPECT_NEAR(cloud->at(5, 7).x, expected.x(), 1e-6);
     EXPECT_NEAR(cloud->at(5, 7).y, expected.y(), 1e-6);
+}
+
+TEST(DepthToCloud, MatchesPclsOwnCloudOfARealKinectFrameWithinAMillimetre) {
+    LASERGRASP_REQUIRE_SHARED_DATA("kinect-frame/cloud.pcd");
+    const cv::Mat depthMm = cv::imread(lasergrasp::test::sharedDataPath("kinect-frame/depth.tiff"),
+                                       cv::IMREAD_UNCHANGED);
+    const cv::Mat rgb = cv::imread(lasergrasp::test::sharedDataPath("kinect-frame/rgb.tiff"));
+    ASSERT_EQ(depthMm.type(), CV_16UC1);
+    ASSERT_FALSE(rgb.empty());
+    pcl::PointCloud<pcl::PointXYZRGBA> reference;
+    ASSERT_EQ(
+        pcl::io::loadPCDFile(lasergrasp::test::sharedDataPath("kinect-frame/cloud.pcd"), reference),
+        0);
+    ASSERT_EQ(reference.width, 640u);
+    ASSERT_EQ(reference.height, 480u);
+
+    Frame frame;  // intrinsics.xml: fx = fy = 525, cx = 320, cy = 240, depth in millimetres
+    frame.intrinsics.fx = frame.intrinsics.fy = 525.0;
+    frame.intrinsics.cx = 320.0;
+    frame.intrinsics.cy = 240.0;
+    depthMm.convertTo(frame.depth, CV_32F, 0.001);
+    frame.depth.setTo(std::numeric_limits<float>::quiet_NaN(), depthMm == 0);
+    frame.color = rgb;
+    const auto cloud = depthToCloud(frame, 1);
+
+    int compared = 0, validityDiffers = 0;
+    double worst = 0.0;
+    for (std::size_t i = 0; i < reference.size(); ++i) {
+        const auto& a = cloud->points[i];
+        const auto& b = reference.points[i];
+        if (std::isfinite(a.z) != std::isfinite(b.z)) ++validityDiffers;
+        if (!std::isfinite(a.z) || !std::isfinite(b.z)) continue;
+        worst = std::max(worst, double((a.getVector3fMap() - b.getVector3fMap()).norm()));
+        ++compared;
+    }
+    EXPECT_GT(compared, 200000);
+    EXPECT_EQ(validityDiffers, 0);
+    EXPECT_LE(worst, 0.001) << "largest point difference " << worst << " m";
+    std::cout << compared << " valid points compared, largest difference " << worst * 1000.0
+              << " mm\n";
 }

@@ -148,6 +148,11 @@ TEST(TabletopSegmenter, ObjectBoxesGrowOverFlatPartsNearTheTable) {
     const auto plain = TabletopSegmenter(params).segment(f);
     ASSERT_EQ(plain.clusters.size(), 1u) << plain.status;
     EXPECT_LT(coveredShare(plain.clusters[0].box, handle), 0.5) << plain.clusters[0].box;
+    // The handle's points join the cluster, and pull its centroid toward the handle.
+    EXPECT_GT(grown.clusters[0].points, 2 * plain.clusters[0].points);
+    const CameraIntrinsics& k = f.intrinsics;
+    EXPECT_GT(k.project(grown.clusters[0].centroid.cast<double>()).x(),
+              k.project(plain.clusters[0].centroid.cast<double>()).x() + 15.0);
 }
 
 TEST(TabletopSegmenter, GrowthNeverJoinsTwoObjectsThroughALowPartTheyShare) {

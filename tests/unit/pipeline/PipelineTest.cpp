@@ -63,7 +63,8 @@ TEST(Pipeline, BuildsTheDisplayCloudAtTheConfiguredStride) {
     ASSERT_TRUE(r.cloud);
     EXPECT_EQ(r.cloud->width, 320u);
     EXPECT_EQ(r.cloud->height, 240u);
-    for (const char* stage : {"preprocess", "laser", "proposals", "lock", "cloud"}) {
+    for (const char* stage :
+         {"preprocess", "laser", "segmentation", "lock", "determination", "cloud"}) {
         EXPECT_GE(stageMs(r, stage), 0.0) << stage << " was not timed";
     }
 }

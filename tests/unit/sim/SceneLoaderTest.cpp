@@ -412,5 +412,22 @@ TEST_F(SceneFilesTest, LoadSceneOrDemoFallsBackWithAWarning) {
     EXPECT_EQ(loaded.scene.objects[0].kind, ObjectKind::Orange);
 }
 
+
+TEST(RandomTabletopScene, IsRepeatableAndPlacesFourToEightObjectsApart) {
+    for (std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {
+        const Scene a = randomTabletopScene(seed), b = randomTabletopScene(seed);
+        ASSERT_EQ(a.objects.size(), b.objects.size());
+        EXPECT_GE(a.objects.size(), 4u);
+        EXPECT_LE(a.objects.size(), 8u);
+        for (std::size_t i = 0; i < a.objects.size(); ++i) {
+            EXPECT_TRUE(a.objects[i].worldFromObject.isApprox(b.objects[i].worldFromObject));
+            EXPECT_EQ(a.objects[i].id, int(i) + 1);
+            for (std::size_t j = 0; j < i; ++j) EXPECT_NE(a.objects[i].kind, a.objects[j].kind);
+        }
+    }
+    EXPECT_FALSE(randomTabletopScene(1).objects[0].worldFromObject.isApprox(
+        randomTabletopScene(2).objects[0].worldFromObject));
+}
+
 }  // namespace
 }  // namespace lasergrasp::core

@@ -1,0 +1,326 @@
+#include "pipeline/SegmentationEvaluation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+#include <pcl/io/pcd_io.h>
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_types.h>
+#include <nlohmann/json.hpp>
+
+#include "cloud/TabletopSegmenter.h"
+#include "common/Percentiles.h"
+#include "pipeline/Pipeline.h"
+#include "sim/SceneLoader.h"
+#include "sim/SimulatedSource.h"
+
+namespace lasergrasp::core {
+
+namespace {
+
+/// Objects with fewer visible pixels are not scored (a sliver at the image edge).
+constexpr int kMinObjectPixels = 50;
+/// A cluster counts as part of an object when at least this share of its pixels lie on it, and
+/// an object counts as covered by a cluster when this share of its pixels do.
+constexpr double kMajority = 0.5;
+
+/// Least-squares fit of u = fx * x / z + cx (and the same for v) over the valid points of an
+/// organized cloud: mOSD files carry no intrinsics.
+CameraIntrinsics fitIntrinsics(const pcl::PointCloud<pcl::PointXYZRGBL>& cloud,
+                               const std::string& path) {
+    double su = 0, sx = 0, sxx = 0, sux = 0, sv = 0, sy = 0, syy = 0, svy = 0;
+    long n = 0;
+    for (std::uint32_t v = 0; v < cloud.height; ++v) {
+        for (std::uint32_t u = 0; u < cloud.width; ++u) {
+            const auto& p = cloud.at(u, v);
+            if (!std::isfinite(p.z) || p.z <= 0.0f) continue;
+            const double x = p.x / p.z, y = p.y / p.z;
+            su += u, sx += x, sxx += x * x, sux += u * x;
+            sv += v, sy += y, syy += y * y, svy += v * y;
+            ++n;
+        }
+    }
+    if (n < 1000) throw std::runtime_error(path + ": fewer than 1000 valid points");
+    CameraIntrinsics k;
+    k.width = int(cloud.width);
+    k.height = int(cloud.height);
+    k.fx = (n * sux - sx * su) / (n * sxx - sx * sx);
+    k.cx = (su - k.fx * sx) / n;
+    k.fy = (n * svy - sy * sv) / (n * syy - sy * sy);
+    k.cy = (sv - k.fy * sy) / n;
+    return k;
+}
+
+/// Which cluster each pixel shows (CV_32S, cluster index + 1, 0 none): the pixel's point lies
+/// above the table and within 1.5 voxel leaves of a point of that cluster.
+cv::Mat clusterLabelImage(const Frame& frame, const TabletopSegmentation& s,
+                          const ParameterSet& params) {
+    cv::Mat labels(frame.depth.size(), CV_32SC1, cv::Scalar(0));
+    auto all = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+    std::vector<int> owner;
+    for (std::size_t i = 0; i < s.clusters.size(); ++i) {
+        for (const auto& p : s.clusters[i].cloud->points) {
+            all->push_back({p.x, p.y, p.z});
+            owner.push_back(int(i) + 1);
+        }
+    }
+    if (all->empty() || !s.planeFound) return labels;
+    pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+    tree.setInputCloud(all);
+    const double leaf = params.getDouble("cloud.voxel_leaf_m");
+    const float reach2 = float(2.25 * leaf * leaf);
+    const float minHeight = float(params.getDouble("cloud.object.grow_height_m"));
+    std::vector<int> index(1);
+    std::vector<float> distance2(1);
+    for (int v = 0; v < frame.depth.rows; ++v) {
+        for (int u = 0; u < frame.depth.cols; ++u) {
+            const float z = frame.depth.at<float>(v, u);
+            if (!std::isfinite(z) || z <= 0.0f) continue;
+            const Eigen::Vector3f p = frame.intrinsics.unproject(u, v, z).cast<float>();
+            if (s.plane.head<3>().dot(p) + s.plane[3] < minHeight) continue;
+            if (tree.nearestKSearch(pcl::PointXYZ(p.x(), p.y(), p.z()), 1, index, distance2) == 1 &&
+                distance2[0] <= reach2) {
+                labels.at<int>(v, u) = owner[std::size_t(index[0])];
+            }
+        }
+    }
+    return labels;
+}
+
+/// Pixel counts of every (object, cluster) pair and of each alone.
+struct Overlap {
+    std::map<int, long> object, cluster;
+    std::map<std::pair<int, int>, long> both;
+};
+
+Overlap overlap(const cv::Mat& objectIds, const cv::Mat& clusters) {
+    Overlap o;
+    for (int v = 0; v < objectIds.rows; ++v) {
+        for (int u = 0; u < objectIds.cols; ++u) {
+            const int g = objectIds.at<int>(v, u), c = clusters.at<int>(v, u);
+            if (g > 0) ++o.object[g];
+            if (c > 0) ++o.cluster[c];
+            if (g > 0 && c > 0) ++o.both[{g, c}];
+        }
+    }
+    return o;
+}
+
+/// The majority ground-truth object of a cluster (0 when none holds half its pixels).
+int majorityObject(const Overlap& o, int cluster) {
+    const auto total = o.cluster.find(cluster);
+    if (total == o.cluster.end()) return 0;
+    for (const auto& [pair, count] : o.both) {
+        if (pair.second == cluster && count >= kMajority * total->second) return pair.first;
+    }
+    return 0;
+}
+
+/// Accumulates the per-scene and overall figures.
+class SegmentationScorer {
+public:
+    explicit SegmentationScorer(const ParameterSet& params) : params_(params), segmenter_(params) {}
+
+    /// Segments one scene, scores it, and returns its segmentation.
+    TabletopSegmentation add(const LabelledScene& scene) {
+        const auto start = std::chrono::steady_clock::now();
+        TabletopSegmentation s = segmenter_.segment(scene.frame);
+        const double ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count();
+        ms_.push_back(ms);
+        for (const auto& t : s.timings) stageMs_[t.stage].push_back(t.ms);
+        const Overlap o = overlap(scene.objectIds, clusterLabelImage(scene.frame, s, params_));
+        nlohmann::json ious = nlohmann::json::object();
+        double sum = 0;
+        int objects = 0, over = 0;
+        for (const auto& [g, pixels] : o.object) {
+            if (pixels < kMinObjectPixels) continue;
+            double best = 0;
+            int inside = 0;  // clusters lying mostly on this object
+            for (const auto& [c, cpixels] : o.cluster) {
+                const auto it = o.both.find({g, c});
+                const long i = it == o.both.end() ? 0 : it->second;
+                best = std::max(best, double(i) / double(pixels + cpixels - i));
+                inside += i >= kMajority * cpixels ? 1 : 0;
+            }
+            ious[std::to_string(g)] = best;
+            sum += best;
+            ++objects;
+            over += inside >= 2 ? 1 : 0;
+        }
+        int under = 0;
+        for (const auto& [c, cpixels] : o.cluster) {
+            int covered = 0;  // objects this cluster holds most of
+            for (const auto& [g, pixels] : o.object) {
+                const auto it = o.both.find({g, c});
+                if (pixels >= kMinObjectPixels && it != o.both.end() &&
+                    it->second >= kMajority * pixels) {
+                    ++covered;
+                }
+            }
+            under += covered >= 2 ? 1 : 0;
+        }
+        iouSum_ += sum;
+        objects_ += objects;
+        clusters_ += int(s.clusters.size());
+        over_ += over;
+        under_ += under;
+        scenes_.push_back({{"name", scene.name},
+                           {"objects", objects},
+                           {"clusters", s.clusters.size()},
+                           {"mean_iou", objects ? sum / objects : 0.0},
+                           {"iou_by_object", ious},
+                           {"over_segmented", over},
+                           {"under_segmented", under},
+                           {"ms", ms},
+                           {"status", s.status}});
+        return s;
+    }
+
+    /// The report; `extra` entries are added to "overall".
+    nlohmann::json report(const nlohmann::json& extra = nlohmann::json::object()) const {
+        nlohmann::json stages = nlohmann::json::object();
+        for (const auto& [stage, values] : stageMs_) stages[stage] = percentile(values, 50);
+        nlohmann::json overall = {{"mean_iou", objects_ ? iouSum_ / objects_ : 0.0},
+                                  {"ms_per_frame_p50", percentile(ms_, 50)},
+                                  {"ms_per_frame_p95", percentile(ms_, 95)},
+                                  {"objects", objects_},
+                                  {"clusters", clusters_},
+                                  {"over_segmented", over_},
+                                  {"under_segmented", under_}};
+        overall.update(extra);
+        return {{"overall", overall}, {"scenes", scenes_}, {"stages_ms_p50", stages}};
+    }
+
+private:
+    ParameterSet params_;
+    TabletopSegmenter segmenter_;
+    std::vector<double> ms_;
+    std::map<std::string, std::vector<double>> stageMs_;
+    nlohmann::json scenes_ = nlohmann::json::array();
+    double iouSum_ = 0;
+    int objects_ = 0, clusters_ = 0, over_ = 0, under_ = 0;
+};
+
+/// Locked frames and how many of them Eq. (1) got right.
+struct DeterminationCount {
+    int locked = 0, correct = 0, aims = 0;
+};
+
+/// Aims the laser at every object of a simulated scene in turn and checks each locked frame.
+void countDeterminations(SimulatedSource& source, const GroundTruth& reference,
+                         const ParameterSet& params, int framesPerAim, cv::RNG& rng,
+                         DeterminationCount& count) {
+    Pipeline pipeline(params);
+    for (const auto& object : reference.objects) {
+        const auto interior = interiorPixels(reference, object.id);
+        if (interior.size() < 20) continue;
+        ++count.aims;
+        pipeline.setParameters(params);  // a fresh lock for every aim
+        source.aimLaserAt(interior[std::size_t(rng.uniform(0, int(interior.size())))]);
+        for (int f = 0; f < framesPerAim; ++f) {
+            const auto frame = source.grab();
+            if (!frame || !frame->truth) throw std::runtime_error("the simulation stopped");
+            const auto shared = std::make_shared<const Frame>(*frame);
+            const FrameResult r = pipeline.process(shared);
+            if (!r.lock.locked) continue;
+            ++count.locked;
+            if (!r.determination.found()) continue;
+            cv::Mat ids;
+            frame->truth->labels.convertTo(ids, CV_32S);
+            const Overlap o = overlap(ids, clusterLabelImage(*frame, *r.segmentation, params));
+            const int chosen = majorityObject(o, r.determination.cluster + 1);
+            count.correct += chosen != 0 && chosen == frame->truth->laser.hitObjectId ? 1 : 0;
+        }
+    }
+}
+
+}  // namespace
+
+LabelledScene loadMosdScene(const std::string& pcdPath) {
+    pcl::PointCloud<pcl::PointXYZRGBL> cloud;
+    pcl::PCDReader reader;
+    if (!std::filesystem::exists(pcdPath)) throw std::runtime_error(pcdPath + ": file not found");
+    if (reader.read(pcdPath, cloud) < 0) {
+        throw std::runtime_error(pcdPath + ": not a readable PCD file");
+    }
+    if (cloud.height <= 1 || cloud.width <= 1) {
+        throw std::runtime_error(pcdPath + ": the cloud is not organized (" +
+                                 std::to_string(cloud.width) + " x " +
+                                 std::to_string(cloud.height) + ")");
+    }
+    LabelledScene scene;
+    scene.name = std::filesystem::path(pcdPath).stem().string();
+    Frame& f = scene.frame;
+    f.intrinsics = fitIntrinsics(cloud, pcdPath);
+    f.color.create(int(cloud.height), int(cloud.width), CV_8UC3);
+    f.depth.create(int(cloud.height), int(cloud.width), CV_32FC1);
+    scene.objectIds.create(int(cloud.height), int(cloud.width), CV_32SC1);
+    for (int v = 0; v < int(cloud.height); ++v) {
+        for (int u = 0; u < int(cloud.width); ++u) {
+            const auto& p = cloud.at(u, v);
+            f.color.at<cv::Vec3b>(v, u) = cv::Vec3b(p.b, p.g, p.r);
+            const bool valid = std::isfinite(p.z) && p.z > 0.0f;
+            f.depth.at<float>(v, u) = valid ? p.z : std::numeric_limits<float>::quiet_NaN();
+            scene.objectIds.at<int>(v, u) = valid && p.label >= 20 ? int(p.label / 10) : 0;
+        }
+    }
+    return scene;
+}
+
+std::vector<std::string> mosdScenePaths(const std::string& folder) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(folder, ec)) {
+        throw std::runtime_error(folder + ": not a folder");
+    }
+    std::vector<std::string> paths;
+    for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+        if (entry.path().extension() == ".pcd") paths.push_back(entry.path().string());
+    }
+    std::sort(paths.begin(), paths.end());
+    if (paths.empty()) throw std::runtime_error(folder + ": no .pcd scenes in the folder");
+    return paths;
+}
+
+std::string runMosdSegmentationEvaluation(const std::vector<std::string>& pcdPaths,
+                                          const ParameterSet& params) {
+    SegmentationScorer scorer(params);
+    for (const auto& path : pcdPaths) scorer.add(loadMosdScene(path));
+    return scorer.report().dump(2);
+}
+
+std::string runSimSegmentationEvaluation(const SimSegmentationOptions& options,
+                                         const ParameterSet& params) {
+    SegmentationScorer scorer(params);
+    DeterminationCount count;
+    cv::RNG rng(options.seed * 31 + 7);
+    for (int i = 0; i < options.scenes; ++i) {
+        ParameterSet sceneParams = params;
+        sceneParams.set("sim.seed", int((options.seed * 1000 + std::uint64_t(i)) % 1000000000));
+        SimulatedSource source(randomTabletopScene(options.seed * 1000 + std::uint64_t(i)),
+                               sceneParams, false);
+        const auto reference = source.grab();
+        if (!reference || !reference->truth)
+            throw std::runtime_error("the simulation gave no frame");
+        LabelledScene scene;
+        scene.name = "random-" + std::to_string(options.seed * 1000 + std::uint64_t(i));
+        scene.frame = *reference;
+        reference->truth->labels.convertTo(scene.objectIds, CV_32S);
+        scorer.add(scene);
+        countDeterminations(source, *reference->truth, sceneParams, options.framesPerAim, rng,
+                            count);
+    }
+    const nlohmann::json determination = {
+        {"aims", count.aims},
+        {"locked_frames", count.locked},
+        {"correct", count.correct},
+        {"accuracy", count.locked ? double(count.correct) / count.locked : 0.0}};
+    return scorer.report({{"determination", determination}}).dump(2);
+}
+
+}  // namespace lasergrasp::core
