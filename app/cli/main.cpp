@@ -130,15 +130,17 @@ int evalDetectionCommand(const WorldOptions& world, int frames, const std::strin
 
 /// Segmentation figures on mOSD scenes or on random simulated table-tops.
 int evalSegmentationCommand(const WorldOptions& world, const std::string& mosdDir, int simScenes,
-                            const std::string& jsonPath) {
+                            const std::string& imagesDir, const std::string& jsonPath) {
     const core::ParameterSet params = loadParameters(world);
     if (!mosdDir.empty()) {
-        writeJson(core::runMosdSegmentationEvaluation(core::mosdScenePaths(mosdDir), params),
-                  jsonPath);
+        writeJson(
+            core::runMosdSegmentationEvaluation(core::mosdScenePaths(mosdDir), params, imagesDir),
+            jsonPath);
         return 0;
     }
     core::SimSegmentationOptions options;
     options.scenes = simScenes;
+    options.imagesDir = imagesDir;
     options.seed = static_cast<std::uint64_t>(params.getInt("sim.seed"));
     writeJson(core::runSimSegmentationEvaluation(options, params), jsonPath);
     return 0;
@@ -245,6 +247,10 @@ int main(int argc, char** argv) {
         evalSegmentation->add_option("--sim", simScenes, "Number of random simulated scenes")
             ->check(CLI::PositiveNumber);
     mosd->excludes(sim);
+    std::string imagesDir;
+    evalSegmentation
+        ->add_option("--images", imagesDir, "Draw each scene's clusters into a PNG in this folder")
+        ->check(CLI::ExistingDirectory);
     evalSegmentation->add_option("--json", jsonPath,
                                  "Write the JSON report here ('-' or absent: stdout)");
     evalSegmentation->callback([&] {
@@ -274,7 +280,7 @@ int main(int argc, char** argv) {
         if (evalDetection->parsed())
             return evalDetectionCommand(world, evalFrames, model, missesDir, jsonPath);
         if (evalSegmentation->parsed())
-            return evalSegmentationCommand(world, mosdDir, simScenes, jsonPath);
+            return evalSegmentationCommand(world, mosdDir, simScenes, imagesDir, jsonPath);
         if (detectLaser->parsed())
             return detectLaserCommand(imagePath, world.params, top, jsonPath);
     } catch (const std::exception& e) {

@@ -37,6 +37,27 @@ std::vector<int> regionOwners(const cv::Mat& regions, int regionCount,
     return owner;
 }
 
+/// The growth threshold is at least this many times the table's own height noise.
+constexpr double kNoiseSigmas = 5.0;
+
+/// Robust spread (1.4826 x median absolute height) of the smoothed height over the table's
+/// pixels, sampled on a grid: a real sensor's table is noisier and less flat than the simulated
+/// one, and growing into its noise would swallow the table around every object.
+double tableNoiseSigma(const cv::Mat& height, const ParameterSet& params) {
+    const float inlier = float(params.getDouble("cloud.plane.distance_m"));
+    std::vector<float> absolute;
+    for (int v = 0; v < height.rows; v += 4) {
+        const float* row = height.ptr<float>(v);
+        for (int u = 0; u < height.cols; u += 4) {
+            if (row[u] != 0.0f && std::abs(row[u]) < inlier) absolute.push_back(std::abs(row[u]));
+        }
+    }
+    if (absolute.empty()) return 0.0;
+    auto middle = absolute.begin() + std::ptrdiff_t(absolute.size() / 2);
+    std::nth_element(absolute.begin(), middle, absolute.end());
+    return 1.4826 * double(*middle);
+}
+
 }  // namespace
 
 cv::Mat smoothedHeightAboveTable(const Frame& frame, const Eigen::Vector4f& plane) {
@@ -64,8 +85,9 @@ std::vector<LowPart> findLowParts(const Frame& frame, const Eigen::Vector4f& pla
     std::vector<LowPart> parts(clusters.size());
     if (!params.getBool("cloud.object.grow_enabled") || clusters.empty()) return parts;
     const cv::Mat height = smoothedHeightAboveTable(frame, plane);
-    cv::Mat low = (height > params.getDouble("cloud.object.grow_height_m")) &
-                  (height < params.getDouble("cloud.object.max_height_m"));
+    const double threshold = std::max(params.getDouble("cloud.object.grow_height_m"),
+                                      kNoiseSigmas * tableNoiseSigma(height, params));
+    cv::Mat low = (height > threshold) & (height < params.getDouble("cloud.object.max_height_m"));
     cv::morphologyEx(low, low, cv::MORPH_OPEN, cv::Mat());  // drops single noisy pixels
     cv::Mat regions, stats, centroids;
     const int count = cv::connectedComponentsWithStats(low, regions, stats, centroids, 8, CV_32S);

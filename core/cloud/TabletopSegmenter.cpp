@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <pcl/ModelCoefficients.h>
 #include <pcl/filters/passthrough.h>
@@ -14,6 +15,7 @@
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include "cloud/ClusterFootprint.h"
+#include "cloud/ConvexSplitter.h"
 #include "cloud/DepthToCloud.h"
 
 namespace lasergrasp::core {
@@ -124,7 +126,8 @@ std::vector<pcl::PointIndices> euclideanClusters(const Cloud::Ptr& objects, cons
     pcl::EuclideanClusterExtraction<pcl::PointXYZRGB> ec;
     ec.setClusterTolerance(p.getDouble("cloud.cluster.tolerance_m"));
     ec.setMinClusterSize(p.getInt("cloud.cluster.min_points"));
-    ec.setMaxClusterSize(p.getInt("cloud.cluster.max_points"));
+    // No upper bound here: a region too large for an object is dropped below, and reported.
+    ec.setMaxClusterSize(std::numeric_limits<int>::max());
     ec.setSearchMethod(tree);
     ec.setInputCloud(objects);
     ec.extract(clusters);
@@ -163,11 +166,19 @@ TabletopSegmentation TabletopSegmenter::segment(const Frame& frame) const {
         objects = aboveTable(*cloud, out.plane, params_);
         return euclideanClusters(objects, params_);
     });
+    const int maxPoints = params_.getInt("cloud.cluster.max_points");
+    int tooLarge = 0;
     timeStage(out.timings, "outliers", [&] {
         for (const auto& indices : clusterIndices) {
+            if (int(indices.indices.size()) > maxPoints) {
+                ++tooLarge;
+                continue;
+            }
             auto cluster = std::make_shared<Cloud>(*objects, indices.indices);
-            out.clusters.push_back(
-                describeCluster(removeOutliers(cluster, params_), frame.intrinsics));
+            for (const auto& part : splitConvex(cluster, params_)) {
+                out.clusters.push_back(
+                    describeCluster(removeOutliers(part, params_), frame.intrinsics));
+            }
         }
     });
     timeStage(out.timings, "low parts", [&] {
@@ -185,6 +196,10 @@ TabletopSegmentation TabletopSegmenter::segment(const Frame& frame) const {
     out.status = out.clusters.empty()
                      ? "table found, no objects on it"
                      : std::to_string(out.clusters.size()) + " objects on the table";
+    if (tooLarge > 0) {
+        out.status += "; " + std::to_string(tooLarge) + (tooLarge == 1 ? " region" : " regions") +
+                      " above the table too large for an object ignored (cloud.cluster.max_points)";
+    }
     return out;
 }
 

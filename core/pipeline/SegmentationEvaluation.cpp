@@ -11,6 +11,8 @@
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "cloud/TabletopSegmenter.h"
 #include "common/Percentiles.h"
@@ -91,6 +93,29 @@ cv::Mat clusterLabelImage(const Frame& frame, const TabletopSegmentation& s,
     return labels;
 }
 
+/// The colour image with each cluster tinted in its own colour and the ground-truth objects
+/// outlined in white.
+void saveOverlay(const std::string& path, const LabelledScene& scene, const cv::Mat& clusters) {
+    static const cv::Vec3b palette[] = {{230, 25, 75},  {60, 180, 75},  {255, 225, 25},
+                                        {0, 130, 200},  {245, 130, 48}, {145, 30, 180},
+                                        {70, 240, 240}, {240, 50, 230}};
+    cv::Mat image = scene.frame.color.clone();
+    for (int v = 0; v < image.rows; ++v) {
+        for (int u = 0; u < image.cols; ++u) {
+            const int c = clusters.at<int>(v, u);
+            if (c > 0)
+                image.at<cv::Vec3b>(v, u) =
+                    0.4 * image.at<cv::Vec3b>(v, u) + 0.6 * palette[(c - 1) % 8];
+        }
+    }
+    cv::Mat edges;
+    cv::Mat ids8;
+    scene.objectIds.convertTo(ids8, CV_8U);
+    cv::Canny(ids8, edges, 0.5, 1.0);
+    image.setTo(cv::Scalar(255, 255, 255), edges);
+    if (!cv::imwrite(path, image)) throw std::runtime_error(path + ": cannot write the file");
+}
+
 /// Pixel counts of every (object, cluster) pair and of each alone.
 struct Overlap {
     std::map<int, long> object, cluster;
@@ -123,7 +148,8 @@ int majorityObject(const Overlap& o, int cluster) {
 /// Accumulates the per-scene and overall figures.
 class SegmentationScorer {
 public:
-    explicit SegmentationScorer(const ParameterSet& params) : params_(params), segmenter_(params) {}
+    SegmentationScorer(const ParameterSet& params, std::string imagesDir)
+        : params_(params), segmenter_(params), imagesDir_(std::move(imagesDir)) {}
 
     /// Segments one scene, scores it, and returns its segmentation.
     TabletopSegmentation add(const LabelledScene& scene) {
@@ -134,7 +160,10 @@ public:
                 .count();
         ms_.push_back(ms);
         for (const auto& t : s.timings) stageMs_[t.stage].push_back(t.ms);
-        const Overlap o = overlap(scene.objectIds, clusterLabelImage(scene.frame, s, params_));
+        const cv::Mat clusters = clusterLabelImage(scene.frame, s, params_);
+        if (!imagesDir_.empty())
+            saveOverlay(imagesDir_ + "/" + scene.name + ".png", scene, clusters);
+        const Overlap o = overlap(scene.objectIds, clusters);
         nlohmann::json ious = nlohmann::json::object();
         double sum = 0;
         int objects = 0, over = 0;
@@ -170,7 +199,10 @@ public:
         clusters_ += int(s.clusters.size());
         over_ += over;
         under_ += under;
+        nlohmann::json clusterPoints = nlohmann::json::array();
+        for (const auto& c : s.clusters) clusterPoints.push_back(c.points);
         scenes_.push_back({{"name", scene.name},
+                           {"cluster_points", clusterPoints},
                            {"objects", objects},
                            {"clusters", s.clusters.size()},
                            {"mean_iou", objects ? sum / objects : 0.0},
@@ -200,6 +232,7 @@ public:
 private:
     ParameterSet params_;
     TabletopSegmenter segmenter_;
+    std::string imagesDir_;
     std::vector<double> ms_;
     std::map<std::string, std::vector<double>> stageMs_;
     nlohmann::json scenes_ = nlohmann::json::array();
@@ -288,15 +321,16 @@ std::vector<std::string> mosdScenePaths(const std::string& folder) {
 }
 
 std::string runMosdSegmentationEvaluation(const std::vector<std::string>& pcdPaths,
-                                          const ParameterSet& params) {
-    SegmentationScorer scorer(params);
+                                          const ParameterSet& params,
+                                          const std::string& imagesDir) {
+    SegmentationScorer scorer(params, imagesDir);
     for (const auto& path : pcdPaths) scorer.add(loadMosdScene(path));
     return scorer.report().dump(2);
 }
 
 std::string runSimSegmentationEvaluation(const SimSegmentationOptions& options,
                                          const ParameterSet& params) {
-    SegmentationScorer scorer(params);
+    SegmentationScorer scorer(params, options.imagesDir);
     DeterminationCount count;
     cv::RNG rng(options.seed * 31 + 7);
     for (int i = 0; i < options.scenes; ++i) {

@@ -29,15 +29,19 @@ std::vector<std::string> mosdScenePaths(const std::string& folder);
 struct SimSegmentationOptions {
     int scenes = 20;
     std::uint64_t seed = 1;
-    int framesPerAim = 6;  ///< frames the laser stays on one object (the lock needs its dwell)
+    int framesPerAim = 6;   ///< frames the laser stays on one object (the lock needs its dwell)
+    std::string imagesDir;  ///< when set, each scene's clusters are drawn into a PNG here
 };
 
 /// Runs the table-top segmentation on every scene and returns the JSON report
 /// {"overall": {mean_iou, ms_per_frame_p50, ms_per_frame_p95, objects, clusters,
 ///  over_segmented, under_segmented}, "scenes": [...], "stages_ms_p50": {...}}.
 /// mean_iou is the mean over ground-truth objects of the best-matching cluster's pixel IoU.
+/// With `imagesDir`, each scene's colour image with its clusters tinted and the ground-truth
+/// outlines drawn is written there as <scene>.png, to see where a segmentation went wrong.
 std::string runMosdSegmentationEvaluation(const std::vector<std::string>& pcdPaths,
-                                          const ParameterSet& params);
+                                          const ParameterSet& params,
+                                          const std::string& imagesDir = "");
 
 /// The same on random simulated table-tops, plus the paper's object determination: in each
 /// scene the laser is aimed at every object in turn, and each locked frame is checked for

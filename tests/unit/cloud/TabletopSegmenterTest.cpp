@@ -170,3 +170,16 @@ TEST(TabletopSegmenter, GrowthNeverJoinsTwoObjectsThroughALowPartTheyShare) {
         EXPECT_TRUE(coveredShare(c.box, left) > 0.9 || coveredShare(c.box, right) > 0.9) << c.box;
     }
 }
+
+TEST(TabletopSegmenter, ARegionTooLargeForAnObjectIsIgnoredAndSaidSo) {
+    Frame f = tableFrame();
+    addBlock(f, {100, 250, 200, 150}, 0.05);
+    addBlock(f, {400, 220, 30, 30}, 0.04);
+    ParameterSet params;
+    params.set("cloud.cluster.max_points", 500);  // the larger block exceeds it
+    const auto s = TabletopSegmenter(params).segment(f);
+    EXPECT_EQ(s.clusters.size(), 1u) << s.status;
+    EXPECT_NE(s.status.find("1 region above the table too large for an object ignored"),
+              std::string::npos)
+        << s.status;
+}

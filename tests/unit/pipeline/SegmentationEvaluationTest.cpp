@@ -72,3 +72,19 @@ TEST(SegmentationEvaluation, SimulatedScenesAreSegmentedAndTheLockedObjectDeterm
     EXPECT_GT(overall["determination"]["locked_frames"].get<int>(), 8);
     EXPECT_GE(overall["determination"]["accuracy"].get<double>(), 0.9);
 }
+
+TEST(SegmentationEvaluation, StackedBoxesOfMosdAreSplitAtTheirConcaveEdge) {
+    LASERGRASP_REQUIRE_SHARED_DATA("mosd/learn/learn17.pcd");
+    const std::vector<std::string> scene = {
+        lasergrasp::test::sharedDataPath("mosd/learn/learn17.pcd")};
+    const auto split = nlohmann::json::parse(runMosdSegmentationEvaluation(scene, ParameterSet()));
+    EXPECT_EQ(split["overall"]["clusters"], 2);
+    EXPECT_EQ(split["overall"]["under_segmented"], 0);
+    EXPECT_GT(split["overall"]["mean_iou"].get<double>(), 0.85);
+
+    ParameterSet euclideanOnly;
+    euclideanOnly.set("cloud.split.enabled", false);
+    const auto merged = nlohmann::json::parse(runMosdSegmentationEvaluation(scene, euclideanOnly));
+    EXPECT_EQ(merged["overall"]["clusters"], 1);  // Euclidean clusters alone cannot part them
+    EXPECT_LT(merged["overall"]["mean_iou"].get<double>(), 0.6);
+}
