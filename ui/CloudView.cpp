@@ -1,25 +1,193 @@
 #include "ui/CloudView.h"
 
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
 #include <QVTKInteractor.h>
 #include <pcl/point_types.h>
 #include <pcl/visualization/pcl_visualizer.h>
+#include <vtkActor.h>
+#include <vtkCoordinate.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkNew.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
 #include <vtkRenderer.h>
+#include <vtkSphereSource.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
+#include <QStringList>
+
+#include "ui/DetectionOverlay.h"
 
 namespace lasergrasp::ui {
 
 namespace {
 const char* const kCloudId = "frame";
-constexpr double kPointSize = 2.0;  ///< screen pixels; fills the gaps of a stride-2 cloud
+const char* const kSelectedId = "selected";
+/// Screen pixels: fills the gaps of a stride-2 display cloud; the filtered cloud, a voxel grid,
+/// is sparser on screen and gets larger points.
+constexpr double kPointSize = 2.0;
+constexpr double kFilteredPointSize = 3.0;
+constexpr double kSelectedExtraSize = 2.0;  ///< the locked object's points stand out
+constexpr double kCentroidRadiusM = 0.007;
+constexpr int kFontSize = 13;
+constexpr int kApproxGlyphWidthPx = 7;  ///< VTK's Arial at kFontSize, for wrapping
 /// Vertical view angle of the Xtion-like camera (2 atan(240 / 570)), so that the 3D view frames
 /// the scene as the image does.
 constexpr double kViewAngleDeg = 45.7;
+/// Resolution of the cluster footprint grid of classifyPoints(): 2 px keeps it as fine as the
+/// default display cloud at a quarter of the cells of the full image.
+constexpr int kGridCellPx = 2;
+
+using Rgb = std::array<int, 3>;
+/// Table points are blended toward this grey so that the objects stand out.
+constexpr Rgb kFadeGrey{80, 82, 88};
+constexpr double kFadeKeep = 0.3;  ///< share of the camera's colour a table point keeps
+/// Saturated colours far from the lock blue, which only the locked object may wear.
+constexpr std::array<Rgb, 8> kPalette{{{230, 159, 0},
+                                       {0, 170, 120},
+                                       {240, 228, 66},
+                                       {213, 94, 0},
+                                       {204, 121, 167},
+                                       {150, 220, 60},
+                                       {220, 60, 220},
+                                       {0, 200, 200}}};
+/// The centroid marker: white shows on the lock blue and on the faded table alike.
+constexpr double kCentroidColour[3] = {1.0, 1.0, 1.0};
+
+/// The cluster point projected nearest to a cell's centre: its depth is the object's surface
+/// there (the nearest depth would be the surface's closest edge on a slanted top).
+struct FootprintCell {
+    float distance2 = std::numeric_limits<float>::infinity();  ///< image distance², cells²
+    float z = 0.0f;
+    int cluster = -1;
+};
+
+/// A flat palette colour would hide the object's shape; the camera's brightness keeps it.
+void shade(pcl::PointXYZRGB& p, const Rgb& colour) {
+    const double luminance = (0.299 * p.r + 0.587 * p.g + 0.114 * p.b) / 255.0;
+    const double factor = 0.6 + 0.4 * luminance;
+    p.r = static_cast<std::uint8_t>(colour[0] * factor);
+    p.g = static_cast<std::uint8_t>(colour[1] * factor);
+    p.b = static_cast<std::uint8_t>(colour[2] * factor);
+}
+
+void fade(pcl::PointXYZRGB& p) {
+    const auto mix = [](std::uint8_t own, int grey) {
+        return static_cast<std::uint8_t>(kFadeKeep * own + (1.0 - kFadeKeep) * grey);
+    };
+    p.r = mix(p.r, kFadeGrey[0]);
+    p.g = mix(p.g, kFadeGrey[1]);
+    p.b = mix(p.b, kFadeGrey[2]);
+}
+
+/// Word-wraps `text` to lines of at most `maxChars` characters (a longer word stays whole).
+QStringList wrap(const QString& text, int maxChars) {
+    QStringList lines;
+    QString line;
+    for (const QString& word : text.split(' ', Qt::SkipEmptyParts)) {
+        if (!line.isEmpty() && line.size() + 1 + word.size() > maxChars) {
+            lines << line;
+            line.clear();
+        }
+        line += (line.isEmpty() ? QString() : QStringLiteral(" ")) + word;
+    }
+    if (!line.isEmpty()) lines << line;
+    return lines;
+}
 }  // namespace
+
+CloudRoleSettings CloudRoleSettings::fromParameters(const core::ParameterSet& params) {
+    CloudRoleSettings s;
+    s.planeDistanceM = params.getDouble("cloud.plane.distance_m");
+    s.minHeightM = params.getDouble("cloud.object.min_height_m");
+    // The low parts the segmenter adds to a cluster (a fork's flat handle) lie this low.
+    if (params.getBool("cloud.object.grow_enabled")) {
+        s.minHeightM = std::min(s.minHeightM, params.getDouble("cloud.object.grow_height_m"));
+    }
+    s.voxelLeafM = params.getDouble("cloud.voxel_leaf_m");
+    s.clusterToleranceM = params.getDouble("cloud.cluster.tolerance_m");
+    return s;
+}
+
+// Which shown point belongs to which cluster: each cluster's points are projected into a grid
+// over the image (kGridCellPx cells) and splatted over half the spacing of their voxel grid (a
+// leaf seen at depth z spans f * leaf / z pixels), so that the splats close the gaps between
+// them; each cell keeps the cluster point projected nearest to it. A shown point then belongs
+// to the cell's cluster when it is above the table and its depth is within the clustering
+// tolerance of that cluster's surface there. This is linear in the
+// points (no search tree per frame: a few ms for a 320 x 240 display cloud), works for the
+// organized display cloud and the unorganized filtered one alike, and, unlike the clusters'
+// 2D boxes, does not colour the table or a wall seen around or behind an object.
+std::vector<PointRole> classifyPoints(const core::CloudXYZRGB& cloud,
+                                      const core::TabletopSegmentation& segmentation, int selected,
+                                      const core::CameraIntrinsics& intrinsics,
+                                      const CloudRoleSettings& settings,
+                                      std::vector<int>* clusterOf) {
+    std::vector<PointRole> roles(cloud.size(), PointRole::Other);
+    if (clusterOf) clusterOf->assign(cloud.size(), -1);
+    if (!segmentation.planeFound || intrinsics.width <= 0 || intrinsics.height <= 0) return roles;
+
+    const int gridW = (intrinsics.width + kGridCellPx - 1) / kGridCellPx;
+    const int gridH = (intrinsics.height + kGridCellPx - 1) / kGridCellPx;
+    std::vector<FootprintCell> grid(std::size_t(gridW) * gridH);
+    // Grid coordinates of a point (in cells, continuous); false when it is not in the image.
+    const auto project = [&](const Eigen::Vector3f& p, Eigen::Vector2f& g) {
+        if (!(p.z() > 0.0f) || !p.allFinite()) return false;
+        const Eigen::Vector2d uv = intrinsics.project(p.cast<double>());
+        if (!intrinsics.contains(uv.x(), uv.y())) return false;
+        g = (uv.cast<float>() / float(kGridCellPx)).cwiseMax(0.0f);
+        return true;
+    };
+    const double focal = std::max(intrinsics.fx, intrinsics.fy);
+    for (std::size_t k = 0; k < segmentation.clusters.size(); ++k) {
+        const auto& clusterCloud = segmentation.clusters[k].cloud;
+        if (!clusterCloud) continue;
+        for (const auto& pt : clusterCloud->points) {
+            const Eigen::Vector3f p = pt.getVector3fMap();
+            Eigen::Vector2f g;
+            if (!project(p, g)) continue;
+            const int r = int(std::ceil(0.5 * focal * settings.voxelLeafM / p.z() / kGridCellPx));
+            const int gx = std::min(int(g.x()), gridW - 1), gy = std::min(int(g.y()), gridH - 1);
+            for (int y = std::max(0, gy - r); y <= std::min(gridH - 1, gy + r); ++y) {
+                for (int x = std::max(0, gx - r); x <= std::min(gridW - 1, gx + r); ++x) {
+                    FootprintCell& cell = grid[std::size_t(y) * gridW + x];
+                    const float d2 = (g - Eigen::Vector2f(x + 0.5f, y + 0.5f)).squaredNorm();
+                    if (d2 < cell.distance2) cell = {d2, p.z(), int(k)};
+                }
+            }
+        }
+    }
+
+    const Eigen::Vector3f normal = segmentation.plane.head<3>();
+    const float offset = segmentation.plane[3];
+    const float tolerance = float(std::max(settings.clusterToleranceM, settings.voxelLeafM));
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+        const Eigen::Vector3f p = cloud.points[i].getVector3fMap();
+        if (!p.allFinite()) continue;
+        const float height = normal.dot(p) + offset;
+        Eigen::Vector2f g;
+        if (height > settings.minHeightM && project(p, g)) {
+            const FootprintCell& cell = grid[std::size_t(std::min(int(g.y()), gridH - 1)) * gridW +
+                                             std::min(int(g.x()), gridW - 1)];
+            if (cell.cluster >= 0 && std::abs(p.z() - cell.z) <= tolerance) {
+                roles[i] = cell.cluster == selected ? PointRole::Selected : PointRole::Cluster;
+                if (clusterOf) (*clusterOf)[i] = cell.cluster;
+                continue;
+            }
+        }
+        if (std::abs(height) <= settings.planeDistanceM) roles[i] = PointRole::Table;
+    }
+    return roles;
+}
 
 CloudView::CloudView(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
     vtkNew<vtkGenericOpenGLRenderWindow> window;
     window->SetMultiSamples(0);  // anti-aliasing would make screenshots differ between GPUs
+    window->SetNumberOfLayers(2);
     setRenderWindow(window);
     vtkNew<vtkRenderer> renderer;
     window->AddRenderer(renderer);
@@ -29,27 +197,145 @@ CloudView::CloudView(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
     viewer_->setShowFPS(false);  // the window shows the pipeline's rate; this one is run-dependent
     viewer_->setBackgroundColor(0.118, 0.122, 0.133);
     viewer_->addCoordinateSystem(0.08, "sensor");
+
+    // The centroid lies inside the object, behind its visible surface: drawn in a layer of its
+    // own, with the cloud's camera, it stays in sight. The layer takes no interaction, so the
+    // mouse still moves the cloud's camera.
+    overlay_ = vtkSmartPointer<vtkRenderer>::New();
+    overlay_->SetLayer(1);
+    overlay_->InteractiveOff();
+    overlay_->SetActiveCamera(renderer->GetActiveCamera());
+    window->AddRenderer(overlay_);
+    centroidSource_ = vtkSmartPointer<vtkSphereSource>::New();
+    centroidSource_->SetRadius(kCentroidRadiusM);
+    centroidSource_->SetThetaResolution(16);
+    centroidSource_->SetPhiResolution(16);
+    vtkNew<vtkPolyDataMapper> mapper;
+    mapper->SetInputConnection(centroidSource_->GetOutputPort());
+    centroidActor_ = vtkSmartPointer<vtkActor>::New();
+    centroidActor_->SetMapper(mapper);
+    centroidActor_->GetProperty()->SetColor(kCentroidColour[0], kCentroidColour[1],
+                                            kCentroidColour[2]);
+    centroidActor_->VisibilityOff();
+    overlay_->AddActor(centroidActor_);
+    text_ = vtkSmartPointer<vtkTextActor>::New();
+    vtkTextProperty* style = text_->GetTextProperty();
+    style->SetFontSize(kFontSize);
+    style->SetColor(0.9, 0.9, 0.9);
+    style->SetBackgroundColor(0.0, 0.0, 0.0);
+    style->SetBackgroundOpacity(0.55);
+    style->SetVerticalJustificationToTop();
+    text_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+    text_->GetPositionCoordinate()->SetValue(0.012, 0.985);
+    text_->VisibilityOff();
+    overlay_->AddActor2D(text_);
     resetCamera();
 }
 
 CloudView::~CloudView() = default;
 
-void CloudView::setCloud(core::CloudXYZRGBConstPtr cloud) {
-    cloud_ = std::move(cloud);
+void CloudView::setResult(core::FrameResultPtr result) {
+    result_ = std::move(result);
+    redraw();
+}
+
+void CloudView::setShowFiltered(bool filtered) {
+    if (filtered == showFiltered_) return;
+    showFiltered_ = filtered;
+    redraw();
+}
+
+void CloudView::setParameters(const core::ParameterSet& params) {
+    settings_ = CloudRoleSettings::fromParameters(params);
+}
+
+void CloudView::redraw() {
     // Replaced rather than updated: PCL 1.13's updatePointCloud casts the actor's
     // vtkDataSetMapper to vtkPolyDataMapper (undefined behaviour that UBSan reports).
     viewer_->removePointCloud(kCloudId);
-    if (cloud_) {
-        const pcl::visualization::PointCloudColorHandlerRGBField<pcl::PointXYZRGB> colors(cloud_);
-        viewer_->addPointCloud<pcl::PointXYZRGB>(cloud_, colors, kCloudId);
-        viewer_->setPointCloudRenderingProperties(pcl::visualization::PCL_VISUALIZER_POINT_SIZE,
-                                                  kPointSize, kCloudId);
+    viewer_->removePointCloud(kSelectedId);
+    centroidActor_->VisibilityOff();
+    text_->VisibilityOff();
+    roles_.clear();
+    statusText_.clear();
+    if (!result_) {
+        render();
+        return;
     }
-    render();
-}
+    const core::TabletopSegmentation* segmentation = result_->segmentation.get();
+    const core::CloudXYZRGBConstPtr shown =
+        showFiltered_ ? (segmentation ? segmentation->filtered : nullptr) : result_->cloud;
+    const int selected = result_->determination.cluster;
+    std::vector<int> clusterOf;
+    if (shown && segmentation && result_->frame) {
+        roles_ = classifyPoints(*shown, *segmentation, selected, result_->frame->intrinsics,
+                                settings_, &clusterOf);
+    } else if (shown) {
+        roles_.assign(shown->size(), PointRole::Other);
+    }
 
-std::size_t CloudView::pointCount() const {
-    return cloud_ ? cloud_->size() : 0;
+    if (shown) {
+        auto rest = std::make_shared<core::CloudXYZRGB>();
+        auto picked = std::make_shared<core::CloudXYZRGB>();
+        rest->reserve(shown->size());
+        for (std::size_t i = 0; i < shown->size(); ++i) {
+            pcl::PointXYZRGB p = shown->points[i];
+            if (!p.getVector3fMap().allFinite()) continue;
+            switch (roles_[i]) {
+                case PointRole::Table:
+                    fade(p);
+                    break;
+                case PointRole::Cluster:
+                    shade(p, kPalette[std::size_t(clusterOf[i]) % kPalette.size()]);
+                    break;
+                case PointRole::Selected:
+                    shade(p, {DetectionOverlay::kLocked.red(), DetectionOverlay::kLocked.green(),
+                              DetectionOverlay::kLocked.blue()});
+                    break;
+                case PointRole::Other:
+                    break;
+            }
+            (roles_[i] == PointRole::Selected ? picked : rest)->push_back(p);
+        }
+        const double size = showFiltered_ ? kFilteredPointSize : kPointSize;
+        const std::pair<const char*, core::CloudXYZRGBConstPtr> parts[] = {{kCloudId, rest},
+                                                                           {kSelectedId, picked}};
+        for (const auto& [id, part] : parts) {
+            if (part->empty()) continue;
+            const pcl::visualization::PointCloudColorHandlerRGBField<pcl::PointXYZRGB> colours(
+                part);
+            viewer_->addPointCloud<pcl::PointXYZRGB>(part, colours, id);
+            viewer_->setPointCloudRenderingProperties(
+                pcl::visualization::PCL_VISUALIZER_POINT_SIZE,
+                id == kSelectedId ? size + kSelectedExtraSize : size, id);
+        }
+    }
+
+    if (segmentation && result_->determination.found() &&
+        std::size_t(selected) < segmentation->clusters.size()) {
+        const Eigen::Vector3f& c = segmentation->clusters[std::size_t(selected)].centroid;
+        centroidSource_->SetCenter(c.x(), c.y(), c.z());
+        centroidActor_->VisibilityOn();
+    }
+
+    QString title =
+        showFiltered_ ? tr("Filtered cloud (pass-through, voxel grid)") : tr("Raw cloud");
+    if (segmentation) {
+        title += QStringLiteral(": ") + QString::fromStdString(segmentation->status);
+    } else if (!result_->ok()) {
+        title += QStringLiteral(": ") + QString::fromStdString(result_->error);
+    }
+    QStringList lines{title};
+    if (segmentation && !result_->determination.status.empty()) {
+        lines << QString::fromStdString(result_->determination.status);
+    }
+    const int maxChars = std::max(24, width() / kApproxGlyphWidthPx);
+    QStringList wrapped;
+    for (const QString& line : lines) wrapped << wrap(line, maxChars);
+    statusText_ = wrapped.join('\n');
+    text_->SetInput(statusText_.toUtf8().constData());
+    text_->VisibilityOn();
+    render();
 }
 
 void CloudView::resetCamera() {

@@ -1,31 +1,85 @@
 #pragma once
 
 #include <memory>
+#include <vector>
 
 #include <QVTKOpenGLNativeWidget.h>
+#include <vtkSmartPointer.h>
+#include <QString>
 
+#include "params/ParameterTable.h"
 #include "pipeline/FrameResult.h"
 
 namespace pcl::visualization {
 class PCLVisualizer;
 }
+class vtkActor;
+class vtkRenderer;
+class vtkSphereSource;
+class vtkTextActor;
 
 namespace lasergrasp::ui {
 
-/// The 3D view of the current frame's coloured cloud (camera frame, metres), drawn by a
-/// PCLVisualizer inside a QVTKOpenGLNativeWidget. The camera starts behind the sensor, looking
-/// along +z with y down, so the cloud appears as in the image; an axis marker shows the sensor.
-/// Anti-aliasing is off so that screenshots are reproducible. GUI thread only.
+/// What a point of the cloud view is, for its colour.
+enum class PointRole : unsigned char {
+    Other,     ///< neither table nor object (outside the working range, unclustered)
+    Table,     ///< within the plane inlier distance of the table plane
+    Cluster,   ///< part of an object cluster that is not the selected one
+    Selected,  ///< part of the cluster the determination chose (the locked object)
+};
+
+/// The values of the segmentation's parameters that decide which shown point is what.
+struct CloudRoleSettings {
+    double planeDistanceM = 0.008;  ///< cloud.plane.distance_m
+    /// cloud.object.min_height_m, or cloud.object.grow_height_m when lower and growth is on
+    double minHeightM = 0.005;
+    double voxelLeafM = 0.005;         ///< cloud.voxel_leaf_m
+    double clusterToleranceM = 0.015;  ///< cloud.cluster.tolerance_m
+
+    /// Reads the cloud.* values above from a parameter set.
+    static CloudRoleSettings fromParameters(const core::ParameterSet& params);
+};
+
+/// The role of each point of `cloud` (same order, same size) and, in `clusterOf`, the cluster
+/// index of Cluster and Selected points (-1 for the others). `selected` is the determination's
+/// cluster or -1. Works on the organized display cloud and on the segmentation's filtered cloud
+/// alike; points with NaN coordinates are Other.
+std::vector<PointRole> classifyPoints(const core::CloudXYZRGB& cloud,
+                                      const core::TabletopSegmentation& segmentation, int selected,
+                                      const core::CameraIntrinsics& intrinsics,
+                                      const CloudRoleSettings& settings,
+                                      std::vector<int>* clusterOf = nullptr);
+
+/// The 3D view of the current frame (camera frame, metres), drawn by a PCLVisualizer inside a
+/// QVTKOpenGLNativeWidget, coloured by the table-top segmentation: the table plane faded,
+/// each cluster in a palette colour, the locked object's cluster in the lock blue with larger
+/// points and its centroid as a sphere drawn on top, and a text line with the segmentation and
+/// determination status. It shows either the frame's display cloud (raw) or the cloud the
+/// plane was fit to (filtered: pass-through and voxel grid). The camera starts behind the
+/// sensor, looking along +z with y down, so the cloud appears as in the image; an axis marker
+/// shows the sensor. Anti-aliasing is off so that screenshots are reproducible. GUI thread only.
 class CloudView : public QVTKOpenGLNativeWidget {
     Q_OBJECT
 public:
     explicit CloudView(QWidget* parent = nullptr);
     ~CloudView() override;
 
-    /// Shows a cloud, replacing the previous one; null removes it.
-    void setCloud(core::CloudXYZRGBConstPtr cloud);
-    /// Points of the cloud shown (0 when none).
-    std::size_t pointCount() const;
+    /// Shows a result's cloud coloured by its segmentation, replacing the previous one; null
+    /// removes it. A result without segmentation shows its cloud in the camera's colours.
+    void setResult(core::FrameResultPtr result);
+    /// Filtered (true) or raw (false) cloud; redraws the current result.
+    void setShowFiltered(bool filtered);
+    /// Whether the filtered cloud is shown.
+    bool showsFiltered() const { return showFiltered_; }
+    /// Takes the cloud.* values that decide the points' roles from the next redraw on.
+    void setParameters(const core::ParameterSet& params);
+
+    /// Points shown (0 when none).
+    std::size_t pointCount() const { return roles_.size(); }
+    /// Role of each shown point, in the order of the shown cloud (display or filtered).
+    const std::vector<PointRole>& pointRoles() const { return roles_; }
+    /// The status text drawn over the view (empty when nothing is shown).
+    QString statusText() const { return statusText_; }
     /// Puts the camera back to the fixed start view.
     void resetCamera();
 
@@ -33,10 +87,20 @@ public:
     QSize minimumSizeHint() const override;
 
 private:
+    /// Rebuilds the cloud actors, the centroid marker and the text from result_.
+    void redraw();
     void render();
 
     std::unique_ptr<pcl::visualization::PCLVisualizer> viewer_;
-    core::CloudXYZRGBConstPtr cloud_;
+    vtkSmartPointer<vtkRenderer> overlay_;  ///< layer over the cloud: centroid marker and text
+    vtkSmartPointer<vtkSphereSource> centroidSource_;
+    vtkSmartPointer<vtkActor> centroidActor_;
+    vtkSmartPointer<vtkTextActor> text_;
+    core::FrameResultPtr result_;
+    CloudRoleSettings settings_;
+    bool showFiltered_ = false;
+    std::vector<PointRole> roles_;
+    QString statusText_;
 };
 
 }  // namespace lasergrasp::ui

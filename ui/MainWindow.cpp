@@ -29,7 +29,20 @@ constexpr int kStatusIntervalMs = 250;
 const QSize kDefaultSize(1280, 800);
 const QString kDash = QStringLiteral("\u2013");  ///< shown for values hidden in screenshots
 const char* const kShowPreprocessedKey = "view/showPreprocessed";
+const char* const kShowFilteredCloudKey = "view/showFilteredCloud";
 const char* const kDwellFramesKey = "vision.lock.dwell_frames";
+
+/// A checkable menu action with a Ctrl shortcut and a status tip.
+QAction* addToggle(QMenu* menu, const QString& text, const char* name, Qt::Key key,
+                   const QString& tip) {
+    QAction* action = menu->addAction(text);
+    action->setObjectName(name);
+    action->setCheckable(true);
+    action->setShortcut(QKeySequence(Qt::CTRL | key));
+    action->setStatusTip(tip);
+    return action;
+}
+
 }  // namespace
 
 MainWindow::MainWindow(WorkerBridge& bridge, const core::ParameterSet& params,
@@ -95,11 +108,13 @@ MainWindow::MainWindow(WorkerBridge& bridge, const core::ParameterSet& params,
     logPanel_->setTimestampsShown(!options_.screenshotMode);
     parameterPanel_->setParameters(params);  // before connecting: the worker has them already
     imageView_->setLockDwellFrames(params.getInt(kDwellFramesKey));
+    cloudView_->setParameters(params);
     connect(parameterPanel_, &ParameterPanel::parametersChanged, &bridge_,
             &WorkerBridge::setParameters);
     connect(parameterPanel_, &ParameterPanel::parametersChanged, this,
             [this](const core::ParameterSet& changed) {
                 imageView_->setLockDwellFrames(changed.getInt(kDwellFramesKey));
+                cloudView_->setParameters(changed);
             });
     connect(parameterPanel_, &ParameterPanel::logMessage, this, &MainWindow::log);
     connect(&bridge_, &WorkerBridge::resultReady, this, &MainWindow::showResult);
@@ -133,16 +148,17 @@ void MainWindow::createMenus() {
     quit->setShortcut(QKeySequence::Quit);
 
     QMenu* view = menuBar()->addMenu(tr("&View"));
-    showPreprocessed_ = view->addAction(tr("Show &pre-processed image"));
-    showPreprocessed_->setObjectName("showPreprocessed");
-    showPreprocessed_->setCheckable(true);
-    showPreprocessed_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_P));
-    showPreprocessed_->setStatusTip(
-        tr("Show the image the detectors see (median filter, saturation boost) instead of the "
-           "camera's"));
+    showPreprocessed_ =
+        addToggle(view, tr("Show &pre-processed image"), "showPreprocessed", Qt::Key_P,
+                  tr("Show the image the detectors see (median filter, "
+                     "saturation boost) instead of the camera's"));
     connect(showPreprocessed_, &QAction::toggled, this, [this] {
         if (bridge_.latest().result) showImage(bridge_.latest());
     });
+    showFilteredCloud_ = addToggle(view, tr("&Filtered cloud"), "showFilteredCloud", Qt::Key_F,
+                                   tr("Show the cloud the table plane is fit to (pass-through, "
+                                      "voxel grid) instead of the camera's"));
+    connect(showFilteredCloud_, &QAction::toggled, cloudView_, &CloudView::setShowFiltered);
     view->addAction(tr("Reset 3D view"), cloudView_, &CloudView::resetCamera);
     view->addSeparator();
     for (QDockWidget* dock : findChildren<QDockWidget*>()) {
@@ -189,7 +205,7 @@ void MainWindow::closeEvent(QCloseEvent* event) {
 void MainWindow::showResult(const DisplayResult& display) {
     const core::FrameResult& result = *display.result;
     showImage(display);
-    cloudView_->setCloud(result.cloud);
+    cloudView_->setResult(display.result);
 
     const QString error = QString::fromStdString(result.error);
     resultStatus_->setText(result.ok() ? QString::fromStdString(result.status) : error);
@@ -277,6 +293,7 @@ void MainWindow::restoreLayout() {
     restoreState(settings.value("window/state").toByteArray());
     splitter_->restoreState(settings.value("window/splitter").toByteArray());
     showPreprocessed_->setChecked(settings.value(kShowPreprocessedKey, false).toBool());
+    showFilteredCloud_->setChecked(settings.value(kShowFilteredCloudKey, false).toBool());
 }
 
 void MainWindow::saveLayout() const {
@@ -285,6 +302,7 @@ void MainWindow::saveLayout() const {
     settings.setValue("window/state", saveState());
     settings.setValue("window/splitter", splitter_->saveState());
     settings.setValue(kShowPreprocessedKey, showPreprocessed_->isChecked());
+    settings.setValue(kShowFilteredCloudKey, showFilteredCloud_->isChecked());
 }
 
 }  // namespace lasergrasp::ui

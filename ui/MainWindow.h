@@ -53,6 +53,9 @@ public:
     /// View > "Show pre-processed image": the image view shows the detectors' input instead of
     /// the camera's image. Persists in QSettings (not in screenshot mode).
     QAction* showPreprocessedAction() const { return showPreprocessed_; }
+    /// View > "Filtered cloud": the 3D view shows the cloud the table plane was fit to
+    /// (pass-through and voxel grid) instead of the camera's. Persists like the one above.
+    QAction* showFilteredCloudAction() const { return showFilteredCloud_; }
     ImageView* imageView() const { return imageView_; }
     CloudView* cloudView() const { return cloudView_; }
     ParameterPanel* parameterPanel() const { return parameterPanel_; }
@@ -86,6 +89,7 @@ private:
     ParameterPanel* parameterPanel_;
     LogPanel* logPanel_;
     QAction* showPreprocessed_ = nullptr;
+    QAction* showFilteredCloud_ = nullptr;
     QLabel* resultStatus_;
     QLabel* sourceLabel_;
     QLabel* fpsLabel_;

@@ -4,6 +4,8 @@
 #include <functional>
 
 #include <gtest/gtest.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
 #include <QDir>
 #include <QMouseEvent>
 #include <QPushButton>
@@ -254,6 +256,32 @@ TEST_F(MainWindowTest, ThePreprocessedImageCanBeShownAndTheChoicePersistsOutside
     EXPECT_TRUE(restored.showPreprocessedAction()->isChecked());
     MainWindow screenshot(*bridge, core::ParameterSet(), {true});
     EXPECT_FALSE(screenshot.showPreprocessedAction()->isChecked());
+}
+
+TEST_F(MainWindowTest, TheFilteredCloudCanBeShownAndTheChoicePersistsOutsideScreenshots) {
+    {
+        auto bridge = makeBridge(2);
+        MainWindow window(*bridge, core::ParameterSet(), {/*screenshotMode=*/false});
+        window.show();
+        bridge->start();
+        ASSERT_TRUE(QTest::qWaitFor([&] { return bridge->drained(); }, 30000));
+        const core::FrameResultPtr result = bridge->latest().result;
+        ASSERT_TRUE(result && result->segmentation && result->segmentation->filtered);
+        QAction* action = window.findChild<QAction*>("showFilteredCloud");
+        ASSERT_EQ(action, window.showFilteredCloudAction());
+        EXPECT_TRUE(window.cloudView()->statusText().startsWith("Raw cloud"));
+        EXPECT_EQ(window.cloudView()->pointCount(), result->cloud->size());
+        action->trigger();
+        EXPECT_TRUE(window.cloudView()->showsFiltered());
+        EXPECT_TRUE(window.cloudView()->statusText().startsWith("Filtered cloud"));
+        EXPECT_EQ(window.cloudView()->pointCount(), result->segmentation->filtered->size());
+        window.close();
+    }
+    auto bridge = makeBridge(1);
+    MainWindow restored(*bridge, core::ParameterSet(), {false});
+    EXPECT_TRUE(restored.cloudView()->showsFiltered());
+    MainWindow screenshot(*bridge, core::ParameterSet(), {true});
+    EXPECT_FALSE(screenshot.cloudView()->showsFiltered());
 }
 
 TEST_F(MainWindowTest, LayoutPersistsExceptInScreenshotMode) {

@@ -1,14 +1,19 @@
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
 #include <gtest/gtest.h>
 #include <QProcess>
 #include <QProcessEnvironment>
+#include <QTest>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
+#include "DemoResults.h"
 #include "lasergrasp/Version.h"
 #include "support/ImageCompare.h"
+#include "ui/CloudView.h"
 #include "ui/DetectionOverlay.h"
 
 namespace lasergrasp::test {
@@ -75,6 +80,15 @@ std::string outputPath(const std::string& name) {
     return path.string();
 }
 
+/// Checks `actual` against tests/baselines/<name>.png with the metric above.
+void expectBaseline(const cv::Mat& actual, const std::string& name) {
+    const auto result =
+        compareWithBaseline(actual, LASERGRASP_SOURCE_DIR "/tests/baselines/" + name + ".png",
+                            LASERGRASP_GUI_TEST_OUTPUT, kMinSsim, kMinTileSsim);
+    EXPECT_TRUE(result);
+    std::cout << name << " against its baseline: " << result.message() << "\n";
+}
+
 /// Screenshots the real window (1280 x 800, seed 1) on the demo scene with `arguments` added,
 /// checks it against tests/baselines/<name>.png and returns it (empty when the run failed).
 cv::Mat screenshotMatchingBaseline(const std::string& name, const QStringList& arguments) {
@@ -89,11 +103,7 @@ cv::Mat screenshotMatchingBaseline(const std::string& name, const QStringList& a
     if (actual.empty()) return actual;
     EXPECT_EQ(actual.cols, 1280);
     EXPECT_EQ(actual.rows, 800);
-    const auto result =
-        compareWithBaseline(actual, LASERGRASP_SOURCE_DIR "/tests/baselines/" + name + ".png",
-                            LASERGRASP_GUI_TEST_OUTPUT, kMinSsim, kMinTileSsim);
-    EXPECT_TRUE(result);
-    std::cout << name << " against its baseline: " << result.message() << "\n";
+    expectBaseline(actual, name);
     return actual;
 }
 
@@ -139,6 +149,62 @@ TEST(ScreenshotTest, TheLaserOnTheCupLocksItInBlue) {
     // The locked frame and the status bar under the image.
     EXPECT_GT(countColour(shot, ui::DetectionOverlay::kLocked), 10 * kFramePixels);
     EXPECT_GT(countColour(shot, ui::DetectionOverlay::kLaser), 20) << "no laser marker";
+}
+
+/// Pixels in the hue of the lock blue, saturated and bright: the locked object's points in the
+/// cloud view (shaded by the camera's brightness, so not of one exact colour). The demo's blue
+/// cup in the camera's own colours is less saturated and does not count.
+int countLockBlue(const cv::Mat& bgr) {
+    cv::Mat hsv, mask;
+    cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
+    const int hue = ui::DetectionOverlay::kLocked.hsvHue() / 2;  // OpenCV's hue is 0..179
+    cv::inRange(hsv, cv::Scalar(hue - 5, 204, 128), cv::Scalar(hue + 5, 255, 255), mask);
+    return cv::countNonZero(mask);
+}
+
+cv::Mat grabView(ui::CloudView& view) {
+    const QImage image = view.grabFramebuffer().convertToFormat(QImage::Format_RGB888);
+    const cv::Mat rgb(image.height(), image.width(), CV_8UC3, const_cast<uchar*>(image.bits()),
+                      std::size_t(image.bytesPerLine()));
+    cv::Mat bgr;
+    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+    return bgr;
+}
+
+// The cloud view alone (640 x 480) on the real pipeline's result for the demo scene with the
+// laser on the cup: the table faded, the clusters in palette colours, the cup's cluster in the
+// lock blue with its centroid, raw and filtered. With the laser on the table nothing is blue.
+TEST(ScreenshotTest, TheCloudViewShowsTheSegmentationAndTheLockedCluster) {
+    ui::CloudView view;
+    view.resize(640, 480);
+    view.show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&view));
+    const auto locked = test::demoResult(test::kDemoCup);
+    ASSERT_TRUE(locked && locked->determination.found()) << locked->determination.status;
+    view.setResult(locked);
+    const cv::Mat raw = grabView(view);
+    expectBaseline(raw, "cloud_view_locked");
+    // Each selected point is a square of several pixels and nothing stands in front of the cup,
+    // so the blue pixels outnumber the selected points (measured: 2048 pixels for 1133 points
+    // raw, 2168 for 647 filtered).
+    const auto selectedPoints = [&view] {
+        const auto& roles = view.pointRoles();
+        return int(std::count(roles.begin(), roles.end(), ui::PointRole::Selected));
+    };
+    std::cout << "lock blue pixels " << countLockBlue(raw) << ", selected points "
+              << selectedPoints() << "\n";
+    EXPECT_GT(countLockBlue(raw), std::max(kFramePixels, selectedPoints()));
+    view.setShowFiltered(true);
+    const cv::Mat filtered = grabView(view);
+    expectBaseline(filtered, "cloud_view_filtered");
+    std::cout << "lock blue pixels " << countLockBlue(filtered) << ", selected points "
+              << selectedPoints() << "\n";
+    EXPECT_GT(countLockBlue(filtered), std::max(kFramePixels, selectedPoints()));
+
+    view.setResult(test::demoResult(test::kDemoTable));
+    EXPECT_LT(countLockBlue(grabView(view)), kStrayPixels);
+    view.setShowFiltered(false);
+    EXPECT_LT(countLockBlue(grabView(view)), kStrayPixels);
 }
 
 TEST(ScreenshotTest, AnAimOutsideTheImageIsABadArgument) {
