@@ -168,17 +168,22 @@ TabletopSegmentation TabletopSegmenter::segment(const Frame& frame) const {
     });
     const int maxPoints = params_.getInt("cloud.cluster.max_points");
     int tooLarge = 0;
-    timeStage(out.timings, "outliers", [&] {
+    std::vector<Cloud::Ptr> parts;
+    timeStage(out.timings, "concave split", [&] {
         for (const auto& indices : clusterIndices) {
             if (int(indices.indices.size()) > maxPoints) {
                 ++tooLarge;
                 continue;
             }
-            auto cluster = std::make_shared<Cloud>(*objects, indices.indices);
-            for (const auto& part : splitConvex(cluster, params_)) {
-                out.clusters.push_back(
-                    describeCluster(removeOutliers(part, params_), frame.intrinsics));
-            }
+            const auto split =
+                splitConvex(std::make_shared<Cloud>(*objects, indices.indices), params_);
+            parts.insert(parts.end(), split.begin(), split.end());
+        }
+    });
+    timeStage(out.timings, "outliers", [&] {
+        for (const auto& part : parts) {
+            out.clusters.push_back(
+                describeCluster(removeOutliers(part, params_), frame.intrinsics));
         }
     });
     timeStage(out.timings, "low parts", [&] {

@@ -98,11 +98,21 @@ TEST(Pipeline, LocksTheObjectUnderTheLaserAfterTheDwell) {
     const cv::Rect2f truth(orange->box);
     const double iou = (r.lock.target->box & truth).area() / (r.lock.target->box | truth).area();
     EXPECT_GT(iou, 0.6) << "locked box " << r.lock.target->box << " vs orange " << truth;
+    // Eq. (1) picks the orange's cluster: its centroid projects into the orange's true box.
+    ASSERT_TRUE(r.determination.found()) << r.determination.status;
+    const auto& cluster = r.segmentation->clusters.at(std::size_t(r.determination.cluster));
+    const Eigen::Vector2d centroid = last->intrinsics.project(cluster.centroid.cast<double>());
+    EXPECT_TRUE(truth.contains(cv::Point2f(float(centroid.x()), float(centroid.y()))))
+        << "centroid at " << centroid.transpose() << ", orange " << truth;
+    EXPECT_EQ(r.determination.status.rfind("object: cluster", 0), 0u) << r.determination.status;
 }
 
 TEST(Pipeline, SaysWhereTheLaserIsWhenNothingLocks) {
     Pipeline onTable;
-    EXPECT_EQ(runAimed(onTable, cv::Point2f(600, 450), 6).status, "laser on the table");
+    const FrameResult table = runAimed(onTable, cv::Point2f(600, 450), 6);
+    EXPECT_EQ(table.status, "laser on the table");
+    EXPECT_FALSE(table.determination.found());
+    EXPECT_EQ(table.determination.status, "no object locked");
     Pipeline off;
     const FrameResult r = runAimed(off, std::nullopt, 3);
     EXPECT_EQ(r.status, "no laser");
