@@ -32,9 +32,14 @@ struct TabletopSegmentation {
     std::string status;  ///< "3 objects", "no valid depth", "no table plane found", ...
 };
 
-/// The paper's cloud stage (section 3.1) with PCL: pass-through, voxel grid, RANSAC table
-/// plane, points above it, Euclidean clusters, and statistical outlier removal on each cluster
-/// only (cheaper than on the whole cloud, and it is the clusters that matter).
+/// The paper's cloud stage (section 3.1) with PCL, in this order, chosen for speed:
+/// 1. depth to an organized cloud at cloud.stride (every 2nd pixel: a quarter of the points);
+/// 2. pass-through on z, x, y (drops NaN too); 3. voxel grid (5 mm): RANSAC and the k-d trees
+/// below then see about 30k points instead of 300k; 4. RANSAC table plane; 5. points above it;
+/// 6. Euclidean clusters; 7. concave split (LCCP) of clusters too large for one object;
+/// 8. statistical outlier removal on each cluster only (cheaper than on the whole cloud, and
+/// it is the clusters that matter); 9. the flat low parts each cluster's height threshold cut
+/// off (fork handles), found in the image by hysteresis and joined to their cluster.
 class TabletopSegmenter {
 public:
     /// Reads cloud.* from the parameter set.
