@@ -38,16 +38,6 @@ constexpr int kBrightSeedContrast = 8;
 /// irregular (rays leave the white at different radii): an isolated round blob is a highlight.
 constexpr double kMergedMaxRoundness = 0.85;
 
-/// The halo model haloFit() fits around a merged core, in multiples of windowScalePx: the halo's
-/// sigma, the radius of the disc it is fitted on and how far from the ring search's pixel the
-/// centre may move. Set on the merged detections of eval-detection seeds 1, 2 and 11-18 (the
-/// sigma from 1.3 s to 2.1 s: the wider model the better on the fork, whose halo is seen only far
-/// out); at least kHaloFitMinPixels visible pixels make a fit.
-constexpr double kHaloFitSigma = 2.1;
-constexpr double kHaloFitReach = 4.6;
-constexpr double kHaloFitSearch = 2.3;
-constexpr double kHaloFitMinPixels = 10.0;
-
 /// Logistic weights of the features, fitted by class-balanced logistic regression on the
 /// lastCandidates() that passed the gates in labelled simulated demo-scene frames: scripted paths
 /// of seeds 1 and 2, the laser off, the laser aimed at each object and at random points inside the
@@ -210,17 +200,6 @@ LaserDetector::LaserDetector(const LaserDetectorSettings& settings) : settings_(
             if (d >= inner && d <= outer) annulus_.emplace_back(x, y);
         }
     }
-    const double sigma = kHaloFitSigma * r;
-    haloFitReach_ = std::max(2, int(std::lround(kHaloFitReach * r)));
-    fitSearchPx_ = std::max(1, int(std::lround(kHaloFitSearch * r)));
-    for (int y = -haloFitReach_; y <= haloFitReach_; ++y) {
-        for (int x = -haloFitReach_; x <= haloFitReach_; ++x) {
-            const int d2 = x * x + y * y;
-            if (d2 > haloFitReach_ * haloFitReach_) continue;
-            haloDisc_.emplace_back(x, y);
-            haloWeight_.push_back(std::exp(-0.5 * d2 / (sigma * sigma)));
-        }
-    }
 }
 
 std::string LaserDetector::name() const {
@@ -301,80 +280,19 @@ std::optional<cv::Point2f> LaserDetector::haloCentre(const cv::Mat& bgr, const c
         }
     }
     if (best <= 0) return std::nullopt;
-    return haloFit(bgr, white, at);
-}
-
-std::optional<cv::Point2f> LaserDetector::haloFit(const cv::Mat& bgr, const cv::Mat& white,
-                                                  const cv::Point& start) const {
-    // The ring search above leans towards the side of the white region where more of the halo
-    // lies on a visible (not white) surface: 4-5 px off on the fork's tines and the spoon. Here
-    // each white pixel c near it is scored by the amplitude a of the least-squares fit
-    //   excess(q) = b + a exp(-|q - c|^2 / 2 sigma^2)
-    // over the visible pixels q around c (the white ones say nothing about the halo), and the
-    // pixel with the strongest halo wins. The amplitude, not the fit's explained variance: the
-    // latter again favours the centre with the most visible pixels. Written out because it runs
-    // on the few white pixels of one window with a mask that changes with c.
-    const int laser = laserChannel(settings_.color);
-    const int reach = haloFitReach_;
-    const cv::Rect window =
-        cv::Rect(start.x - fitSearchPx_ - reach, start.y - fitSearchPx_ - reach,
-                 2 * (fitSearchPx_ + reach) + 1, 2 * (fitSearchPx_ + reach) + 1) &
-        cv::Rect(0, 0, bgr.cols, bgr.rows);
-    auto excessAt = [&](int x, int y) {
-        const cv::Vec3b& v = bgr.at<cv::Vec3b>(y, x);
-        return double(int(v[laser]) - int(std::max(v[(laser + 1) % 3], v[(laser + 2) % 3])));
-    };
-    auto amplitudeAt = [&](int cx, int cy) -> std::optional<double> {
-        double n = 0, sh = 0, shh = 0, sx = 0, shx = 0;
-        for (std::size_t k = 0; k < haloDisc_.size(); ++k) {
-            const int x = cx + haloDisc_[k].x, y = cy + haloDisc_[k].y;
-            if (!window.contains({x, y}) || white.at<uchar>(y, x) >= settings_.minCoreLevel) {
-                continue;
-            }
-            const double h = haloWeight_[k], e = excessAt(x, y);
-            n += 1;
-            sh += h;
-            shh += h * h;
-            sx += e;
-            shx += h * e;
-        }
-        const double variance = shh - sh * sh / std::max(1.0, n);
-        if (n < kHaloFitMinPixels || variance < 1e-6) return std::nullopt;
-        return (shx - sh * sx / n) / variance;
-    };
-    const int side = 2 * fitSearchPx_ + 1;
-    std::vector<double> amplitude(std::size_t(side) * side, -1e9);
-    double bestAmplitude = -1e9;
-    cv::Point at;
-    for (int dy = -fitSearchPx_; dy <= fitSearchPx_; ++dy) {
-        for (int dx = -fitSearchPx_; dx <= fitSearchPx_; ++dx) {
-            const int x = start.x + dx, y = start.y + dy;
-            if (x < 0 || y < 0 || x >= bgr.cols || y >= bgr.rows) continue;
+    // Sub-pixel: centroid of the near-best white pixels next to the best one.
+    double sum = 0.0, sx = 0.0, sy = 0.0;
+    for (int y = std::max(0, at.y - 2); y <= std::min(bgr.rows - 1, at.y + 2); ++y) {
+        for (int x = std::max(0, at.x - 2); x <= std::min(bgr.cols - 1, at.x + 2); ++x) {
             if (white.at<uchar>(y, x) < settings_.minCoreLevel) continue;
-            const auto a = amplitudeAt(x, y);
-            if (!a) continue;
-            amplitude[std::size_t(dy + fitSearchPx_) * side + dx + fitSearchPx_] = *a;
-            if (*a > bestAmplitude) {
-                bestAmplitude = *a;
-                at = {x, y};
-            }
+            const double weight = double(supportAt(x, y)) - 0.8 * double(best);
+            if (weight <= 0.0) continue;
+            sum += weight;
+            sx += weight * x;
+            sy += weight * y;
         }
     }
-    if (!(bestAmplitude > 0.0)) return cv::Point2f(start);
-    // Sub-pixel: a parabola through the best amplitude and its neighbours on each axis.
-    auto offset = [&](int ax, int ay) {
-        const int i = at.x - start.x + fitSearchPx_, j = at.y - start.y + fitSearchPx_;
-        auto value = [&](int di, int dj) {
-            const int ii = i + di, jj = j + dj;
-            if (ii < 0 || jj < 0 || ii >= side || jj >= side) return -1e9;
-            return amplitude[std::size_t(jj) * side + ii];
-        };
-        const double lo = value(-ax, -ay), mid = value(0, 0), hi = value(ax, ay);
-        if (lo < -1e8 || hi < -1e8) return 0.0;
-        const double curvature = lo - 2.0 * mid + hi;
-        return curvature < 0.0 ? std::clamp(0.5 * (lo - hi) / curvature, -0.5, 0.5) : 0.0;
-    };
-    return cv::Point2f(float(at.x + offset(1, 0)), float(at.y + offset(0, 1)));
+    return cv::Point2f(float(sx / sum), float(sy / sum));
 }
 
 LaserCandidate LaserDetector::measureAt(const cv::Mat& bgr, const cv::Point2f& centre) const {

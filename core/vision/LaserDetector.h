@@ -111,10 +111,6 @@ private:
     /// laser-coloured surroundings, or nullopt when there is no white pixel.
     std::optional<cv::Point2f> haloCentre(const cv::Mat& bgr, const cv::Mat& white,
                                           const cv::Point& seed) const;
-    /// Moves a merged core's centre from `start` to the white pixel nearby around which the
-    /// visible pixels fit the strongest Gaussian halo (sub-pixel).
-    std::optional<cv::Point2f> haloFit(const cv::Mat& bgr, const cv::Mat& white,
-                                       const cv::Point& start) const;
     /// The ray measurements (core, halo) of a candidate centred at `centre`.
     LaserCandidate measureAt(const cv::Mat& bgr, const cv::Point2f& centre) const;
     /// Why a measured candidate cannot be the dot, or "" when it may be.
@@ -130,10 +126,6 @@ private:
     cv::Mat rayOffsetX_;  ///< CV_32FC1 rays x samples: offsets of the ray samples
     cv::Mat rayOffsetY_;
     std::vector<cv::Point> annulus_;  ///< pixel offsets of the ring haloCentre() sums
-    int haloFitReach_;                ///< radius of the disc haloFit() fits the halo on
-    int fitSearchPx_;                 ///< how far haloFit() may move the centre
-    std::vector<cv::Point> haloDisc_;  ///< pixel offsets of that disc
-    std::vector<double> haloWeight_;   ///< the halo model at each of them
     std::vector<LaserCandidate> candidates_;
     // Per-frame working images, kept between frames so that their memory is reused.
     cv::Mat channels_[3], white_, topHat_, bright_, strong_, mask_, opening_, brightSurround_,
