@@ -8,8 +8,8 @@
 namespace lasergrasp::ui {
 
 const char* const TemplatePanel::kCaptureUnavailable =
-    "Template capture needs object determination and pose estimation, which are not built yet "
-    "(issue 5)";
+    "Template capture needs the template library and the turntable capture, which are not built "
+    "yet (issue 5)";
 
 TemplatePanel::TemplatePanel(QWidget* parent)
     : QWidget(parent), capture_(new QPushButton(tr("Capture templates"), this)) {

@@ -6,7 +6,7 @@
 namespace lasergrasp::ui {
 
 /// Template library controls. "Capture templates" stays disabled, its tooltip saying why, until
-/// object determination and pose estimation exist (issue 5).
+/// the template library and its capture exist (issue 5).
 class TemplatePanel : public QWidget {
     Q_OBJECT
 public:
