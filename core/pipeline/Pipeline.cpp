@@ -35,6 +35,14 @@ CnnModelConfig modelConfig(const std::string& path) {
                                  loadCnnModelConfig(resolveResourcePath(shipped), dataRoot));
 }
 
+/// Whether any parameter whose key starts with `prefix` differs between the two sets.
+bool changedUnder(const char* prefix, const ParameterSet& a, const ParameterSet& b) {
+    for (const auto& spec : parameterTable()) {
+        if (spec.key.rfind(prefix, 0) == 0 && a.get(spec.key) != b.get(spec.key)) return true;
+    }
+    return false;
+}
+
 }  // namespace
 
 Detections proposalsFromClusters(const TabletopSegmentation& segmentation) {
@@ -52,7 +60,11 @@ Detections proposalsFromClusters(const TabletopSegmentation& segmentation) {
 }
 
 Pipeline::Pipeline(const ParameterSet& params)
-    : params_(params), preprocessor_(params), segmenter_(params), lock_(params) {
+    : params_(params),
+      preprocessor_(params),
+      laser_(std::make_unique<LaserDetector>(params)),
+      segmenter_(params),
+      lock_(params) {
     configure(params, true);
 }
 
@@ -65,15 +77,24 @@ void Pipeline::setParameters(const ParameterSet& params) {
         "vision.cnn.input_size", "vision.cnn.score_threshold", "vision.cnn.nms_threshold"};
     bool reload = false;
     for (const char* key : kCnnKeys) reload = reload || params.get(key) != params_.get(key);
+    // The laser's temporal prior and the lock are state: a change elsewhere (a cloud filter, the
+    // simulation) must not drop the user's lock.
+    if (changedUnder("vision.laser.", params, params_)) {
+        laser_ = std::make_unique<LaserDetector>(params);
+    }
+    if (changedUnder("vision.lock.", params, params_)) lock_ = LockTracker(params);
     configure(params, reload);
+}
+
+void Pipeline::resetTracking() {
+    laser_->reset();
+    lock_.reset();
 }
 
 void Pipeline::configure(const ParameterSet& params, bool reloadCnn) {
     params_ = params;
     preprocessor_ = Preprocessor(params);
-    laser_ = std::make_unique<LaserDetector>(params);
     segmenter_ = TabletopSegmenter(params);
-    lock_ = LockTracker(params);
     if (!reloadCnn) return;
     cnn_.reset();
     cnnError_.clear();

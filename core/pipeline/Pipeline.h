@@ -25,7 +25,11 @@ public:
     ~Pipeline() override;
 
     FrameResult process(const FramePtr& frame) override;
+    /// Takes new parameters; the lock and the laser's temporal prior are kept unless their own
+    /// parameters (vision.lock.*, vision.laser.*) changed.
     void setParameters(const ParameterSet& params) override;
+    /// Forgets the lock and the laser's temporal prior (the scene or the aim jumped).
+    void resetTracking();
 
     /// Why the CNN is not in use ("", "disabled", or the load error).
     const std::string& cnnError() const { return cnnError_; }

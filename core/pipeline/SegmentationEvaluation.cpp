@@ -254,7 +254,7 @@ void countDeterminations(SimulatedSource& source, const GroundTruth& reference,
         const auto interior = interiorPixels(reference, object.id);
         if (interior.size() < 20) continue;
         ++count.aims;
-        pipeline.setParameters(params);  // a fresh lock for every aim
+        pipeline.resetTracking();  // a fresh lock for every aim
         source.aimLaserAt(interior[std::size_t(rng.uniform(0, int(interior.size())))]);
         for (int f = 0; f < framesPerAim; ++f) {
             const auto frame = source.grab();

@@ -107,6 +107,26 @@ TEST(Pipeline, LocksTheObjectUnderTheLaserAfterTheDwell) {
     EXPECT_EQ(r.determination.status.rfind("object: cluster", 0), 0u) << r.determination.status;
 }
 
+TEST(Pipeline, ALockSurvivesParameterChangesThatAreNotTheLocksOwn) {
+    ParameterSet params;
+    SimulatedSource source(demoScene(), params, false);
+    source.aimLaserAt(boxCentreOf(ObjectKind::Orange));
+    Pipeline pipeline(params);
+    auto step = [&] { return pipeline.process(std::make_shared<const Frame>(*source.grab())); };
+    for (int i = 0; i < 6; ++i) step();
+    ASSERT_TRUE(step().lock.locked);
+    params.set("cloud.outlier.stddev", 2.0);
+    pipeline.setParameters(params);
+    EXPECT_TRUE(step().lock.locked) << "a cloud filter change dropped the lock";
+    params.set("vision.lock.dwell_frames", 5);
+    pipeline.setParameters(params);
+    EXPECT_FALSE(step().lock.locked) << "the lock's own parameters start a new lock";
+    for (int i = 0; i < 6; ++i) step();
+    ASSERT_TRUE(step().lock.locked);
+    pipeline.resetTracking();
+    EXPECT_FALSE(step().lock.locked);
+}
+
 TEST(Pipeline, SaysWhereTheLaserIsWhenNothingLocks) {
     Pipeline onTable;
     const FrameResult table = runAimed(onTable, cv::Point2f(600, 450), 6);
