@@ -135,6 +135,46 @@ Overlap overlap(const cv::Mat& objectIds, const cv::Mat& clusters) {
     return o;
 }
 
+/// The figures of one scene.
+struct SceneScore {
+    nlohmann::json ious = nlohmann::json::object();  ///< best IoU per object id
+    double iouSum = 0;
+    int objects = 0, over = 0, under = 0;
+};
+
+long pixelsOf(const Overlap& o, int object, int cluster) {
+    const auto it = o.both.find({object, cluster});
+    return it == o.both.end() ? 0 : it->second;
+}
+
+/// Best IoU per object, objects with two clusters mostly on them (over-segmented) and clusters
+/// holding most of two objects (under-segmented).
+SceneScore scoreScene(const Overlap& o) {
+    SceneScore score;
+    for (const auto& [g, pixels] : o.object) {
+        if (pixels < kMinObjectPixels) continue;
+        double best = 0;
+        int inside = 0;  // clusters lying mostly on this object
+        for (const auto& [c, clusterPixels] : o.cluster) {
+            const long both = pixelsOf(o, g, c);
+            best = std::max(best, double(both) / double(pixels + clusterPixels - both));
+            inside += both >= kMajority * clusterPixels ? 1 : 0;
+        }
+        score.ious[std::to_string(g)] = best;
+        score.iouSum += best;
+        ++score.objects;
+        score.over += inside >= 2 ? 1 : 0;
+    }
+    for (const auto& [c, clusterPixels] : o.cluster) {
+        int covered = 0;  // objects this cluster holds most of
+        for (const auto& [g, pixels] : o.object) {
+            covered += pixels >= kMinObjectPixels && pixelsOf(o, g, c) >= kMajority * pixels;
+        }
+        score.under += covered >= 2 ? 1 : 0;
+    }
+    return score;
+}
+
 /// The majority ground-truth object of a cluster (0 when none holds half its pixels).
 int majorityObject(const Overlap& o, int cluster) {
     const auto total = o.cluster.find(cluster);
@@ -163,52 +203,22 @@ public:
         const cv::Mat clusters = clusterLabelImage(scene.frame, s, params_);
         if (!imagesDir_.empty())
             saveOverlay(imagesDir_ + "/" + scene.name + ".png", scene, clusters);
-        const Overlap o = overlap(scene.objectIds, clusters);
-        nlohmann::json ious = nlohmann::json::object();
-        double sum = 0;
-        int objects = 0, over = 0;
-        for (const auto& [g, pixels] : o.object) {
-            if (pixels < kMinObjectPixels) continue;
-            double best = 0;
-            int inside = 0;  // clusters lying mostly on this object
-            for (const auto& [c, cpixels] : o.cluster) {
-                const auto it = o.both.find({g, c});
-                const long i = it == o.both.end() ? 0 : it->second;
-                best = std::max(best, double(i) / double(pixels + cpixels - i));
-                inside += i >= kMajority * cpixels ? 1 : 0;
-            }
-            ious[std::to_string(g)] = best;
-            sum += best;
-            ++objects;
-            over += inside >= 2 ? 1 : 0;
-        }
-        int under = 0;
-        for (const auto& [c, cpixels] : o.cluster) {
-            int covered = 0;  // objects this cluster holds most of
-            for (const auto& [g, pixels] : o.object) {
-                const auto it = o.both.find({g, c});
-                if (pixels >= kMinObjectPixels && it != o.both.end() &&
-                    it->second >= kMajority * pixels) {
-                    ++covered;
-                }
-            }
-            under += covered >= 2 ? 1 : 0;
-        }
-        iouSum_ += sum;
-        objects_ += objects;
+        const SceneScore score = scoreScene(overlap(scene.objectIds, clusters));
+        iouSum_ += score.iouSum;
+        objects_ += score.objects;
         clusters_ += int(s.clusters.size());
-        over_ += over;
-        under_ += under;
+        over_ += score.over;
+        under_ += score.under;
         nlohmann::json clusterPoints = nlohmann::json::array();
         for (const auto& c : s.clusters) clusterPoints.push_back(c.points);
         scenes_.push_back({{"name", scene.name},
                            {"cluster_points", clusterPoints},
-                           {"objects", objects},
+                           {"objects", score.objects},
                            {"clusters", s.clusters.size()},
-                           {"mean_iou", objects ? sum / objects : 0.0},
-                           {"iou_by_object", ious},
-                           {"over_segmented", over},
-                           {"under_segmented", under},
+                           {"mean_iou", score.objects ? score.iouSum / score.objects : 0.0},
+                           {"iou_by_object", score.ious},
+                           {"over_segmented", score.over},
+                           {"under_segmented", score.under},
                            {"ms", ms},
                            {"status", s.status}});
         return s;
