@@ -149,10 +149,6 @@ void DetectionOverlay::setResult(const core::Detections& detections, const core:
     lock_ = lock;
 }
 
-void DetectionOverlay::setDwellFrames(int frames) {
-    dwellFrames_ = std::max(1, frames);
-}
-
 bool DetectionOverlay::isTarget(const core::Detection& object) const {
     return locked() && sameDetection(object, *lock_.target);
 }
@@ -188,7 +184,7 @@ void DetectionOverlay::paint(QPainter& painter, const QTransform& imageToWidget)
         if (isTarget(object)) continue;
         QString text = tagText(object);
         if (dwelling && sameDetection(object, *lock_.candidate)) {
-            text += QStringLiteral("  %1/%2").arg(lock_.dwell).arg(dwellFrames_);
+            text += QStringLiteral("  %1/%2").arg(lock_.dwell).arg(lock_.dwellNeeded);
         }
         placeBoxTag(tags, painter, toWidget(object), kDetectedPenPx, text, kDetected, bounds);
     }
@@ -202,7 +198,7 @@ void DetectionOverlay::paint(QPainter& painter, const QTransform& imageToWidget)
 }
 
 void DetectionOverlay::paintDwell(QPainter& painter, const QRectF& box) const {
-    const double fraction = std::min(1.0, double(lock_.dwell) / dwellFrames_);
+    const double fraction = std::min(1.0, double(lock_.dwell) / std::max(1, lock_.dwellNeeded));
     const double offset = kDetectedPenPx / 2.0 + kDwellOffsetPx;
     const QRectF outer = box.adjusted(-offset, -offset, offset, offset);
     // Clockwise like a progress ring, from the top-right corner: the box's tag sits on the

@@ -34,8 +34,6 @@ public:
 
     /// Replaces what is drawn.
     void setResult(const core::Detections& detections, const core::LockState& lock);
-    /// Frames the lock needs (vision.lock.dwell_frames): the dwell progress is dwell / this.
-    void setDwellFrames(int frames);
 
     /// The lock's status line ("locked: cup 0.93", "laser on the table"); empty hides the bar.
     QString statusText() const { return QString::fromStdString(lock_.status); }
@@ -58,7 +56,6 @@ private:
 
     core::Detections detections_;
     core::LockState lock_;
-    int dwellFrames_ = 1;
 };
 
 }  // namespace lasergrasp::ui

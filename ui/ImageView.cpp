@@ -40,11 +40,6 @@ void ImageView::setDetections(const core::Detections& detections, const core::Lo
     update();
 }
 
-void ImageView::setLockDwellFrames(int frames) {
-    detections_.setDwellFrames(frames);
-    update();
-}
-
 QTransform ImageView::imageToWidget() const {
     if (image_.isNull()) return {};
     const double scale =

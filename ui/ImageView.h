@@ -31,8 +31,6 @@ public:
     void setMessage(const QString& text);
     /// The detections and lock of the shown image (their boxes are in its pixels).
     void setDetections(const core::Detections& detections, const core::LockState& lock);
-    /// Frames the lock needs (vision.lock.dwell_frames), for the dwell progress.
-    void setLockDwellFrames(int frames);
 
     const QImage& image() const { return image_; }
     const QString& message() const { return message_; }

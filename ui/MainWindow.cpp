@@ -30,7 +30,6 @@ const QSize kDefaultSize(1280, 800);
 const QString kDash = QStringLiteral("\u2013");  ///< shown for values hidden in screenshots
 const char* const kShowPreprocessedKey = "view/showPreprocessed";
 const char* const kShowFilteredCloudKey = "view/showFilteredCloud";
-const char* const kDwellFramesKey = "vision.lock.dwell_frames";
 
 /// A checkable menu action with a Ctrl shortcut and a status tip.
 QAction* addToggle(QMenu* menu, const QString& text, const char* name, Qt::Key key,
@@ -107,15 +106,11 @@ MainWindow::MainWindow(WorkerBridge& bridge, const core::ParameterSet& params,
 
     logPanel_->setTimestampsShown(!options_.screenshotMode);
     parameterPanel_->setParameters(params);  // before connecting: the worker has them already
-    imageView_->setLockDwellFrames(params.getInt(kDwellFramesKey));
     cloudView_->setParameters(params);
     connect(parameterPanel_, &ParameterPanel::parametersChanged, &bridge_,
             &WorkerBridge::setParameters);
     connect(parameterPanel_, &ParameterPanel::parametersChanged, this,
-            [this](const core::ParameterSet& changed) {
-                imageView_->setLockDwellFrames(changed.getInt(kDwellFramesKey));
-                cloudView_->setParameters(changed);
-            });
+            [this](const core::ParameterSet& changed) { cloudView_->setParameters(changed); });
     connect(parameterPanel_, &ParameterPanel::logMessage, this, &MainWindow::log);
     connect(&bridge_, &WorkerBridge::resultReady, this, &MainWindow::showResult);
     connect(&bridge_, &WorkerBridge::message, this, &MainWindow::workerMessage);

@@ -54,10 +54,13 @@ LockTracker::LockTracker(const ParameterSet& params)
     : lockFrames_(params.getInt("vision.lock.dwell_frames")),
       releaseFrames_(params.getInt("vision.lock.release_frames")),
       marginPx_(static_cast<float>(params.getDouble("vision.lock.margin_px"))),
-      minIou_(static_cast<float>(params.getDouble("vision.lock.same_object_iou"))) {}
+      minIou_(static_cast<float>(params.getDouble("vision.lock.same_object_iou"))) {
+    state_.dwellNeeded = lockFrames_;
+}
 
 void LockTracker::reset() {
     state_ = LockState();
+    state_.dwellNeeded = lockFrames_;
     laserSeen_ = false;
 }
 

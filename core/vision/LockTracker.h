@@ -20,8 +20,9 @@ struct LockState {
     bool locked = false;
     std::optional<Detection> target;     ///< the locked object's box (while locked)
     std::optional<Detection> candidate;  ///< the object under the laser this frame, if any
-    int dwell = 0;   ///< consecutive frames the candidate has been under the laser
-    int misses = 0;  ///< consecutive frames the locked object has not been under the laser
+    int dwell = 0;        ///< consecutive frames the candidate has been under the laser
+    int dwellNeeded = 1;  ///< frames it must stay there to lock (vision.lock.dwell_frames)
+    int misses = 0;       ///< consecutive frames the locked object has not been under the laser
     std::vector<LockEvent> events;  ///< what changed in this frame
     std::string
         status;  ///< "no laser", "laser on the table", "locking: cup 2/3", "locked: cup 0.93"

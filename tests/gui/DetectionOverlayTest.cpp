@@ -149,11 +149,11 @@ TEST(DetectionOverlayTest, WithoutDetectionsNothingIsDrawnOverTheImage) {
 
 TEST(DetectionOverlayTest, WhileDwellingTheCandidateStaysYellowWithAThinBlueProgressLine) {
     std::unique_ptr<ImageView> view(makeView());
-    view->setLockDwellFrames(3);
     Scene scene;
     core::LockState lock;
     lock.candidate = scene.b;
     lock.dwell = 1;
+    lock.dwellNeeded = 3;
     lock.status = "locking: cup 1/3";
     view->setDetections(scene.detections, lock);
     const QImage image = render(*view);

@@ -51,6 +51,7 @@ TEST(LockTracker, LocksAfterTheDwellAndSaysSo) {
     LockTracker t(dwell(3, 2));
     EXPECT_EQ(t.update(scene(cv::Point2f(140, 150))).status, "locking: cup 1/3");
     EXPECT_FALSE(t.state().locked);
+    EXPECT_EQ(t.state().dwellNeeded, 3);  // the display's progress is dwell / dwellNeeded
     t.update(scene(cv::Point2f(141, 151)));
     const LockState& s = t.update(scene(cv::Point2f(139, 149)));
     EXPECT_TRUE(s.locked);
@@ -59,6 +60,8 @@ TEST(LockTracker, LocksAfterTheDwellAndSaysSo) {
     EXPECT_EQ(*s.target->kind, ObjectKind::Cup);
     EXPECT_EQ(s.status, "locked: cup 0.90");
     EXPECT_FALSE(has(t.update(scene(cv::Point2f(140, 150))), LockEvent::Locked)) << "once only";
+    t.reset();
+    EXPECT_EQ(t.state().dwellNeeded, 3);
 }
 
 TEST(LockTracker, HysteresisKeepsTheLockThroughShortDropoutsAndReleasesAfterM) {
