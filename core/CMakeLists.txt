@@ -42,7 +42,16 @@ target_link_libraries(lasergrasp_core_pipeline
             ${PCL_KDTREE_LIBRARIES})
 lasergrasp_warnings(lasergrasp_core_pipeline)
 
+# Pose estimation (template matching, registration): the heaviest PCL templates, kept apart.
+file(GLOB CORE_POSE_SOURCES CONFIGURE_DEPENDS pose/*.cpp)
+add_library(lasergrasp_core_pose STATIC ${CORE_POSE_SOURCES})
+target_link_libraries(lasergrasp_core_pose
+    PUBLIC lasergrasp_core_base
+    PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_FILTERS_LIBRARIES} ${PCL_FEATURES_LIBRARIES}
+            ${PCL_REGISTRATION_LIBRARIES} ${PCL_KDTREE_LIBRARIES} ${PCL_SEARCH_LIBRARIES})
+lasergrasp_warnings(lasergrasp_core_pose)
+
 add_library(lasergrasp_core INTERFACE)
 target_link_libraries(lasergrasp_core INTERFACE lasergrasp_core_pipeline lasergrasp_core_base
-                      lasergrasp_core_sim lasergrasp_core_vision)
+                      lasergrasp_core_sim lasergrasp_core_vision lasergrasp_core_pose)
 add_library(lasergrasp::core ALIAS lasergrasp_core)
