@@ -177,9 +177,8 @@ int detectLaserCommand(const std::string& imagePath, const std::string& paramsPa
                              {"candidates_examined", result.candidates},
                              {"candidates", candidates}};
     if (result.laser) {
-        const cv::Rect2f& box = result.laser->box;
-        report["laser"] = {{"centre", {box.x + box.width / 2, box.y + box.height / 2}},
-                           {"confidence", result.laser->score}};
+        const cv::Point2f centre = result.laser->centre();
+        report["laser"] = {{"centre", {centre.x, centre.y}}, {"confidence", result.laser->score}};
     }
     writeJson(report.dump(2), jsonPath);
     return 0;

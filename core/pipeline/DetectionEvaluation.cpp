@@ -157,9 +157,7 @@ double proposalMs(const FrameResult& r) {
 
 bool laserCorrect(const FrameResult& r, const GroundTruth& truth, double hitRadius) {
     if (!r.detections.laser || !truth.laser.visible) return false;
-    const cv::Rect2f& box = r.detections.laser->box;
-    const cv::Point2f centre(box.x + box.width / 2, box.y + box.height / 2);
-    return cv::norm(centre - truth.laser.pixel) <= hitRadius;
+    return cv::norm(r.detections.laser->centre() - truth.laser.pixel) <= hitRadius;
 }
 
 /// Writes a frame whose laser was missed or misplaced (the raw colour image) and appends a line
@@ -173,27 +171,24 @@ void saveMiss(const std::string& dir, int index, const std::string& caseName, co
     nlohmann::json line = {{"image", image}, {"case", caseName}, {"status", r.status}};
     if (truth.laser.visible) line["truth"] = {truth.laser.pixel.x, truth.laser.pixel.y};
     if (const auto& laser = r.detections.laser) {
-        line["detected"] = {laser->box.x + laser->box.width / 2,
-                            laser->box.y + laser->box.height / 2};
+        line["detected"] = {laser->centre().x, laser->centre().y};
     }
     std::ofstream log(dir + "/misses.jsonl", std::ios::app);
     log << line.dump() << '\n';
     if (!log) throw std::runtime_error(dir + "/misses.jsonl: cannot write the file");
 }
 
+/// Adds one frame; `correct` says whether its laser detection is the true dot (laserCorrect()).
 void score(DetectorScore& s, const FrameResult& r, const GroundTruth& truth, int idealId,
-           const std::string& caseName, double hitRadius) {
+           const std::string& caseName, bool correct) {
     ++s.frames;
     const auto& laser = r.detections.laser;
     const bool visible = truth.laser.visible;
-    const bool correct = laserCorrect(r, truth, hitRadius);
     if (laser) {
         ++s.laserDetections;
         if (correct) {
             ++s.laserCorrect;
-            const cv::Point2f centre(laser->box.x + laser->box.width / 2,
-                                     laser->box.y + laser->box.height / 2);
-            s.laserPxErrors.push_back(cv::norm(centre - truth.laser.pixel));
+            s.laserPxErrors.push_back(cv::norm(laser->centre() - truth.laser.pixel));
         }
     }
     if (visible) {
@@ -296,9 +291,9 @@ std::string runDetectionEvaluation(const Scene& scene, const ParameterSet& simPa
         ++caseFrames[caseName];
         for (std::size_t v = 0; v < pipelines.size(); ++v) {
             const FrameResult r = pipelines[v]->process(shared);
-            score(scores[v], r, truth, idealId, caseName, options.laserHitRadiusPx);
-            const bool miss = (truth.laser.visible || r.detections.laser) &&
-                              !laserCorrect(r, truth, options.laserHitRadiusPx);
+            const bool correct = laserCorrect(r, truth, options.laserHitRadiusPx);
+            score(scores[v], r, truth, idealId, caseName, correct);
+            const bool miss = (truth.laser.visible || r.detections.laser) && !correct;
             if (v == 0 && miss && !options.missesDir.empty()) {
                 saveMiss(options.missesDir, i, caseName, r, truth);
             }

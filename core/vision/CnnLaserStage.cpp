@@ -29,8 +29,7 @@ LaserResult laserResultFrom(const Detections& detections) {
         return result;
     }
     result.candidates = 1;
-    const cv::Rect2f& b = result.laser->box;
-    result.status = laserFoundStatus({b.x + b.width / 2, b.y + b.height / 2}, result.laser->score);
+    result.status = laserFoundStatus(result.laser->centre(), result.laser->score);
     return result;
 }
 

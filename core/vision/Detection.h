@@ -20,6 +20,8 @@ struct Detection {
     bool laser = false;      ///< the laser dot rather than an object
 
     bool isLaser() const { return laser; }
+    /// Centre of the box (pixels).
+    cv::Point2f centre() const { return (box.tl() + box.br()) * 0.5f; }
     /// "laser", the kind's name, or "object" when the kind is unknown.
     std::string label() const { return laser ? "laser" : kind ? kindName(*kind) : "object"; }
 };

@@ -77,7 +77,7 @@ void addGaussianSpot(cv::Mat& image, const cv::Point2f& centre, double coreSigma
 }
 
 cv::Point2f centreOf(const Detection& d) {
-    return {d.box.x + d.box.width / 2, d.box.y + d.box.height / 2};
+    return d.centre();
 }
 
 struct Background {
