@@ -38,6 +38,7 @@ list(REMOVE_ITEM CORE_PIPELINE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/Work
 add_library(lasergrasp_core_pipeline STATIC ${CORE_PIPELINE_SOURCES})
 target_link_libraries(lasergrasp_core_pipeline
     PUBLIC lasergrasp_core_base lasergrasp_core_vision lasergrasp_core_sim lasergrasp_core_pose
+           lasergrasp_core_grasp
     PRIVATE nlohmann_json::nlohmann_json ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES}
             ${PCL_KDTREE_LIBRARIES})
 lasergrasp_warnings(lasergrasp_core_pipeline)
@@ -57,12 +58,19 @@ lasergrasp_warnings(lasergrasp_core_pose)
 file(GLOB CORE_ARM_SOURCES CONFIGURE_DEPENDS arm/*.cpp)
 add_library(lasergrasp_core_arm STATIC ${CORE_ARM_SOURCES})
 target_include_directories(lasergrasp_core_arm SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
-target_link_libraries(lasergrasp_core_arm PUBLIC lasergrasp_core_base
+target_link_libraries(lasergrasp_core_arm PUBLIC lasergrasp_core_base lasergrasp_core_sim
                       PRIVATE ${orocos_kdl_LIBRARIES} nlohmann_json::nlohmann_json)
 lasergrasp_warnings(lasergrasp_core_arm)
+
+# Grasp planning and its outcome in the simulation: the arm model placed in the scene.
+file(GLOB CORE_GRASP_SOURCES CONFIGURE_DEPENDS grasp/*.cpp)
+add_library(lasergrasp_core_grasp STATIC ${CORE_GRASP_SOURCES})
+target_link_libraries(lasergrasp_core_grasp
+    PUBLIC lasergrasp_core_arm lasergrasp_core_sim lasergrasp_core_base)
+lasergrasp_warnings(lasergrasp_core_grasp)
 
 add_library(lasergrasp_core INTERFACE)
 target_link_libraries(lasergrasp_core INTERFACE lasergrasp_core_pipeline lasergrasp_core_base
                       lasergrasp_core_sim lasergrasp_core_vision lasergrasp_core_pose
-                      lasergrasp_core_arm)
+                      lasergrasp_core_arm lasergrasp_core_grasp)
 add_library(lasergrasp::core ALIAS lasergrasp_core)

@@ -44,6 +44,7 @@ lasergrasp_unit_tests(cloud ${PCL_IO_LIBRARIES})  # the Kinect-frame check reads
 lasergrasp_unit_tests(vision ${PCL_IO_LIBRARIES})  # the CNN test reads a real Kinect scene (PCD)
 lasergrasp_unit_tests(pose ${PCL_IO_LIBRARIES})  # registration is tested on PCL's milk.pcd
 lasergrasp_unit_tests(arm)
+lasergrasp_unit_tests(grasp)
 
 if(LASERGRASP_BUILD_GUI)
     add_subdirectory(gui)
@@ -104,6 +105,15 @@ set_tests_properties(cli_find_model_missing_file PROPERTIES
 add_test(NAME cli_bench_arm COMMAND lasergrasp-cli bench-arm --poses 50)
 set_tests_properties(cli_bench_arm PROPERTIES
     PASS_REGULAR_EXPRESSION "\"ik_us_p50\".*\"reached\": 1\\.0" LABELS cli)
+# Grasp: one trial of one object, laser to lift, and a bad object name.
+add_test(NAME cli_grasp_trials_small
+         COMMAND lasergrasp-cli grasp-trials --trials 1 --objects ball --json -)
+set_tests_properties(cli_grasp_trials_small PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"ball\": {.*\"laser_detections\": 1,.*\"trials\": 1" LABELS cli)
+add_test(NAME cli_grasp_trials_unknown_object
+         COMMAND lasergrasp-cli grasp-trials --trials 1 --objects ball,knife)
+set_tests_properties(cli_grasp_trials_unknown_object PROPERTIES
+    PASS_REGULAR_EXPRESSION "object 'knife' is unknown" LABELS cli)
 
 get_property(cli_tests DIRECTORY PROPERTY TESTS)
 set_property(TEST ${cli_tests} APPEND PROPERTY ENVIRONMENT "${LASERGRASP_TEST_ENVIRONMENT}")

@@ -11,8 +11,12 @@
 #include <vtkActor.h>
 #include <vtkCellArray.h>
 #include <vtkCoordinate.h>
+#include <vtkFloatArray.h>
 #include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkLineSource.h>
+#include <vtkMatrix4x4.h>
 #include <vtkNew.h>
+#include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
@@ -24,6 +28,7 @@
 #include <QStringList>
 
 #include "ui/DetectionOverlay.h"
+#include "ui/GraspPanel.h"
 
 namespace lasergrasp::ui {
 
@@ -88,6 +93,63 @@ void fade(pcl::PointXYZRGB& p) {
     p.r = mix(p.r, kFadeGrey[0]);
     p.g = mix(p.g, kFadeGrey[1]);
     p.b = mix(p.b, kFadeGrey[2]);
+}
+
+/// The hand links drawn for the planned gripper (handLinkPoses() places only these).
+constexpr std::array<core::ArmLink, 7> kGripperLinks{
+    core::ArmLink::Hand,      core::ArmLink::Proximal0, core::ArmLink::Proximal1,
+    core::ArmLink::Proximal2, core::ArmLink::Distal0,   core::ArmLink::Distal1,
+    core::ArmLink::Distal2};
+constexpr double kPregraspLineWidth = 2.0;
+
+/// A link mesh as VTK polygons with its vertex normals, for smooth shading.
+vtkSmartPointer<vtkPolyData> toPolyData(const core::Mesh& mesh) {
+    vtkNew<vtkPoints> points;
+    points->SetNumberOfPoints(vtkIdType(mesh.vertices.size()));
+    vtkNew<vtkFloatArray> normals;
+    normals->SetNumberOfComponents(3);
+    normals->SetNumberOfTuples(vtkIdType(mesh.vertices.size()));
+    for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+        points->SetPoint(vtkIdType(i), mesh.vertices[i].x(), mesh.vertices[i].y(),
+                         mesh.vertices[i].z());
+        if (i < mesh.normals.size()) normals->SetTuple(vtkIdType(i), mesh.normals[i].data());
+    }
+    vtkNew<vtkCellArray> triangles;
+    for (const Eigen::Vector3i& t : mesh.triangles) {
+        const vtkIdType ids[3] = {t.x(), t.y(), t.z()};
+        triangles->InsertNextCell(3, ids);
+    }
+    auto data = vtkSmartPointer<vtkPolyData>::New();
+    data->SetPoints(points);
+    data->SetPolys(triangles);
+    if (mesh.normals.size() == mesh.vertices.size()) data->GetPointData()->SetNormals(normals);
+    return data;
+}
+
+/// Puts `pose` into the actor's user matrix, in place: the mesh stays, only the matrix changes.
+void place(vtkActor& actor, const Eigen::Isometry3d& pose) {
+    vtkMatrix4x4* m = actor.GetUserMatrix();
+    for (int r = 0; r < 4; ++r) {
+        for (int c = 0; c < 4; ++c) m->SetElement(r, c, pose.matrix()(r, c));
+    }
+    m->Modified();
+}
+
+/// A lit actor of one colour with its own user matrix.
+vtkSmartPointer<vtkActor> meshActor(const QColor& colour) {
+    auto actor = vtkSmartPointer<vtkActor>::New();
+    vtkNew<vtkPolyDataMapper> mapper;
+    actor->SetMapper(mapper);
+    vtkNew<vtkMatrix4x4> matrix;
+    actor->SetUserMatrix(matrix);
+    actor->GetProperty()->SetColor(colour.redF(), colour.greenF(), colour.blueF());
+    actor->GetProperty()->SetSpecular(0.2);
+    actor->VisibilityOff();
+    return actor;
+}
+
+void setColour(vtkActor& actor, const QColor& colour) {
+    actor.GetProperty()->SetColor(colour.redF(), colour.greenF(), colour.blueF());
 }
 
 /// Word-wraps `text` to lines of at most `maxChars` characters (a longer word stays whole).
@@ -193,6 +255,7 @@ std::vector<PointRole> classifyPoints(const core::CloudXYZRGB& cloud,
 // Far from the lock blue and from each other; drawn flat (no lighting), so exact in screenshots.
 const QColor CloudView::kTemplateGood(255, 140, 0);
 const QColor CloudView::kTemplatePoor(255, 0, 80);
+const QColor CloudView::kArmGrey(150, 154, 162);
 
 CloudView::CloudView(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
     vtkNew<vtkGenericOpenGLRenderWindow> window;
@@ -201,6 +264,7 @@ CloudView::CloudView(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
     setRenderWindow(window);
     vtkNew<vtkRenderer> renderer;
     window->AddRenderer(renderer);
+    scene_ = renderer.GetPointer();
     viewer_ = std::make_unique<pcl::visualization::PCLVisualizer>(renderer, renderWindow(), "cloud",
                                                                   /*create_interactor=*/false);
     viewer_->setupInteractor(interactor(), renderWindow());
@@ -248,6 +312,37 @@ CloudView::CloudView(QWidget* parent) : QVTKOpenGLNativeWidget(parent) {
     text_->GetPositionCoordinate()->SetValue(0.012, 0.985);
     text_->VisibilityOff();
     overlay_->AddActor2D(text_);
+
+    // The arm and the planned gripper share the cloud's depth: the hand disappears into the
+    // object as it does in the world.
+    for (auto& actor : armActors_) {
+        actor = meshActor(kArmGrey);
+        scene_->AddActor(actor);
+    }
+    for (const core::ArmLink link : kGripperLinks) {
+        gripperActors_.emplace_back(link, meshActor(GraspPanel::kFeasible));
+        scene_->AddActor(gripperActors_.back().second);
+    }
+    pregraspLine_ = vtkSmartPointer<vtkLineSource>::New();
+    vtkNew<vtkPolyDataMapper> lineMapper;
+    lineMapper->SetInputConnection(pregraspLine_->GetOutputPort());
+    pregraspActor_ = vtkSmartPointer<vtkActor>::New();
+    pregraspActor_->SetMapper(lineMapper);
+    pregraspActor_->GetProperty()->SetLineWidth(kPregraspLineWidth);
+    pregraspActor_->GetProperty()->LightingOff();
+    pregraspActor_->VisibilityOff();
+    scene_->AddActor(pregraspActor_);
+    // The reason must stay readable whatever stands in front of the grasp: in the overlay.
+    planLabel_ = vtkSmartPointer<vtkTextActor>::New();
+    vtkTextProperty* labelStyle = planLabel_->GetTextProperty();
+    labelStyle->SetFontSize(kFontSize);
+    labelStyle->SetBold(true);
+    labelStyle->SetBackgroundColor(0.0, 0.0, 0.0);
+    labelStyle->SetBackgroundOpacity(0.6);
+    labelStyle->SetVerticalJustificationToBottom();
+    planLabel_->GetPositionCoordinate()->SetCoordinateSystemToWorld();
+    planLabel_->VisibilityOff();
+    overlay_->AddActor2D(planLabel_);
     resetCamera();
 }
 
@@ -266,6 +361,78 @@ void CloudView::setShowFiltered(bool filtered) {
 
 void CloudView::setParameters(const core::ParameterSet& params) {
     settings_ = CloudRoleSettings::fromParameters(params);
+    meshDir_ = params.getText("arm.mesh_dir");
+}
+
+void CloudView::setShowArm(bool shown) {
+    if (shown == showArm_) return;
+    showArm_ = shown;
+    redraw();
+}
+
+QString CloudView::armGeometryStatus() const {
+    return armGeometry_ ? QString::fromStdString(armGeometry_->status()) : QString();
+}
+
+void CloudView::ensureArmGeometry() {
+    if (armGeometry_ && armGeometryDir_ == meshDir_) return;
+    // About 0.2 s for the STL files: once, on the first result with an arm, not per frame.
+    armGeometry_ = core::ArmGeometry::load(meshDir_);
+    armGeometryDir_ = meshDir_;
+    std::array<vtkSmartPointer<vtkPolyData>, core::kArmLinkCount> meshes;
+    for (const core::ArmLink link : core::allArmLinks()) {
+        meshes[std::size_t(link)] = toPolyData(armGeometry_->mesh(link));
+        static_cast<vtkPolyDataMapper*>(armActors_[std::size_t(link)]->GetMapper())
+            ->SetInputData(meshes[std::size_t(link)]);
+    }
+    for (const auto& [link, actor] : gripperActors_) {
+        static_cast<vtkPolyDataMapper*>(actor->GetMapper())
+            ->SetInputData(meshes[std::size_t(link)]);
+    }
+    const QString status = QString::fromStdString(armGeometry_->status());
+    emit logMessage(
+        armGeometry_->meshesLoaded() ? core::MessageLevel::Info : core::MessageLevel::Warning,
+        tr("Arm look: %1").arg(status));
+}
+
+QString CloudView::showGrasp(const core::GraspResult* grasp) {
+    armShown_ = grasp && showArm_;
+    const core::GraspPlan* plan = grasp && grasp->plan ? &*grasp->plan : nullptr;
+    gripperShown_ = plan != nullptr;
+    if (grasp) ensureArmGeometry();
+    if (armShown_) {
+        const core::ArmLinkPoses poses = core::armLinkPoses(grasp->arm);
+        for (const core::ArmLink link : core::allArmLinks()) {
+            place(*armActors_[std::size_t(link)], grasp->cameraFromArmBase * poses[link]);
+        }
+    }
+    for (const auto& actor : armActors_) actor->SetVisibility(armShown_);
+    planLabelText_.clear();
+    if (plan) {
+        const QColor& colour = plan->feasible ? GraspPanel::kFeasible : GraspPanel::kInfeasible;
+        const core::ArmLinkPoses hand = core::handLinkPoses(plan->grasp, core::FingerClosure{});
+        for (const auto& [link, actor] : gripperActors_) {
+            place(*actor, plan->cameraFromArmBase * hand[link]);
+            setColour(*actor, colour);
+        }
+        const Eigen::Vector3d at = plan->cameraFromArmBase * plan->grasp.translation();
+        const Eigen::Vector3d from = plan->cameraFromArmBase * plan->pregrasp.translation();
+        pregraspLine_->SetPoint1(from.data());
+        pregraspLine_->SetPoint2(at.data());
+        setColour(*pregraspActor_, colour);
+        planLabelText_ = plan->feasible
+                             ? tr("feasible grasp")
+                             : tr("not feasible: %1").arg(QString::fromStdString(plan->reason));
+        planLabel_->SetInput(planLabelText_.toUtf8().constData());
+        planLabel_->GetTextProperty()->SetColor(colour.redF(), colour.greenF(), colour.blueF());
+        // Beside the pre-grasp end of the line, clear of the hand drawn at the grasp.
+        planLabel_->GetPositionCoordinate()->SetValue(from.x(), from.y(), from.z());
+    }
+    for (const auto& [link, actor] : gripperActors_) actor->SetVisibility(gripperShown_);
+    pregraspActor_->SetVisibility(gripperShown_);
+    planLabel_->SetVisibility(gripperShown_);
+    if (!grasp || grasp->planStatus.empty()) return {};
+    return tr("grasp: %1").arg(QString::fromStdString(grasp->planStatus));
 }
 
 void CloudView::redraw() {
@@ -280,6 +447,7 @@ void CloudView::redraw() {
     roles_.clear();
     statusText_.clear();
     if (!result_) {
+        showGrasp(nullptr);
         render();
         return;
     }
@@ -351,6 +519,7 @@ void CloudView::redraw() {
         lines << QString::fromStdString(result_->determination.status);
     }
     if (const QString pose = showTemplate(result_->pose.get()); !pose.isEmpty()) lines << pose;
+    if (const QString grasp = showGrasp(result_->grasp.get()); !grasp.isEmpty()) lines << grasp;
     const int maxChars = std::max(24, width() / kApproxGlyphWidthPx);
     QStringList wrapped;
     for (const QString& line : lines) wrapped << wrap(line, maxChars);

@@ -1,6 +1,9 @@
 #pragma once
 
+#include <array>
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include <QVTKOpenGLNativeWidget.h>
@@ -8,13 +11,17 @@
 #include <QColor>
 #include <QString>
 
+#include "arm/ArmGeometry.h"
 #include "params/ParameterTable.h"
 #include "pipeline/FrameResult.h"
+#include "pipeline/Worker.h"
 
 namespace pcl::visualization {
 class PCLVisualizer;
 }
 class vtkActor;
+class vtkLineSource;
+class vtkPolyData;
 class vtkPolyDataMapper;
 class vtkRenderer;
 class vtkSphereSource;
@@ -61,8 +68,11 @@ std::vector<PointRole> classifyPoints(const core::CloudXYZRGB& cloud,
 /// status line gives its library, template and fit. It shows either the frame's display cloud (raw)
 /// or the cloud the plane was fit to (filtered: pass-through and voxel grid). The camera starts
 /// behind the sensor, looking along +z with y down, so the cloud appears as in the image; an axis
-/// marker shows the sensor. Anti-aliasing is off so that screenshots are reproducible. GUI thread
-/// only.
+/// marker shows the sensor. When the result has an arm (FrameResult::grasp), the arm is drawn at
+/// its joints in grey (kinova-ros's meshes or generated shapes, loaded once on the first such
+/// result) and the planned gripper, hand and open fingers, at the planned grasp in green when
+/// feasible, red with the reason when not, with a line from the pre-grasp. Anti-aliasing is off
+/// so that screenshots are reproducible. GUI thread only.
 class CloudView : public QVTKOpenGLNativeWidget {
     Q_OBJECT
 public:
@@ -76,8 +86,15 @@ public:
     void setShowFiltered(bool filtered);
     /// Whether the filtered cloud is shown.
     bool showsFiltered() const { return showFiltered_; }
-    /// Takes the cloud.* values that decide the points' roles from the next redraw on.
+    /// Takes the cloud.* values that decide the points' roles from the next redraw on, and
+    /// arm.mesh_dir, the arm's meshes (loaded again on the next result with an arm when it
+    /// changed).
     void setParameters(const core::ParameterSet& params);
+    /// Draws the arm (true, the default) or hides it; the planned gripper stays, since it is
+    /// what the user confirms. Redraws the current result.
+    void setShowArm(bool shown);
+    /// Whether the arm is drawn when the result has one.
+    bool showsArm() const { return showArm_; }
 
     /// Points shown (0 when none).
     std::size_t pointCount() const { return roles_.size(); }
@@ -91,13 +108,32 @@ public:
     static const QColor kTemplateGood;
     /// The colour of the template overlay of a poor fit.
     static const QColor kTemplatePoor;
+    /// Whether the arm is on show now (an arm in the result, Show arm on).
+    bool armShown() const { return armShown_; }
+    /// Whether the planned gripper is on show now (a plan in the result).
+    bool plannedGripperShown() const { return gripperShown_; }
+    /// The label drawn at the planned grasp ("feasible grasp" or the reason it is not).
+    QString planLabelText() const { return planLabelText_; }
+    /// What the arm's look was loaded from (ArmGeometry::status()); empty before the first arm.
+    QString armGeometryStatus() const;
+    /// The colour the arm's links are drawn in (lit, so shaded around it).
+    static const QColor kArmGrey;
     /// Puts the camera back to the fixed start view.
     void resetCamera();
 
     QSize sizeHint() const override;
     QSize minimumSizeHint() const override;
 
+signals:
+    /// A message for the log: where the arm's meshes came from, or why generated shapes are used.
+    void logMessage(lasergrasp::core::MessageLevel level, const QString& text);
+
 private:
+    /// Loads the arm's look once (again after arm.mesh_dir changed) and builds its actors.
+    void ensureArmGeometry();
+    /// Places the arm and the planned gripper of `grasp` (none: hidden); returns the plan's
+    /// status line for the text.
+    QString showGrasp(const core::GraspResult* grasp);
     /// Rebuilds the cloud actors, the centroid marker and the text from result_.
     void redraw();
     /// Shows the matched template of `pose` (none when null) and returns its status line.
@@ -117,6 +153,22 @@ private:
     std::vector<PointRole> roles_;
     std::size_t templatePoints_ = 0;
     QString statusText_;
+
+    vtkSmartPointer<vtkRenderer> scene_;  ///< the cloud's renderer (layer 0)
+    std::string meshDir_;                 ///< arm.mesh_dir
+    std::optional<core::ArmGeometry> armGeometry_;
+    std::string armGeometryDir_;  ///< the arm.mesh_dir armGeometry_ was loaded from
+    /// One actor per link for the arm, and one per hand link for the planned gripper; their
+    /// meshes are static, only their user matrices change from result to result.
+    std::array<vtkSmartPointer<vtkActor>, core::kArmLinkCount> armActors_;
+    std::vector<std::pair<core::ArmLink, vtkSmartPointer<vtkActor>>> gripperActors_;
+    vtkSmartPointer<vtkLineSource> pregraspLine_;
+    vtkSmartPointer<vtkActor> pregraspActor_;
+    vtkSmartPointer<vtkTextActor> planLabel_;
+    bool showArm_ = true;
+    bool armShown_ = false;
+    bool gripperShown_ = false;
+    QString planLabelText_;
 };
 
 }  // namespace lasergrasp::ui

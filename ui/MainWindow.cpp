@@ -32,6 +32,7 @@ const QSize kDefaultSize(1280, 800);
 const QString kDash = QStringLiteral("\u2013");  ///< shown for values hidden in screenshots
 const char* const kShowPreprocessedKey = "view/showPreprocessed";
 const char* const kShowFilteredCloudKey = "view/showFilteredCloud";
+const char* const kShowArmKey = "view/showArm";
 
 /// A checkable menu action with a Ctrl shortcut and a status tip.
 QAction* addToggle(QMenu* menu, const QString& text, const char* name, Qt::Key key,
@@ -55,7 +56,7 @@ MainWindow::MainWindow(WorkerBridge& bridge, const core::ParameterSet& params,
       imageView_(new ImageView),
       cloudView_(new CloudView),
       templatePanel_(new TemplatePanel(&bridge, options_.turntables)),
-      graspPanel_(new GraspPanel),
+      graspPanel_(new GraspPanel(&bridge)),
       parameterPanel_(new ParameterPanel),
       posePanel_(new PosePanel(options_.screenshotMode)),
       logPanel_(new LogPanel),
@@ -81,6 +82,10 @@ MainWindow::MainWindow(WorkerBridge& bridge, const core::ParameterSet& params,
     QDockWidget* templates =
         addPanel(tr("Templates"), "templatesDock", templatePanel_, Qt::RightDockWidgetArea);
     QDockWidget* grasp = addPanel(tr("Grasp"), "graspDock", graspPanel_, Qt::RightDockWidgetArea);
+    // Templates are captured once per object, grasps taught and executed on every use: the
+    // grasp panel in front, both tall enough for their controls.
+    tabifyDockWidget(templates, grasp);
+    grasp->raise();
     QDockWidget* parameters =
         addPanel(tr("Parameters"), "parametersDock", parameterPanel_, Qt::RightDockWidgetArea);
     // The inspector is for finding out why a match failed: a tab behind the parameters, which
@@ -110,7 +115,7 @@ MainWindow::MainWindow(WorkerBridge& bridge, const core::ParameterSet& params,
     resize(kDefaultSize);
     // Shares of the default 1280 x 800 layout; restoreLayout() replaces them with the user's.
     resizeDocks({parameters}, {340}, Qt::Horizontal);
-    resizeDocks({templates, grasp, parameters}, {310, 115, 350}, Qt::Vertical);
+    resizeDocks({grasp, parameters}, {330, 445}, Qt::Vertical);
     resizeDocks({logDock}, {150}, Qt::Vertical);
     splitter_->setSizes({1, 1});
     if (!options_.screenshotMode) restoreLayout();
@@ -130,6 +135,8 @@ MainWindow::MainWindow(WorkerBridge& bridge, const core::ParameterSet& params,
             });
     connect(parameterPanel_, &ParameterPanel::logMessage, this, &MainWindow::log);
     connect(templatePanel_, &TemplatePanel::logMessage, this, &MainWindow::log);
+    connect(graspPanel_, &GraspPanel::logMessage, this, &MainWindow::log);
+    connect(cloudView_, &CloudView::logMessage, this, &MainWindow::log);
     connect(&bridge_, &WorkerBridge::resultReady, this, &MainWindow::showResult);
     connect(&bridge_, &WorkerBridge::message, this, &MainWindow::workerMessage);
     if (!options_.screenshotMode) {
@@ -172,6 +179,11 @@ void MainWindow::createMenus() {
                                    tr("Show the cloud the table plane is fit to (pass-through, "
                                       "voxel grid) instead of the camera's"));
     connect(showFilteredCloud_, &QAction::toggled, cloudView_, &CloudView::setShowFiltered);
+    showArm_ = addToggle(view, tr("Show &arm"), "showArm", Qt::Key_M,
+                         tr("Draw the arm at its joints in the 3D view (the planned gripper is "
+                            "drawn either way)"));
+    showArm_->setChecked(cloudView_->showsArm());
+    connect(showArm_, &QAction::toggled, cloudView_, &CloudView::setShowArm);
     view->addAction(tr("Reset 3D view"), cloudView_, &CloudView::resetCamera);
     view->addSeparator();
     for (QDockWidget* dock : findChildren<QDockWidget*>()) {
@@ -220,6 +232,7 @@ void MainWindow::showResult(const DisplayResult& display) {
     showImage(display);
     cloudView_->setResult(display.result);
     templatePanel_->setResult(display.result);
+    graspPanel_->setResult(display.result);
     posePanel_->setResult(display.result);
 
     const QString error = QString::fromStdString(result.error);
@@ -309,6 +322,7 @@ void MainWindow::restoreLayout() {
     splitter_->restoreState(settings.value("window/splitter").toByteArray());
     showPreprocessed_->setChecked(settings.value(kShowPreprocessedKey, false).toBool());
     showFilteredCloud_->setChecked(settings.value(kShowFilteredCloudKey, false).toBool());
+    showArm_->setChecked(settings.value(kShowArmKey, true).toBool());
 }
 
 void MainWindow::saveLayout() const {
@@ -318,6 +332,7 @@ void MainWindow::saveLayout() const {
     settings.setValue("window/splitter", splitter_->saveState());
     settings.setValue(kShowPreprocessedKey, showPreprocessed_->isChecked());
     settings.setValue(kShowFilteredCloudKey, showFilteredCloud_->isChecked());
+    settings.setValue(kShowArmKey, showArm_->isChecked());
 }
 
 }  // namespace lasergrasp::ui

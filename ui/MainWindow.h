@@ -59,6 +59,9 @@ public:
     /// View > "Filtered cloud": the 3D view shows the cloud the table plane was fit to
     /// (pass-through and voxel grid) instead of the camera's. Persists like the one above.
     QAction* showFilteredCloudAction() const { return showFilteredCloud_; }
+    /// View > "Show arm": the 3D view draws the arm (the planned gripper is drawn either way).
+    /// On by default; persists like the ones above.
+    QAction* showArmAction() const { return showArm_; }
     ImageView* imageView() const { return imageView_; }
     CloudView* cloudView() const { return cloudView_; }
     ParameterPanel* parameterPanel() const { return parameterPanel_; }
@@ -95,6 +98,7 @@ private:
     LogPanel* logPanel_;
     QAction* showPreprocessed_ = nullptr;
     QAction* showFilteredCloud_ = nullptr;
+    QAction* showArm_ = nullptr;
     QLabel* resultStatus_;
     QLabel* sourceLabel_;
     QLabel* fpsLabel_;

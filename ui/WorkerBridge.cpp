@@ -85,15 +85,24 @@ QString WorkerBridge::describeLockEvent(core::LockEvent event, const core::Frame
     return text;
 }
 
+core::WorkerCommand WorkerBridge::command(
+    const QString& name, std::function<GuiContinuation(core::FrameProcessor&)> job) {
+    return {name.toStdString(), [this, job = std::move(job)](core::FrameProcessor& p) {
+                GuiContinuation done = job(p);
+                // The bridge outlives the worker's threads (its destructor joins them), so it is
+                // a safe context to queue the continuation to.
+                if (done) QMetaObject::invokeMethod(this, std::move(done), Qt::QueuedConnection);
+            }};
+}
+
 void WorkerBridge::post(const QString& name,
                         std::function<GuiContinuation(core::FrameProcessor&)> job) {
-    worker_->post({name.toStdString(), [this, job = std::move(job)](core::FrameProcessor& p) {
-                       GuiContinuation done = job(p);
-                       // The bridge outlives the worker's threads (its destructor joins them),
-                       // so it is a safe context to queue the continuation to.
-                       if (done)
-                           QMetaObject::invokeMethod(this, std::move(done), Qt::QueuedConnection);
-                   }});
+    worker_->post(command(name, std::move(job)));
+}
+
+void WorkerBridge::postUrgent(const QString& name,
+                              std::function<GuiContinuation(core::FrameProcessor&)> job) {
+    worker_->postUrgent(command(name, std::move(job)));
 }
 
 void WorkerBridge::setParameters(const core::ParameterSet& params) {

@@ -74,6 +74,9 @@ public:
     /// Continuations run in the bridge's context, so none runs once the bridge is gone: capture
     /// a QPointer to a receiver that may go earlier.
     void post(const QString& name, std::function<GuiContinuation(core::FrameProcessor&)> job);
+    /// As post(), but the job runs ahead of every queued command (Stop): at the worker's next
+    /// pause between frames or commands, however many commands wait.
+    void postUrgent(const QString& name, std::function<GuiContinuation(core::FrameProcessor&)> job);
 
 public slots:
     /// Applies new parameters to the source at once and to the pipeline between frames.
@@ -89,6 +92,9 @@ signals:
     void message(lasergrasp::core::MessageLevel level, const QString& text);
 
 private:
+    /// The worker command that runs `job` and queues its continuation to the GUI thread.
+    core::WorkerCommand command(const QString& name,
+                                std::function<GuiContinuation(core::FrameProcessor&)> job);
     void onWorkerResult(core::FrameResultPtr result);  // processing thread
     void takePending();                                // GUI thread
 

@@ -13,6 +13,7 @@
 #include "lasergrasp/Version.h"
 #include "params/ParameterTable.h"
 #include "pipeline/DetectionEvaluation.h"
+#include "pipeline/GraspTrials.h"
 #include "pipeline/HeadlessRun.h"
 #include "pipeline/ModelSearch.h"
 #include "pipeline/Pipeline.h"
@@ -238,6 +239,34 @@ int benchPoseCommand(const WorldOptions& world, const BenchPoseArgs& args,
     return 0;
 }
 
+/// Options of grasp-trials as given on the command line.
+struct GraspTrialArgs {
+    int trials = 30;
+    std::string objects;  ///< comma-separated kinds; empty: all eight
+    double fps = 5.0;
+    std::string markdownPath;
+};
+
+int graspTrialsCommand(const WorldOptions& world, const GraspTrialArgs& args,
+                       const std::string& jsonPath) {
+    const core::ParameterSet params = loadParameters(world);
+    core::GraspTrialOptions options;
+    options.trials = args.trials;
+    options.fps = args.fps;
+    options.seed = static_cast<std::uint64_t>(params.getInt("sim.seed"));
+    if (!args.objects.empty())
+        options.objects = parseList<core::ObjectKind>(args.objects, "object", core::kindFromName);
+    const core::GraspTrialReport report = core::runGraspTrials(options, params);
+    writeJson(report.json, jsonPath);
+    if (!args.markdownPath.empty()) {
+        writeJson(report.markdown, args.markdownPath);
+    } else {
+        (jsonPath.empty() || jsonPath == "-" ? std::cerr : std::cout) << report.markdown;
+    }
+    std::cerr << "seconds per trial: " << report.secondsPerTrial << '\n';
+    return 0;
+}
+
 /// Captures a template library of one object of the scene on the simulated turntable.
 int captureTemplatesCommand(const WorldOptions& world, const std::string& kind, int k,
                             const std::string& outDir) {
@@ -392,6 +421,23 @@ int main(int argc, char** argv) {
     benchPose->add_option("--json", jsonPath, "Write the JSON report here ('-' or absent: stdout)");
     benchPose->add_option("--markdown", benchArgs.markdownPath, "Write the tables here");
 
+    GraspTrialArgs trialArgs;
+    CLI::App* graspTrials = app.add_subcommand(
+        "grasp-trials",
+        "Simulated grasps through the whole pipeline, laser to lift (the paper's Table 3)");
+    graspTrials->add_option("--params", world.params, "Parameter JSON file");
+    graspTrials->add_option("--seed", world.seed, "Seed of the placements and the sensor noise");
+    graspTrials->add_option("--trials", trialArgs.trials, "Trials per object")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+    graspTrials->add_option("--objects", trialArgs.objects, "Comma-separated kinds (default: all)");
+    graspTrials->add_option("--fps", trialArgs.fps, "Camera rate during the trials (sim.fps)")
+        ->capture_default_str()
+        ->check(CLI::Range(1.0, 120.0));
+    graspTrials->add_option("--json", jsonPath,
+                            "Write the JSON report here ('-' or absent: stdout)");
+    graspTrials->add_option("--markdown", trialArgs.markdownPath, "Write the table here");
+
     std::string captureKind;
     int captureK = 0;
     std::string libraryDir;
@@ -432,6 +478,7 @@ int main(int argc, char** argv) {
         if (evalSegmentation->parsed())
             return evalSegmentationCommand(world, mosdDir, simScenes, imagesDir, jsonPath);
         if (benchPose->parsed()) return benchPoseCommand(world, benchArgs, jsonPath);
+        if (graspTrials->parsed()) return graspTrialsCommand(world, trialArgs, jsonPath);
         if (benchArm->parsed()) {
             writeJson(core::runArmBenchmark(armPoses, std::uint64_t(std::max(world.seed, 1))),
                       jsonPath);

@@ -46,6 +46,10 @@ public:
     void addTemplateLibrary(std::shared_ptr<const core::TemplateLibrary> library) override {
         inner_->addTemplateLibrary(std::move(library));
     }
+    void jogArm(const core::JogCommand& command) override { inner_->jogArm(command); }
+    std::string teachGrasp() override { return inner_->teachGrasp(); }
+    void executeGrasp() override { inner_->executeGrasp(); }
+    void stopArm() override { inner_->stopArm(); }
 
 private:
     std::unique_ptr<core::FrameProcessor> inner_;

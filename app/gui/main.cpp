@@ -151,10 +151,12 @@ std::optional<lasergrasp::core::ParameterSet> startParameters(const Options& opt
 
 /// The simulated source of the requested scene, or of the demo scene when that one cannot be
 /// used (`warning` then says why), ending after `frames` frames when given. `scene` becomes the
-/// scene the source renders.
+/// scene the source renders and `simulation` the simulated source inside any wrapper (the arm's
+/// simulated world reads and moves its objects).
 std::unique_ptr<lasergrasp::core::FrameSource> makeSource(
     const Options& options, const lasergrasp::core::ParameterSet& params,
-    std::optional<std::uint64_t> frames, std::string& warning, lasergrasp::core::Scene& scene) {
+    std::optional<std::uint64_t> frames, std::string& warning, lasergrasp::core::Scene& scene,
+    lasergrasp::core::SimulatedSource*& simulation) {
     using lasergrasp::core::SimulatedSource;
     auto loaded = lasergrasp::core::loadSceneOrDemo(options.scene.toStdString());
     warning = loaded.warning;
@@ -169,6 +171,7 @@ std::unique_ptr<lasergrasp::core::FrameSource> makeSource(
         scene = lasergrasp::core::demoScene();
         source = std::make_unique<SimulatedSource>(scene, params, /*realtime=*/true);
     }
+    simulation = static_cast<SimulatedSource*>(source.get());
     if (frames) {
         source = std::make_unique<lasergrasp::core::FrameLimitSource>(std::move(source), *frames);
     }
@@ -242,18 +245,21 @@ int main(int argc, char** argv) {
     const bool screenshotMode = !options.screenshot.isEmpty();
     std::string sceneWarning;
     lasergrasp::core::Scene scene;
+    lasergrasp::core::SimulatedSource* simulation = nullptr;
     auto source = makeSource(
         options, *params,
         screenshotMode ? options.frames.value_or(kDefaultScreenshotFrames) : options.frames,
-        sceneWarning, scene);
+        sceneWarning, scene, simulation);
     if (options.aim &&
         !source->aimLaserAt(cv::Point2f(float(options.aim->x()), float(options.aim->y())))) {
         std::fprintf(stderr, "lasergrasp: --aim %g,%g is outside the camera image\n",
                      options.aim->x(), options.aim->y());
         return kExitBadArguments;
     }
+    // The simulated Jaco and its world: the worker destroys the pipeline before the source.
     std::unique_ptr<lasergrasp::core::FrameProcessor> pipeline =
-        std::make_unique<lasergrasp::core::Pipeline>(*params);
+        std::make_unique<lasergrasp::core::Pipeline>(
+            *params, lasergrasp::core::simulatedArmSetup(*simulation, *params));
     std::shared_ptr<lasergrasp::app::LockstepGate> gate;
     if (screenshotMode) {
         // A screenshot shows the lock's history and the log: with dropped frames it would

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <limits>
 #include <random>
+#include <vector>
 
 namespace lasergrasp::core {
 
@@ -146,6 +147,10 @@ bool finitePose(const Eigen::Isometry3d& pose) {
 
 }  // namespace
 
+JacoJoints canonicalJoints(const JacoJoints& joints) {
+    return canonical(joints);
+}
+
 const std::array<JacoJointLimit, 6>& jacoJointLimits() {
     return kLimits;
 }
@@ -216,6 +221,15 @@ Eigen::Isometry3d JacoKinematics::forwardKinematics(const JacoJoints& joints) co
     return fromKdl(frame);
 }
 
+std::array<Eigen::Isometry3d, 7> JacoKinematics::jointFrames(const JacoJoints& joints) const {
+    std::vector<KDL::Frame> segments(kJoints);
+    solvers_->fk->JntToCart(toDh(joints), segments);
+    std::array<Eigen::Isometry3d, 7> frames;
+    frames[0] = Eigen::Isometry3d::Identity();
+    for (int i = 0; i < kJoints; ++i) frames[i + 1] = fromKdl(segments[i]);
+    return frames;
+}
+
 double JacoKinematics::reachM() {
     // Triangle inequality over the physical segments from the shoulder: upper arm, forearm with
     // the elbow offset, the two wrist segments and the hand.
@@ -233,11 +247,13 @@ IkResult JacoKinematics::inverseKinematics(const Eigen::Isometry3d& target,
     result.positionErrorM = std::numeric_limits<double>::infinity();
     result.rotationErrorRad = std::numeric_limits<double>::infinity();
     if (!finitePose(target)) {
+        result.failure = IkFailure::InvalidTarget;
         result.status = "invalid target: the pose has a value that is not a finite number";
         return result;
     }
     const Eigen::Matrix3d r = target.linear();
     if (!(r.transpose() * r).isIdentity(1e-6) || r.determinant() < 0) {
+        result.failure = IkFailure::InvalidTarget;
         result.status = "invalid target: its rotation is not a proper orthonormal matrix";
         return result;
     }
@@ -274,6 +290,7 @@ IkResult JacoKinematics::inverseKinematics(const Eigen::Isometry3d& target,
         const bool allowed = withinLimits(joints, &limitProblem);
         if (close && allowed) {
             result.ok = true;
+            result.failure = IkFailure::None;
             result.joints = joints;
             result.positionErrorM = positionError;
             result.rotationErrorRad = rotationError;
@@ -290,6 +307,7 @@ IkResult JacoKinematics::inverseKinematics(const Eigen::Isometry3d& target,
         }
     }
     if (!closestLimitProblem.empty()) {
+        result.failure = IkFailure::JointLimits;
         result.status = "unreachable within the joint limits: in the last solution found, " +
                         closestLimitProblem;
     } else if (std::isfinite(result.positionErrorM)) {

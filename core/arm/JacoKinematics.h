@@ -28,6 +28,10 @@ struct JacoJointLimit {
 /// The six joints' limits (Kinova's data, see JacoKinematics.cpp).
 const std::array<JacoJointLimit, 6>& jacoJointLimits();
 
+/// The same joints in the canonical ranges of JacoJoints: joints 2 and 3 wrapped to [0, 2 pi),
+/// the continuous ones to (-pi, pi].
+JacoJoints canonicalJoints(const JacoJoints& joints);
+
 /// Kinova's Home position of the j2n6s300 (continuous joints wrapped to (-pi, pi]).
 JacoJoints homePose();
 
@@ -35,9 +39,18 @@ JacoJoints homePose();
 /// joint and why, e.g. "joint 2 at 20.0 deg is out of its limits 47-313 deg".
 bool withinLimits(const JacoJoints& joints, std::string* why);
 
+/// Why inverse kinematics found no solution, for callers that act on the cause.
+enum class IkFailure {
+    None,           ///< solved
+    InvalidTarget,  ///< the pose is not finite or its rotation is not proper
+    OutOfReach,     ///< too far from the shoulder, or no configuration puts the hand there
+    JointLimits,    ///< a configuration reaches the pose, but only outside the joint limits
+};
+
 /// Outcome of an inverse kinematics request; `status` says why when `ok` is false.
 struct IkResult {
     bool ok = false;
+    IkFailure failure = IkFailure::OutOfReach;  ///< None when ok
     JacoJoints joints;  ///< the solution when ok, else the closest one found (or the seed)
     double positionErrorM = 0.0;
     double rotationErrorRad = 0.0;
@@ -73,6 +86,13 @@ public:
     /// when that fails, from a few spread seeds (deterministic: same input, same answer). Never
     /// throws: a bad target, an unreachable one or no solution within limits is a status.
     IkResult inverseKinematics(const Eigen::Isometry3d& target, const JacoJoints& seed) const;
+
+    /// The base frame (identity, z along joint 1) and the frame after each joint of the DH chain:
+    /// frames[k] has its z axis along joint k + 1 (k = 0..5) and frames[6] is the end effector,
+    /// all in the base frame. Their origins trace the arm's skeleton (shoulder, elbow, the wrist
+    /// axes' crossings), which the planner keeps clear of the table. NaNs when a joint is not
+    /// finite, as forwardKinematics.
+    std::array<Eigen::Isometry3d, 7> jointFrames(const JacoJoints& joints) const;
 
     /// Upper bound of the distance from the shoulder (joint 2) the end effector can reach, in m.
     static double reachM();

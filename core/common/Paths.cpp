@@ -22,6 +22,12 @@ std::string resolveResourcePath(const std::string& path) {
     return (fs::path(repositoryRoot()) / p).lexically_normal().string();
 }
 
+std::string sharedDataRoot(const std::string& repositoryRoot) {
+    const char* env = std::getenv("LASERGRASP_SHARED_DATA");
+    if (env != nullptr && *env != '\0') return fs::path(env).lexically_normal().string();
+    return (fs::path(repositoryRoot) / ".." / "shared" / "data").lexically_normal().string();
+}
+
 std::string defaultTemplateDir() {
     const char* data = std::getenv("XDG_DATA_HOME");
     const char* home = std::getenv("HOME");

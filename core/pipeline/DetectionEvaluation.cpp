@@ -178,12 +178,20 @@ void saveMiss(const std::string& dir, int index, const std::string& caseName, co
     if (!log) throw std::runtime_error(dir + "/misses.jsonl: cannot write the file");
 }
 
+/// Whether the camera can see the dot at all: in the image and not drowned in a clipped
+/// highlight (see DetectionEvalOptions::minObservableLevels).
+bool laserObservable(const LaserTruth& laser, double minObservableLevels) {
+    return laser.visible && laser.addedLevels >= minObservableLevels;
+}
+
 /// Adds one frame; `correct` says whether its laser detection is the true dot (laserCorrect()).
 void score(DetectorScore& s, const FrameResult& r, const GroundTruth& truth, int idealId,
-           const std::string& caseName, bool correct) {
+           const std::string& caseName, bool correct, double minObservableLevels) {
     ++s.frames;
     const auto& laser = r.detections.laser;
-    const bool visible = truth.laser.visible;
+    const bool visible = laserObservable(truth.laser, minObservableLevels);
+    const bool drowned = truth.laser.visible && !visible;
+    s.drownedLaserFrames += drowned ? 1 : 0;
     if (laser) {
         ++s.laserDetections;
         if (correct) {
@@ -193,6 +201,7 @@ void score(DetectorScore& s, const FrameResult& r, const GroundTruth& truth, int
     }
     if (visible) {
         ++s.visibleLaserFrames;
+        s.laserFoundVisible += correct ? 1 : 0;
         auto& [found, total] = s.laserRecallByCase[caseName];
         found += correct ? 1 : 0;
         ++total;
@@ -225,8 +234,9 @@ nlohmann::json toJson(const DetectorScore& s) {
     return {
         {"frames", s.frames},
         {"laser_visible_frames", s.visibleLaserFrames},
+        {"laser_drowned_frames", s.drownedLaserFrames},
         {"laser_detections", s.laserDetections},
-        {"laser_recall", ratio(s.laserCorrect, s.visibleLaserFrames)},
+        {"laser_recall", ratio(s.laserFoundVisible, s.visibleLaserFrames)},
         {"laser_precision", ratio(s.laserCorrect, s.laserDetections)},
         {"laser_px_error_p50", percentile(s.laserPxErrors, 50)},
         {"lock_accuracy", ratio(s.lockCorrect, s.frames)},
@@ -292,8 +302,9 @@ std::string runDetectionEvaluation(const Scene& scene, const ParameterSet& simPa
         for (std::size_t v = 0; v < pipelines.size(); ++v) {
             const FrameResult r = pipelines[v]->process(shared);
             const bool correct = laserCorrect(r, truth, options.laserHitRadiusPx);
-            score(scores[v], r, truth, idealId, caseName, correct);
-            const bool miss = (truth.laser.visible || r.detections.laser) && !correct;
+            score(scores[v], r, truth, idealId, caseName, correct, options.minObservableLevels);
+            const bool observable = laserObservable(truth.laser, options.minObservableLevels);
+            const bool miss = (observable || r.detections.laser) && !correct;
             if (v == 0 && miss && !options.missesDir.empty()) {
                 saveMiss(options.missesDir, i, caseName, r, truth);
             }
@@ -318,6 +329,7 @@ std::string runDetectionEvaluation(const Scene& scene, const ParameterSet& simPa
                           {"seed", options.seed},
                           {"episode_frames", options.episodeFrames},
                           {"laser_hit_radius_px", options.laserHitRadiusPx},
+                          {"laser_min_observable_levels", options.minObservableLevels},
                           {"cases", cases},
                           {"detectors", detectors}}
         .dump(2);

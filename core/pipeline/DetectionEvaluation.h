@@ -28,6 +28,10 @@ struct DetectionEvalOptions {
     std::uint64_t seed = 1;
     int episodeFrames = 20;         ///< frames per scripted case
     double laserHitRadiusPx = 4.0;  ///< a detection this close to the true dot is correct
+    /// A dot that adds less light than this to every pixel (B + G + R, see
+    /// LaserTruth::addedLevels) is drowned in a clipped highlight: no camera sees it, so it is
+    /// left out of the recall and counted apart (laser_drowned_frames).
+    double minObservableLevels = 30.0;
     std::vector<DetectorVariant> variants;
     std::string defaultVariant;
     std::string missesDir;  ///< when set, the default variant's laser misses are saved here
@@ -36,7 +40,9 @@ struct DetectionEvalOptions {
 /// Figures of one detector over the benchmark (see toJson for the keys).
 struct DetectorScore {
     int frames = 0;
-    int visibleLaserFrames = 0;
+    int visibleLaserFrames = 0;  ///< visible and not drowned
+    int drownedLaserFrames = 0;
+    int laserFoundVisible = 0;  ///< correct detections in those visible frames
     int laserDetections = 0;
     int laserCorrect = 0;
     std::vector<double> laserPxErrors;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "grasp/GraspResult.h"
 #include "params/ParameterTable.h"
 #include "pipeline/FrameResult.h"
 
@@ -32,6 +33,25 @@ public:
     virtual void addTemplateLibrary(std::shared_ptr<const TemplateLibrary> /*library*/) {
         throw std::logic_error("this pipeline has no pose stage to add a template library to");
     }
+
+    // The arm (issue 6). Worker thread only; each throws std::logic_error for a processor
+    // without an arm, and std::runtime_error with a message for the user when the request
+    // cannot be done now ("no object locked", "the arm is executing a grasp").
+
+    /// Moves the hand by one jog step (refused while a grasp is executing).
+    virtual void jogArm(const JogCommand& /*command*/) {
+        throw std::logic_error("this pipeline has no arm to jog");
+    }
+    /// Stores the hand's pose relative to the locked object's initial-template frame as the
+    /// taught grasp of its library, on disk; returns what was done ("taught grasp saved for
+    /// 'cup' in DIR").
+    virtual std::string teachGrasp() {
+        throw std::logic_error("this pipeline has no arm to teach");
+    }
+    /// Starts executing the current feasible plan (pre-grasp, approach, close, lift).
+    virtual void executeGrasp() { throw std::logic_error("this pipeline has no arm to execute"); }
+    /// Halts the arm at once, whatever it is doing (never throws).
+    virtual void stopArm() {}
 };
 
 }  // namespace lasergrasp::core

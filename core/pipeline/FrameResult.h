@@ -8,6 +8,7 @@
 #include "cloud/ObjectDetermination.h"
 #include "cloud/TabletopSegmenter.h"
 #include "common/StageTiming.h"
+#include "grasp/GraspResult.h"
 #include "pose/PoseStage.h"
 #include "sensor/Frame.h"
 #include "vision/Detection.h"
@@ -22,9 +23,10 @@ struct FrameResult {
     Detections detections;  ///< object boxes and the laser dot
     LockState lock;         ///< which object the laser has locked, and why (not)
     std::shared_ptr<const TabletopSegmentation> segmentation;  ///< table and clusters, if run
-    ObjectDetermination determination;       ///< which cluster is the locked object (Eq. (1))
-    std::shared_ptr<const PoseResult> pose;  ///< the locked object's pose, when libraries exist
-    CloudXYZRGBConstPtr cloud;               ///< display cloud of the frame (may be decimated)
+    ObjectDetermination determination;         ///< which cluster is the locked object (Eq. (1))
+    std::shared_ptr<const PoseResult> pose;    ///< the locked object's pose, when libraries exist
+    std::shared_ptr<const GraspResult> grasp;  ///< the arm and the grasp plan, when there is an arm
+    CloudXYZRGBConstPtr cloud;                 ///< display cloud of the frame (may be decimated)
     std::vector<StageTiming> timings;
     double pipelineMs = 0.0;  ///< time spent in the pipeline
     double latencyMs = 0.0;   ///< from the end of grab() to publication

@@ -1,6 +1,8 @@
 #include "pipeline/Pipeline.h"
 
 #include <cmath>
+#include <filesystem>
+#include <stdexcept>
 
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -61,7 +63,37 @@ Pipeline::Pipeline(const ParameterSet& params)
     configure(params, true);
 }
 
+Pipeline::Pipeline(const ParameterSet& params, ArmSetup arm) : Pipeline(params) {
+    grasp_ = std::make_unique<GraspStage>(std::move(arm), params);
+}
+
 Pipeline::~Pipeline() = default;
+
+GraspStage& Pipeline::arm(const char* what) {
+    if (!grasp_) throw std::logic_error(std::string("this pipeline has no arm to ") + what);
+    return *grasp_;
+}
+
+void Pipeline::jogArm(const JogCommand& command) {
+    arm("jog").jog(command);
+}
+
+std::string Pipeline::teachGrasp() {
+    auto library =
+        std::make_shared<const TemplateLibrary>(arm("teach").taughtLibrary(pose_.libraries()));
+    const std::string dir = (std::filesystem::path(libraryDir_) / library->name).string();
+    saveTemplateLibrary(*library, dir);
+    pose_.addLibrary(library);
+    return "taught grasp saved for '" + library->name + "' in " + dir;
+}
+
+void Pipeline::executeGrasp() {
+    arm("execute").execute();
+}
+
+void Pipeline::stopArm() {
+    if (grasp_) grasp_->stop();
+}
 
 void Pipeline::setParameters(const ParameterSet& params) {
     // Reloading the model is slow: only when a value the CNN is built from has changed.
@@ -77,6 +109,7 @@ void Pipeline::setParameters(const ParameterSet& params) {
     }
     if (changedUnder("vision.lock.", params, params_)) lock_ = LockTracker(params);
     configure(params, reload);
+    if (grasp_) grasp_->setParameters(params);
 }
 
 void Pipeline::resetTracking() {
@@ -184,6 +217,10 @@ FrameResult Pipeline::process(const FramePtr& frame) {
     result.determination =
         timeStage(result.timings, "determination", [&] { return determine(result); });
     result.pose = timeStage(result.timings, "pose", [&] { return estimatePose(result); });
+    if (grasp_) {
+        result.grasp = timeStage(result.timings, "grasp",
+                                 [&] { return grasp_->update(result, pose_.libraries()); });
+    }
     result.cloud = timeStage(result.timings, "cloud", [&] {
         return depthToCloud(*frame, params_.getInt("cloud.display_stride"));
     });

@@ -6,6 +6,7 @@
 
 #include "cloud/TabletopSegmenter.h"
 #include "pipeline/FrameProcessor.h"
+#include "pipeline/GraspStage.h"
 #include "pose/PoseStage.h"
 #include "vision/LockTracker.h"
 #include "vision/Preprocessor.h"
@@ -16,13 +17,16 @@ class CnnDetector;
 class LaserDetectorStage;
 
 /// The per-frame pipeline of the app: pre-processing, laser detection, object boxes (from the
-/// CNN or from depth proposals), the lock, and the display cloud. Later stages (object cloud,
-/// pose, grasp) join here as their issues land.
+/// CNN or from depth proposals), the lock, the object's cloud and pose, the grasp (with an arm)
+/// and the display cloud.
 class Pipeline : public FrameProcessor {
 public:
     /// Builds every stage from the parameters; a CNN model that fails to load is reported in
-    /// cnnError() and the pipeline goes on with depth proposals.
+    /// cnnError() and the pipeline goes on with depth proposals. No arm.
     explicit Pipeline(const ParameterSet& params = ParameterSet());
+    /// The same with an arm (simulatedArmSetup() for a simulated source): a grasp stage fills
+    /// FrameResult::grasp and the arm commands work. Throws std::invalid_argument without a driver.
+    Pipeline(const ParameterSet& params, ArmSetup arm);
     ~Pipeline() override;
 
     FrameResult process(const FramePtr& frame) override;
@@ -48,6 +52,16 @@ public:
         return {pose_.libraries(), libraryErrors_};
     }
 
+    // The arm (see FrameProcessor): std::logic_error without one.
+    void jogArm(const JogCommand& command) override;
+    /// Saves the locked object's library with the taught grasp under its folder of
+    /// pose.library_dir (atomically, saveTemplateLibrary) and swaps it into the pose stage.
+    std::string teachGrasp() override;
+    void executeGrasp() override;
+    void stopArm() override;
+    /// The grasp stage; null without an arm.
+    const GraspStage* graspStage() const { return grasp_.get(); }
+
 private:
     void configure(const ParameterSet& params, bool reloadCnn);
     Detections detectObjects(const cv::Mat& image, FrameResult& result);
@@ -55,6 +69,7 @@ private:
     /// The locked object's pose, when it is determined and libraries are loaded.
     std::shared_ptr<const PoseResult> estimatePose(const FrameResult& result);
     void loadLibraries();
+    GraspStage& arm(const char* what);
 
     ParameterSet params_;
     Preprocessor preprocessor_;
@@ -66,6 +81,7 @@ private:
     PoseStage pose_;
     std::string libraryDir_;
     std::vector<std::string> libraryErrors_;
+    std::unique_ptr<GraspStage> grasp_;
 };
 
 /// Object boxes (kind unknown, source "depth") from the tabletop clusters.

@@ -27,6 +27,9 @@ struct LaserTruth {
     cv::Point2f pixel;     ///< dot centre in the image
     int hitObjectId = 0;   ///< object the ray hits first, 0 when none
     bool hitsTable = false;
+    /// The most light the dot adds to one pixel (B + G + R after clipping, before noise): near 0
+    /// when it falls inside a clipped highlight, where no camera can see it.
+    double addedLevels = 0.0;
     Eigen::Vector3d hitPointCamera = Eigen::Vector3d::Zero();
 };
 

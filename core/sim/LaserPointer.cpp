@@ -91,11 +91,11 @@ LaserShot LaserPointer::shine(const LaserAim& aim, const Eigen::Vector2d& tremor
     return shot;
 }
 
-void LaserPointer::drawDot(cv::Mat& colorBgr, const cv::Point2f& centre, double coreRadiusPx,
-                           double power) {
-    if (colorBgr.empty() || colorBgr.type() != CV_8UC3) return;
-    if (!(coreRadiusPx > 0.0) || !std::isfinite(coreRadiusPx) || !(power > 0.0)) return;
-    if (!std::isfinite(centre.x) || !std::isfinite(centre.y)) return;
+double LaserPointer::drawDot(cv::Mat& colorBgr, const cv::Point2f& centre, double coreRadiusPx,
+                             double power) {
+    if (colorBgr.empty() || colorBgr.type() != CV_8UC3) return 0.0;
+    if (!(coreRadiusPx > 0.0) || !std::isfinite(coreRadiusPx) || !(power > 0.0)) return 0.0;
+    if (!std::isfinite(centre.x) || !std::isfinite(centre.y)) return 0.0;
     const double r = coreRadiusPx;
     const double haloSigma = 1.5 * r + 0.8;
     const double reach = r + 3.5 * haloSigma;
@@ -110,6 +110,7 @@ void LaserPointer::drawDot(cv::Mat& colorBgr, const cv::Point2f& centre, double 
     span(cx, colorBgr.cols, x0, x1);
     span(cy, colorBgr.rows, y0, y1);
     const double gain = 255.0 * power;
+    int mostAdded = 0;
     for (int y = y0; y <= y1; ++y) {
         auto* row = colorBgr.ptr<cv::Vec3b>(y);
         for (int x = x0; x <= x1; ++x) {
@@ -121,11 +122,14 @@ void LaserPointer::drawDot(cv::Mat& colorBgr, const cv::Point2f& centre, double 
             const double red = gain * (1.0 * core + 0.85 * halo);
             const double other = gain * (0.8 * core + 0.08 * halo);
             cv::Vec3b& px = row[x];
+            const int before = px[0] + px[1] + px[2];
             px[0] = cv::saturate_cast<uchar>(px[0] + other);
             px[1] = cv::saturate_cast<uchar>(px[1] + other + 0.03 * gain * halo);
             px[2] = cv::saturate_cast<uchar>(px[2] + red);
+            mostAdded = std::max(mostAdded, px[0] + px[1] + px[2] - before);
         }
     }
+    return double(mostAdded);
 }
 
 }  // namespace lasergrasp::core

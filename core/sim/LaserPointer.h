@@ -62,9 +62,10 @@ public:
 
     /// Adds a dot to a CV_8UC3 BGR image: a saturated near-white core of the given radius with a
     /// red halo falling off over a few pixels, added to the image so it reads right on both white
-    /// and red surfaces.
-    static void drawDot(cv::Mat& colorBgr, const cv::Point2f& centre, double coreRadiusPx,
-                        double power);
+    /// and red surfaces. Returns the most light it added to one pixel (B + G + R after the 8-bit
+    /// clipping): near 0 when the dot falls inside a clipped highlight, where no camera sees it.
+    static double drawDot(cv::Mat& colorBgr, const cv::Point2f& centre, double coreRadiusPx,
+                          double power);
 
 private:
     Eigen::Vector3d originWorld_;

@@ -51,6 +51,8 @@ struct Scene {
     std::vector<Light> lights;
     float ambient = 0.25f;
     Eigen::Isometry3d worldFromCamera = Eigen::Isometry3d::Identity();
+    /// The Jaco's base frame (z up along joint 1, origin on the mounting plate) on the wheelchair.
+    Eigen::Isometry3d worldFromArmBase = Eigen::Isometry3d::Identity();
     Eigen::Vector3d laserOriginWorld{0.0, -0.6, 0.35};  ///< the user's hand holding the pointer
 };
 

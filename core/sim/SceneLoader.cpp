@@ -36,6 +36,14 @@ Eigen::Isometry3d objectPose(const Eigen::Vector3d& position, double yawDeg, dou
     return pose;
 }
 
+/// The arm base at position, turned by yaw about z. The demo's mount, on the wheelchair's side
+/// 12 cm right of the camera, 5 cm short of the table's near edge and level with its top, facing
+/// the table (base x along world y): from there the Jaco reaches every demo object top-down and
+/// from the side (GraspPlannerTest checks it with IK).
+Eigen::Isometry3d armBasePose(const Eigen::Vector3d& position, double yawDeg) {
+    return objectPose(position, yawDeg, 0.0, 0.0);
+}
+
 /// The procedural mesh of each kind, built once and shared by every scene that uses it.
 std::shared_ptr<const Mesh> proceduralMesh(ObjectKind kind) {
     static const auto meshes = [] {
@@ -68,6 +76,7 @@ Scene demoWorld() {
     // The wheelchair camera: 0.5 m above the table top, 0.15 m behind its near edge (y = -0.4).
     scene.worldFromCamera = cameraLookAt({0.0, -0.55, 0.50}, {0.0, 0.0, 0.0});
     scene.laserOriginWorld = {0.20, -0.50, 0.30};  // the user's hand, right of and below it
+    scene.worldFromArmBase = armBasePose({0.12, -0.45, 0.0}, 90.0);
     scene.lights = {Light{{0.35, -0.45, 1.30}, 0.75f}, Light{{-0.55, 0.35, 1.20}, 0.40f}};
     scene.ambient = 0.25f;
     return scene;
@@ -221,6 +230,12 @@ void readCamera(const Field& f, Scene& scene) {
     scene.worldFromCamera = cameraLookAt(position, target);
 }
 
+void readArmBase(const Field& f, Scene& scene) {
+    f.allowOnly({"position", "yaw_deg"});
+    scene.worldFromArmBase =
+        armBasePose(readPoint(f.at("position")), f.numberOr("yaw_deg", 0.0, -360.0, 360.0));
+}
+
 std::vector<Light> readLights(const Field& f) {
     std::vector<Light> lights;
     for (const Field& l : f.elements()) {
@@ -290,8 +305,8 @@ SceneObject readObject(const Field& f, int id, const fs::path& folder) {
 }
 
 Scene readScene(const Field& root, const std::string& path) {
-    root.allowOnly({"schema", "name", "description", "table", "camera", "laser_origin", "ambient",
-                    "lights", "objects"});
+    root.allowOnly({"schema", "name", "description", "table", "camera", "arm_base", "laser_origin",
+                    "ambient", "lights", "objects"});
     if (!root.find("schema"))
         throw SceneError(path + ": schema is missing (this version reads schema 1)");
     const Field schema = root.at("schema");
@@ -304,6 +319,7 @@ Scene readScene(const Field& root, const std::string& path) {
     if (auto d = root.find("description")) d->string();  // free text: only checked to be text
     if (auto t = root.find("table")) readTable(*t, scene.table);
     if (auto c = root.find("camera")) readCamera(*c, scene);
+    if (auto b = root.find("arm_base")) readArmBase(*b, scene);
     if (auto l = root.find("laser_origin")) scene.laserOriginWorld = readPoint(*l);
     if (auto a = root.find("ambient")) scene.ambient = static_cast<float>(a->number(0.0, 1.0));
     if (auto l = root.find("lights")) scene.lights = readLights(*l);

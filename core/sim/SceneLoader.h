@@ -10,7 +10,8 @@ namespace lasergrasp::core {
 
 /// The embedded default world: a 1.2 x 0.8 m table with all 8 object kinds (ids 1..8, procedural
 /// meshes), two lights, the wheelchair-mounted camera 0.5 m above the table top behind its near
-/// edge looking down 42 degrees at objects 0.5-0.9 m away, and the laser in the user's hand.
+/// edge looking down 42 degrees at objects 0.5-0.9 m away, the Jaco's base on the wheelchair's
+/// side at (0.12, -0.45, 0) facing the table, and the laser in the user's hand.
 /// resources/scenes/demo.json is the same scene as a file.
 Scene demoScene();
 
@@ -27,6 +28,8 @@ Scene randomTabletopScene(std::uint64_t seed);
 ///           shininess: 10},
 ///   camera: {*position: [x,y,z], *look_at: [x,y,z]}   (default: the demo camera; image-down is
 ///           as close to world -z as the view allows),
+///   arm_base: {*position: [x,y,z], yaw_deg: 0} (the Jaco's base frame: origin on its mounting
+///           plate, turned by yaw about world z; default: the demo's mount, yaw 90),
 ///   laser_origin: [x,y,z] (the demo's), ambient: 0.25 (0..1),
 ///   lights: [{*position: [x,y,z], intensity: 1}] (default: the demo's two lights),
 ///   *objects: [{*class: banana|orange|ball|toy|mouse|cup|fork|spoon, name: the class,

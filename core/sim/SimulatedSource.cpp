@@ -76,6 +76,9 @@ SimulatedSource::SimulatedSource(Scene scene, const ParameterSet& params, bool r
       laser_(scene_),
       realtime_(realtime),
       noise_(SensorNoiseSettings{}) {
+    for (const auto& object : scene_.objects) {
+        placed_.push_back({object.id, object.name, object.mesh, object.worldFromObject});
+    }
     applyParameters(params);
 }
 
@@ -105,6 +108,23 @@ void SimulatedSource::followScript() {
     mouseAim_.reset();
 }
 
+bool SimulatedSource::setObjectPose(int id, const Eigen::Isometry3d& worldFromObject) {
+    if (!worldFromObject.matrix().allFinite()) return false;
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (auto& object : placed_) {
+        if (object.id != id) continue;
+        object.worldFromObject = worldFromObject;
+        posesChanged_ = true;
+        return true;
+    }
+    return false;
+}
+
+std::vector<SimulatedSource::PlacedObject> SimulatedSource::placedObjects() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return placed_;
+}
+
 void SimulatedSource::setParameters(const ParameterSet& params) {
     std::lock_guard<std::mutex> lock(mutex_);
     pendingParameters_ = params;
@@ -125,11 +145,22 @@ void SimulatedSource::pace() {
 std::optional<Frame> SimulatedSource::grab() {
     std::optional<cv::Point2f> mouse;
     std::optional<ParameterSet> parameters;
+    bool moved = false;
     {
         std::lock_guard<std::mutex> lock(mutex_);
         parameters.swap(pendingParameters_);
         mouse = mouseAim_;
+        moved = posesChanged_;
+        posesChanged_ = false;
+        if (moved) {
+            for (std::size_t i = 0; i < placed_.size(); ++i) {
+                scene_.objects[i].worldFromObject = placed_[i].worldFromObject;
+            }
+        }
     }
+    // The laser's ray caster keeps the poses it was built with: rebuild it for the moved objects
+    // (a copy of the poses and shared meshes, microseconds).
+    if (moved) laser_ = LaserPointer(scene_);
     if (parameters) applyParameters(*parameters);  // outside the lock: it takes milliseconds
     const std::uint64_t index = nextSequence_++;
     const CameraIntrinsics& k = intrinsics();
@@ -143,9 +174,10 @@ std::optional<Frame> SimulatedSource::grab() {
     }
     const LaserShot shot =
         laser_.shine(aim, tremor_->offsetRad(sensorTimeS_), laserSettings_, k, render.depth);
+    double addedLevels = 0.0;
     if (shot.truth.visible) {
-        LaserPointer::drawDot(render.color, shot.truth.pixel, shot.spotRadiusPx,
-                              laserSettings_.power);
+        addedLevels = LaserPointer::drawDot(render.color, shot.truth.pixel, shot.spotRadiusPx,
+                                            laserSettings_.power);
     }
     noise_.applyColor(render.color, rng);
 
@@ -158,6 +190,7 @@ std::optional<Frame> SimulatedSource::grab() {
     GroundTruth truth;
     truth.objects = objectTruths(scene_, render.labels);
     truth.laser = shot.truth;
+    truth.laser.addedLevels = addedLevels;
     truth.labels = render.labels;
     frame.truth = std::move(truth);
 

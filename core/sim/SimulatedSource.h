@@ -6,6 +6,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "sensor/FrameSource.h"
 #include "sim/DepthNoiseModel.h"
@@ -24,8 +25,8 @@ namespace lasergrasp::core {
 /// draws come from an RNG seeded with a hash of the seed and i, and its time is the sensor clock
 /// (i / sim.fps), not the wall clock. The laser follows a LaserScript until aimLaserAt() is
 /// called, then the mouse aim. grab() runs on one thread (the capture thread); aimLaserAt(),
-/// followScript() and setParameters() may be called from any thread and take effect on the next
-/// frame.
+/// followScript(), setParameters() and setObjectPose() may be called from any thread and take
+/// effect on the next frame.
 class SimulatedSource : public FrameSource {
 public:
     /// A source for the scene. realtime = true paces grab() to sim.fps (it sleeps until the next
@@ -45,7 +46,22 @@ public:
     /// Returns the laser to its scripted path from the next frame on.
     void followScript();
 
-    /// The simulated world.
+    /// One object of the scene as it stands now.
+    struct PlacedObject {
+        int id = 0;
+        std::string name;
+        std::shared_ptr<const Mesh> mesh;
+        Eigen::Isometry3d worldFromObject = Eigen::Isometry3d::Identity();
+    };
+    /// Moves object `id` (a hand carrying it, in the grasp simulation) from the next frame on;
+    /// false when the scene has no such object or the pose is not finite. Any thread.
+    bool setObjectPose(int id, const Eigen::Isometry3d& worldFromObject);
+    /// Every object with its latest pose (including moves not yet rendered). Any thread.
+    std::vector<PlacedObject> placedObjects() const;
+
+    /// The simulated world as constructed. Its objects' poses are the capture thread's (they
+    /// change with setObjectPose()): other threads read placedObjects() instead; the rest (table,
+    /// camera, arm base, meshes) never changes.
     const Scene& scene() const { return scene_; }
     /// The camera model of every frame.
     const CameraIntrinsics& intrinsics() const { return rasterizer_.intrinsics(); }
@@ -72,10 +88,13 @@ private:
     double sensorTimeS_ = 0.0;
     std::optional<std::chrono::steady_clock::time_point> due_;
 
-    // Shared with the callers of aimLaserAt(), followScript() and setParameters().
-    std::mutex mutex_;
+    // Shared with the callers of aimLaserAt(), followScript(), setParameters() and
+    // setObjectPose().
+    mutable std::mutex mutex_;
     std::optional<ParameterSet> pendingParameters_;
     std::optional<cv::Point2f> mouseAim_;
+    std::vector<PlacedObject> placed_;  ///< scene_.objects' latest poses, in the same order
+    bool posesChanged_ = false;         ///< placed_ has moves scene_ has not taken yet
 };
 
 }  // namespace lasergrasp::core

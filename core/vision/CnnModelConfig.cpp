@@ -1,6 +1,5 @@
 #include "vision/CnnModelConfig.h"
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -160,12 +159,6 @@ CnnModelConfig cnnModelConfigForFile(const std::string& path, const std::string&
     }
     if (config.namesPath.empty()) throw CnnModelError(path + ": no .names file beside the model");
     return config;
-}
-
-std::string sharedDataRoot(const std::string& repositoryRoot) {
-    const char* env = std::getenv("LASERGRASP_SHARED_DATA");
-    if (env != nullptr && *env != '\0') return fs::path(env).lexically_normal().string();
-    return (fs::path(repositoryRoot) / ".." / "shared" / "data").lexically_normal().string();
 }
 
 CnnModelConfig applyCnnParameters(CnnModelConfig config, const ParameterSet& params) {

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/Paths.h"  // sharedDataRoot, which used to be declared here
 #include "params/ParameterTable.h"
 
 namespace lasergrasp::core {
@@ -59,10 +60,6 @@ CnnModelConfig loadCnnModelConfig(const std::string& jsonPath, const std::string
 /// file beside it and whose class map and thresholds come from `defaults`. Throws CnnModelError.
 CnnModelConfig cnnModelConfigForFile(const std::string& path, const std::string& dataRoot,
                                      const CnnModelConfig& defaults);
-
-/// The folder of third-party data: $LASERGRASP_SHARED_DATA when set, else
-/// <repositoryRoot>/../shared/data.
-std::string sharedDataRoot(const std::string& repositoryRoot);
 
 /// The config with the input size and thresholds of vision.cnn.* that are not 0 (0 keeps the
 /// model's own value, since a model trained at 416 px wants 416 unless the user says otherwise).

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
@@ -169,13 +170,18 @@ LaserDetectorSettings LaserDetectorSettings::fromParameters(const ParameterSet& 
     s.priorRadiusPx = params.getDouble("vision.laser.prior_radius_px");
     s.priorBonus = params.getDouble("vision.laser.prior_bonus");
     s.priorFrames = params.getInt("vision.laser.prior_frames");
+    s.change = AddedLightSettings::fromParameters(params);
+    s.minAddedLight = params.getDouble("vision.laser.change.min_added");
+    s.changeDotLight = params.getDouble("vision.laser.change.dot_added");
+    s.changeMaxAreaPx = params.getDouble("vision.laser.change.max_area_px");
     return s;
 }
 
 LaserDetector::LaserDetector(const ParameterSet& params)
     : LaserDetector(LaserDetectorSettings::fromParameters(params)) {}
 
-LaserDetector::LaserDetector(const LaserDetectorSettings& settings) : settings_(settings) {
+LaserDetector::LaserDetector(const LaserDetectorSettings& settings)
+    : settings_(settings), change_(settings.change) {
     const double r = std::max(0.5, settings_.windowScalePx);
     topHatAperture_ = 2 * int(std::lround(1.6 * r)) + 1;
     rayLength_ = std::max(8, int(std::ceil(5.5 * r)) + 1);
@@ -210,6 +216,7 @@ void LaserDetector::reset() {
     prior_.reset();
     framesSincePrior_ = 0;
     candidates_.clear();
+    change_.reset();
 }
 
 cv::Point2f LaserDetector::centreOf(const cv::Mat& topHat, const cv::Point& seed) const {
@@ -472,17 +479,73 @@ std::vector<cv::Point> LaserDetector::seeds(const cv::Mat& bgr) {
     return kept;
 }
 
-void LaserDetector::score(LaserCandidate& c) const {
-    c.rejection = gate(c);
-    const Weights& w = c.mergedCore ? kMergedWeights : kWeights;
-    c.score = w.haloMedian * c.haloMedian + w.haloUpper * c.haloUpper + w.roundness * c.roundness +
-              w.saturatedNear * c.saturatedNear + w.saturatedFar * c.saturatedFar + w.bias;
+void LaserDetector::applyPrior(LaserCandidate& c) const {
     if (settings_.priorEnabled && prior_ &&
         cv::norm(c.centre - *prior_) <= settings_.priorRadiusPx) {
         c.nearPrior = true;
         c.score += settings_.priorBonus;
     }
+}
+
+void LaserDetector::score(LaserCandidate& c) const {
+    c.rejection = gate(c);
+    if (change_.ready()) {
+        c.addedLight = change_.peakNear(c.centre, centroidPx_);
+        c.addedAtCentre = blurredAddedAt(c.centre);
+        if (c.rejection.empty() && c.addedLight < settings_.minAddedLight &&
+            change_.knownNear(c.centre, centroidPx_)) {
+            c.rejection = "static: adds no light to the scene (" +
+                          formatNumber(c.addedLight, "%.0f") + " levels), a highlight";
+        }
+    }
+    const Weights& w = c.mergedCore ? kMergedWeights : kWeights;
+    c.score = w.haloMedian * c.haloMedian + w.haloUpper * c.haloUpper + w.roundness * c.roundness +
+              w.saturatedNear * c.saturatedNear + w.saturatedFar * c.saturatedFar + w.bias;
+    applyPrior(c);
     c.confidence = logistic(c.score);
+}
+
+double LaserDetector::blurredAddedAt(const cv::Point2f& p) const {
+    const cv::Point q(int(std::lround(p.x)), int(std::lround(p.y)));
+    if (addedBlur_.empty() || !cv::Rect(0, 0, addedBlur_.cols, addedBlur_.rows).contains(q)) {
+        return 0.0;
+    }
+    return addedBlur_.at<float>(q);
+}
+
+std::optional<LaserCandidate> LaserDetector::addedLightCandidate(const cv::Mat& bgr) {
+    if (!change_.ready()) return std::nullopt;
+    double blurredPeak = 0.0;
+    cv::Point at;
+    cv::minMaxLoc(addedBlur_, nullptr, &blurredPeak, nullptr, &at);
+    const double peak = change_.peakNear(at, 1);
+    if (peak < settings_.changeDotLight) return std::nullopt;
+    // Centre and extent of the blob: the pixels adding at least half the peak near it.
+    const int half = rayLength_;
+    const cv::Rect window = cv::Rect(at.x - half, at.y - half, 2 * half + 1, 2 * half + 1) &
+                            cv::Rect(0, 0, addedBlur_.cols, addedBlur_.rows);
+    const cv::Mat blob = addedBlur_(window);
+    cv::Mat strong;
+    cv::threshold(blob, strong, 0.5 * blurredPeak, 0.0, cv::THRESH_TOZERO);
+    const cv::Moments m = cv::moments(strong);
+    if (m.m00 <= 0.0) return std::nullopt;
+    const cv::Point2f centre(float(window.x + m.m10 / m.m00), float(window.y + m.m01 / m.m00));
+    LaserCandidate c = measureAt(bgr, centre);
+    c.fromChange = true;
+    c.addedLight = peak;
+    c.addedAtCentre = blurredAddedAt(c.centre);
+    c.addedAreaPx = double(cv::countNonZero(strong));
+    // Confidence rises with the added light: 0.73 at vision.laser.change.dot_added, 0.95 at
+    // twice that. The shape gates of a single frame do not apply: the core may be merged with
+    // a highlight or lie on clipped steel.
+    c.score = 2.0 * (peak / settings_.changeDotLight - 1.0) + 1.0;
+    if (c.addedAreaPx > settings_.changeMaxAreaPx) {
+        c.rejection =
+            "added light too large for a dot (" + formatNumber(c.addedAreaPx, "%.0f") + " px)";
+    }
+    applyPrior(c);
+    c.confidence = logistic(c.score);
+    return c;
 }
 
 LaserResult LaserDetector::detect(const cv::Mat& bgr) {
@@ -492,6 +555,9 @@ LaserResult LaserDetector::detect(const cv::Mat& bgr) {
             (bgr.empty() ? std::string("an empty image") : "type " + std::to_string(bgr.type())));
     }
     candidates_.clear();
+    change_.measure(bgr);
+    // A light blur so that one noisy pixel cannot outshine a dot's core.
+    if (change_.ready()) cv::GaussianBlur(change_.added(), addedBlur_, {5, 5}, 1.0);
     std::vector<cv::Point2f> mergedCentres;
     for (const cv::Point& p : seeds(bgr)) {
         LaserCandidate c = measureAt(bgr, centreOf(topHat_, p));
@@ -515,13 +581,37 @@ LaserResult LaserDetector::detect(const cv::Mat& bgr) {
         score(merged);
         candidates_.push_back(std::move(merged));
     }
-    // Gated candidates first, then by score.
+    const auto accepted = [&](const LaserCandidate& c) {
+        return c.rejection.empty() && c.confidence >= settings_.minConfidence;
+    };
+    if (auto added = addedLightCandidate(bgr)) {
+        // The same dot found by the single-frame cues keeps their (sharper) centre.
+        const bool known = std::any_of(candidates_.begin(), candidates_.end(), [&](const auto& c) {
+            return accepted(c) && cv::norm(c.centre - added->centre) <= centroidPx_;
+        });
+        if (!known) candidates_.push_back(std::move(*added));
+    }
+    // Accepted candidates first. Among them, once the scene is learnt, the one adding the most
+    // light: the dot's light reflected by steel nearby can pass every other test. Then by score.
     std::sort(candidates_.begin(), candidates_.end(),
-              [](const LaserCandidate& a, const LaserCandidate& b) {
+              [&](const LaserCandidate& a, const LaserCandidate& b) {
+                  if (accepted(a) != accepted(b)) return accepted(a);
+                  if (accepted(a) && a.addedAtCentre != b.addedAtCentre) {
+                      return a.addedAtCentre > b.addedAtCentre;
+                  }
                   if (a.rejection.empty() != b.rejection.empty()) return a.rejection.empty();
                   return a.score > b.score;
               });
 
+    LaserResult result = decide();
+    change_.learn(result.laser ? std::optional<cv::Point2f>(cv::Point2f(
+                                     result.laser->box.x + 0.5f * result.laser->box.width,
+                                     result.laser->box.y + 0.5f * result.laser->box.height))
+                               : std::nullopt);
+    return result;
+}
+
+LaserResult LaserDetector::decide() {
     LaserResult result;
     result.candidates = int(candidates_.size());
     const LaserCandidate* best = candidates_.empty() ? nullptr : &candidates_.front();

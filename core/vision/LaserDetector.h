@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 
 #include "params/ParameterTable.h"
+#include "vision/AddedLight.h"
 #include "vision/LaserDetectorStage.h"
 
 namespace lasergrasp::core {
@@ -24,13 +25,17 @@ struct LaserDetectorSettings {
     int brightSurroundLevel = 200;  ///< surround this bright (steel, white): relaxed core gates
     double brightMaxCoreRadiusPx = 5.0;  ///< largest core radius on such a bright surround
     double windowScalePx = 2.6;          ///< sets the size of every window (see LaserDetector)
-    double minRoundness = 0.6;    ///< share of rays whose core edge is near the median radius
-    double minConfidence = 0.5;   ///< a candidate below this is no detection
-    int maxCandidates = 400;      ///< bright spots examined per frame, highest contrast first
-    bool priorEnabled = true;     ///< favour candidates near the last detection
-    double priorRadiusPx = 10.0;  ///< how far the dot may move between frames
-    double priorBonus = 1.5;      ///< added to the score (log-odds) of a candidate near it
-    int priorFrames = 3;          ///< frames without a detection before the prior is dropped
+    double minRoundness = 0.6;       ///< share of rays whose core edge is near the median radius
+    double minConfidence = 0.5;      ///< a candidate below this is no detection
+    int maxCandidates = 400;         ///< bright spots examined per frame, highest contrast first
+    bool priorEnabled = true;        ///< favour candidates near the last detection
+    double priorRadiusPx = 10.0;     ///< how far the dot may move between frames
+    double priorBonus = 1.5;         ///< added to the score (log-odds) of a candidate near it
+    int priorFrames = 3;             ///< frames without a detection before the prior is dropped
+    AddedLightSettings change;       ///< the model of the static scene the dot adds light to
+    double minAddedLight = 40.0;     ///< least light a candidate adds to the scene (levels, 3 ch.)
+    double changeDotLight = 45.0;    ///< added light that makes a dot on its own (levels, 3 ch.)
+    double changeMaxAreaPx = 150.0;  ///< larger added-light blobs are not a dot (hand, object)
 
     /// The settings stored in a parameter set.
     static LaserDetectorSettings fromParameters(const ParameterSet& params);
@@ -38,20 +43,24 @@ struct LaserDetectorSettings {
 
 /// What the detector measured on one bright spot (for tests, tuning and a debug overlay).
 struct LaserCandidate {
-    cv::Point2f centre;          ///< sub-pixel centre of the core
-    double coreLevel = 0.0;      ///< darkest channel at the centre (8-bit levels)
-    double coreContrast = 0.0;   ///< coreLevel minus the median at the surround radius
-    double coreRadiusPx = 0.0;   ///< median radius where the core falls to half its contrast
-    double roundness = 0.0;      ///< share of rays whose half-contrast radius is near that
-    double haloMedian = 0.0;     ///< median over rays of the halo evidence (levels)
-    double haloUpper = 0.0;      ///< upper quartile of the same
-    double saturatedNear = 0.0;  ///< share of rays with the laser channel clipped next to the core
-    double saturatedFar = 0.0;   ///< ... clipped next to the core and one halo width further out
-    double score = 0.0;          ///< log-odds that this is the dot (prior bonus included)
-    double confidence = 0.0;     ///< logistic of the score, 0..1
-    bool nearPrior = false;      ///< within the temporal prior's radius of the last detection
-    bool mergedCore = false;     ///< the core touches a highlight; centre found from the halo
-    std::string rejection;       ///< why it failed a gate ("too large (3.4 px)"), or ""
+    cv::Point2f centre;           ///< sub-pixel centre of the core
+    double coreLevel = 0.0;       ///< darkest channel at the centre (8-bit levels)
+    double coreContrast = 0.0;    ///< coreLevel minus the median at the surround radius
+    double coreRadiusPx = 0.0;    ///< median radius where the core falls to half its contrast
+    double roundness = 0.0;       ///< share of rays whose half-contrast radius is near that
+    double haloMedian = 0.0;      ///< median over rays of the halo evidence (levels)
+    double haloUpper = 0.0;       ///< upper quartile of the same
+    double saturatedNear = 0.0;   ///< share of rays with the laser channel clipped next to the core
+    double saturatedFar = 0.0;    ///< ... clipped next to the core and one halo width further out
+    double score = 0.0;           ///< log-odds that this is the dot (prior bonus included)
+    double confidence = 0.0;      ///< logistic of the score, 0..1
+    bool nearPrior = false;       ///< within the temporal prior's radius of the last detection
+    bool mergedCore = false;      ///< the core touches a highlight; centre found from the halo
+    bool fromChange = false;      ///< found as light added to the static scene (AddedLight)
+    double addedLight = -1.0;     ///< peak light added to the scene at the core; -1: no model
+    double addedAtCentre = -1.0;  ///< the same, lightly blurred, at the centre itself
+    double addedAreaPx = 0.0;     ///< pixels adding at least half that peak around the centre
+    std::string rejection;        ///< why it failed a gate ("too large (3.4 px)"), or ""
 };
 
 /// The classical laser-dot detector: finds the pointer's saturated white core and checks the
@@ -76,6 +85,10 @@ struct LaserCandidate {
 /// 3. A logistic score of those features (weights fitted on simulated frames, see the .cpp),
 ///    plus a bonus near the previous detection (temporal prior), gives the confidence. The best
 ///    candidate above vision.laser.min_confidence is the dot.
+/// 4. Across frames (AddedLight): once the static scene is learnt, a candidate that adds no light
+///    to it is a highlight, whatever it looks like; and when no candidate passes, the strongest
+///    compact blob of added light is the dot (the dot inside a highlight, on steel), centred on
+///    its added light. A scene that moves as a whole switches this off until it is learnt again.
 ///
 /// It needs the camera's own pixels: the paper's saturation lift (Preprocessor) turns white
 /// highlights pink and so makes them look like dots (vision.laser.input = raw).
@@ -115,8 +128,17 @@ private:
     LaserCandidate measureAt(const cv::Mat& bgr, const cv::Point2f& centre) const;
     /// Why a measured candidate cannot be the dot, or "" when it may be.
     std::string gate(const LaserCandidate& c) const;
+    /// Adds the temporal prior's bonus to a candidate near the last detection.
+    void applyPrior(LaserCandidate& c) const;
     /// Fills rejection, score (with the temporal prior) and confidence.
     void score(LaserCandidate& c) const;
+    /// The strongest blob of light added to the static scene as a candidate, when the scene is
+    /// learnt and one is bright enough.
+    std::optional<LaserCandidate> addedLightCandidate(const cv::Mat& bgr);
+    /// The blurred added light at a pixel (0 outside the image or before the scene is learnt).
+    double blurredAddedAt(const cv::Point2f& p) const;
+    /// The detection and status for the best candidate, or the reason there is none.
+    LaserResult decide();
 
     LaserDetectorSettings settings_;
     int topHatAperture_;
@@ -131,6 +153,8 @@ private:
     cv::Mat channels_[3], white_, topHat_, bright_, strong_, mask_, opening_, brightSurround_,
         faint_;
     std::vector<cv::Point> points_;
+    AddedLight change_;
+    cv::Mat addedBlur_;
     std::optional<cv::Point2f> prior_;
     int framesSincePrior_ = 0;
 };

@@ -14,11 +14,13 @@
 #include <QStatusBar>
 #include <QTest>
 
+#include "DemoGrasps.h"
 #include "SyntheticSource.h"
 #include "lasergrasp/Version.h"
 #include "pipeline/Pipeline.h"
 #include "ui/CloudView.h"
 #include "ui/DetectionOverlay.h"
+#include "ui/GraspPanel.h"
 #include "ui/ImageView.h"
 #include "ui/LogPanel.h"
 #include "ui/MainWindow.h"
@@ -282,6 +284,53 @@ TEST_F(MainWindowTest, TheFilteredCloudCanBeShownAndTheChoicePersistsOutsideScre
     EXPECT_TRUE(restored.cloudView()->showsFiltered());
     MainWindow screenshot(*bridge, core::ParameterSet(), {true});
     EXPECT_FALSE(screenshot.cloudView()->showsFiltered());
+}
+
+/// The real pipeline, its results carrying the feasible grasp of the demo cup with the arm at
+/// home, as a pipeline with an arm publishes them.
+class GraspPublishingProcessor : public core::FrameProcessor {
+public:
+    core::FrameResult process(const core::FramePtr& frame) override {
+        core::FrameResult result = pipeline_.process(frame);
+        result.grasp = grasp_;
+        return result;
+    }
+
+private:
+    core::Pipeline pipeline_;
+    std::shared_ptr<const core::GraspResult> grasp_ = std::make_shared<const core::GraspResult>(
+        test::demoGraspResult(test::demoCupTopDownPlan(), core::ArmState{core::homePose(), {}}));
+};
+
+TEST_F(MainWindowTest, TheGraspPanelAndTheArmFollowTheResultsAndShowArmPersists) {
+    {
+        WorkerBridge bridge(std::make_unique<SyntheticSource>(2),
+                            std::make_unique<GraspPublishingProcessor>());
+        MainWindow window(bridge, core::ParameterSet(), {/*screenshotMode=*/false});
+        window.show();
+        EXPECT_FALSE(window.graspPanel()->executeButton()->isEnabled());
+        bridge.start();
+        ASSERT_TRUE(QTest::qWaitFor([&] { return bridge.drained(); }, 30000));
+        ASSERT_TRUE(QTest::qWaitFor([&] { return window.cloudView()->armShown(); }, 5000));
+        EXPECT_TRUE(window.graspPanel()->executeButton()->isEnabled());
+        EXPECT_TRUE(window.cloudView()->plannedGripperShown());
+        // The arm's look was loaded once and said where from, in the log.
+        EXPECT_TRUE(window.logPanel()->text().contains("Arm look: " +
+                                                       window.cloudView()->armGeometryStatus()))
+            << window.logPanel()->text().toStdString();
+        QAction* action = window.findChild<QAction*>("showArm");
+        ASSERT_EQ(action, window.showArmAction());
+        EXPECT_TRUE(action->isChecked());
+        action->trigger();
+        EXPECT_FALSE(window.cloudView()->armShown());
+        EXPECT_TRUE(window.cloudView()->plannedGripperShown());
+        window.close();
+    }
+    auto bridge = makeBridge(1);
+    MainWindow restored(*bridge, core::ParameterSet(), {false});
+    EXPECT_FALSE(restored.cloudView()->showsArm());
+    MainWindow screenshot(*bridge, core::ParameterSet(), {true});
+    EXPECT_TRUE(screenshot.cloudView()->showsArm());
 }
 
 TEST_F(MainWindowTest, LayoutPersistsExceptInScreenshotMode) {

@@ -10,13 +10,16 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "DemoGrasps.h"
 #include "DemoResults.h"
 #include "lasergrasp/Version.h"
 #include "pose/TemplateLibrary.h"
 #include "support/ImageCompare.h"
 #include "ui/CloudView.h"
 #include "ui/DetectionOverlay.h"
+#include "ui/GraspPanel.h"
 #include "ui/PosePanel.h"
+#include "ui/WorkerBridge.h"
 
 namespace lasergrasp::test {
 namespace {
@@ -178,14 +181,19 @@ cv::Mat grabView(ui::CloudView& view) {
     return toBgr(view.grabFramebuffer());
 }
 
+/// Shows the cloud view at the screenshots' 640 x 480; false when it never got exposed.
+bool showAt640x480(ui::CloudView& view) {
+    view.resize(640, 480);
+    view.show();
+    return QTest::qWaitForWindowExposed(&view);
+}
+
 // The cloud view alone (640 x 480) on the real pipeline's result for the demo scene with the
 // laser on the cup: the table faded, the clusters in palette colours, the cup's cluster in the
 // lock blue with its centroid, raw and filtered. With the laser on the table nothing is blue.
 TEST(ScreenshotTest, TheCloudViewShowsTheSegmentationAndTheLockedCluster) {
     ui::CloudView view;
-    view.resize(640, 480);
-    view.show();
-    ASSERT_TRUE(QTest::qWaitForWindowExposed(&view));
+    ASSERT_TRUE(showAt640x480(view));
     const auto locked = test::demoResult(test::kDemoCup);
     ASSERT_TRUE(locked && locked->determination.found()) << locked->determination.status;
     view.setResult(locked);
@@ -239,9 +247,7 @@ TEST(ScreenshotTest, TheMatchedTemplateIsDrawnOverTheLockedObject) {
 // template colour over the cup, and the pose line.
 TEST(ScreenshotTest, TheCloudViewShowsTheTemplateAtTheEstimatedPose) {
     ui::CloudView view;
-    view.resize(640, 480);
-    view.show();
-    ASSERT_TRUE(QTest::qWaitForWindowExposed(&view));
+    ASSERT_TRUE(showAt640x480(view));
     const auto result = test::demoPoseResult();
     ASSERT_TRUE(result && result->pose && result->pose->estimate.found);
     view.setResult(result);
@@ -269,6 +275,119 @@ TEST(ScreenshotTest, TheInspectorShowsThePoseStages) {
     panel.setResult(test::demoPoseResult());
     QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
     expectBaseline(toBgr(panel.grab().toImage()), "pose_panel");
+}
+
+/// Pixels within 6 of `colour`'s hue (OpenCV's 0..179 scale, wrapping), saturated and not dark:
+/// a lit mesh of that colour, whose shading changes value more than hue.
+int countHue(const cv::Mat& bgr, const QColor& colour) {
+    cv::Mat hsv;
+    cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
+    const int hue = colour.hsvHue() / 2;
+    int n = 0;
+    for (int y = 0; y < hsv.rows; ++y) {
+        for (int x = 0; x < hsv.cols; ++x) {
+            const cv::Vec3b p = hsv.at<cv::Vec3b>(y, x);
+            const int d = std::abs(int(p[0]) - hue);
+            n += std::min(d, 180 - d) <= 6 && p[1] >= 150 && p[2] >= 60;
+        }
+    }
+    return n;
+}
+
+/// Pixels of the arm's grey, lit: unsaturated, neither the dark background nor white text.
+int countArmGrey(const cv::Mat& bgr) {
+    cv::Mat hsv, mask;
+    cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
+    cv::inRange(hsv, cv::Scalar(0, 0, 70), cv::Scalar(179, 40, 230), mask);
+    return cv::countNonZero(mask);
+}
+
+// The cloud view (640 x 480) on the real pipeline's result for the demo scene with the laser on
+// the cup, plus the arm and grasp state the core publishes, made here: the arm at the pre-grasp
+// joints of the real planner's top-down plan for the cup (demo mount), and the planned gripper
+// at the grasp in the feasible green, with the line from the pre-grasp. "Show arm" off hides the
+// arm and keeps the gripper.
+TEST(ScreenshotTest, TheCloudViewShowsTheArmAndAFeasiblePlannedGripperInGreen) {
+    ui::CloudView view;
+    ASSERT_TRUE(showAt640x480(view));
+    const auto locked = test::demoResult(test::kDemoCup);
+    ASSERT_TRUE(locked && locked->lock.locked);
+    view.setResult(locked);
+    const cv::Mat without = grabView(view);
+    const core::GraspPlan plan = test::demoCupTopDownPlan();
+    ASSERT_TRUE(plan.feasible) << plan.reason << ": " << plan.detail;
+    view.setResult(test::withGrasp(
+        locked, test::demoGraspResult(plan, core::ArmState{plan.pregraspJoints, {}})));
+    EXPECT_TRUE(view.armShown());
+    EXPECT_TRUE(view.plannedGripperShown());
+    EXPECT_EQ(view.planLabelText(), "feasible grasp");
+    EXPECT_FALSE(view.armGeometryStatus().isEmpty());
+    EXPECT_TRUE(view.statusText().contains("grasp: feasible: clear of the table by"))
+        << view.statusText().toStdString();
+    const cv::Mat shot = grabView(view);
+    expectBaseline(shot, "cloud_view_arm_feasible");
+    const int green =
+        countHue(shot, ui::GraspPanel::kFeasible) - countHue(without, ui::GraspPanel::kFeasible);
+    const int grey = countArmGrey(shot) - countArmGrey(without);
+    std::cout << "planned gripper green pixels " << green << ", arm grey pixels " << grey << "\n";
+    EXPECT_GT(green, 1000);
+    EXPECT_GT(grey, 5000);
+
+    view.setShowArm(false);
+    EXPECT_FALSE(view.armShown());
+    EXPECT_TRUE(view.plannedGripperShown());
+    const cv::Mat hidden = grabView(view);
+    EXPECT_LT(countArmGrey(hidden) - countArmGrey(without), grey / 4);
+    EXPECT_GT(countHue(hidden, ui::GraspPanel::kFeasible), green / 2);
+    view.setShowArm(true);
+    view.setResult(locked);  // no arm in the result: nothing of it drawn
+    EXPECT_FALSE(view.armShown());
+    EXPECT_FALSE(view.plannedGripperShown());
+}
+
+// The real planner's side grasp of the flat demo fork, which brings the wrist down onto the
+// table: the gripper in the infeasible red with the reason beside it; the arm at home.
+TEST(ScreenshotTest, AnInfeasiblePlanIsDrawnInRedWithItsReason) {
+    ui::CloudView view;
+    ASSERT_TRUE(showAt640x480(view));
+    const auto locked = test::demoResult(test::kDemoCup);
+    view.setResult(locked);
+    const cv::Mat without = grabView(view);
+    const core::GraspPlan plan = test::demoForkSidePlan();
+    ASSERT_FALSE(plan.feasible);
+    ASSERT_EQ(plan.reason, "collides with the table") << plan.detail;
+    view.setResult(
+        test::withGrasp(locked, test::demoGraspResult(plan, core::ArmState{core::homePose(), {}})));
+    EXPECT_EQ(view.planLabelText(), "not feasible: collides with the table");
+    const cv::Mat shot = grabView(view);
+    expectBaseline(shot, "cloud_view_arm_infeasible");
+    const int red = countHue(shot, ui::GraspPanel::kInfeasible) -
+                    countHue(without, ui::GraspPanel::kInfeasible);
+    const int green =
+        countHue(shot, ui::GraspPanel::kFeasible) - countHue(without, ui::GraspPanel::kFeasible);
+    std::cout << "planned gripper red pixels " << red << ", green " << green << "\n";
+    EXPECT_GT(red, 1000);
+    EXPECT_LT(green, 100);
+}
+
+/// A pipeline that does nothing: the grasp panel's screenshot needs a bridge, not commands.
+class IdleProcessor : public core::FrameProcessor {
+    core::FrameResult process(const core::FramePtr&) override { return {}; }
+};
+
+// The grasp panel on the feasible plan of the demo cup, the arm at home.
+TEST(ScreenshotTest, TheGraspPanelShowsTheControlsAndThePlan) {
+    ui::WorkerBridge bridge(nullptr, std::make_unique<IdleProcessor>());
+    ui::GraspPanel panel(&bridge);
+    panel.resize(340, 330);
+    panel.show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&panel));
+    panel.setResult(test::withGrasp(
+        test::demoResult(test::kDemoCup),
+        test::demoGraspResult(test::demoCupTopDownPlan(), core::ArmState{core::homePose(), {}})));
+    ASSERT_TRUE(panel.executeButton()->isEnabled());
+    QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
+    expectBaseline(toBgr(panel.grab().toImage()), "grasp_panel");
 }
 
 TEST(ScreenshotTest, AnAimOutsideTheImageIsABadArgument) {

@@ -1,10 +1,7 @@
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <random>
-#include <regex>
-#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -13,8 +10,12 @@
 #include "arm/JacoKinematics.h"
 #include "params/ParameterTable.h"
 #include "support/TestData.h"
+#include "support/Xacro.h"
 
 using namespace lasergrasp::core;
+using lasergrasp::test::urdfOrigin;
+using lasergrasp::test::xacroProperties;
+using lasergrasp::test::xacroText;
 
 namespace {
 
@@ -75,52 +76,13 @@ TEST(JacoKinematics, ForwardWithTheUpperArmStraightUp) {
                   r2 * rotX(30 * kDeg));
 }
 
-/// The value of a kinova-ros xacro number: "0.2073", "${J_PI}", "-${J_PI/2}", "${-J_PI/3}".
-double xacroNumber(std::string token) {
-    double sign = 1.0;
-    const auto takeMinus = [&] {
-        if (!token.empty() && token[0] == '-') {
-            sign = -sign;
-            token.erase(0, 1);
-        }
-    };
-    takeMinus();
-    if (token.rfind("${", 0) == 0) token = token.substr(2, token.size() - 3);
-    takeMinus();
-    if (token.rfind("J_PI", 0) != 0) return sign * std::stod(token);
-    const std::size_t slash = token.find('/');
-    return sign * kPi / (slash == std::string::npos ? 1.0 : std::stod(token.substr(slash + 1)));
-}
-
-/// The fixed transform of a URDF joint origin: translation xyz, rotation Rz(y) Ry(p) Rx(r).
-Eigen::Isometry3d urdfOrigin(const std::string& xyz, const std::string& rpy) {
-    std::istringstream xyzIn(xyz), rpyIn(rpy);
-    std::string x, y, z, roll, pitch, yaw;
-    xyzIn >> x >> y >> z;
-    rpyIn >> roll >> pitch >> yaw;
-    Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();
-    origin.translation() << xacroNumber(x), xacroNumber(y), xacroNumber(z);
-    origin.linear() = (Eigen::AngleAxisd(xacroNumber(yaw), Eigen::Vector3d::UnitZ()) *
-                       Eigen::AngleAxisd(xacroNumber(pitch), Eigen::Vector3d::UnitY()) *
-                       Eigen::AngleAxisd(xacroNumber(roll), Eigen::Vector3d::UnitX()))
-                          .matrix();
-    return origin;
-}
-
 TEST(JacoKinematics, ForwardMatchesKinovaRosUrdf) {
     // kinova-ros's xacro has the real joint frames (the drake URDF's are from an older release,
     // per ../shared/data/README.md), and its joint angles are Kinova's, as JacoJoints.
     const std::string xacro = "jaco/kinova-ros/urdf/j2n6s300.xacro";
     LASERGRASP_REQUIRE_SHARED_DATA(xacro);
-    std::ifstream in(lasergrasp::test::sharedDataPath(xacro));
-    const std::string raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    // Comments hold alternatives (an inverted gripper's joint 6) that must not override the frames.
-    const std::string text = std::regex_replace(raw, std::regex(R"(<!--[\s\S]*?-->)"), "");
-    std::map<std::string, std::string> property;
-    const std::regex pattern(R"re(<xacro:property name="([^"]+)" value="([^"]*)")re");
-    for (std::sregex_iterator it(text.begin(), text.end(), pattern), end; it != end; ++it) {
-        property[(*it)[1]] = (*it)[2];
-    }
+    std::map<std::string, std::string> property =
+        xacroProperties(xacroText(lasergrasp::test::sharedDataPath(xacro)));
     std::array<Eigen::Isometry3d, 7> origins;
     const std::array<std::string, 7> names = {"joint_1", "joint_2", "joint_3",           "joint_4",
                                               "joint_5", "joint_6", "joint_end_effector"};

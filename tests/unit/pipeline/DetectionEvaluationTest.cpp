@@ -23,9 +23,9 @@ TEST(DetectionEvaluation, ReportsEveryFigureForEveryVariantOnTheSameFrames) {
     EXPECT_EQ(caseFrames, 100);
     for (const char* name : {"default", "never-locks"}) {
         const auto& d = report["detectors"][name];
-        for (const char* key :
-             {"laser_recall", "laser_precision", "laser_px_error_p50", "lock_accuracy",
-              "false_lock_rate", "ms_per_frame_p50", "ms_per_frame_p95", "proposal_ms_p50"}) {
+        for (const char* key : {"laser_recall", "laser_precision", "laser_px_error_p50",
+                                "laser_drowned_frames", "lock_accuracy", "false_lock_rate",
+                                "ms_per_frame_p50", "ms_per_frame_p95", "proposal_ms_p50"}) {
             EXPECT_TRUE(d.contains(key)) << name << " lacks " << key;
         }
         EXPECT_EQ(d["frames"], 100);

@@ -156,8 +156,17 @@ TEST(LaserPointer, DotIsSaturatedNearWhiteWithARedHaloOnWhiteAndRedSurfaces) {
             << "far pixels untouched";
     }
     cv::Mat image(10, 10, CV_8UC3, cv::Scalar::all(0));
-    LaserPointer::drawDot(image, {1e30f, -1e30f}, 2.0, 1.0);  // far outside: nothing, no crash
+    EXPECT_EQ(LaserPointer::drawDot(image, {1e30f, -1e30f}, 2.0, 1.0), 0.0)
+        << "far outside: nothing, no crash";
     EXPECT_EQ(cv::countNonZero(image.reshape(1)), 0);
+}
+
+TEST(LaserPointer, DrawDotSaysHowMuchLightTheCameraCanSee) {
+    cv::Mat grey(60, 60, CV_8UC3, cv::Scalar::all(100));
+    EXPECT_GT(LaserPointer::drawDot(grey, {30.f, 30.f}, 2.0, 1.0), 400.0) << "155 + 155 + 155 max";
+    cv::Mat clipped(60, 60, CV_8UC3, cv::Scalar::all(255));
+    EXPECT_EQ(LaserPointer::drawDot(clipped, {30.f, 30.f}, 2.0, 1.0), 0.0)
+        << "inside a clipped highlight the dot is drowned";
 }
 
 TEST(HandTremor, HasTheConfiguredSpreadAndMovesLittleBetweenFrames) {

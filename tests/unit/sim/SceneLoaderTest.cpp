@@ -58,6 +58,7 @@ void expectSameLayout(const Scene& a, const Scene& b) {
     EXPECT_FLOAT_EQ(a.table.material.glossiness, b.table.material.glossiness);
     EXPECT_FLOAT_EQ(a.table.material.shininess, b.table.material.shininess);
     EXPECT_TRUE(a.worldFromCamera.isApprox(b.worldFromCamera, 1e-9));
+    EXPECT_TRUE(a.worldFromArmBase.isApprox(b.worldFromArmBase, 1e-9));
     EXPECT_TRUE(a.laserOriginWorld.isApprox(b.laserOriginWorld));
     EXPECT_FLOAT_EQ(a.ambient, b.ambient);
     ASSERT_EQ(a.lights.size(), b.lights.size());
@@ -253,6 +254,7 @@ TEST_F(SceneFilesTest, LoadsAGoodFileWithDefaultsAndOverrides) {
     EXPECT_FLOAT_EQ(scene.lights[0].intensity, 1.0f);
     EXPECT_TRUE(scene.laserOriginWorld.isApprox(demo.laserOriginWorld));
     EXPECT_TRUE(scene.worldFromCamera.isApprox(cameraLookAt({0, -0.5, 0.5}, {0, 0.1, 0})));
+    EXPECT_TRUE(scene.worldFromArmBase.isApprox(demo.worldFromArmBase)) << "arm_base's default";
     ASSERT_EQ(scene.objects.size(), 4u);
 
     const SceneObject& cup = scene.objects[0];
@@ -279,6 +281,28 @@ TEST_F(SceneFilesTest, LoadsAGoodFileWithDefaultsAndOverrides) {
     const SceneObject& fork = scene.objects[3];
     EXPECT_TRUE(fork.mesh->minCorner().isApprox(Eigen::Vector3f::Zero())) << "moved anyway";
     EXPECT_TRUE(fork.mesh->maxCorner().isApprox(Eigen::Vector3f(0.01f, 0.04f, 0.02f), 1e-4f));
+}
+
+TEST_F(SceneFilesTest, ReadsTheArmBaseMount) {
+    const std::string file = write("arm.json", R"({"schema": 1, "objects": [],
+      "arm_base": {"position": [0.3, -0.5, -0.1], "yaw_deg": 45}})");
+    const Eigen::Isometry3d base = loadScene(file).worldFromArmBase;
+    EXPECT_TRUE(base.translation().isApprox(Eigen::Vector3d(0.3, -0.5, -0.1)));
+    EXPECT_TRUE(
+        (base.linear() * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d(1, 1, 0).normalized()));
+    EXPECT_TRUE((base.linear() * Eigen::Vector3d::UnitZ()).isApprox(Eigen::Vector3d::UnitZ()));
+    write("noyaw.json", R"({"schema": 1, "objects": [], "arm_base": {"position": [0, 0, 0]}})");
+    EXPECT_TRUE(
+        loadScene(path("noyaw.json")).worldFromArmBase.isApprox(Eigen::Isometry3d::Identity()));
+}
+
+TEST(DemoScene, TheArmIsMountedBesideTheCameraInFrontOfTheTable) {
+    const Scene demo = demoScene();
+    const Eigen::Vector3d base = demo.worldFromArmBase.translation();
+    const Eigen::Vector3d camera = demo.worldFromCamera.translation();
+    EXPECT_LT(base.y(), -demo.table.depth / 2) << "the base must not stand on the table";
+    EXPECT_LT((base - camera).head<2>().norm(), 0.2) << "the arm is on the wheelchair";
+    EXPECT_GT(std::abs(base.x() - camera.x()), 0.05) << "beside the camera, not under it";
 }
 
 /// A scene file and the message loading it must give after "<file>: ".
@@ -347,7 +371,20 @@ INSTANTIATE_TEST_SUITE_P(
                      "objects": []})",
                  "camera position and look_at must differ"},
         BadScene{"light", R"({"schema": 1, "lights": [{"intensity": 1}], "objects": []})",
-                 "lights[0].position is missing"}),
+                 "lights[0].position is missing"},
+        BadScene{"armnoposition", R"({"schema": 1, "arm_base": {"yaw_deg": 90}, "objects": []})",
+                 "arm_base.position is missing"},
+        BadScene{"armyaw", R"({"schema": 1, "arm_base": {"position": [0, 0, 0], "yaw_deg": "90"},
+                     "objects": []})",
+                 "arm_base.yaw_deg must be a number, got string"},
+        BadScene{"armfar", R"({"schema": 1, "arm_base": {"position": [0, 500, 0]},
+                     "objects": []})",
+                 "arm_base.position[1] 500 is out of range [-100, 100]"},
+        BadScene{"armtypo", R"({"schema": 1, "arm_base": {"position": [0, 0, 0], "yaw": 90},
+                     "objects": []})",
+                 "arm_base has an unknown field 'yaw' (known fields: position, yaw_deg)"},
+        BadScene{"armarray", R"({"schema": 1, "arm_base": [0, 0, 0], "objects": []})",
+                 "arm_base must be a JSON object, got array"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST_F(SceneFilesTest, MissingSceneFileIsNamed) {
@@ -411,7 +448,6 @@ TEST_F(SceneFilesTest, LoadSceneOrDemoFallsBackWithAWarning) {
     ASSERT_EQ(loaded.scene.objects.size(), 1u);
     EXPECT_EQ(loaded.scene.objects[0].kind, ObjectKind::Orange);
 }
-
 
 TEST(RandomTabletopScene, IsRepeatableAndPlacesFourToEightObjectsApart) {
     for (std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <string>
@@ -442,4 +443,85 @@ TEST(LaserDetectorOnSimulation, FindsTheDotOnGlossyAndRedObjects) {
     }
     EXPECT_GE(all.recall(), 0.9);
     EXPECT_GE(all.precision(), 0.98);
+}
+
+// ---------------------------------------------------------------- across frames (AddedLight)
+
+namespace {
+
+/// Correct detections of a dot aimed at `pixel` of the demo scene over `frames` frames, after
+/// `learnFrames` frames with the laser off.
+int hitsOnTheDemoScene(const cv::Point2f& pixel, int learnFrames, int frames,
+                       const ParameterSet& params) {
+    ParameterSet off = params;
+    off.set("sim.laser.enabled", false);
+    SimulatedSource source(demoScene(), off, false);
+    LaserDetector detector(params);
+    for (int i = 0; i < learnFrames; ++i) detector.detect(source.grab()->color);
+    source.setParameters(params);
+    EXPECT_TRUE(source.aimLaserAt(pixel));
+    int hits = 0;
+    for (int i = 0; i < frames; ++i) {
+        const auto frame = source.grab();
+        const LaserResult r = detector.detect(frame->color);
+        hits += r.laser && cv::norm(centreOf(*r.laser) - frame->truth->laser.pixel) <= kHitRadiusPx;
+    }
+    return hits;
+}
+
+}  // namespace
+
+TEST(LaserDetectorOnSimulation, FindsTheDotBesideTheOrangesHighlightOnceTheSceneIsLearnt) {
+    // The demo orange's highlight: a dot on its flank merges with it (eval-detection seed 6).
+    const cv::Point2f flank(356.0f, 155.5f);
+    ParameterSet singleFrame;
+    singleFrame.set("vision.laser.change.enabled", false);
+    const int alone = hitsOnTheDemoScene(flank, 8, 15, singleFrame);
+    const int learnt = hitsOnTheDemoScene(flank, 8, 15, ParameterSet());
+    std::printf("dot beside the orange's highlight: %d/15 from single frames, %d/15 learnt\n",
+                alone, learnt);
+    EXPECT_LE(alone, 10);
+    EXPECT_GE(learnt, 14);
+}
+
+TEST(LaserDetector, PrefersTheDotAddingLightOverALookalikeSeenFromTheFirstFrame) {
+    // A red-and-white sticker that looks like the dot in every frame: the single-frame cues take
+    // it, and the temporal prior favours it when the real dot appears. The real dot is the one
+    // that adds light to the learnt scene.
+    const auto sticker = [](int seed) {
+        cv::Mat image = surface(cv::Scalar(128, 128, 128), seed);
+        addGaussianSpot(image, {200.3f, 150.6f}, 1.2, 3.5);
+        return image;
+    };
+    LaserDetector detector;
+    for (int i = 0; i < 8; ++i) {
+        const LaserResult r = detector.detect(sticker(1 + i));
+        ASSERT_TRUE(r.laser.has_value()) << "frame " << i << ": " << r.status;
+    }
+    cv::Mat frame = sticker(20);
+    const cv::Point2f at(420.4f, 300.7f);
+    LaserPointer::drawDot(frame, at, 1.8, 1.0);
+    const LaserResult r = detector.detect(frame);
+    ASSERT_TRUE(r.laser.has_value()) << r.status;
+    EXPECT_LT(cv::norm(centreOf(*r.laser) - at), 1.0) << r.status;
+    const auto& candidates = detector.lastCandidates();
+    const auto onSticker = std::find_if(candidates.begin(), candidates.end(), [](const auto& c) {
+        return cv::norm(c.centre - cv::Point2f(200.3f, 150.6f)) < 1.0;
+    });
+    ASSERT_NE(onSticker, candidates.end());
+    EXPECT_TRUE(onSticker->nearPrior) << "the prior alone would have kept the sticker";
+    EXPECT_LT(onSticker->addedAtCentre, 40.0);
+}
+
+TEST(LaserDetector, FollowsAMovingDotOverALearntTexturedTable) {
+    LaserDetector detector;
+    for (int i = 0; i < 6; ++i) EXPECT_FALSE(detector.detect(texturedSurface()).laser);
+    for (int i = 0; i < 20; ++i) {
+        cv::Mat frame = texturedSurface();
+        const cv::Point2f at(100.3f + 20.0f * i, 200.6f + 3.0f * i);
+        LaserPointer::drawDot(frame, at, 1.8, 1.0);
+        const LaserResult r = detector.detect(frame);
+        ASSERT_TRUE(r.laser.has_value()) << "frame " << i << ": " << r.status;
+        EXPECT_LT(cv::norm(centreOf(*r.laser) - at), 1.0) << "frame " << i;
+    }
 }

@@ -1,0 +1,132 @@
+#include "arm/ArmPath.h"
+
+#include "params/ParameterTable.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace lasergrasp::core {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+
+std::string degrees(double rad) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.1f deg", rad / kDeg);
+    return text;
+}
+
+}  // namespace
+
+std::array<double, 6> jointDelta(const JacoJoints& from, const JacoJoints& to) {
+    const JacoJoints a = canonicalJoints(from);
+    const JacoJoints b = canonicalJoints(to);
+    std::array<double, 6> delta{};
+    for (int i = 0; i < 6; ++i) {
+        const double direct = b.q[i] - a.q[i];
+        delta[i] = jacoJointLimits()[i].continuous ? std::remainder(direct, 2 * kPi) : direct;
+    }
+    return delta;
+}
+
+JacoJoints jointsAlong(const JacoJoints& from, const std::array<double, 6>& delta, double s) {
+    const JacoJoints start = canonicalJoints(from);
+    JacoJoints out;
+    for (int i = 0; i < 6; ++i) out.q[i] = start.q[i] + s * delta[i];
+    return canonicalJoints(out);
+}
+
+bool jointPathWithinLimits(const JacoJoints& from, const std::array<double, 6>& delta,
+                           std::string* why) {
+    const JacoJoints start = canonicalJoints(from);
+    for (int i = 0; i < 6; ++i) {
+        const JacoJointLimit& limit = jacoJointLimits()[i];
+        if (limit.continuous) continue;
+        // The path is linear in the joint's angle, so its ends bound it; the end is not wrapped,
+        // because a limited joint cannot turn through the gap between its limits.
+        const double end = start.q[i] + delta[i];
+        const auto inside = [&](double q) { return q >= limit.lowerRad && q <= limit.upperRad; };
+        if (!(std::isfinite(end) && inside(start.q[i]) && inside(end))) {
+            if (why) {
+                *why = "joint " + std::to_string(i + 1) + " would leave its limits " +
+                       std::to_string(int(std::lround(limit.lowerRad / kDeg))) + "-" +
+                       std::to_string(int(std::lround(limit.upperRad / kDeg))) + " deg (from " +
+                       degrees(start.q[i]) + " by " + degrees(delta[i]) + ")";
+            }
+            return false;
+        }
+    }
+    return true;
+}
+
+double jointMotionSeconds(const std::array<double, 6>& delta, double speedFraction) {
+    double seconds = 0.0;
+    for (int i = 0; i < 6; ++i) {
+        seconds = std::max(
+            seconds, std::abs(delta[i]) / (jacoJointLimits()[i].maxSpeedRadPerS * speedFraction));
+    }
+    return seconds;
+}
+
+LinearPathOptions linearPathOptionsFrom(const ParameterSet& params) {
+    return {params.getDouble("arm.linear.step_m"), params.getDouble("arm.linear.step_deg") * kDeg,
+            params.getDouble("arm.linear.max_joint_step_deg") * kDeg};
+}
+
+LinearPath planLinearPath(const JacoKinematics& kinematics, const JacoJoints& start,
+                          const Eigen::Isometry3d& target, const LinearPathOptions& options) {
+    LinearPath path;
+    if (!target.matrix().allFinite()) {
+        path.reason = "the target is not a finite pose";
+        return path;
+    }
+    const Eigen::Isometry3d from = kinematics.forwardKinematics(start);
+    if (!from.matrix().allFinite()) {
+        path.reason = "the start joints are not finite";
+        return path;
+    }
+    const Eigen::Quaterniond q0(from.linear()), q1(target.linear());
+    path.lengthM = (target.translation() - from.translation()).norm();
+    path.turnRad = q0.angularDistance(q1);
+    const int steps = std::max({1, int(std::ceil(path.lengthM / options.stepM)),
+                                int(std::ceil(path.turnRad / options.stepRad))});
+    path.poses.push_back(from);
+    path.joints.push_back(canonicalJoints(start));
+    for (int k = 1; k <= steps; ++k) {
+        const double s = double(k) / steps;
+        Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+        pose.linear() = q0.slerp(s, q1).toRotationMatrix();
+        pose.translation() = (1 - s) * from.translation() + s * target.translation();
+        if (k == steps) pose = target;  // exactly the target, not its interpolated round-off
+        const IkResult ik = kinematics.inverseKinematics(pose, path.joints.back());
+        const std::string where = std::to_string(k) + " of " + std::to_string(steps);
+        if (!ik.ok) {
+            path.reason = "waypoint " + where + " out of reach: " + ik.status;
+            return path;
+        }
+        const std::array<double, 6> delta = jointDelta(path.joints.back(), ik.joints);
+        for (int i = 0; i < 6; ++i) {
+            if (std::abs(delta[i]) > options.maxJointStepRad) {
+                path.reason = "joint " + std::to_string(i + 1) + " would jump " +
+                              degrees(std::abs(delta[i])) + " between waypoints " +
+                              std::to_string(k - 1) + " and " + std::to_string(k) + " (limit " +
+                              degrees(options.maxJointStepRad) + ")";
+                return path;
+            }
+        }
+        std::string why;
+        if (!jointPathWithinLimits(path.joints.back(), delta, &why)) {
+            path.reason = "waypoint " + where + ": " + why;
+            return path;
+        }
+        path.poses.push_back(pose);
+        path.joints.push_back(ik.joints);
+    }
+    path.ok = true;
+    return path;
+}
+
+}  // namespace lasergrasp::core

@@ -1,0 +1,83 @@
+#pragma once
+
+#include <atomic>
+#include <deque>
+
+#include "arm/ArmDriver.h"
+#include "arm/ArmPath.h"
+#include "arm/JacoKinematics.h"
+
+namespace lasergrasp::core {
+
+class ParameterSet;
+
+/// Settings of the simulated arm.
+struct SimulatedArmOptions {
+    double fingerSpeedPerS = 1.0;  ///< closure per second: 1 closes an open finger in 1 s
+    double controlStepS = 0.01;    ///< the period the owner advances the arm at
+    LinearPathOptions linear;
+    IkTolerance ik;
+};
+
+/// The options from the parameter table (arm.sim.*, arm.linear.*, arm.ik.*).
+SimulatedArmOptions simulatedArmOptionsFrom(const ParameterSet& params);
+
+/// The Jaco 2 simulated by time-stepped motion within its limits: joints move along joint-space
+/// segments (one per command, one per waypoint of a linear move), each at most at its speed
+/// limit times the speed fraction, all arriving together; fingers move at the finger speed. The
+/// motion advances only in advance(dt), so a test or a bench runs as fast as it computes and the
+/// same commands always give the same trajectory.
+class SimulatedArm final : public ArmDriver {
+public:
+    /// The arm at rest at `initial`; throws std::invalid_argument, saying why, when its joints are
+    /// out of the limits or a finger closure is outside [0, 1].
+    explicit SimulatedArm(SimulatedArmOptions options = {},
+                          ArmState initial = ArmState{homePose(), {}});
+
+    ArmState state() const override;
+    ArmCommandResult moveToJoints(const JacoJoints& target, double speedFraction) override;
+    ArmCommandResult moveToPose(const Eigen::Isometry3d& baseFromEndEffector,
+                                double speedFraction) override;
+    ArmCommandResult moveLinear(const Eigen::Isometry3d& baseFromEndEffector,
+                                double speedMPerS) override;
+    ArmCommandResult setFingers(const FingerClosure& target) override;
+    void stop() override;
+    void clearFault() override;
+    bool isMoving() const override;
+    ArmFault fault() const override;
+    /// Integrates dtSeconds of motion; a dt that is not a positive finite number does nothing.
+    void advance(double dtSeconds) override;
+    double controlStepS() const override;
+
+    /// Puts the arm at `state` at once, at rest and without a fault (between trials); refused
+    /// with the reason, and nothing changed, when the state is not within the limits.
+    ArmCommandResult resetTo(const ArmState& state);
+
+    /// The kinematics the arm moves by (FK of state().joints is where the hand is).
+    const JacoKinematics& kinematics() const { return kinematics_; }
+
+private:
+    /// One joint-space piece of a motion: from `from` by delta in durationS.
+    struct Segment {
+        JacoJoints from;
+        std::array<double, 6> delta{};
+        double durationS = 0.0;
+    };
+
+    void applyPendingStop();
+    ArmCommandResult refuse(const std::string& reason);
+    /// The reason a motion command is refused before looking at it, or empty.
+    std::string refusalBeforeMotion();
+    ArmCommandResult start(std::deque<Segment> segments);
+
+    SimulatedArmOptions options_;
+    JacoKinematics kinematics_;
+    ArmState state_;
+    std::deque<Segment> segments_;
+    double segmentElapsedS_ = 0.0;
+    FingerClosure fingerTarget_;
+    ArmFault fault_;
+    std::atomic<bool> stopRequested_{false};
+};
+
+}  // namespace lasergrasp::core

@@ -1,0 +1,50 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "common/ObjectKind.h"
+#include "params/ParameterTable.h"
+
+namespace lasergrasp::core {
+
+/// A top-down end effector at `position`: approach (+z) straight down, its x axis (from the
+/// thumb across the palm) turned by yawRad about the vertical from world +x. A caregiver's
+/// usual grasp of an object standing on the table.
+Eigen::Isometry3d topDownHand(const Eigen::Vector3d& position, double yawRad);
+
+/// What `lasergrasp-cli grasp-trials` runs.
+struct GraspTrialOptions {
+    int trials = 30;  ///< per object
+    std::uint64_t seed = 1;
+    std::vector<ObjectKind> objects{kAllObjectKinds.begin(), kAllObjectKinds.end()};
+    /// The camera's frame rate during the trials (sim.fps): the arm moves 1 / fps per frame, so
+    /// a lower rate runs a trial in fewer pipeline frames.
+    double fps = 5.0;
+    int maxFramesToPlan = 40;      ///< frames from the laser's aim to a feasible plan
+    int maxFramesToExecute = 150;  ///< frames from "execute" to the end of the lift
+};
+
+/// The trials' results: JSON as the issue specifies, and a markdown table shaped like the
+/// paper's Table 3.
+struct GraspTrialReport {
+    std::string json;
+    std::string markdown;
+    double secondsPerTrial = 0.0;  ///< wall time, mean over every trial
+};
+
+/// For each object of the demo scene: captures its template library once on the simulated
+/// turntable (pose.capture.k views), teaches one top-down grasp on its initial placement as a
+/// caregiver would (the height and turn of the hand that the simulated judgement finds best),
+/// then runs `trials` grasps with the object alone on the table at a random placement (any yaw,
+/// a position where the taught grasp is within the arm's reach): the laser aimed at the object,
+/// the whole Pipeline with the simulated arm frame by frame until it can execute, execute, and
+/// frames until the execution ends. A trial succeeds when the simulated judgement says grasped
+/// and the object rose by at least 80 % of the lift height. Throws std::runtime_error when a
+/// library cannot be captured or no grasp can be taught.
+GraspTrialReport runGraspTrials(const GraspTrialOptions& options, const ParameterSet& params);
+
+}  // namespace lasergrasp::core

@@ -1,0 +1,88 @@
+#pragma once
+
+#include <optional>
+
+#include <opencv2/core.hpp>
+
+#include "params/ParameterTable.h"
+
+namespace lasergrasp::core {
+
+/// The tunable values of the added-light model ("vision.laser.change.*").
+struct AddedLightSettings {
+    bool enabled = true;
+    double riseRate = 0.05;  ///< share of a brightening the background takes on per frame
+    double fallRate = 0.5;   ///< share of a darkening it takes on per frame
+    int guardPx = 12;        ///< no brightening learnt this close to the detected dot
+    int readyFrames = 4;     ///< steady frames needed before the model is trusted
+    int changedLevel = 40;   ///< added light (sum of 3 channels) that counts a pixel as changed
+    double maxChangedShare = 0.01;  ///< more changed pixels than this: the scene itself moved
+
+    /// The settings stored in a parameter set.
+    static AddedLightSettings fromParameters(const ParameterSet& params);
+};
+
+/// What the camera sees that the static scene does not: a background of the scene, kept as a
+/// slowly rising, quickly falling envelope of the frames, and per pixel the light added to it
+/// (the sum over B, G, R of how much the frame is brighter than the background).
+///
+/// A laser pointer only adds light, and the hand holding it never keeps it still, while a
+/// glossy highlight stays where it is as long as the camera and the lights do. So a highlight
+/// adds nothing and the dot adds its whole core, even where the two overlap and no single-frame
+/// test can tell them apart (the dot inside the highlight of an orange, on a steel fork). The
+/// dot itself is kept out of the background by not learning any brightening near it; when the
+/// dot leaves, the quick fall forgets what it lit.
+///
+/// A dot already there when the model starts (or starts again) is in its first background: the
+/// pixels around the dot detected in that frame stay unknown until the dot leaves them, and no
+/// candidate there can be called static (knownNear()).
+///
+/// When more than a small share of the image changed (the camera moved, a light went on, a new
+/// scene), the model says it is not ready and learns again; the detector then works on the
+/// single frame alone, as before the model existed. Written by hand: OpenCV's background
+/// subtractors (MOG2, KNN) model a foreground that may be darker or brighter and have no notion
+/// of light that is only ever added, which is what makes this one immune to the dot's own
+/// shadowless ghost.
+class AddedLight {
+public:
+    /// A model that has seen no frame.
+    explicit AddedLight(const AddedLightSettings& settings = {});
+
+    /// Measures the light `bgr` adds to the background learnt from the frames before it.
+    /// Throws std::invalid_argument for an empty or non-CV_8UC3 image.
+    void measure(const cv::Mat& bgr);
+    /// Learns the frame last measured into the background, except any brightening within
+    /// guardPx of `dot`.
+    void learn(const std::optional<cv::Point2f>& dot);
+    /// Forgets the background.
+    void reset();
+
+    /// Whether the last measure() can be trusted: enabled, enough steady frames, and the scene
+    /// did not change as a whole.
+    bool ready() const { return ready_; }
+    /// Added light (CV_32FC1, levels summed over the 3 channels) of the last measure().
+    const cv::Mat& added() const { return added_; }
+    /// The largest added light within `radius` px of `p` (0 outside the image or when empty).
+    double peakNear(const cv::Point2f& p, int radius) const;
+    /// Whether the background within `radius` px of `p` was learnt without the dot on it.
+    bool knownNear(const cv::Point2f& p, int radius) const;
+    /// Share of the last frame's pixels that changed (added at least changedLevel).
+    double changedShare() const { return changedShare_; }
+    /// The settings in use.
+    const AddedLightSettings& settings() const { return settings_; }
+
+private:
+    /// Marks the dot's surroundings unknown in a first background; elsewhere, the dot has left.
+    void forgetUnknownAway(const std::optional<cv::Point2f>& dot);
+
+    AddedLightSettings settings_;
+    cv::Mat background_;  ///< CV_32FC3
+    cv::Mat frame_, difference_, rise_, fall_, added_, changed_;
+    cv::Mat unknown_, guard_;  ///< CV_8UC1: background not learnt without the dot; guard disc
+    bool started_ = false;     ///< the background was (re)started from the last frame measured
+    int steadyFrames_ = 0;
+    double changedShare_ = 0.0;
+    bool ready_ = false;
+};
+
+}  // namespace lasergrasp::core

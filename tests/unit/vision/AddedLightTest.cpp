@@ -1,0 +1,119 @@
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "sim/LaserPointer.h"
+#include "vision/AddedLight.h"
+
+using namespace lasergrasp::core;
+
+namespace {
+
+/// A beige table (sigma 2 noise, `seed`) with a clipped white highlight at (300, 200).
+cv::Mat tableWithHighlight(int seed) {
+    cv::Mat image(240, 400, CV_8UC3, cv::Scalar(170, 195, 220));
+    cv::Mat noise(image.size(), CV_16SC3);
+    cv::RNG(seed).fill(noise, cv::RNG::NORMAL, 0, 2);
+    cv::Mat wide;
+    image.convertTo(wide, CV_16SC3);
+    wide += noise;
+    wide.convertTo(image, CV_8UC3);
+    cv::circle(image, {300, 200}, 6, cv::Scalar::all(255), cv::FILLED);
+    return image;
+}
+
+/// Feeds `frames` noisy frames of the static scene, learning each one (no dot).
+void learnScene(AddedLight& model, int frames) {
+    for (int i = 0; i < frames; ++i) {
+        model.measure(tableWithHighlight(100 + i));
+        model.learn(std::nullopt);
+    }
+}
+
+}  // namespace
+
+TEST(AddedLight, IsReadyOnlyAfterSteadyFramesAndTheHighlightAddsNothing) {
+    AddedLight model;
+    learnScene(model, 3);
+    model.measure(tableWithHighlight(7));
+    EXPECT_FALSE(model.ready()) << "4 steady frames are needed";
+    model.learn(std::nullopt);
+    model.measure(tableWithHighlight(8));
+    EXPECT_TRUE(model.ready());
+    EXPECT_LT(model.peakNear({300.f, 200.f}, 6), 40.0) << "a static highlight adds no light";
+    EXPECT_LT(model.changedShare(), 0.001);
+}
+
+TEST(AddedLight, MeasuresTheDotsLightEvenInsideAHighlightAndOnlyThere) {
+    AddedLight model;
+    learnScene(model, 10);
+    cv::Mat frame = tableWithHighlight(50);
+    LaserPointer::drawDot(frame, {306.f, 200.f}, 2.0, 1.0);  // half on the clipped highlight
+    LaserPointer::drawDot(frame, {100.f, 100.f}, 2.0, 1.0);
+    model.measure(frame);
+    ASSERT_TRUE(model.ready());
+    // At most 85 + 60 + 35 on this beige before the 8-bit sensor clips.
+    EXPECT_GT(model.peakNear({100.f, 100.f}, 2), 150.0);
+    EXPECT_GT(model.peakNear({306.f, 200.f}, 3), 100.0) << "the unclipped side of the dot shows";
+    EXPECT_LT(model.peakNear({200.f, 50.f}, 10), 40.0) << "nothing changed there";
+}
+
+TEST(AddedLight, TheGuardKeepsAStillDotOutOfTheBackground) {
+    AddedLight guarded, unguarded;
+    learnScene(guarded, 6);
+    learnScene(unguarded, 6);
+    const cv::Point2f dot(150.f, 120.f);
+    for (int i = 0; i < 80; ++i) {
+        cv::Mat frame = tableWithHighlight(200 + i);
+        LaserPointer::drawDot(frame, dot, 2.0, 1.0);
+        guarded.measure(frame);
+        guarded.learn(dot);
+        unguarded.measure(frame);
+        unguarded.learn(std::nullopt);
+    }
+    EXPECT_GT(guarded.peakNear(dot, 2), 150.0) << "still new after 80 frames";
+    EXPECT_LT(unguarded.peakNear(dot, 2), 60.0) << "absorbed at 5 % per frame without the guard";
+}
+
+TEST(AddedLight, ASceneThatChangesAsAWholeIsLearntAgain) {
+    AddedLight model;
+    learnScene(model, 10);
+    cv::Mat brighter = tableWithHighlight(3) + cv::Scalar::all(30);  // a light went on
+    model.measure(brighter);
+    EXPECT_FALSE(model.ready());
+    EXPECT_GT(model.changedShare(), 0.5);
+    model.learn(std::nullopt);
+    for (int i = 0; i < 4; ++i) {
+        model.measure(brighter);
+        model.learn(std::nullopt);
+    }
+    model.measure(brighter);
+    EXPECT_TRUE(model.ready()) << "the new scene is the background now";
+    EXPECT_LT(model.peakNear({100.f, 100.f}, 5), 40.0);
+}
+
+TEST(AddedLight, BadImagesThrowAndADisabledModelIsNeverReady) {
+    AddedLight model;
+    EXPECT_THROW(model.measure(cv::Mat()), std::invalid_argument);
+    EXPECT_THROW(model.measure(cv::Mat(10, 10, CV_8UC1)), std::invalid_argument);
+    AddedLightSettings off;
+    off.enabled = false;
+    AddedLight disabled(off);
+    learnScene(disabled, 10);
+    disabled.measure(tableWithHighlight(1));
+    EXPECT_FALSE(disabled.ready());
+    EXPECT_EQ(disabled.peakNear({10.f, 10.f}, 3), 0.0);
+}
+
+TEST(AddedLight, ADotInTheFirstFrameLeavesItsPlaceUnknownUntilItMoves) {
+    AddedLight model;
+    const cv::Point2f dot(150.f, 120.f);
+    cv::Mat first = tableWithHighlight(1);
+    LaserPointer::drawDot(first, dot, 2.0, 1.0);
+    model.measure(first);
+    model.learn(dot);
+    EXPECT_FALSE(model.knownNear(dot, 3)) << "the first background holds the dot's light";
+    EXPECT_TRUE(model.knownNear({300.f, 200.f}, 3));
+    model.measure(tableWithHighlight(2));
+    model.learn(cv::Point2f(60.f, 60.f));  // the dot is elsewhere now
+    EXPECT_TRUE(model.knownNear(dot, 3));
+}
