@@ -1,6 +1,7 @@
 #include "vision/AddedLight.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -51,43 +52,81 @@ void AddedLight::measure(const cv::Mat& bgr) {
     }
     ready_ = false;
     if (!settings_.enabled) return;
-    bgr.convertTo(frame_, CV_32FC3);
+    bgr.copyTo(frame_);
     if (background_.empty() || background_.size() != frame_.size()) {
-        background_ = frame_.clone();
-        steadyFrames_ = 0;
-        difference_ = cv::Mat::zeros(frame_.size(), CV_32FC3);
-        rise_ = cv::Mat::zeros(frame_.size(), CV_32FC3);
+        restart();
         added_ = cv::Mat::zeros(frame_.size(), CV_32FC1);
-        unknown_ = cv::Mat::zeros(frame_.size(), CV_8UC1);
-        changedShare_ = 0.0;
-        started_ = true;
         return;
     }
-    cv::subtract(frame_, background_, difference_);
-    cv::max(difference_, 0.0, rise_);
-    cv::transform(rise_, added_, cv::Matx13f(1.0f, 1.0f, 1.0f));
-    cv::compare(added_, double(settings_.changedLevel), changed_, cv::CMP_GE);
-    changedShare_ = double(cv::countNonZero(changed_)) / double(changed_.total());
+    // One pass over the pixels instead of six whole-image OpenCV calls (subtract, max, channel
+    // sum, compare, count): the model runs on every frame inside the detector's time budget.
+    added_.create(frame_.size(), CV_32FC1);
+    std::atomic<long> changed{0};
+    const float level = float(settings_.changedLevel);
+    cv::parallel_for_(cv::Range(0, frame_.rows), [&](const cv::Range& rows) {
+        long count = 0;
+        for (int y = rows.start; y < rows.end; ++y) {
+            const uchar* in = frame_.ptr<uchar>(y);
+            const float* bg = background_.ptr<float>(y);
+            float* out = added_.ptr<float>(y);
+            for (int x = 0; x < frame_.cols; ++x, in += 3, bg += 3) {
+                const float sum = std::max(0.0f, float(in[0]) - bg[0]) +
+                                  std::max(0.0f, float(in[1]) - bg[1]) +
+                                  std::max(0.0f, float(in[2]) - bg[2]);
+                out[x] = sum;
+                count += sum >= level ? 1 : 0;
+            }
+        }
+        changed += count;
+    });
+    changedShare_ = double(changed.load()) / double(added_.total());
     if (changedShare_ > settings_.maxChangedShare) {
         // The scene itself changed: start again from this frame rather than fade into it.
-        frame_.copyTo(background_);
-        difference_.setTo(0.0);
-        rise_.setTo(0.0);
-        unknown_.setTo(0);
-        steadyFrames_ = 0;
-        started_ = true;
+        restart();
         return;
     }
     ready_ = steadyFrames_ >= settings_.readyFrames;
 }
 
+void AddedLight::restart() {
+    frame_.convertTo(background_, CV_32FC3);
+    unknown_ = cv::Mat::zeros(frame_.size(), CV_8UC1);
+    steadyFrames_ = 0;
+    started_ = true;
+    relearnt_ = true;
+}
+
 void AddedLight::learn(const std::optional<cv::Point2f>& dot) {
     if (!settings_.enabled || background_.empty()) return;
     forgetUnknownAway(dot);
-    cv::min(difference_, 0.0, fall_);
-    if (dot) cv::circle(rise_, *dot, settings_.guardPx, cv::Scalar::all(0.0), cv::FILLED);
-    cv::scaleAdd(rise_, settings_.riseRate, background_, background_);
-    cv::scaleAdd(fall_, settings_.fallRate, background_, background_);
+    if (relearnt_) {
+        // The background is this very frame: nothing to learn from it.
+        relearnt_ = false;
+        ++steadyFrames_;
+        return;
+    }
+    const float rise = float(settings_.riseRate), fall = float(settings_.fallRate);
+    const double guard = settings_.guardPx;
+    cv::parallel_for_(cv::Range(0, frame_.rows), [&](const cv::Range& rows) {
+        for (int y = rows.start; y < rows.end; ++y) {
+            // The guard disc's span on this row: no brightening is learnt there.
+            int guardFrom = 0, guardTo = -1;
+            if (dot && std::abs(y - dot->y) <= guard) {
+                const double half = std::sqrt(guard * guard - (y - dot->y) * (y - dot->y));
+                guardFrom = int(std::ceil(dot->x - half));
+                guardTo = int(std::floor(dot->x + half));
+            }
+            const uchar* in = frame_.ptr<uchar>(y);
+            float* bg = background_.ptr<float>(y);
+            for (int x = 0; x < frame_.cols; ++x, in += 3, bg += 3) {
+                const float up = x >= guardFrom && x <= guardTo ? 0.0f : rise;
+                for (int c = 0; c < 3; ++c) {
+                    const float d = float(in[c]) - bg[c];
+                    bg[c] += d > 0.0f ? up * d : fall * d;
+                }
+            }
+        }
+    });
     ++steadyFrames_;
 }
 

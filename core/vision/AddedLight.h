@@ -72,14 +72,18 @@ public:
     const AddedLightSettings& settings() const { return settings_; }
 
 private:
+    /// Starts the background again from the frame last measured.
+    void restart();
     /// Marks the dot's surroundings unknown in a first background; elsewhere, the dot has left.
     void forgetUnknownAway(const std::optional<cv::Point2f>& dot);
 
     AddedLightSettings settings_;
     cv::Mat background_;  ///< CV_32FC3
-    cv::Mat frame_, difference_, rise_, fall_, added_, changed_;
+    cv::Mat frame_;       ///< the frame last measured (CV_8UC3)
+    cv::Mat added_;
     cv::Mat unknown_, guard_;  ///< CV_8UC1: background not learnt without the dot; guard disc
     bool started_ = false;     ///< the background was (re)started from the last frame measured
+    bool relearnt_ = false;    ///< ... and so holds nothing to learn from it
     int steadyFrames_ = 0;
     double changedShare_ = 0.0;
     bool ready_ = false;
