@@ -55,25 +55,61 @@ GraspPlan truePlan(const GraspPlanner& planner, const Scene& scene,
     return planner.plan(request);
 }
 
-/// The caregiver's taught grasp, in the object's frame: over the object's centroid, straight
-/// down, at the hand height and turn the simulated judgement likes best on the initial
-/// placement (the middle of the longest run of successful heights, so that a pose a few
-/// millimetres off still grasps), and feasible for the planner.
-Eigen::Isometry3d teachTopDown(const Scene& scene, const SceneObject& object,
-                               const GraspPlanner& planner, const GraspSuccessParams& success) {
+// The turns of the object about the vertical through its centroid a taught grasp is judged on:
+// the pose estimate of an object whose turn is hard to see (a cup with its handle hidden) may
+// be off by any of them.
+constexpr int kObjectTurns = 12;
+
+/// How many of kObjectTurns turns of the object about the vertical through its world centroid
+/// `centre` the arm at `state` grasps it in; 0 when the unturned object is not grasped.
+int turnsHeld(const ArmState& state, const Scene& scene, const SceneObject& object,
+              const MeshProximity& proximity, const Eigen::Vector3d& centre,
+              const GraspSuccessParams& success) {
+    int held = 0;
+    for (int t = 0; t < kObjectTurns; ++t) {
+        const Eigen::Isometry3d turned =
+            Eigen::Translation3d(centre) *
+            Eigen::AngleAxisd(2.0 * kPi * t / kObjectTurns, Eigen::Vector3d::UnitZ()) *
+            Eigen::Translation3d(-centre) * object.worldFromObject;
+        if (judgeGrasp(state, scene.worldFromArmBase, proximity, turned, 0.0, success).success) {
+            ++held;
+        } else if (t == 0) {
+            return 0;
+        }
+    }
+    return held;
+}
+
+}  // namespace
+
+int graspTurnsHeld(const Scene& scene, const SceneObject& object,
+                   const Eigen::Isometry3d& objectFromGrasp, const ParameterSet& params) {
+    const MeshProximity proximity(object.mesh);
+    const IkResult ik = JacoKinematics().inverseKinematics(
+        scene.worldFromArmBase.inverse() * object.worldFromObject * objectFromGrasp, homePose());
+    if (!ik.ok) return 0;
+    return turnsHeld(ArmState{ik.joints, {}}, scene, object, proximity,
+                     object.worldFromObject * proximity.centroid(), graspSuccessParamsFrom(params));
+}
+
+Eigen::Isometry3d teachTopDownGrasp(const Scene& scene, const SceneObject& object,
+                                    const ParameterSet& params) {
+    const GraspPlanner planner(graspPlannerOptionsFrom(params));
+    const GraspSuccessParams success = graspSuccessParamsFrom(params);
     const MeshProximity proximity(object.mesh);
     const Eigen::Vector3d centre = object.worldFromObject * proximity.centroid();
     const double top = (object.worldFromObject * proximity.bounds().max()).z();
     const JacoKinematics kinematics;
     constexpr double kStepM = 0.003;
     struct Candidate {
+        int turns = 0;
         int run = 0;
         Eigen::Isometry3d worldFromHand;
     };
     std::vector<Candidate> candidates;
     for (int a = 0; a < 12; ++a) {
-        const double yaw = a * kPi / 12.0;  // the hand turned over half a circle
-        std::vector<double> good;
+        const double yaw = a * kPi / 12.0;         // the hand turned over half a circle
+        std::vector<std::pair<double, int>> good;  // height, turns held
         // From fingertips near the table to the palm well above the top (the end effector is
         // 3.9 cm in front of the palm).
         for (double z = kStepM; z <= top + 0.05; z += kStepM) {
@@ -81,27 +117,40 @@ Eigen::Isometry3d teachTopDown(const Scene& scene, const SceneObject& object,
             const IkResult ik =
                 kinematics.inverseKinematics(scene.worldFromArmBase.inverse() * hand, homePose());
             if (!ik.ok) continue;
-            const GraspJudgement j = judgeGrasp(ArmState{ik.joints, {}}, scene.worldFromArmBase,
-                                                proximity, object.worldFromObject, 0.0, success);
-            if (j.success) good.push_back(z);
+            const int held =
+                turnsHeld(ArmState{ik.joints, {}}, scene, object, proximity, centre, success);
+            if (held > 0) good.emplace_back(z, held);
         }
-        // The longest run of successive heights.
+        if (good.empty()) continue;
+        // The longest run of successive heights that hold for the most turns.
+        const int most =
+            std::max_element(good.begin(), good.end(), [](const auto& l, const auto& r) {
+                return l.second < r.second;
+            })->second;
         std::size_t best = 0, bestLength = 0;
         for (std::size_t i = 0; i < good.size();) {
+            if (good[i].second != most) {
+                ++i;
+                continue;
+            }
             std::size_t j = i + 1;
-            while (j < good.size() && good[j] - good[j - 1] < 1.5 * kStepM) ++j;
+            while (j < good.size() && good[j].second == most &&
+                   good[j].first - good[j - 1].first < 1.5 * kStepM)
+                ++j;
             if (j - i > bestLength) {
                 best = i;
                 bestLength = j - i;
             }
             i = j;
         }
-        if (bestLength == 0) continue;
-        const double z = 0.5 * (good[best] + good[best + bestLength - 1]);
-        candidates.push_back({int(bestLength), topDownHand({centre.x(), centre.y(), z}, yaw)});
+        const double z = 0.5 * (good[best].first + good[best + bestLength - 1].first);
+        candidates.push_back(
+            {most, int(bestLength), topDownHand({centre.x(), centre.y(), z}, yaw)});
     }
     std::stable_sort(candidates.begin(), candidates.end(),
-                     [](const Candidate& a, const Candidate& b) { return a.run > b.run; });
+                     [](const Candidate& a, const Candidate& b) {
+                         return a.turns != b.turns ? a.turns > b.turns : a.run > b.run;
+                     });
     for (const Candidate& c : candidates) {
         const Eigen::Isometry3d objectFromGrasp =
             object.worldFromObject.inverse() * c.worldFromHand;
@@ -112,6 +161,8 @@ Eigen::Isometry3d teachTopDown(const Scene& scene, const SceneObject& object,
     throw std::runtime_error("no top-down grasp of the " + object.name +
                              " succeeds on its initial placement");
 }
+
+namespace {
 
 /// Short, stable failure keys for the JSON counts.
 std::string refusalKey(const std::string& executeUnavailable) {
@@ -360,8 +411,6 @@ GraspTrialReport runGraspTrials(const GraspTrialOptions& options, const Paramete
         ("lasergrasp-grasp-trials-" + std::to_string(std::random_device{}()));
     trialParams.set("pose.library_dir", libraryDir.string());
     const Scene demo = demoScene();
-    const GraspPlanner planner(graspPlannerOptionsFrom(trialParams));
-    const GraspSuccessParams success = graspSuccessParamsFrom(trialParams);
 
     std::map<std::string, Tally> tallies;
     Tally total;
@@ -370,7 +419,7 @@ GraspTrialReport runGraspTrials(const GraspTrialOptions& options, const Paramete
         const std::string name = kindName(kind);
         SimulatedTurntable turntable(demo, object.id, trialParams);
         TemplateLibrary library = captureTemplates(turntable, name, kind, 0, trialParams);
-        const Eigen::Isometry3d objectFromGrasp = teachTopDown(demo, object, planner, success);
+        const Eigen::Isometry3d objectFromGrasp = teachTopDownGrasp(demo, object, trialParams);
         // The object frame at capture is the turntable frame at the initial template.
         library.turntableFromGrasp = objectFromGrasp;
         ObjectTrials trials(demo, object, trialParams,
@@ -404,8 +453,8 @@ GraspTrialReport runGraspTrials(const GraspTrialOptions& options, const Paramete
            "[-0.20, 0.15] m of the demo table, redrawn until the taught grasp is "
            "within reach"},
           {"taught_grasp",
-           "top-down over the centroid, height and turn judged best on the "
-           "initial placement"},
+           "top-down over the centroid, the turn and height that hold for the most of 12 "
+           "turns of the object about its vertical, then the longest run of heights"},
           {"fps", options.fps},
           {"templates", trialParams.getInt("pose.capture.k")},
           {"pose_method", trialParams.getChoice("pose.method")},

@@ -8,6 +8,7 @@
 
 #include "common/ObjectKind.h"
 #include "params/ParameterTable.h"
+#include "sim/Scene.h"
 
 namespace lasergrasp::core {
 
@@ -15,6 +16,20 @@ namespace lasergrasp::core {
 /// thumb across the palm) turned by yawRad about the vertical from world +x. A caregiver's
 /// usual grasp of an object standing on the table.
 Eigen::Isometry3d topDownHand(const Eigen::Vector3d& position, double yawRad);
+
+/// How many of 12 turns of `object` about the vertical through its centroid (the pose estimate's
+/// turn of an object may be off by any) the arm grasps it in with the end effector at
+/// objectFromGrasp, reached by IK from the home pose; 0 when the unturned object is not grasped.
+int graspTurnsHeld(const Scene& scene, const SceneObject& object,
+                   const Eigen::Isometry3d& objectFromGrasp, const ParameterSet& params);
+
+/// The simulated caregiver's taught grasp of `object` as placed in `scene`, in the object's
+/// frame: top-down over its centroid, the hand turn and height that hold for the most turns of
+/// the object (graspTurnsHeld), then for the longest run of heights (the middle of it, so a
+/// pose a few millimetres off still grasps), and feasible for the planner. Throws
+/// std::runtime_error when no top-down grasp succeeds.
+Eigen::Isometry3d teachTopDownGrasp(const Scene& scene, const SceneObject& object,
+                                    const ParameterSet& params);
 
 /// What `lasergrasp-cli grasp-trials` runs.
 struct GraspTrialOptions {
