@@ -68,8 +68,6 @@ public:
     bool knownNear(const cv::Point2f& p, int radius) const;
     /// Share of the last frame's pixels that changed (added at least changedLevel).
     double changedShare() const { return changedShare_; }
-    /// The settings in use.
-    const AddedLightSettings& settings() const { return settings_; }
 
 private:
     /// Starts the background again from the frame last measured.

@@ -531,7 +531,6 @@ std::optional<LaserCandidate> LaserDetector::addedLightCandidate(const cv::Mat& 
     if (m.m00 <= 0.0) return std::nullopt;
     const cv::Point2f centre(float(window.x + m.m10 / m.m00), float(window.y + m.m01 / m.m00));
     LaserCandidate c = measureAt(bgr, centre);
-    c.fromChange = true;
     c.addedLight = peak;
     c.addedAtCentre = blurredAddedAt(c.centre);
     c.addedAreaPx = double(cv::countNonZero(strong));
@@ -604,10 +603,7 @@ LaserResult LaserDetector::detect(const cv::Mat& bgr) {
               });
 
     LaserResult result = decide();
-    change_.learn(result.laser ? std::optional<cv::Point2f>(cv::Point2f(
-                                     result.laser->box.x + 0.5f * result.laser->box.width,
-                                     result.laser->box.y + 0.5f * result.laser->box.height))
-                               : std::nullopt);
+    change_.learn(result.laser ? std::optional<cv::Point2f>(result.laser->centre()) : std::nullopt);
     return result;
 }
 

@@ -56,7 +56,6 @@ struct LaserCandidate {
     double confidence = 0.0;      ///< logistic of the score, 0..1
     bool nearPrior = false;       ///< within the temporal prior's radius of the last detection
     bool mergedCore = false;      ///< the core touches a highlight; centre found from the halo
-    bool fromChange = false;      ///< found as light added to the static scene (AddedLight)
     double addedLight = -1.0;     ///< peak light added to the scene at the core; -1: no model
     double addedAtCentre = -1.0;  ///< the same, lightly blurred, at the centre itself
     double addedAreaPx = 0.0;     ///< pixels adding at least half that peak around the centre
