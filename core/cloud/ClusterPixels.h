@@ -15,6 +15,14 @@ namespace lasergrasp::core {
 cv::Mat clusterLabelImage(const Frame& frame, const TabletopSegmentation& segmentation,
                           const ParameterSet& params);
 
+/// The image box of cluster `cluster` (an index) from its pixels at full resolution: the cluster
+/// holds voxel centroids of every second pixel, whose box lies a pixel or two inside the object's
+/// outline. Within cloud.box.band_px of that box, a pixel counts when its point lies
+/// cloud.box.min_height_m above the table (over the table's depth noise) and within 1.5 voxel
+/// leaves of the cluster; the box's interior is kept as it is.
+cv::Rect fullResolutionBox(const Frame& frame, const TabletopSegmentation& segmentation,
+                           int cluster, const ParameterSet& params);
+
 /// Every pixel's point of cluster `cluster` (an index) at the camera's full resolution, at least
 /// pose.target.min_height_m above the table (above the table's noise, whose points would not move
 /// with the object and would hold a registration back), where

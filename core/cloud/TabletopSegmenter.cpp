@@ -1,5 +1,7 @@
 #include "cloud/TabletopSegmenter.h"
 
+#include "cloud/ClusterPixels.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -197,6 +199,10 @@ TabletopSegmentation TabletopSegmenter::segment(const Frame& frame) const {
                 voxelize(merged, params_.getDouble("cloud.voxel_leaf_m")), frame.intrinsics);
             out.clusters[i].box |= box;
         }
+    });
+    timeStage(out.timings, "outline boxes", [&] {
+        for (std::size_t i = 0; i < out.clusters.size(); ++i)
+            out.clusters[i].outlineBox = fullResolutionBox(frame, out, int(i), params_);
     });
     out.status = out.clusters.empty()
                      ? "table found, no objects on it"

@@ -16,7 +16,8 @@ namespace lasergrasp::core {
 /// One object candidate on the table: a Euclidean cluster of points above the table plane.
 struct ObjectCluster {
     Eigen::Vector3f centroid = Eigen::Vector3f::Zero();  ///< camera frame, metres
-    cv::Rect box;  ///< the cluster's points projected into the image (pixels)
+    cv::Rect box;         ///< the cluster's points projected into the image (pixels)
+    cv::Rect outlineBox;  ///< the object's outline at full resolution (fullResolutionBox())
     int points = 0;
     CloudXYZRGBConstPtr cloud;  ///< the cluster's points (camera frame)
 };

@@ -114,8 +114,15 @@ int matchObject(const cv::Rect2f& box, const GroundTruth& truth) {
     return best;
 }
 
-/// Detections as a perfect detector would report them, for the ideal lock.
-Detections truthDetections(const GroundTruth& truth) {
+/// Whether the camera can see the dot at all: in the image and not drowned in a clipped
+/// highlight (see DetectionEvalOptions::minObservableLevels).
+bool laserObservable(const LaserTruth& laser, double minObservableLevels) {
+    return laser.visible && laser.addedLevels >= minObservableLevels;
+}
+
+/// Detections as a perfect detector would report them, for the ideal lock: every object's true
+/// box, and the dot wherever the camera can see it.
+Detections truthDetections(const GroundTruth& truth, double minObservableLevels) {
     Detections d;
     for (const auto& o : truth.objects) {
         if (o.box.empty()) continue;
@@ -125,7 +132,7 @@ Detections truthDetections(const GroundTruth& truth) {
         object.score = 1.0f;
         d.objects.push_back(object);
     }
-    if (truth.laser.visible) {
+    if (laserObservable(truth.laser, minObservableLevels)) {
         Detection laser;
         laser.laser = true;
         laser.box = {truth.laser.pixel.x - 3.0f, truth.laser.pixel.y - 3.0f, 6.0f, 6.0f};
@@ -176,12 +183,6 @@ void saveMiss(const std::string& dir, int index, const std::string& caseName, co
     std::ofstream log(dir + "/misses.jsonl", std::ios::app);
     log << line.dump() << '\n';
     if (!log) throw std::runtime_error(dir + "/misses.jsonl: cannot write the file");
-}
-
-/// Whether the camera can see the dot at all: in the image and not drowned in a clipped
-/// highlight (see DetectionEvalOptions::minObservableLevels).
-bool laserObservable(const LaserTruth& laser, double minObservableLevels) {
-    return laser.visible && laser.addedLevels >= minObservableLevels;
 }
 
 /// Adds one frame; `correct` says whether its laser detection is the true dot (laserCorrect()).
@@ -296,7 +297,8 @@ std::string runDetectionEvaluation(const Scene& scene, const ParameterSet& simPa
         if (!frame || !frame->truth) throw std::runtime_error("the simulation stopped");
         const FramePtr shared = std::make_shared<const Frame>(*frame);
         const GroundTruth& truth = *shared->truth;
-        const int idealId = lockedId(ideal.update(truthDetections(truth)), truth);
+        const int idealId =
+            lockedId(ideal.update(truthDetections(truth, options.minObservableLevels)), truth);
         const std::string caseName = laserCaseName(current);
         ++caseFrames[caseName];
         for (std::size_t v = 0; v < pipelines.size(); ++v) {

@@ -43,9 +43,9 @@ CnnModelConfig modelConfig(const std::string& path) {
 Detections proposalsFromClusters(const TabletopSegmentation& segmentation) {
     Detections d;
     for (const auto& cluster : segmentation.clusters) {
-        if (cluster.box.empty()) continue;
+        if (cluster.outlineBox.empty()) continue;
         Detection object;
-        object.box = cv::Rect2f(cluster.box);
+        object.box = cv::Rect2f(cluster.outlineBox);
         object.score = 1.0f;  // a cluster is there or not; its kind is unknown
         object.source = "depth";
         d.objects.push_back(object);

@@ -30,6 +30,7 @@ AddedLightSettings AddedLightSettings::fromParameters(const ParameterSet& params
     s.readyFrames = params.getInt("vision.laser.change.ready_frames");
     s.changedLevel = params.getInt("vision.laser.change.changed_level");
     s.maxChangedShare = params.getDouble("vision.laser.change.max_changed_share");
+    s.clippedLevel = params.getInt("vision.laser.change.clipped_level");
     return s;
 }
 
@@ -160,6 +161,74 @@ double AddedLight::peakNear(const cv::Point2f& p, int radius) const {
     double peak = 0.0;
     cv::minMaxLoc(added_(window), nullptr, &peak);
     return peak;
+}
+
+namespace {
+
+/// A pixel of the window around a dot: where it is, the light its unclipped channels add, and
+/// the share of the spot's colour those channels hold.
+struct AddedSample {
+    float x, y, added, weight;
+};
+
+/// How well a round Gaussian spot of `sigma` at `c` explains the samples, with its brightness
+/// fitted by least squares: (sum y g)^2 / sum g^2 with g the spot's light in each sample's
+/// channels, the share of the samples' energy it takes.
+double spotFit(const std::vector<AddedSample>& samples, const cv::Point2f& c, double sigma) {
+    const double k = -0.5 / (sigma * sigma);
+    double yg = 0.0, gg = 0.0;
+    for (const auto& s : samples) {
+        const double dx = s.x - c.x, dy = s.y - c.y;
+        const double g = s.weight * std::exp(k * (dx * dx + dy * dy));
+        yg += s.added * g;
+        gg += g * g;
+    }
+    return gg > 0.0 && yg > 0.0 ? yg * yg / gg : 0.0;
+}
+
+}  // namespace
+
+cv::Point2f AddedLight::spotCentre(const cv::Point2f& start, double sigma, int searchPx,
+                                   const cv::Vec3f& colour) const {
+    if (background_.empty() || frame_.empty() || !(sigma > 0.0)) return start;
+    const int radius = searchPx + int(std::ceil(3.0 * sigma));
+    const cv::Rect window = windowAround(start, radius, frame_.size());
+    // A channel that may have clipped says only that the light reached the top: left out.
+    std::vector<AddedSample> samples;
+    for (int y = window.y; y < window.br().y; ++y) {
+        const cv::Vec3f* bg = background_.ptr<cv::Vec3f>(y);
+        const cv::Vec3b* bgr = frame_.ptr<cv::Vec3b>(y);
+        for (int x = window.x; x < window.br().x; ++x) {
+            AddedSample sample{float(x), float(y), 0.0f, 0.0f};
+            for (int c = 0; c < 3; ++c) {
+                if (bgr[x][c] >= settings_.clippedLevel) continue;
+                sample.added += std::max(0.0f, float(bgr[x][c]) - bg[x][c]);
+                sample.weight += colour[c];
+            }
+            if (sample.weight > 0.0f) samples.push_back(sample);
+        }
+    }
+    // Coarse to fine over the search square: 1 px, then 1/4 px around the best (within it).
+    cv::Point2f best = start;
+    double bestFit = spotFit(samples, start, sigma);
+    for (const double step : {1.0, 0.25}) {
+        const cv::Point2f centre = best;
+        const int steps = step == 1.0 ? searchPx : 4;
+        for (int j = -steps; j <= steps; ++j) {
+            for (int i = -steps; i <= steps; ++i) {
+                const cv::Point2f c(float(centre.x + i * step), float(centre.y + j * step));
+                if (std::max(std::abs(c.x - start.x), std::abs(c.y - start.y)) > searchPx) {
+                    continue;
+                }
+                const double fit = spotFit(samples, c, sigma);
+                if (fit > bestFit) {
+                    bestFit = fit;
+                    best = c;
+                }
+            }
+        }
+    }
+    return best;
 }
 
 }  // namespace lasergrasp::core

@@ -17,6 +17,7 @@ struct AddedLightSettings {
     int readyFrames = 4;     ///< steady frames needed before the model is trusted
     int changedLevel = 40;   ///< added light (sum of 3 channels) that counts a pixel as changed
     double maxChangedShare = 0.01;  ///< more changed pixels than this: the scene itself moved
+    int clippedLevel = 235;  ///< a channel this bright may have clipped under the camera's noise
 
     /// The settings stored in a parameter set.
     static AddedLightSettings fromParameters(const ParameterSet& params);
@@ -66,6 +67,14 @@ public:
     double peakNear(const cv::Point2f& p, int radius) const;
     /// Whether the background within `radius` px of `p` was learnt without the dot on it.
     bool knownNear(const cv::Point2f& p, int radius) const;
+    /// The centre, within `searchPx` of `start`, of the round Gaussian spot of `sigma` px and
+    /// `colour` (share of its light per B, G, R channel) that best explains the light the last
+    /// frame adds there, leaving out every channel the frame may have clipped (clippedLevel: on
+    /// steel, on an orange or in a highlight the dot's core and inner halo clip, and their
+    /// added light says nothing of where the dot is). Hand-written: a least-squares fit of one
+    /// spot on a 1 px, then 1/4 px grid, too small a problem for a general optimiser.
+    cv::Point2f spotCentre(const cv::Point2f& start, double sigma, int searchPx,
+                           const cv::Vec3f& colour) const;
     /// Share of the last frame's pixels that changed (added at least changedLevel).
     double changedShare() const { return changedShare_; }
 

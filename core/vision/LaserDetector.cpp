@@ -26,6 +26,9 @@ constexpr double kOtherSlack = 20.0;
 constexpr double kHaloPerCoreRadius = 1.5;
 constexpr double kHaloOffsetPx = 0.5;
 constexpr double kHaloReach = 1.5;
+/// The halo's light in each other channel, as a share of that in the laser's channel (a red
+/// pointer's scattered light is nearly pure red).
+constexpr float kHaloOtherShare = 0.1f;
 
 /// A bright-surround candidate needs this much halo evidence (levels) and at most this share of
 /// rays clipped one halo reach out (see gate()); set from the misses of eval-detection --misses.
@@ -166,6 +169,7 @@ LaserDetectorSettings LaserDetectorSettings::fromParameters(const ParameterSet& 
     s.minRoundness = params.getDouble("vision.laser.min_roundness");
     s.minConfidence = params.getDouble("vision.laser.min_confidence");
     s.maxCandidates = params.getInt("vision.laser.max_candidates");
+    s.boxHalfPx = params.getDouble("vision.laser.box_half_px");
     s.priorEnabled = params.getBool("vision.laser.prior_enabled");
     s.priorRadiusPx = params.getDouble("vision.laser.prior_radius_px");
     s.priorBonus = params.getDouble("vision.laser.prior_bonus");
@@ -534,6 +538,7 @@ std::optional<LaserCandidate> LaserDetector::addedLightCandidate(const cv::Mat& 
     c.addedLight = peak;
     c.addedAtCentre = blurredAddedAt(c.centre);
     c.addedAreaPx = double(cv::countNonZero(strong));
+    c.fromAddedLight = true;
     // Confidence rises with the added light: 0.73 at vision.laser.change.dot_added, 0.95 at
     // twice that. The shape gates of a single frame do not apply: the core may be merged with
     // a highlight or lie on clipped steel.
@@ -602,9 +607,20 @@ LaserResult LaserDetector::detect(const cv::Mat& bgr) {
                   return a.score > b.score;
               });
 
+    if (!candidates_.empty()) centreOnAddedLight(candidates_.front());
     LaserResult result = decide();
     change_.learn(result.laser ? std::optional<cv::Point2f>(result.laser->centre()) : std::nullopt);
     return result;
+}
+
+void LaserDetector::centreOnAddedLight(LaserCandidate& c) const {
+    if (!(c.mergedCore || c.fromAddedLight) || !change_.ready()) return;
+    if (!change_.knownNear(c.centre, rayLength_)) return;
+    // The halo: scattered laser light, spread over about one window scale (see the class
+    // comment), mostly in the laser's own channel.
+    cv::Vec3f colour = cv::Vec3f::all(kHaloOtherShare);
+    colour[laserChannel(settings_.color)] = 1.0f;
+    c.centre = change_.spotCentre(c.centre, settings_.windowScalePx, centroidPx_, colour);
 }
 
 LaserResult LaserDetector::decide() {
@@ -616,9 +632,11 @@ LaserResult LaserDetector::decide() {
         d.laser = true;
         d.score = float(best->confidence);
         d.source = name();
-        // A box just larger than the core, centred on the dot (the lock tests box-in-box).
+        // The dot's box, centred on it (the lock tests box-in-box): of the dot's own size, or
+        // just larger than the core measured.
         const double core = std::min(best->coreRadiusPx, settings_.maxCoreRadiusPx);
-        const float halfSide = float(std::max(2.0, core + 1.0));
+        const float halfSide =
+            float(settings_.boxHalfPx > 0.0 ? settings_.boxHalfPx : std::max(2.0, core + 1.0));
         d.box = cv::Rect2f(best->centre.x - halfSide, best->centre.y - halfSide, 2 * halfSide,
                            2 * halfSide);
         result.laser = d;

@@ -25,10 +25,11 @@ struct LaserDetectorSettings {
     int brightSurroundLevel = 200;  ///< surround this bright (steel, white): relaxed core gates
     double brightMaxCoreRadiusPx = 5.0;  ///< largest core radius on such a bright surround
     double windowScalePx = 2.6;          ///< sets the size of every window (see LaserDetector)
-    double minRoundness = 0.6;       ///< share of rays whose core edge is near the median radius
-    double minConfidence = 0.5;      ///< a candidate below this is no detection
-    int maxCandidates = 400;         ///< bright spots examined per frame, highest contrast first
-    bool priorEnabled = true;        ///< favour candidates near the last detection
+    double minRoundness = 0.6;   ///< share of rays whose core edge is near the median radius
+    double minConfidence = 0.5;  ///< a candidate below this is no detection
+    int maxCandidates = 400;     ///< bright spots examined per frame, highest contrast first
+    double boxHalfPx = 3.0;      ///< half side of the laser box; 0: the measured core radius + 1 px
+    bool priorEnabled = true;    ///< favour candidates near the last detection
     double priorRadiusPx = 10.0;     ///< how far the dot may move between frames
     double priorBonus = 1.5;         ///< added to the score (log-odds) of a candidate near it
     int priorFrames = 3;             ///< frames without a detection before the prior is dropped
@@ -56,6 +57,7 @@ struct LaserCandidate {
     double confidence = 0.0;      ///< logistic of the score, 0..1
     bool nearPrior = false;       ///< within the temporal prior's radius of the last detection
     bool mergedCore = false;      ///< the core touches a highlight; centre found from the halo
+    bool fromAddedLight = false;  ///< found as a blob of light added to the static scene
     double addedLight = -1.0;     ///< peak light added to the scene at the core; -1: no model
     double addedAtCentre = -1.0;  ///< the same, lightly blurred, at the centre itself
     double addedAreaPx = 0.0;     ///< pixels adding at least half that peak around the centre
@@ -86,8 +88,10 @@ struct LaserCandidate {
 ///    candidate above vision.laser.min_confidence is the dot.
 /// 4. Across frames (AddedLight): once the static scene is learnt, a candidate that adds no light
 ///    to it is a highlight, whatever it looks like; and when no candidate passes, the strongest
-///    compact blob of added light is the dot (the dot inside a highlight, on steel), centred on
-///    its added light. A scene that moves as a whole switches this off until it is learnt again.
+///    compact blob of added light is the dot (the dot inside a highlight, on steel). Such a dot,
+///    and one whose core merged with a highlight, is centred on the spot of light it adds where
+///    the frame did not clip (AddedLight::spotCentre). A scene that moves as a whole switches
+///    this off until it is learnt again.
 ///
 /// It needs the camera's own pixels: the paper's saturation lift (Preprocessor) turns white
 /// highlights pink and so makes them look like dots (vision.laser.input = raw).
@@ -136,6 +140,9 @@ private:
     std::optional<LaserCandidate> addedLightCandidate(const cv::Mat& bgr);
     /// The blurred added light at a pixel (0 outside the image or before the scene is learnt).
     double blurredAddedAt(const cv::Point2f& p) const;
+    /// Centres a dot whose core merged with a highlight, or that only its added light showed,
+    /// on the spot of light it adds (AddedLight::spotCentre), once the scene is learnt.
+    void centreOnAddedLight(LaserCandidate& c) const;
     /// The detection and status for the best candidate, or the reason there is none.
     LaserResult decide();
 

@@ -103,6 +103,19 @@ void LockTracker::updateLocked(const std::optional<Detection>& candidate,
     if (candidate && sameObject(*candidate, *state_.target)) {
         state_.target = candidate;
         state_.misses = 0;
+        state_.dwell = 0;
+        return;
+    }
+    // The laser held on another object for the dwell moves the lock there at once, rather than
+    // releasing the old object first and then dwelling again.
+    const bool continues =
+        candidate && state_.candidate && sameObject(*candidate, *state_.candidate);
+    state_.dwell = candidate ? (continues ? state_.dwell + 1 : 1) : 0;
+    if (candidate && state_.dwell >= lockFrames_) {
+        state_.target = candidate;
+        state_.misses = 0;
+        state_.events.push_back(LockEvent::Unlocked);
+        state_.events.push_back(LockEvent::Locked);
         return;
     }
     // Follow the locked object's box while the laser is away, so the frame stays on it.
@@ -115,7 +128,6 @@ void LockTracker::updateLocked(const std::optional<Detection>& candidate,
     if (++state_.misses >= releaseFrames_) {
         state_.locked = false;
         state_.target.reset();
-        state_.dwell = candidate ? 1 : 0;
         state_.events.push_back(LockEvent::Unlocked);
     }
 }

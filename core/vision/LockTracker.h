@@ -29,8 +29,9 @@ struct LockState {
 };
 
 /// The paper's lock rule with hysteresis: an object is locked when the laser box lies inside
-/// its box for N consecutive frames, and released after M frames without it. Among nested or
-/// overlapping boxes that contain the laser, the smallest wins.
+/// its box for N consecutive frames, and released after M frames without it; N frames on
+/// another object move the lock there. Among nested or overlapping boxes that contain the
+/// laser, the smallest wins.
 class LockTracker {
 public:
     /// Reads vision.lock.* from the parameter set.

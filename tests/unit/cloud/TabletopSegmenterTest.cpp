@@ -129,6 +129,41 @@ TEST(TabletopSegmenter, FindsEveryObjectOfTheSimulatedDemoScene) {
     }
 }
 
+/// Sides of the demo scene's object outline boxes (over 3 frames) within 1 px of the true outline's
+/// box, and their mean distance from it in pixels.
+std::pair<double, double> boxSideAgreement(const ParameterSet& params) {
+    SimulatedSource source(demoScene(), params, false);
+    int sides = 0, close = 0;
+    double distance = 0;
+    for (int frame = 0; frame < 3; ++frame) {
+        const auto f = source.grab();
+        const auto s = TabletopSegmenter(params).segment(*f);
+        for (const auto& object : f->truth->objects) {
+            for (const auto& c : s.clusters) {
+                const cv::Rect& box = c.outlineBox;
+                if ((box & object.box).area() < 0.8 * (box | object.box).area()) continue;
+                for (const int d :
+                     {box.x - object.box.x, box.y - object.box.y, box.br().x - object.box.br().x,
+                      box.br().y - object.box.br().y}) {
+                    ++sides;
+                    close += std::abs(d) <= 1 ? 1 : 0;
+                    distance += std::abs(d);
+                }
+            }
+        }
+    }
+    return {double(close) / std::max(1, sides), distance / std::max(1, sides)};
+}
+
+TEST(TabletopSegmenter, ObjectBoxesFollowTheOutlineAtFullResolution) {
+    ParameterSet params;
+    const auto [closeShare, meanPx] = boxSideAgreement(params);
+    EXPECT_GT(closeShare, 0.9);
+    params.set("cloud.box.band_px", 0);  // the voxel clusters' boxes: a pixel or two inside
+    const auto [voxelCloseShare, voxelMeanPx] = boxSideAgreement(params);
+    EXPECT_LT(meanPx, 0.6 * voxelMeanPx) << closeShare << " vs " << voxelCloseShare;
+}
+
 TEST(TabletopSegmenter, ObjectBoxesGrowOverFlatPartsNearTheTable) {
     // A fork: a head 2 cm high and a 3 mm thin handle, under the 5 mm object threshold.
     Frame f = tableFrame();

@@ -21,6 +21,9 @@ cv::Mat tableWithHighlight(int seed) {
     return image;
 }
 
+/// The colour of a red pointer's halo (B, G, R shares).
+const cv::Vec3f kRedHalo(0.1f, 0.1f, 1.0f);
+
 /// Feeds `frames` noisy frames of the static scene, learning each one (no dot).
 void learnScene(AddedLight& model, int frames) {
     for (int i = 0; i < frames; ++i) {
@@ -116,4 +119,33 @@ TEST(AddedLight, ADotInTheFirstFrameLeavesItsPlaceUnknownUntilItMoves) {
     model.measure(tableWithHighlight(2));
     model.learn(cv::Point2f(60.f, 60.f));  // the dot is elsewhere now
     EXPECT_TRUE(model.knownNear(dot, 3));
+}
+
+TEST(AddedLight, CentresADotHalfOnAClippedHighlightOnTheLightItAdds) {
+    AddedLight model;
+    learnScene(model, 10);
+    cv::Mat frame = tableWithHighlight(60);
+    const cv::Point2f truth(304.3f, 203.6f);  // its core and one side of its halo clip
+    LaserPointer::drawDot(frame, truth, 1.5, 1.0);
+    model.measure(frame);
+    ASSERT_TRUE(model.ready());
+    const cv::Point2f start(302.0f, 202.0f);
+    // drawDot's halo: sigma 1.5 r + 0.8.
+    const cv::Point2f found = model.spotCentre(start, 3.05, 3, kRedHalo);
+    EXPECT_LT(cv::norm(found - truth), 0.5) << found;
+    // The centroid of the added light is pulled away from the clipped side.
+    cv::Mat added = model.added()(cv::Rect(292, 192, 25, 25)).clone();
+    const cv::Moments m = cv::moments(cv::max(added, 0.0f));
+    const cv::Point2f centroid(float(292 + m.m10 / m.m00), float(192 + m.m01 / m.m00));
+    EXPECT_GT(cv::norm(centroid - truth), 1.0) << centroid;
+}
+
+TEST(AddedLight, SpotCentreKeepsTheStartWithoutAnyAddedLight) {
+    AddedLight model;
+    const cv::Point2f start(50.0f, 60.0f);
+    EXPECT_EQ(model.spotCentre(start, 2.6, 3, kRedHalo), start) << "nothing measured yet";
+    learnScene(model, 10);
+    model.measure(tableWithHighlight(61));
+    const cv::Point2f found = model.spotCentre(start, 2.6, 3, kRedHalo);
+    EXPECT_LE(cv::norm(found - start), 3.0 * std::sqrt(2.0)) << "stays within the search";
 }

@@ -103,19 +103,32 @@ TEST(LockTracker, SmallestContainingBoxWinsForNestedBoxes) {
     EXPECT_EQ(*objectUnderLaser(d, 2.0f)->kind, ObjectKind::Toy);
 }
 
-TEST(LockTracker, MovingToAnotherObjectUnlocksThenLocksTheNewOne) {
-    LockTracker t(dwell(2, 2));
+TEST(LockTracker, TheLaserHeldOnAnotherObjectForTheDwellMovesTheLockThere) {
+    LockTracker t(dwell(2, 4));
     t.update(scene(cv::Point2f(140, 150)));
     t.update(scene(cv::Point2f(140, 150)));
     ASSERT_EQ(*t.state().target->kind, ObjectKind::Cup);
     t.update(scene(cv::Point2f(330, 150)));
     EXPECT_TRUE(t.state().locked);
-    EXPECT_EQ(t.state().status, "locked: cup 0.90 (laser elsewhere 1/2)");
-    t.update(scene(cv::Point2f(330, 150)));
-    EXPECT_FALSE(t.state().locked);
+    EXPECT_EQ(t.state().status, "locked: cup 0.90 (laser elsewhere 1/4)");
     const LockState& s = t.update(scene(cv::Point2f(330, 150)));
-    EXPECT_TRUE(s.locked);
+    ASSERT_TRUE(s.locked) << "moved after the dwell (2), not released after 4 and dwelt again";
     EXPECT_EQ(*s.target->kind, ObjectKind::Ball);
+    EXPECT_TRUE(has(s, LockEvent::Unlocked));
+    EXPECT_TRUE(has(s, LockEvent::Locked));
+    EXPECT_EQ(s.status, "locked: ball 0.90");
+}
+
+TEST(LockTracker, AFlickerBetweenTwoObjectsKeepsTheLockWhereItWas) {
+    LockTracker t(dwell(2, 3));
+    t.update(scene(cv::Point2f(140, 150)));
+    t.update(scene(cv::Point2f(140, 150)));
+    for (int i = 0; i < 6; ++i) {
+        t.update(scene(cv::Point2f(330, 150)));
+        const LockState& s = t.update(scene(cv::Point2f(140, 150)));
+        ASSERT_TRUE(s.locked);
+        EXPECT_EQ(*s.target->kind, ObjectKind::Cup) << "one frame on the ball is no dwell";
+    }
 }
 
 TEST(LockTracker, DwellRestartsWhenTheCandidateChanges) {
