@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <opencv2/imgproc.hpp>
 
 namespace lasergrasp::core {
 
@@ -104,18 +106,63 @@ CloudXYZRGBConstPtr clusterPointsAtFullResolution(const Frame& frame,
     return points;
 }
 
+namespace {
+
+/// The depth range of cluster `points` near each pixel of `area`: per pixel the nearest and
+/// farthest depth of the points projected within `radius` px (+inf and -inf where none is).
+std::pair<cv::Mat, cv::Mat> depthRangeNear(const CloudXYZRGB& points, const CameraIntrinsics& k,
+                                           const cv::Rect& area, int radius) {
+    cv::Mat nearZ(area.size(), CV_32FC1, cv::Scalar(std::numeric_limits<float>::infinity()));
+    cv::Mat farZ(area.size(), CV_32FC1, cv::Scalar(-std::numeric_limits<float>::infinity()));
+    for (const auto& p : points) {
+        const Eigen::Vector2d uv = k.project(p.getVector3fMap().cast<double>());
+        const cv::Point pixel(int(std::lround(uv.x())) - area.x, int(std::lround(uv.y())) - area.y);
+        if (pixel.x < 0 || pixel.y < 0 || pixel.x >= area.width || pixel.y >= area.height) continue;
+        nearZ.at<float>(pixel) = std::min(nearZ.at<float>(pixel), p.z);
+        farZ.at<float>(pixel) = std::max(farZ.at<float>(pixel), p.z);
+    }
+    const cv::Mat square =
+        cv::getStructuringElement(cv::MORPH_RECT, {2 * radius + 1, 2 * radius + 1});
+    cv::erode(nearZ, nearZ, square);  // the minimum over the square
+    cv::dilate(farZ, farZ, square);   // the maximum
+    return {nearZ, farZ};
+}
+
+}  // namespace
+
 cv::Rect fullResolutionBox(const Frame& frame, const TabletopSegmentation& segmentation,
                            int cluster, const ParameterSet& params) {
-    const cv::Rect box = segmentation.clusters[std::size_t(cluster)].box;
+    const ObjectCluster& c = segmentation.clusters[std::size_t(cluster)];
     const int band = params.getInt("cloud.box.band_px");
-    const cv::Rect inner = grown(box, -band, frame.depth.size());
-    if (inner.width <= 0 || inner.height <= 0) return box;
-    const cv::Rect outer = grown(box, band, frame.depth.size());
+    const cv::Rect inner = grown(c.box, -band, frame.depth.size());
+    if (inner.width <= 0 || inner.height <= 0 || !c.cloud || c.cloud->empty()) return c.box;
+    const cv::Rect outer = grown(c.box, band, frame.depth.size());
+    // Near the cluster: within 1.5 voxel leaves of its points, as clusterLabelImage() says, here
+    // taken as a square in the image (at the cluster's nearest depth) and a range of depth,
+    // which costs a morphological filter instead of a nearest-neighbour search per pixel.
+    const float reach = float(1.5 * params.getDouble("cloud.voxel_leaf_m"));
+    float nearest = std::numeric_limits<float>::infinity();
+    for (const auto& p : c.cloud->points) nearest = std::min(nearest, p.z);
+    const int radius = int(std::ceil(reach * frame.intrinsics.fx / std::max(nearest, 0.1f)));
+    const auto [nearZ, farZ] = depthRangeNear(*c.cloud, frame.intrinsics, outer, radius);
+    const float minHeight = float(params.getDouble("cloud.box.min_height_m"));
+    const Eigen::Vector4f& plane = segmentation.plane;
     cv::Rect refined = inner;
-    labelPixels(
-        frame, segmentation, {cluster}, ring(outer, inner),
-        float(params.getDouble("cloud.box.min_height_m")), params,
-        [&](int u, int v, const Eigen::Vector3f&, int) { refined |= cv::Rect(u, v, 1, 1); });
+    for (const cv::Rect& strip : ring(outer, inner)) {
+        for (int v = strip.y; v < strip.br().y; ++v) {
+            const float* depth = frame.depth.ptr<float>(v);
+            for (int u = strip.x; u < strip.br().x; ++u) {
+                const float z = depth[u];
+                if (!std::isfinite(z) || z <= 0.0f) continue;
+                const cv::Point local(u - outer.x, v - outer.y);
+                if (z < nearZ.at<float>(local) - reach || z > farZ.at<float>(local) + reach)
+                    continue;
+                const Eigen::Vector3f p = frame.intrinsics.unproject(u, v, z).cast<float>();
+                if (plane.head<3>().dot(p) + plane[3] < minHeight) continue;
+                refined |= cv::Rect(u, v, 1, 1);
+            }
+        }
+    }
     return refined;
 }
 
