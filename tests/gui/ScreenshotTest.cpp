@@ -7,6 +7,8 @@
 #include <QProcessEnvironment>
 #include <QTest>
 #include <opencv2/core.hpp>
+
+#include "support/TestData.h"
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -134,6 +136,9 @@ constexpr int kFramePixels = 300;
 constexpr int kStrayPixels = 60;
 
 TEST(ScreenshotTest, MainWindowMatchesTheBaseline) {
+    // The baseline's arm fills a third of the cloud view with kinova-ros's meshes; without them
+    // the app draws generated link shapes (tested in unit_arm), which this baseline cannot match.
+    LASERGRASP_REQUIRE_SHARED_DATA("jaco/kinova-ros/meshes/hand_3finger.STL");
     screenshotMatchingBaseline("main_window", {"--frames", "30"});
 }
 
