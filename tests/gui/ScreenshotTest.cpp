@@ -133,16 +133,19 @@ const QString kAimAtCup = "175,165";
 // A frame of the overlay is some hundreds of pixels; a few exact hits of the rendered scene
 // (the blue cup, the yellow banana) stay far below.
 constexpr int kFramePixels = 300;
+// The baselines that show the cloud view draw the arm with kinova-ros's meshes from
+// ../shared/data; without them the app draws generated link shapes (tested in unit_arm), which
+// those baselines cannot match, so those tests skip.
+const std::string kArmMesh = "jaco/kinova-ros/meshes/hand_3finger.STL";
 constexpr int kStrayPixels = 60;
 
 TEST(ScreenshotTest, MainWindowMatchesTheBaseline) {
-    // The baseline's arm fills a third of the cloud view with kinova-ros's meshes; without them
-    // the app draws generated link shapes (tested in unit_arm), which this baseline cannot match.
-    LASERGRASP_REQUIRE_SHARED_DATA("jaco/kinova-ros/meshes/hand_3finger.STL");
+    LASERGRASP_REQUIRE_SHARED_DATA(kArmMesh);
     screenshotMatchingBaseline("main_window", {"--frames", "30"});
 }
 
 TEST(ScreenshotTest, TheLaserOnTheTableShowsYellowFramesOnly) {
+    LASERGRASP_REQUIRE_SHARED_DATA(kArmMesh);
     const cv::Mat shot = screenshotMatchingBaseline(
         "detection_yellow", {"--frames", kDetectionFrames, "--aim", kAimAtTable});
     ASSERT_FALSE(shot.empty());
@@ -152,6 +155,7 @@ TEST(ScreenshotTest, TheLaserOnTheTableShowsYellowFramesOnly) {
 }
 
 TEST(ScreenshotTest, TheLaserOnTheCupLocksItInBlue) {
+    LASERGRASP_REQUIRE_SHARED_DATA(kArmMesh);
     const cv::Mat shot = screenshotMatchingBaseline(
         "detection_locked", {"--frames", kDetectionFrames, "--aim", kAimAtCup});
     ASSERT_FALSE(shot.empty());
@@ -231,6 +235,7 @@ TEST(ScreenshotTest, TheCloudViewShowsTheSegmentationAndTheLockedCluster) {
 // pose.library_dir, the laser on the cup: the cloud view draws the matched template over the cup
 // in the template colour (good fit) with the pose line.
 TEST(ScreenshotTest, TheMatchedTemplateIsDrawnOverTheLockedObject) {
+    LASERGRASP_REQUIRE_SHARED_DATA(kArmMesh);
     // The log shows the parameter file's path: one that is the same on every machine (not in the
     // build tree), so the screenshot does not depend on where the project was cloned.
     const fs::path root = fs::temp_directory_path() / "lasergrasp-pose-window";
@@ -313,6 +318,7 @@ int countArmGrey(const cv::Mat& bgr) {
 // at the grasp in the feasible green, with the line from the pre-grasp. "Show arm" off hides the
 // arm and keeps the gripper.
 TEST(ScreenshotTest, TheCloudViewShowsTheArmAndAFeasiblePlannedGripperInGreen) {
+    LASERGRASP_REQUIRE_SHARED_DATA(kArmMesh);
     ui::CloudView view;
     ASSERT_TRUE(showAt640x480(view));
     const auto locked = test::demoResult(test::kDemoCup);
@@ -353,6 +359,7 @@ TEST(ScreenshotTest, TheCloudViewShowsTheArmAndAFeasiblePlannedGripperInGreen) {
 // The real planner's side grasp of the flat demo fork, which brings the wrist down onto the
 // table: the gripper in the infeasible red with the reason beside it; the arm at home.
 TEST(ScreenshotTest, AnInfeasiblePlanIsDrawnInRedWithItsReason) {
+    LASERGRASP_REQUIRE_SHARED_DATA(kArmMesh);
     ui::CloudView view;
     ASSERT_TRUE(showAt640x480(view));
     const auto locked = test::demoResult(test::kDemoCup);
