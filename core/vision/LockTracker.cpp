@@ -86,11 +86,15 @@ const LockState& LockTracker::update(const Detections& detections) {
     return state_;
 }
 
-void LockTracker::updateUnlocked(const std::optional<Detection>& candidate) {
+bool LockTracker::dwelt(const std::optional<Detection>& candidate) {
     const bool continues =
         candidate && state_.candidate && sameObject(*candidate, *state_.candidate);
     state_.dwell = candidate ? (continues ? state_.dwell + 1 : 1) : 0;
-    if (candidate && state_.dwell >= lockFrames_) {
+    return candidate && state_.dwell >= lockFrames_;
+}
+
+void LockTracker::updateUnlocked(const std::optional<Detection>& candidate) {
+    if (dwelt(candidate)) {
         state_.locked = true;
         state_.target = candidate;
         state_.misses = 0;
@@ -108,10 +112,7 @@ void LockTracker::updateLocked(const std::optional<Detection>& candidate,
     }
     // The laser held on another object for the dwell moves the lock there at once, rather than
     // releasing the old object first and then dwelling again.
-    const bool continues =
-        candidate && state_.candidate && sameObject(*candidate, *state_.candidate);
-    state_.dwell = candidate ? (continues ? state_.dwell + 1 : 1) : 0;
-    if (candidate && state_.dwell >= lockFrames_) {
+    if (dwelt(candidate)) {
         state_.target = candidate;
         state_.misses = 0;
         state_.events.push_back(LockEvent::Unlocked);

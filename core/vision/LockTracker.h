@@ -45,6 +45,8 @@ public:
 
 private:
     bool sameObject(const Detection& a, const Detection& b) const;
+    /// Counts the frames the same candidate has been under the laser; true once it dwelt.
+    bool dwelt(const std::optional<Detection>& candidate);
     void updateUnlocked(const std::optional<Detection>& candidate);
     void updateLocked(const std::optional<Detection>& candidate, const Detections& detections);
     std::string describe(const Detections& detections) const;
