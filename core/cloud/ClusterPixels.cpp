@@ -1,8 +1,13 @@
 #include "cloud/ClusterPixels.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <optional>
+#include <string>
+#include <utility>
 
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
@@ -48,6 +53,8 @@ void labelPixels(const Frame& frame, const TabletopSegmentation& s,
     }
 }
 
+constexpr int kLaserHaloPx = 3;
+
 /// `box` grown by `margin` pixels on every side, within the image.
 cv::Rect grown(const cv::Rect& box, int margin, const cv::Size& image) {
     return cv::Rect(box.x - margin, box.y - margin, box.width + 2 * margin,
@@ -88,6 +95,101 @@ std::pair<cv::Mat, cv::Mat> depthRangeNear(const CloudXYZRGB& points, const Came
     return {nearZ, farZ};
 }
 
+/// An sRGB pixel (BGR order, as OpenCV keeps it) as linear light in 0..1 (IEC 61966-2-1).
+cv::Vec3f linearLight(const cv::Vec3b& bgr) {
+    static const std::array<float, 256> lut = [] {
+        std::array<float, 256> l{};
+        for (int i = 0; i < 256; ++i) {
+            const double s = i / 255.0;
+            l[std::size_t(i)] =
+                float(s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4));
+        }
+        return l;
+    }();
+    return {lut[bgr[0]], lut[bgr[1]], lut[bgr[2]]};
+}
+
+/// Distance in linear light from `c` to colour `sample` under any light from `darkest` to
+/// `brightest` times the sample's: the shadow model of Horprasert et al. (1999), in which shade
+/// scales a colour but keeps its hue.
+float distanceInAnyLight(const cv::Vec3f& c, const cv::Vec3f& sample, float darkest,
+                         float brightest) {
+    const float brightness = c.dot(sample) / std::max(sample.dot(sample), 1e-9f);
+    return float(cv::norm(c - std::clamp(brightness, darkest, brightest) * sample));
+}
+
+/// Whether `c` is object colour `o` in some light rather than table colour `t` in its light or
+/// in shadow down to `darkest`, and not a colour unlike both (nearer `o` than half the way to
+/// `t`); false when `o` and `t` lie less than `contrast` apart.
+bool objectColoured(const cv::Vec3f& c, const cv::Vec3f& o, const cv::Vec3f& t, float contrast,
+                    float darkest) {
+    constexpr float kAnyBrightness = std::numeric_limits<float>::infinity();
+    const float separation = distanceInAnyLight(o, t, darkest, kAnyBrightness);
+    const float offObject = distanceInAnyLight(c, o, 0.0f, kAnyBrightness);
+    return separation >= contrast && offObject < 0.5f * separation &&
+           offObject < distanceInAnyLight(c, t, darkest, kAnyBrightness);
+}
+
+/// The set pixel of `mask` nearest to `farEnd` on the line from there in direction -`out`.
+std::optional<cv::Point> outermostPixel(const cv::Mat& mask, cv::Point farEnd, cv::Point out) {
+    const cv::Rect image(cv::Point(), mask.size());
+    for (cv::Point p = farEnd; image.contains(p); p -= out) {
+        if (mask.at<std::uint8_t>(p)) return p;
+    }
+    return std::nullopt;
+}
+
+/// Where an object meets the table, its last pixels lie within the table's depth noise of it
+/// and only their colour tells them from the table. Steps each side of `object` (a mask of
+/// `colour`'s size) outward, line by line from the outermost object pixel, by up to
+/// cloud.box.colour_px pixels while the next pixel is `allowed` and its colour is that object
+/// pixel's in some light (shading and highlights vary a lot on an object) rather than the
+/// table's, sampled cloud.box.colour_px + 1 pixels beyond, in its light or in the object's
+/// shadow down to cloud.box.shadow_brightness. Lines whose object and table colours lie less
+/// than cloud.box.colour_contrast apart are left alone. Within `laserLit` (the laser dot and
+/// its halo) the laser's colour channel is left out of the comparison. Written by hand: a test
+/// of a few pixels per line costs microseconds where a colour segmentation such as
+/// cv::grabCut() would cost milliseconds per object.
+template <typename Allowed>
+void extendByColour(const cv::Mat& colour, cv::Mat& object, const cv::Rect& laserLit,
+                    const ParameterSet& params, Allowed allowed) {
+    const int steps = params.getInt("cloud.box.colour_px");
+    const float contrast = float(params.getDouble("cloud.box.colour_contrast"));
+    const float darkest = float(params.getDouble("cloud.box.shadow_brightness"));
+    const cv::Rect image(cv::Point(), colour.size());
+    const auto at = [&](cv::Point p) { return linearLight(colour.at<cv::Vec3b>(p)); };
+    // Within `laserLit` the laser adds light of its own colour: colours are compared without
+    // that channel there, so the dot's halo on the table is not taken for a red object.
+    const std::string laser = params.getChoice("vision.laser.color");
+    cv::Vec3f withoutLaser(1.0f, 1.0f, 1.0f);
+    withoutLaser[laser == "blue" ? 0 : laser == "green" ? 1 : 2] = 0.0f;
+    const auto weights = [&](cv::Point p) {
+        return laserLit.contains(p) ? withoutLaser : cv::Vec3f(1.0f, 1.0f, 1.0f);
+    };
+    const cv::Mat found = object.clone();  // extensions never feed each other
+    // Each side: the direction outward and the direction along it.
+    const std::pair<cv::Point, cv::Point> sides[] = {
+        {{0, 1}, {1, 0}}, {{0, -1}, {1, 0}}, {{1, 0}, {0, 1}}, {{-1, 0}, {0, 1}}};
+    for (const auto& [out, along] : sides) {
+        const int lines = along.x != 0 ? colour.cols : colour.rows;
+        const int depth = out.x != 0 ? colour.cols : colour.rows;
+        const cv::Point farSide = out.x + out.y > 0 ? out * (depth - 1) : cv::Point();
+        for (int line = 0; line < lines; ++line) {
+            const auto edge = outermostPixel(found, along * line + farSide, out);
+            if (!edge) continue;
+            const cv::Point tableSample = *edge + out * (steps + 1);
+            if (!image.contains(tableSample)) continue;
+            for (cv::Point p = *edge + out; p != tableSample && allowed(p); p += out) {
+                const cv::Vec3f w = weights(p);
+                const cv::Vec3f c = at(p).mul(w), objectColour = at(*edge).mul(w),
+                                tableColour = at(tableSample).mul(w);
+                if (!objectColoured(c, objectColour, tableColour, contrast, darkest)) break;
+                object.at<std::uint8_t>(p) = 1;
+            }
+        }
+    }
+}
+
 }  // namespace
 
 cv::Mat clusterLabelImage(const Frame& frame, const TabletopSegmentation& segmentation,
@@ -124,7 +226,8 @@ CloudXYZRGBConstPtr clusterPointsAtFullResolution(const Frame& frame,
 }
 
 cv::Rect fullResolutionBox(const Frame& frame, const TabletopSegmentation& segmentation,
-                           int cluster, const ParameterSet& params) {
+                           int cluster, const ParameterSet& params,
+                           const std::optional<cv::Rect2f>& laserBox) {
     const ObjectCluster& c = segmentation.clusters[std::size_t(cluster)];
     const int band = params.getInt("cloud.box.band_px");
     const cv::Rect inner = grown(c.box, -band, frame.depth.size());
@@ -138,25 +241,38 @@ cv::Rect fullResolutionBox(const Frame& frame, const TabletopSegmentation& segme
     for (const auto& p : c.cloud->points) nearest = std::min(nearest, p.z);
     const int radius = int(std::ceil(reach * frame.intrinsics.fx / std::max(nearest, 0.1f)));
     const auto [nearZ, farZ] = depthRangeNear(*c.cloud, frame.intrinsics, outer, radius);
+    const auto nearCluster = [&](int u, int v) {
+        const float z = frame.depth.at<float>(v, u);
+        const cv::Point local(u - outer.x, v - outer.y);
+        return std::isfinite(z) && z > 0.0f && z >= nearZ.at<float>(local) - reach &&
+               z <= farZ.at<float>(local) + reach;
+    };
     const float minHeight = float(params.getDouble("cloud.box.min_height_m"));
     const Eigen::Vector4f& plane = segmentation.plane;
-    cv::Rect refined = inner;
+    cv::Mat object(outer.size(), CV_8UC1, cv::Scalar(0));
+    object(cv::Rect(inner.tl() - outer.tl(), inner.size())) = 1;
     for (const cv::Rect& strip : ring(outer, inner)) {
         for (int v = strip.y; v < strip.br().y; ++v) {
-            const float* depth = frame.depth.ptr<float>(v);
             for (int u = strip.x; u < strip.br().x; ++u) {
-                const float z = depth[u];
-                if (!std::isfinite(z) || z <= 0.0f) continue;
-                const cv::Point local(u - outer.x, v - outer.y);
-                if (z < nearZ.at<float>(local) - reach || z > farZ.at<float>(local) + reach)
-                    continue;
-                const Eigen::Vector3f p = frame.intrinsics.unproject(u, v, z).cast<float>();
-                if (plane.head<3>().dot(p) + plane[3] < minHeight) continue;
-                refined |= cv::Rect(u, v, 1, 1);
+                if (!nearCluster(u, v)) continue;
+                const Eigen::Vector3f p =
+                    frame.intrinsics.unproject(u, v, frame.depth.at<float>(v, u)).cast<float>();
+                if (plane.head<3>().dot(p) + plane[3] >= minHeight)
+                    object.at<std::uint8_t>(v - outer.y, u - outer.x) = 1;
             }
         }
     }
-    return refined;
+    if (frame.color.size() != frame.depth.size() || frame.color.type() != CV_8UC3)
+        return cv::boundingRect(object) + outer.tl();
+    // The dot's halo reaches a few pixels past its box.
+    const cv::Rect laserLit =
+        laserBox ? grown(cv::Rect(*laserBox), kLaserHaloPx, frame.depth.size()) : cv::Rect();
+    extendByColour(frame.color(outer), object, laserLit - outer.tl(), params, [&](cv::Point local) {
+        // A silhouette seen at a grazing angle often has no depth: then colour alone decides.
+        const float z = frame.depth.at<float>(local + outer.tl());
+        return !(std::isfinite(z) && z > 0.0f) || nearCluster(local.x + outer.x, local.y + outer.y);
+    });
+    return cv::boundingRect(object) + outer.tl();
 }
 
 }  // namespace lasergrasp::core

@@ -20,9 +20,13 @@ cv::Mat clusterLabelImage(const Frame& frame, const TabletopSegmentation& segmen
 /// outline. Within cloud.box.band_px of that box, a pixel counts when its point lies
 /// cloud.box.min_height_m above the table (over the table's depth noise) and near the cluster
 /// (its points within 1.5 voxel leaves across the image and in depth); the box's interior is
-/// kept as it is. About 0.3 ms for the 8 objects of the demo scene.
+/// kept as it is. Where the object meets the table, its last pixels stand within the depth
+/// noise of it: each side then grows by up to cloud.box.colour_px pixels whose colour is the
+/// object's rather than the table's, in light or in the object's shadow, except near
+/// `laserBox` (the laser dot's light is neither).
 cv::Rect fullResolutionBox(const Frame& frame, const TabletopSegmentation& segmentation,
-                           int cluster, const ParameterSet& params);
+                           int cluster, const ParameterSet& params,
+                           const std::optional<cv::Rect2f>& laserBox = std::nullopt);
 
 /// Every pixel's point of cluster `cluster` (an index) at the camera's full resolution, at least
 /// pose.target.min_height_m above the table (above the table's noise, whose points would not move

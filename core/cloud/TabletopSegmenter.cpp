@@ -140,7 +140,8 @@ std::vector<pcl::PointIndices> euclideanClusters(const Cloud::Ptr& objects, cons
 
 TabletopSegmenter::TabletopSegmenter(const ParameterSet& params) : params_(params) {}
 
-TabletopSegmentation TabletopSegmenter::segment(const Frame& frame) const {
+TabletopSegmentation TabletopSegmenter::segment(const Frame& frame,
+                                                const std::optional<cv::Rect2f>& laserBox) const {
     TabletopSegmentation out;
     if (!frame.isValid()) {
         out.status = "no depth image";
@@ -202,7 +203,7 @@ TabletopSegmentation TabletopSegmenter::segment(const Frame& frame) const {
     });
     timeStage(out.timings, "outline boxes", [&] {
         for (std::size_t i = 0; i < out.clusters.size(); ++i)
-            out.clusters[i].outlineBox = fullResolutionBox(frame, out, int(i), params_);
+            out.clusters[i].outlineBox = fullResolutionBox(frame, out, int(i), params_, laserBox);
     });
     out.status = out.clusters.empty()
                      ? "table found, no objects on it"

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,7 +48,10 @@ public:
     explicit TabletopSegmenter(const ParameterSet& params = ParameterSet());
 
     /// Segments one frame's depth; never throws for bad depth (the status says what is wrong).
-    TabletopSegmentation segment(const Frame& frame) const;
+    /// `laserBox`, the laser dot found in the frame, if any: its light is neither an object's
+    /// colour nor the table's, so the outline boxes' colour step leaves its pixels alone.
+    TabletopSegmentation segment(const Frame& frame,
+                                 const std::optional<cv::Rect2f>& laserBox = std::nullopt) const;
 
 private:
     ParameterSet params_;

@@ -170,6 +170,8 @@ std::vector<ParameterSpec> makeTable() {
                  "Consecutive frames without the laser on the locked object before it unlocks"),
         doubleParam("vision.lock.margin_px", 2.0, "px", 0.0, 50.0,
                     "The laser box may stick out of the object box by this much"),
+        doubleParam("vision.lock.hold_margin_px", 2.0, "px", 0.0, 50.0,
+                    "The locked object keeps the laser within this much more margin"),
         doubleParam("vision.lock.same_object_iou", 0.3, "", 0.0, 1.0,
                     "Boxes of one kind overlapping at least this much are the same object"),
         // Tabletop segmentation (paper section 3.1)
@@ -200,6 +202,15 @@ std::vector<ParameterSpec> makeTable() {
                  "box (0: the voxel cluster's box)"),
         doubleParam("cloud.box.min_height_m", 0.0035, "m", 0.0, 0.05,
                     "Full-resolution box: lowest height above the table of an object pixel"),
+        intParam("cloud.box.colour_px", 2, "px", 0, 8,
+                 "Full-resolution box: pixels a side may grow where only colour tells the "
+                 "object from the table it stands on (0: off)"),
+        doubleParam("cloud.box.colour_contrast", 0.03, "", 0.0, 1.8,
+                    "Full-resolution box: least distance in linear RGB between object and table "
+                    "(lit or in shadow) for the colour step"),
+        doubleParam("cloud.box.shadow_brightness", 0.3, "", 0.0, 1.0,
+                    "Full-resolution box: darkest shadow on the table, as a share of its "
+                    "brightness a few pixels away"),
         doubleParam("cloud.cluster.tolerance_m", 0.015, "m", 0.002, 0.2,
                     "Euclidean clustering: neighbour distance"),
         intParam("cloud.cluster.min_points", 25, "", 1, 100000, "Smallest cluster kept"),

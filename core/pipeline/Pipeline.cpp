@@ -208,7 +208,9 @@ FrameResult Pipeline::process(const FramePtr& frame) {
     // The cloud stage runs on every frame: it gives the depth proposals, and the locked object's
     // points whichever detector drew its box.
     result.segmentation = timeStage(result.timings, "segmentation", [&] {
-        return std::make_shared<const TabletopSegmentation>(segmenter_.segment(*frame));
+        const auto laserBox =
+            laser.laser ? std::optional<cv::Rect2f>(laser.laser->box) : std::nullopt;
+        return std::make_shared<const TabletopSegmentation>(segmenter_.segment(*frame, laserBox));
     });
     result.detections = detectObjects(result.preprocessed, result);
     result.detections.laser = laser.laser;

@@ -54,6 +54,7 @@ LockTracker::LockTracker(const ParameterSet& params)
     : lockFrames_(params.getInt("vision.lock.dwell_frames")),
       releaseFrames_(params.getInt("vision.lock.release_frames")),
       marginPx_(static_cast<float>(params.getDouble("vision.lock.margin_px"))),
+      holdMarginPx_(static_cast<float>(params.getDouble("vision.lock.hold_margin_px"))),
       minIou_(static_cast<float>(params.getDouble("vision.lock.same_object_iou"))) {
     state_.dwellNeeded = lockFrames_;
 }
@@ -110,6 +111,14 @@ void LockTracker::updateLocked(const std::optional<Detection>& candidate,
         state_.dwell = 0;
         return;
     }
+    if (!candidate) {
+        if (const auto held = targetHoldingLaser(detections)) {
+            state_.target = held;
+            state_.misses = 0;
+            state_.dwell = 0;
+            return;
+        }
+    }
     // The laser held on another object for the dwell moves the lock there at once, rather than
     // releasing the old object first and then dwelling again.
     if (dwelt(candidate)) {
@@ -131,6 +140,17 @@ void LockTracker::updateLocked(const std::optional<Detection>& candidate,
         state_.target.reset();
         state_.events.push_back(LockEvent::Unlocked);
     }
+}
+
+std::optional<Detection> LockTracker::targetHoldingLaser(const Detections& detections) const {
+    if (!detections.laser) return std::nullopt;
+    for (const auto& object : detections.objects) {
+        if (sameObject(object, *state_.target) &&
+            contains(object.box, detections.laser->box, marginPx_ + holdMarginPx_)) {
+            return object;
+        }
+    }
+    return std::nullopt;
 }
 
 std::string LockTracker::describe(const Detections& detections) const {

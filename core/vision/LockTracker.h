@@ -31,7 +31,9 @@ struct LockState {
 /// The paper's lock rule with hysteresis: an object is locked when the laser box lies inside
 /// its box for N consecutive frames, and released after M frames without it; N frames on
 /// another object move the lock there. Among nested or overlapping boxes that contain the
-/// laser, the smallest wins.
+/// laser, the smallest wins. The locked object holds the laser within a wider margin than it
+/// takes to lock (vision.lock.hold_margin_px more), so that a dot resting on its edge, where
+/// the detector's sub-pixel noise would toggle a single margin, keeps one state.
 class LockTracker {
 public:
     /// Reads vision.lock.* from the parameter set.
@@ -49,11 +51,14 @@ private:
     bool dwelt(const std::optional<Detection>& candidate);
     void updateUnlocked(const std::optional<Detection>& candidate);
     void updateLocked(const std::optional<Detection>& candidate, const Detections& detections);
+    /// The locked object's box this frame if it holds the laser within the wider hold margin.
+    std::optional<Detection> targetHoldingLaser(const Detections& detections) const;
     std::string describe(const Detections& detections) const;
 
     int lockFrames_;
     int releaseFrames_;
     float marginPx_;
+    float holdMarginPx_;
     float minIou_;
     LockState state_;
     bool laserSeen_ = false;

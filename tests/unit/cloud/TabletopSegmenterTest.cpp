@@ -1,5 +1,6 @@
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -158,10 +159,67 @@ std::pair<double, double> boxSideAgreement(const ParameterSet& params) {
 TEST(TabletopSegmenter, ObjectBoxesFollowTheOutlineAtFullResolution) {
     ParameterSet params;
     const auto [closeShare, meanPx] = boxSideAgreement(params);
-    EXPECT_GT(closeShare, 0.9);
+    EXPECT_GT(closeShare, 0.97);
+    params.set("cloud.box.colour_px", 0);  // depth alone: the last rows at the table are lost
+    const auto [depthCloseShare, depthMeanPx] = boxSideAgreement(params);
+    EXPECT_LT(meanPx, 0.5 * depthMeanPx) << closeShare << " vs " << depthCloseShare;
     params.set("cloud.box.band_px", 0);  // the voxel clusters' boxes: a pixel or two inside
     const auto [voxelCloseShare, voxelMeanPx] = boxSideAgreement(params);
-    EXPECT_LT(meanPx, 0.6 * voxelMeanPx) << closeShare << " vs " << voxelCloseShare;
+    EXPECT_LT(depthMeanPx, 0.6 * voxelMeanPx) << depthCloseShare << " vs " << voxelCloseShare;
+}
+
+const cv::Rect kBlock(300, 250, 40, 32);
+
+/// A block 2 cm high in colour `bgr` whose front face slopes down to the table over its last ten
+/// rows, so that the last two stand under cloud.box.min_height_m; the last row has no depth
+/// (seen at a grazing angle).
+Frame blockWithASlopedFront(const cv::Scalar& bgr) {
+    Frame f = tableFrame();
+    raise(f, {300, 250, 40, 22}, 0.02);
+    for (int v = 272; v < 282; ++v) raise(f, {300, v, 40, 1}, 0.002 * (281 - v));
+    f.color(kBlock).setTo(bgr);
+    f.depth(cv::Rect(300, 281, 40, 1)).setTo(std::numeric_limits<float>::quiet_NaN());
+    return f;
+}
+
+/// The outline box of the one object in `f`, or an empty box when there is not one.
+cv::Rect outline(const Frame& f, const ParameterSet& params,
+                 const std::optional<cv::Rect2f>& laserBox = std::nullopt) {
+    const auto s = TabletopSegmenter(params).segment(f, laserBox);
+    return s.clusters.size() == 1u ? s.clusters[0].outlineBox : cv::Rect();
+}
+
+/// The outline of blockWithASlopedFront() whose shadow darkens the table below and right of it.
+cv::Rect outlineOverAShadow(const cv::Scalar& bgr, const ParameterSet& params) {
+    Frame f = blockWithASlopedFront(bgr);
+    for (const cv::Rect shadow : {cv::Rect(296, 282, 46, 4), cv::Rect(340, 250, 2, 32)})
+        f.color(shadow).setTo(cv::Scalar(63, 77, 98));  // the table's colour at 0.7 of its level
+    return outline(f, params);
+}
+
+TEST(TabletopSegmenter, OutlineBoxesTakeTheLowestRowsByColourAndNotTheShadow) {
+    ParameterSet params;
+    for (const cv::Scalar bgr : {cv::Scalar(40, 40, 200), cv::Scalar(20, 20, 20)}) {
+        EXPECT_EQ(outlineOverAShadow(bgr, params), kBlock) << "colour " << bgr;
+    }
+    params.set("cloud.box.colour_px", 0);  // depth alone: the low rows are lost in the table
+    EXPECT_EQ(outlineOverAShadow(cv::Scalar(40, 40, 200), params), cv::Rect(300, 250, 40, 30));
+    // Without the shadow model the shadow is nearer in colour to the dark block than the table.
+    params.set("cloud.box.colour_px", 2);
+    params.set("cloud.box.shadow_brightness", 1.0);
+    EXPECT_GT(outlineOverAShadow(cv::Scalar(20, 20, 20), params).br().x, kBlock.br().x);
+}
+
+TEST(TabletopSegmenter, OutlineBoxesDoNotGrowOverTheLaserDotBesideTheObject) {
+    // An orange block with the red dot on its bottom edge, whose halo on the table below is
+    // orange light, like the block's. Only the last row is left to the colour step.
+    Frame f = blockWithASlopedFront(cv::Scalar(20, 110, 240));
+    raise(f, {300, 280, 40, 1}, 0.004);
+    f.color(cv::Rect(316, 282, 10, 1)).setTo(cv::Scalar(70, 120, 255));
+    const cv::Rect2f dot(318, 277, 6, 6);
+    const ParameterSet params;
+    EXPECT_GT(outline(f, params).br().y, kBlock.br().y) << "the test needs a halo that misleads";
+    EXPECT_EQ(outline(f, params, dot), kBlock);
 }
 
 TEST(TabletopSegmenter, ObjectBoxesGrowOverFlatPartsNearTheTable) {

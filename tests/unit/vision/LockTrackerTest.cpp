@@ -91,6 +91,27 @@ TEST(LockTracker, LaserOnTheTableOrOnAnObjectEdgeDoesNotLock) {
     EXPECT_FALSE(t.update(scene(cv::Point2f(180, 150))).locked);
 }
 
+TEST(LockTracker, ADotRestingOnTheLockedObjectsEdgeHoldsTheLockInTheWiderMargin) {
+    ParameterSet params = dwell(1, 2);  // margin 2 px, hold margin 2 px more
+    LockTracker t(params);
+    ASSERT_TRUE(t.update(scene(cv::Point2f(178, 150))).locked);
+    // The dot jitters across the cup's right edge (180): its box sticks out 2.5 to 3.5 px.
+    for (const float x : {179.5f, 180.5f, 179.5f, 180.5f, 180.5f}) {
+        EXPECT_EQ(t.update(scene(cv::Point2f(x, 150))).misses, 0) << x;
+    }
+    EXPECT_TRUE(t.state().locked);
+    // 5 px out is beyond the hold margin too: released after the release frames.
+    t.update(scene(cv::Point2f(182, 150)));
+    EXPECT_FALSE(t.update(scene(cv::Point2f(182, 150))).locked);
+    // Unlocked, the same jitter does not lock: the wider margin is only for holding.
+    EXPECT_FALSE(t.update(scene(cv::Point2f(180.5f, 150))).locked);
+
+    params.set("vision.lock.hold_margin_px", 0.0);  // one margin: the jitter counts misses
+    LockTracker single(params);
+    single.update(scene(cv::Point2f(178, 150)));
+    EXPECT_EQ(single.update(scene(cv::Point2f(180.5f, 150))).misses, 1);
+}
+
 TEST(LockTracker, SmallestContainingBoxWinsForNestedBoxes) {
     Detections d;
     d.objects = {object(ObjectKind::Toy, {50, 50, 300, 300}),
