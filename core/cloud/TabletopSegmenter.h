@@ -49,7 +49,8 @@ public:
 
     /// Segments one frame's depth; never throws for bad depth (the status says what is wrong).
     /// `laserBox`, the laser dot found in the frame, if any: its light is neither an object's
-    /// colour nor the table's, so the outline boxes' colour step leaves its pixels alone.
+    /// colour nor the table's, so near it the outline boxes' colour step leaves out the laser's
+    /// channel.
     TabletopSegmentation segment(const Frame& frame,
                                  const std::optional<cv::Rect2f>& laserBox = std::nullopt) const;
 
