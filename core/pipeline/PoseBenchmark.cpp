@@ -28,8 +28,10 @@ constexpr double kSuccessMm = 5.0;   // ... and translation error < 5 mm
 
 /// One estimate against the truth, in the turntable frame.
 struct Sample {
-    Eigen::Vector3d eulerDeg;       ///< estimated rotation about x, y, z (R = Rz Ry Rx)
-    Eigen::Vector3d translationMm;  ///< estimated translation
+    Eigen::Vector3d eulerDeg;            ///< estimated rotation about x, y, z (R = Rz Ry Rx)
+    Eigen::Vector3d translationMm;       ///< estimated translation
+    Eigen::Vector3d truthEulerDeg;       ///< the true motion's rotation, as eulerDeg
+    Eigen::Vector3d truthTranslationMm;  ///< the true motion's translation
     double frobeniusRatio = 0.0;
     double rotationDeg = 0.0;
     double translationErrorMm = 0.0;
@@ -85,6 +87,8 @@ Sample scoreEstimate(const PoseEstimate& e, const Eigen::Isometry3d& cameraFromT
     Sample s;
     s.eulerDeg = eulerXyzDeg(estimated.linear());
     s.translationMm = estimated.translation() * 1000.0;
+    s.truthEulerDeg = eulerXyzDeg(truth.linear());
+    s.truthTranslationMm = truth.translation() * 1000.0;
     const RotationError r = rotationError(estimated.linear(), truth.linear(), symmetric);
     s.frobeniusRatio = r.frobeniusRatio;
     s.rotationDeg = r.degrees;
@@ -98,6 +102,24 @@ Sample scoreEstimate(const PoseEstimate& e, const Eigen::Isometry3d& cameraFromT
 
 nlohmann::json vec(const Eigen::Vector3d& v) {
     return {v.x(), v.y(), v.z()};
+}
+
+/// Every estimate of `samples` against its truth, so that each failure can be looked at.
+nlohmann::json estimatesJson(const std::vector<Sample>& samples) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const auto& s : samples) {
+        list.push_back({{"truth_euler_deg", vec(s.truthEulerDeg)},
+                        {"truth_translation_mm", vec(s.truthTranslationMm)},
+                        {"euler_deg", vec(s.eulerDeg)},
+                        {"translation_mm", vec(s.translationMm)},
+                        {"rotation_error_deg", s.rotationDeg},
+                        {"translation_error_mm", s.translationErrorMm},
+                        {"found", s.found},
+                        {"ambiguous", s.ambiguous},
+                        {"success", s.success},
+                        {"t_s", s.seconds}});
+    }
+    return list;
 }
 
 /// The estimates the method did not call ambiguous.
@@ -271,6 +293,7 @@ PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const Paramete
         nlohmann::json objects = nlohmann::json::object();
         for (const auto& [name, list] : byObject) {
             objects[name] = objectJson(list, symmetric[name]);
+            objects[name]["estimates"] = estimatesJson(list);
             all.insert(all.end(), list.begin(), list.end());
         }
         nlohmann::json m = objectJson(all, false);

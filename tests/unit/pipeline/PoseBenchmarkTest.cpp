@@ -74,6 +74,13 @@ TEST(PoseBenchmark, ReportsEveryMethodAndTheTables) {
     EXPECT_LT(ours["P_r_mm"].get<double>(), 1.5);
     EXPECT_EQ(ours["success_rate"], 1.0);
     EXPECT_TRUE(ours["objects"]["mouse"].contains("euler_deg_mean"));
+    // Each estimate against its truth: the paper's 45 deg and (10, 10, 0) mm.
+    const auto& estimates = ours["objects"]["mouse"]["estimates"];
+    ASSERT_EQ(estimates.size(), 1u);
+    EXPECT_NEAR(estimates[0]["truth_euler_deg"][2].get<double>(), 45.0, 1e-6);
+    EXPECT_NEAR(estimates[0]["truth_translation_mm"][0].get<double>(), 10.0, 1e-6);
+    EXPECT_NEAR(estimates[0]["euler_deg"][2].get<double>(), 45.0, 5.0);
+    EXPECT_EQ(estimates[0]["success"], true);
     // VFH alone is one template step (60 deg) from the truth at best: 15 deg off here.
     EXPECT_GT(json["methods"]["vfh"]["rotation_error_deg_p50"].get<double>(), 10.0);
     EXPECT_NE(report.markdown.find("| mouse |"), std::string::npos) << report.markdown;
