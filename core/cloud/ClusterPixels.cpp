@@ -159,7 +159,8 @@ void extendByColour(const cv::Mat& colour, cv::Mat& object, const cv::Rect& lase
     const cv::Rect image(cv::Point(), colour.size());
     const auto at = [&](cv::Point p) { return linearLight(colour.at<cv::Vec3b>(p)); };
     // Within `laserLit` the laser adds light of its own colour: colours are compared without
-    // that channel there, so the dot's halo on the table is not taken for a red object.
+    // that channel there, so the dot's halo on the table is not taken for a red object. (The
+    // channel as vision's laserChannel() gives it; this library cannot depend on vision.)
     const std::string laser = params.getChoice("vision.laser.color");
     cv::Vec3f withoutLaser(1.0f, 1.0f, 1.0f);
     withoutLaser[laser == "blue" ? 0 : laser == "green" ? 1 : 2] = 0.0f;
@@ -179,11 +180,12 @@ void extendByColour(const cv::Mat& colour, cv::Mat& object, const cv::Rect& lase
             if (!edge) continue;
             const cv::Point tableSample = *edge + out * (steps + 1);
             if (!image.contains(tableSample)) continue;
+            const cv::Vec3f objectColour = at(*edge), tableColour = at(tableSample);
             for (cv::Point p = *edge + out; p != tableSample && allowed(p); p += out) {
                 const cv::Vec3f w = weights(p);
-                const cv::Vec3f c = at(p).mul(w), objectColour = at(*edge).mul(w),
-                                tableColour = at(tableSample).mul(w);
-                if (!objectColoured(c, objectColour, tableColour, contrast, darkest)) break;
+                if (!objectColoured(at(p).mul(w), objectColour.mul(w), tableColour.mul(w), contrast,
+                                    darkest))
+                    break;
                 object.at<std::uint8_t>(p) = 1;
             }
         }
