@@ -152,18 +152,16 @@ std::optional<cv::Point> outermostPixel(const cv::Mat& mask, cv::Point farEnd, c
 /// cv::grabCut() would cost milliseconds per object.
 template <typename Allowed>
 void extendByColour(const cv::Mat& colour, cv::Mat& object, const cv::Rect& laserLit,
-                    const ParameterSet& params, Allowed allowed) {
+                    int laserChannel, const ParameterSet& params, Allowed allowed) {
     const int steps = params.getInt("cloud.box.colour_px");
     const float contrast = float(params.getDouble("cloud.box.colour_contrast"));
     const float darkest = float(params.getDouble("cloud.box.shadow_brightness"));
     const cv::Rect image(cv::Point(), colour.size());
     const auto at = [&](cv::Point p) { return linearLight(colour.at<cv::Vec3b>(p)); };
     // Within `laserLit` the laser adds light of its own colour: colours are compared without
-    // that channel there, so the dot's halo on the table is not taken for a red object. (The
-    // channel as vision's laserChannel() gives it; this library cannot depend on vision.)
-    const std::string laser = params.getChoice("vision.laser.color");
+    // that channel there, so the dot's halo on the table is not taken for a red object.
     cv::Vec3f withoutLaser(1.0f, 1.0f, 1.0f);
-    withoutLaser[laser == "blue" ? 0 : laser == "green" ? 1 : 2] = 0.0f;
+    withoutLaser[laserChannel] = 0.0f;
     const auto weights = [&](cv::Point p) {
         return laserLit.contains(p) ? withoutLaser : cv::Vec3f(1.0f, 1.0f, 1.0f);
     };
@@ -229,7 +227,7 @@ CloudXYZRGBConstPtr clusterPointsAtFullResolution(const Frame& frame,
 
 cv::Rect fullResolutionBox(const Frame& frame, const TabletopSegmentation& segmentation,
                            int cluster, const ParameterSet& params,
-                           const std::optional<cv::Rect2f>& laserBox) {
+                           const std::optional<LaserLight>& laser) {
     const ObjectCluster& c = segmentation.clusters[std::size_t(cluster)];
     const int band = params.getInt("cloud.box.band_px");
     const cv::Rect inner = grown(c.box, -band, frame.depth.size());
@@ -268,12 +266,16 @@ cv::Rect fullResolutionBox(const Frame& frame, const TabletopSegmentation& segme
         return cv::boundingRect(object) + outer.tl();
     // The dot's halo reaches a few pixels past its box.
     const cv::Rect laserLit =
-        laserBox ? grown(cv::Rect(*laserBox), kLaserHaloPx, frame.depth.size()) : cv::Rect();
-    extendByColour(frame.color(outer), object, laserLit - outer.tl(), params, [&](cv::Point local) {
-        // A silhouette seen at a grazing angle often has no depth: then colour alone decides.
-        const float z = frame.depth.at<float>(local + outer.tl());
-        return !(std::isfinite(z) && z > 0.0f) || nearCluster(local.x + outer.x, local.y + outer.y);
-    });
+        laser ? grown(cv::Rect(laser->box), kLaserHaloPx, frame.depth.size()) : cv::Rect();
+    const int laserChannel = laser ? laser->channel : 0;  // any: laserLit is empty without one
+    extendByColour(frame.color(outer), object, laserLit - outer.tl(), laserChannel, params,
+                   [&](cv::Point local) {
+                       // A silhouette seen at a grazing angle often has no depth: then colour alone
+                       // decides.
+                       const float z = frame.depth.at<float>(local + outer.tl());
+                       return !(std::isfinite(z) && z > 0.0f) ||
+                              nearCluster(local.x + outer.x, local.y + outer.y);
+                   });
     return cv::boundingRect(object) + outer.tl();
 }
 

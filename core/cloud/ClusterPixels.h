@@ -22,11 +22,11 @@ cv::Mat clusterLabelImage(const Frame& frame, const TabletopSegmentation& segmen
 /// (its points within 1.5 voxel leaves across the image and in depth); the box's interior is
 /// kept as it is. Where the object meets the table, its last pixels stand within the depth
 /// noise of it: each side then grows by up to cloud.box.colour_px pixels whose colour is the
-/// object's rather than the table's, in light or in the object's shadow; near `laserBox` (whose
-/// light is neither) without the laser's colour channel.
+/// object's rather than the table's, in light or in the object's shadow; near the `laser` dot
+/// (whose light is neither) without the laser's colour channel.
 cv::Rect fullResolutionBox(const Frame& frame, const TabletopSegmentation& segmentation,
                            int cluster, const ParameterSet& params,
-                           const std::optional<cv::Rect2f>& laserBox = std::nullopt);
+                           const std::optional<LaserLight>& laser = std::nullopt);
 
 /// Every pixel's point of cluster `cluster` (an index) at the camera's full resolution, at least
 /// pose.target.min_height_m above the table (above the table's noise, whose points would not move

@@ -141,7 +141,7 @@ std::vector<pcl::PointIndices> euclideanClusters(const Cloud::Ptr& objects, cons
 TabletopSegmenter::TabletopSegmenter(const ParameterSet& params) : params_(params) {}
 
 TabletopSegmentation TabletopSegmenter::segment(const Frame& frame,
-                                                const std::optional<cv::Rect2f>& laserBox) const {
+                                                const std::optional<LaserLight>& laser) const {
     TabletopSegmentation out;
     if (!frame.isValid()) {
         out.status = "no depth image";
@@ -203,7 +203,7 @@ TabletopSegmentation TabletopSegmenter::segment(const Frame& frame,
     });
     timeStage(out.timings, "outline boxes", [&] {
         for (std::size_t i = 0; i < out.clusters.size(); ++i)
-            out.clusters[i].outlineBox = fullResolutionBox(frame, out, int(i), params_, laserBox);
+            out.clusters[i].outlineBox = fullResolutionBox(frame, out, int(i), params_, laser);
     });
     out.status = out.clusters.empty()
                      ? "table found, no objects on it"

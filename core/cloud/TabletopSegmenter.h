@@ -34,6 +34,13 @@ struct TabletopSegmentation {
     std::string status;  ///< "3 objects", "no valid depth", "no table plane found", ...
 };
 
+/// The laser dot found in a frame: its box and the colour channel (0 = B, 1 = G, 2 = R) its
+/// light lifts most, as vision's laserChannel() gives it.
+struct LaserLight {
+    cv::Rect2f box;
+    int channel = 2;
+};
+
 /// The paper's cloud stage (section 3.1) with PCL, in this order, chosen for speed:
 /// 1. depth to an organized cloud at cloud.stride (every 2nd pixel: a quarter of the points);
 /// 2. pass-through on z, x, y (drops NaN too); 3. voxel grid (5 mm): RANSAC and the k-d trees
@@ -48,11 +55,11 @@ public:
     explicit TabletopSegmenter(const ParameterSet& params = ParameterSet());
 
     /// Segments one frame's depth; never throws for bad depth (the status says what is wrong).
-    /// `laserBox`, the laser dot found in the frame, if any: its light is neither an object's
+    /// `laser`, the laser dot found in the frame, if any: its light is neither an object's
     /// colour nor the table's, so near it the outline boxes' colour step leaves out the laser's
     /// channel.
     TabletopSegmentation segment(const Frame& frame,
-                                 const std::optional<cv::Rect2f>& laserBox = std::nullopt) const;
+                                 const std::optional<LaserLight>& laser = std::nullopt) const;
 
 private:
     ParameterSet params_;

@@ -121,6 +121,7 @@ void Pipeline::configure(const ParameterSet& params, bool reloadCnn) {
     params_ = params;
     preprocessor_ = Preprocessor(params);
     segmenter_ = TabletopSegmenter(params);
+    laserChannel_ = laserChannel(LaserDetectorSettings::fromParameters(params).color);
     pose_.setParameters(params);
     const std::string dir = params.getText("pose.library_dir");
     if (const std::string resolved = dir.empty() ? defaultTemplateDir() : dir;
@@ -208,9 +209,9 @@ FrameResult Pipeline::process(const FramePtr& frame) {
     // The cloud stage runs on every frame: it gives the depth proposals, and the locked object's
     // points whichever detector drew its box.
     result.segmentation = timeStage(result.timings, "segmentation", [&] {
-        const auto laserBox =
-            laser.laser ? std::optional<cv::Rect2f>(laser.laser->box) : std::nullopt;
-        return std::make_shared<const TabletopSegmentation>(segmenter_.segment(*frame, laserBox));
+        std::optional<LaserLight> light;
+        if (laser.laser) light = LaserLight{laser.laser->box, laserChannel_};
+        return std::make_shared<const TabletopSegmentation>(segmenter_.segment(*frame, light));
     });
     result.detections = detectObjects(result.preprocessed, result);
     result.detections.laser = laser.laser;

@@ -74,6 +74,7 @@ private:
     ParameterSet params_;
     Preprocessor preprocessor_;
     std::unique_ptr<LaserDetectorStage> laser_;
+    int laserChannel_ = 2;  ///< the channel vision.laser.color lifts (laserChannel())
     std::unique_ptr<CnnDetector> cnn_;
     std::string cnnError_;
     TabletopSegmenter segmenter_;

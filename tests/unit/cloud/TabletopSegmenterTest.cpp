@@ -184,8 +184,8 @@ Frame blockWithASlopedFront(const cv::Scalar& bgr) {
 
 /// The outline box of the one object in `f`, or an empty box when there is not one.
 cv::Rect outline(const Frame& f, const ParameterSet& params,
-                 const std::optional<cv::Rect2f>& laserBox = std::nullopt) {
-    const auto s = TabletopSegmenter(params).segment(f, laserBox);
+                 const std::optional<LaserLight>& laser = std::nullopt) {
+    const auto s = TabletopSegmenter(params).segment(f, laser);
     return s.clusters.size() == 1u ? s.clusters[0].outlineBox : cv::Rect();
 }
 
@@ -199,7 +199,7 @@ cv::Rect outlineOverAShadow(const cv::Scalar& bgr, const ParameterSet& params) {
 
 TEST(TabletopSegmenter, OutlineBoxesTakeTheLowestRowsByColourAndNotTheShadow) {
     ParameterSet params;
-    for (const cv::Scalar bgr : {cv::Scalar(40, 40, 200), cv::Scalar(20, 20, 20)}) {
+    for (const cv::Scalar& bgr : {cv::Scalar(40, 40, 200), cv::Scalar(20, 20, 20)}) {
         EXPECT_EQ(outlineOverAShadow(bgr, params), kBlock) << "colour " << bgr;
     }
     params.set("cloud.box.colour_px", 0);  // depth alone: the low rows are lost in the table
@@ -219,7 +219,9 @@ TEST(TabletopSegmenter, OutlineBoxesDoNotGrowOverTheLaserDotBesideTheObject) {
     const cv::Rect2f dot(318, 277, 6, 6);
     const ParameterSet params;
     EXPECT_GT(outline(f, params).br().y, kBlock.br().y) << "the test needs a halo that misleads";
-    EXPECT_EQ(outline(f, params, dot), kBlock);
+    EXPECT_EQ(outline(f, params, LaserLight{dot, 2}), kBlock);
+    // Leaving out another channel than the red laser's does not help.
+    EXPECT_GT(outline(f, params, LaserLight{dot, 1}).br().y, kBlock.br().y);
 }
 
 TEST(TabletopSegmenter, ObjectBoxesGrowOverFlatPartsNearTheTable) {
