@@ -80,7 +80,7 @@ Eigen::Vector3d eulerXyzDeg(const Eigen::Matrix3d& r) {
 }
 
 Sample scoreEstimate(const PoseEstimate& e, const Eigen::Isometry3d& cameraFromTurntable,
-                     const Eigen::Isometry3d& truth, bool symmetric) {
+                     const Eigen::Isometry3d& truth, const MeshSymmetry& symmetry) {
     const Eigen::Isometry3d estimated(cameraFromTurntable.inverse() *
                                       Eigen::Isometry3d(e.targetFromInitial.cast<double>()) *
                                       cameraFromTurntable);
@@ -89,10 +89,10 @@ Sample scoreEstimate(const PoseEstimate& e, const Eigen::Isometry3d& cameraFromT
     s.translationMm = estimated.translation() * 1000.0;
     s.truthEulerDeg = eulerXyzDeg(truth.linear());
     s.truthTranslationMm = truth.translation() * 1000.0;
-    const RotationError r = rotationError(estimated.linear(), truth.linear(), symmetric);
-    s.frobeniusRatio = r.frobeniusRatio;
-    s.rotationDeg = r.degrees;
-    s.translationErrorMm = (estimated.translation() - truth.translation()).norm() * 1000.0;
+    const PoseError error = poseError(estimated, truth, symmetry);
+    s.frobeniusRatio = error.frobeniusRatio;
+    s.rotationDeg = error.degrees;
+    s.translationErrorMm = error.translationM * 1000.0;
     s.seconds = e.totalMs / 1000.0;
     s.success = e.found && s.rotationDeg < kSuccessDeg && s.translationErrorMm < kSuccessMm;
     s.ambiguous = e.ambiguous;
@@ -131,12 +131,12 @@ std::vector<Sample> confident(const std::vector<Sample>& samples) {
     return kept;
 }
 
-nlohmann::json objectJson(const std::vector<Sample>& samples, bool symmetric) {
+nlohmann::json objectJson(const std::vector<Sample>& samples, const MeshSymmetry& symmetry) {
     const Spread euler = spreadOf(samples, [](const Sample& s) { return s.eulerDeg; });
     const Spread t = spreadOf(samples, [](const Sample& s) { return s.translationMm; });
     return {
         {"repeats", samples.size()},
-        {"body_of_revolution", symmetric},
+        {"symmetry", symmetry.name()},
         {"euler_deg_mean", vec(euler.mean)},
         {"euler_deg_std", vec(euler.std)},
         {"translation_mm_mean", vec(t.mean)},
@@ -175,7 +175,8 @@ std::string methodTable(const std::string& method, const nlohmann::json& m) {
            "P_r (mm) | success | t (s) |\n"
         << "|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& [kind, o] : m.at("objects").items()) {
-        out << "| " << kind << (o.at("body_of_revolution").get<bool>() ? " *" : "");
+        const std::string symmetry = o.at("symmetry");
+        out << "| " << kind << (symmetry == "none" ? "" : " (" + symmetry + ")");
         for (int i = 0; i < 3; ++i)
             out << " | " << pm(o["euler_deg_mean"][i], o["euler_deg_std"][i], 2);
         for (int i = 0; i < 3; ++i)
@@ -245,18 +246,31 @@ Eigen::Isometry3d randomMotion(std::uint64_t seed, int index) {
     return m;
 }
 
-RotationError rotationError(const Eigen::Matrix3d& estimated, const Eigen::Matrix3d& truth,
-                            bool aboutZSymmetric) {
-    Eigen::Matrix3d reference = truth;
-    if (aboutZSymmetric) {
+PoseError poseError(const Eigen::Isometry3d& estimated, const Eigen::Isometry3d& truth,
+                    const MeshSymmetry& symmetry) {
+    const Eigen::Matrix3d& r = estimated.linear();
+    Eigen::Matrix3d reference = truth.linear();
+    if (symmetry.sphereCentre) {
+        reference = r;
+    } else if (symmetry.bodyOfRevolution()) {
         // The phi maximising trace(R_est^T R Rz(phi)) minimises ||R_est - R Rz(phi)||_F.
-        const Eigen::Matrix3d a = estimated.transpose() * truth;
+        const Eigen::Matrix3d a = r.transpose() * truth.linear();
         const double phi = std::atan2(a(0, 1) - a(1, 0), a(0, 0) + a(1, 1));
-        reference = truth * Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitZ()).matrix();
+        reference = truth.linear() * Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitZ()).matrix();
+    } else {
+        for (int j = 1; j < symmetry.turnsAboutZ; ++j) {
+            const Eigen::Matrix3d turned =
+                truth.linear() *
+                Eigen::AngleAxisd(2.0 * M_PI * j / symmetry.turnsAboutZ, Eigen::Vector3d::UnitZ())
+                    .matrix();
+            if ((r - turned).norm() < (r - reference).norm()) reference = turned;
+        }
     }
-    RotationError e;
-    e.frobeniusRatio = (estimated - reference).norm() / reference.norm();
-    e.degrees = Eigen::AngleAxisd(estimated.transpose() * reference).angle() / kDeg;
+    PoseError e;
+    e.frobeniusRatio = (r - reference).norm() / reference.norm();
+    e.degrees = Eigen::AngleAxisd(r.transpose() * reference).angle() / kDeg;
+    const Eigen::Vector3d origin = symmetry.sphereCentre.value_or(Eigen::Vector3d::Zero());
+    e.translationM = (estimated * origin - truth * origin).norm();
     return e;
 }
 
@@ -265,11 +279,11 @@ PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const Paramete
     simParams.set("sim.seed", int(options.seed % 1000000000u));
     const Scene scene = demoScene();
     std::map<std::string, std::map<std::string, std::vector<Sample>>> samples;
-    std::map<std::string, bool> symmetric;
+    std::map<std::string, MeshSymmetry> symmetry;
     for (const ObjectKind kind : options.objects) {
         const SceneObject& object = demoObject(scene, kind);
         const std::string name = kindName(kind);
-        symmetric[name] = isBodyOfRevolution(*object.mesh);
+        symmetry[name] = meshSymmetry(*object.mesh);
         SimulatedTurntable turntable(scene, object.id, simParams);
         const TemplateLibrary library =
             captureTemplates(turntable, name, kind, options.k, simParams);
@@ -283,7 +297,7 @@ PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const Paramete
                 std::srand(unsigned(mixSeed(options.seed, std::uint64_t(r)) % 65536u));
                 const PoseEstimate e = estimatePose(library, *target, method, params, model.get());
                 samples[poseMethodName(method)][name].push_back(
-                    scoreEstimate(e, library.cameraFromTurntable, truth, symmetric[name]));
+                    scoreEstimate(e, library.cameraFromTurntable, truth, symmetry[name]));
             }
         }
     }
@@ -292,11 +306,11 @@ PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const Paramete
         std::vector<Sample> all;
         nlohmann::json objects = nlohmann::json::object();
         for (const auto& [name, list] : byObject) {
-            objects[name] = objectJson(list, symmetric[name]);
+            objects[name] = objectJson(list, symmetry[name]);
             objects[name]["estimates"] = estimatesJson(list);
             all.insert(all.end(), list.begin(), list.end());
         }
-        nlohmann::json m = objectJson(all, false);
+        nlohmann::json m = objectJson(all, MeshSymmetry());
         methods[method] = {{"E_r", m["E_r"]},
                            {"P_r_mm", m["P_r_mm"]},
                            {"t_s", m["t_s"]},
@@ -319,8 +333,10 @@ PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const Paramete
        << (options.randomPoses ? "random" : "paper") << " poses\n\n"
        << summaryTable(methods) << "\n";
     for (const auto& [name, m] : methods.items()) md << methodTable(name, m);
-    md << "`*` body of revolution: its turn about its own axis cannot be seen, so its errors "
-          "ignore that turn. An estimate that failed (not found) is scored as the identity.\n";
+    md << "(revolution), (half turn): the object looks the same turned about its axis by any "
+          "angle or by half a turn, so its errors ignore that turn; (sphere): it looks the same "
+          "rotated any way about its centre, so only the centre's shift is an error. An estimate "
+          "that failed (not found) is scored as the identity.\n";
     return {report.dump(2), md.str()};
 }
 

@@ -9,6 +9,7 @@
 #include "common/ObjectKind.h"
 #include "params/ParameterTable.h"
 #include "pose/PoseEstimator.h"
+#include "sim/MeshSymmetry.h"
 
 namespace lasergrasp::core {
 
@@ -29,15 +30,18 @@ Eigen::Isometry3d paperProtocolMotion();
 /// 3 cm on the table; the same (seed, index) gives the same motion.
 Eigen::Isometry3d randomMotion(std::uint64_t seed, int index);
 
-/// Rotation error of `estimated` against `truth` as the paper's E_r = ||R_est - R||_F / ||R||_F,
-/// and in degrees. With `aboutZSymmetric` the turn about the object's own z axis is not an error
-/// (a ball's), so the nearest rotation R * Rz(phi) is compared.
-struct RotationError {
+/// An estimated motion's errors against the true one (turntable frame): the rotation as the
+/// paper's E_r = ||R_est - R||_F / ||R||_F and in degrees, and the translation. Rotations the
+/// object's `symmetry` hides are not errors: the true rotation R * S nearest the estimate over
+/// the symmetries S (turns about the object's z axis, which keep its origin) is compared, and a
+/// sphere's error is its centre's shift alone.
+struct PoseError {
     double frobeniusRatio = 0.0;
     double degrees = 0.0;
+    double translationM = 0.0;
 };
-RotationError rotationError(const Eigen::Matrix3d& estimated, const Eigen::Matrix3d& truth,
-                            bool aboutZSymmetric);
+PoseError poseError(const Eigen::Isometry3d& estimated, const Eigen::Isometry3d& truth,
+                    const MeshSymmetry& symmetry = {});
 
 /// The benchmark's results: JSON as the issue specifies, and markdown tables shaped like the
 /// paper's Tables 1 and 2 (one per method).

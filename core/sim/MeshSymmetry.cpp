@@ -43,27 +43,64 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr sampleSurface(const Mesh& mesh, std::mt19937
     return cloud;
 }
 
+/// Turns (deg) a body of revolution must survive: irregular, so that no n-fold symmetry passes.
+constexpr double kRevolutionTestDeg[] = {23.0, 90.0, 137.0, 211.0};
+constexpr int kMaxTurnOrder = 6;
+
 }  // namespace
 
-bool isBodyOfRevolution(const Mesh& mesh, double toleranceM) {
+std::string MeshSymmetry::name() const {
+    if (sphereCentre) return "sphere";
+    if (turnsAboutZ == 0) return "revolution";
+    if (turnsAboutZ == 1) return "none";
+    if (turnsAboutZ == 2) return "half turn";
+    return "1/" + std::to_string(turnsAboutZ) + " turn";
+}
+
+MeshSymmetry meshSymmetry(const Mesh& mesh, double toleranceM) {
+    MeshSymmetry symmetry;
     std::mt19937 rng(7);
     const auto surface = sampleSurface(mesh, rng);
-    if (surface->empty()) return false;
+    if (surface->empty()) return symmetry;
     pcl::KdTreeFLANN<pcl::PointXYZ> tree;
     tree.setInputCloud(surface);
     std::vector<int> index(1);
     std::vector<float> sqDist(1);
     const float limit = float(toleranceM * toleranceM);
-    for (const double deg : {23.0, 90.0, 137.0, 211.0}) {
-        const Eigen::Matrix3f turn =
-            Eigen::AngleAxisf(float(deg * M_PI / 180.0), Eigen::Vector3f::UnitZ()).matrix();
-        for (const auto& p : surface->points) {
-            const Eigen::Vector3f q = turn * p.getVector3fMap();
+    const auto keeps = [&](const Eigen::Affine3f& motion) {
+        return std::all_of(surface->begin(), surface->end(), [&](const pcl::PointXYZ& p) {
+            const Eigen::Vector3f q = motion * p.getVector3fMap();
             tree.nearestKSearch(pcl::PointXYZ(q.x(), q.y(), q.z()), 1, index, sqDist);
-            if (sqDist[0] > limit) return false;
+            return sqDist[0] <= limit;
+        });
+    };
+    const auto turn = [](double deg, const Eigen::Vector3f& axis) {
+        return Eigen::Affine3f(Eigen::AngleAxisf(float(deg * M_PI / 180.0), axis));
+    };
+    const Eigen::Vector3f z = Eigen::Vector3f::UnitZ();
+    const bool revolution =
+        std::all_of(std::begin(kRevolutionTestDeg), std::end(kRevolutionTestDeg),
+                    [&](double deg) { return keeps(turn(deg, z)); });
+    if (revolution) {
+        symmetry.turnsAboutZ = 0;
+        // A body of revolution that also turns onto itself by a quarter turn about a horizontal
+        // axis through its centre is a sphere (an orange flattened by 3 mm is not).
+        Eigen::Vector3f centre = Eigen::Vector3f::Zero();
+        for (const auto& p : surface->points) centre += p.getVector3fMap();
+        centre /= float(surface->size());
+        const Eigen::Affine3f aboutX = Eigen::Translation3f(centre) *
+                                       turn(90.0, Eigen::Vector3f::UnitX()) *
+                                       Eigen::Translation3f(-centre);
+        if (keeps(aboutX)) symmetry.sphereCentre = centre.cast<double>();
+        return symmetry;
+    }
+    for (int n = kMaxTurnOrder; n >= 2; --n) {
+        if (keeps(turn(360.0 / n, z))) {
+            symmetry.turnsAboutZ = n;
+            break;
         }
     }
-    return true;
+    return symmetry;
 }
 
 }  // namespace lasergrasp::core

@@ -49,9 +49,8 @@ TEST(PipelinePose, TheLockedObjectGetsItsPoseFromTheLoadedLibraries) {
     // The banana lies where its templates were captured: the pose is the identity.
     const Eigen::Vector3f shift = pose->estimate.targetFromInitial.block<3, 1>(0, 3);
     EXPECT_LT(shift.norm(), 0.002f);
-    const Eigen::Matrix3d rotation =
-        pose->estimate.targetFromInitial.block<3, 3>(0, 0).cast<double>();
-    EXPECT_LT(rotationError(rotation, Eigen::Matrix3d::Identity(), false).degrees, 2.0);
+    const Eigen::Isometry3d motion(pose->estimate.targetFromInitial.cast<double>());
+    EXPECT_LT(poseError(motion, Eigen::Isometry3d::Identity()).degrees, 2.0);
     // While the object stays, the next frame reuses the estimate instead of running it again.
     const auto again = pipeline.process(std::make_shared<const Frame>(*source.grab())).pose;
     EXPECT_EQ(again, pose);

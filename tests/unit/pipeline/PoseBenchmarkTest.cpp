@@ -11,38 +11,74 @@ using namespace lasergrasp::core;
 
 namespace {
 
-Eigen::Matrix3d rotation(const Eigen::Vector3d& axis, double deg) {
-    return Eigen::AngleAxisd(deg * M_PI / 180.0, axis.normalized()).matrix();
+Eigen::Isometry3d rotation(const Eigen::Vector3d& axis, double deg) {
+    return Eigen::Isometry3d(Eigen::AngleAxisd(deg * M_PI / 180.0, axis.normalized()));
+}
+
+MeshSymmetry turnsAboutZ(int n) {
+    MeshSymmetry s;
+    s.turnsAboutZ = n;
+    return s;
 }
 
 }  // namespace
 
 TEST(PoseBenchmark, RotationErrorIsThePapersFrobeniusRatio) {
     // ||I - Rz(90)||_F = sqrt(4 - 4 cos 90) = 2 and ||I||_F = sqrt(3).
-    const RotationError e =
-        rotationError(Eigen::Matrix3d::Identity(), rotation({0, 0, 1}, 90.0), false);
+    const PoseError e = poseError(Eigen::Isometry3d::Identity(), rotation({0, 0, 1}, 90.0));
     EXPECT_NEAR(e.frobeniusRatio, 2.0 / std::sqrt(3.0), 1e-9);
     EXPECT_NEAR(e.degrees, 90.0, 1e-9);
-    EXPECT_NEAR(rotationError(rotation({1, 2, 3}, 30.0), rotation({1, 2, 3}, 30.0), false).degrees,
-                0.0, 1e-6);
+    EXPECT_NEAR(poseError(rotation({1, 2, 3}, 30.0), rotation({1, 2, 3}, 30.0)).degrees, 0.0, 1e-6);
+    const Eigen::Isometry3d shifted(Eigen::Translation3d(0.003, 0.004, 0.0));
+    EXPECT_NEAR(poseError(shifted, Eigen::Isometry3d::Identity()).translationM, 0.005, 1e-12);
 }
 
 TEST(PoseBenchmark, ABodyOfRevolutionIsNotBlamedForItsTurnButForItsTilt) {
-    const Eigen::Matrix3d truth = rotation({0, 0, 1}, 45.0);
-    EXPECT_NEAR(rotationError(rotation({0, 0, 1}, 170.0), truth, true).degrees, 0.0, 1e-6);
-    const Eigen::Matrix3d tilted = rotation({0, 0, 1}, 100.0) * rotation({1, 0, 0}, 10.0);
-    EXPECT_NEAR(rotationError(tilted, truth, true).degrees, 10.0, 1e-6);
-    EXPECT_GT(rotationError(tilted, truth, false).degrees, 50.0);
+    const Eigen::Isometry3d truth = rotation({0, 0, 1}, 45.0);
+    EXPECT_NEAR(poseError(rotation({0, 0, 1}, 170.0), truth, turnsAboutZ(0)).degrees, 0.0, 1e-6);
+    const Eigen::Isometry3d tilted = rotation({0, 0, 1}, 100.0) * rotation({1, 0, 0}, 10.0);
+    EXPECT_NEAR(poseError(tilted, truth, turnsAboutZ(0)).degrees, 10.0, 1e-6);
+    EXPECT_GT(poseError(tilted, truth).degrees, 50.0);
 }
 
-TEST(PoseBenchmark, BallAndOrangeAreBodiesOfRevolutionTheOthersAreNot) {
-    EXPECT_TRUE(isBodyOfRevolution(makeObjectMesh(ObjectKind::Ball)));
-    EXPECT_TRUE(isBodyOfRevolution(makeObjectMesh(ObjectKind::Orange)));
+TEST(PoseBenchmark, AHalfTurnSymmetryForgivesHalfTurnsOnly) {
+    const Eigen::Isometry3d truth = rotation({0, 0, 1}, 30.0) * rotation({1, 0, 0}, 4.0);
+    const Eigen::Isometry3d flipped = truth * rotation({0, 0, 1}, 180.0);
+    EXPECT_NEAR(poseError(flipped, truth, turnsAboutZ(2)).degrees, 0.0, 1e-6);
+    EXPECT_NEAR(poseError(flipped, truth).degrees, 180.0, 1e-6);
+    const Eigen::Isometry3d quarter = truth * rotation({0, 0, 1}, 90.0);
+    EXPECT_NEAR(poseError(quarter, truth, turnsAboutZ(2)).degrees, 90.0, 1e-6);
+}
+
+TEST(PoseBenchmark, ASphereIsBlamedForItsCentreAlone) {
+    MeshSymmetry sphere = turnsAboutZ(0);
+    sphere.sphereCentre = Eigen::Vector3d(0.0, 0.0, 0.03);
+    // Tilted 5 deg about its base: the centre moves 2.6 mm sideways.
+    const Eigen::Isometry3d truth = rotation({1, 0, 0}, 5.0);
+    const Eigen::Isometry3d upright(
+        Eigen::Translation3d(truth * *sphere.sphereCentre - *sphere.sphereCentre));
+    const PoseError e = poseError(upright, truth, sphere);
+    EXPECT_NEAR(e.degrees, 0.0, 1e-9);
+    EXPECT_NEAR(e.translationM, 0.0, 1e-12);
+    EXPECT_NEAR(poseError(Eigen::Isometry3d::Identity(), truth, sphere).translationM,
+                2.0 * 0.03 * std::sin(2.5 * M_PI / 180.0), 1e-9);  // the chord
+    EXPECT_NEAR(poseError(upright, truth).degrees, 5.0, 1e-9);
+}
+
+TEST(PoseBenchmark, TheSymmetriesOfTheSimulatedObjects) {
+    const MeshSymmetry ball = meshSymmetry(makeObjectMesh(ObjectKind::Ball));
+    ASSERT_TRUE(ball.sphereCentre);
+    EXPECT_NEAR(ball.sphereCentre->z(), 0.0325, 0.001);
+    const MeshSymmetry orange = meshSymmetry(makeObjectMesh(ObjectKind::Orange));
+    EXPECT_TRUE(orange.bodyOfRevolution());
+    EXPECT_FALSE(orange.sphereCentre) << "flattened at the poles";
+    // The toy robot's back is its front.
+    EXPECT_EQ(meshSymmetry(makeObjectMesh(ObjectKind::Toy)).name(), "half turn");
     for (const ObjectKind kind : {ObjectKind::Cup, ObjectKind::Banana, ObjectKind::Fork,
-                                  ObjectKind::Mouse, ObjectKind::Toy, ObjectKind::Spoon}) {
-        EXPECT_FALSE(isBodyOfRevolution(makeObjectMesh(kind))) << kindName(kind);
+                                  ObjectKind::Mouse, ObjectKind::Spoon}) {
+        EXPECT_EQ(meshSymmetry(makeObjectMesh(kind)).name(), "none") << kindName(kind);
     }
-    EXPECT_FALSE(isBodyOfRevolution(Mesh()));
+    EXPECT_EQ(meshSymmetry(Mesh()).name(), "none");
 }
 
 TEST(PoseBenchmark, ThePaperProtocolAndRandomMotions) {

@@ -57,8 +57,9 @@ TEST(PoseEstimator, OursRecoversThePapersTransformOfTheBanana) {
     ASSERT_TRUE(e.found) << e.status;
     EXPECT_TRUE(e.good) << e.status;
     const Eigen::Isometry3d estimated = banana.inTurntableFrame(e);
-    EXPECT_LT(rotationError(estimated.linear(), truth.linear(), false).degrees, 1.0) << e.status;
-    EXPECT_LT((estimated.translation() - truth.translation()).norm(), 0.0015) << e.status;
+    const PoseError error = poseError(estimated, truth);
+    EXPECT_LT(error.degrees, 1.0) << e.status;
+    EXPECT_LT(error.translationM, 0.0015) << e.status;
     // Template X is the one nearest the estimated turn (45 deg: 0 or 60 deg), and the result
     // takes it onto the target.
     EXPECT_TRUE(e.templateIndex == 0 || e.templateIndex == 1) << e.templateIndex;
@@ -72,8 +73,7 @@ TEST(PoseEstimator, VfhAloneIsOneTemplateStepOffAndSaysSo) {
     const PoseEstimate e =
         estimatePose(banana.library, *banana.target(truth), PoseMethod::VfhOnly, ParameterSet());
     ASSERT_TRUE(e.found) << e.status;
-    const double error =
-        rotationError(banana.inTurntableFrame(e).linear(), truth.linear(), false).degrees;
+    const double error = poseError(banana.inTurntableFrame(e), truth).degrees;
     EXPECT_NEAR(error, 15.0, 3.0);  // the nearest template is 60 deg, the truth 45 deg
 }
 
