@@ -51,7 +51,7 @@ target_link_libraries(lasergrasp_core_pose
     PRIVATE nlohmann_json::nlohmann_json ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES}
             ${PCL_FILTERS_LIBRARIES} ${PCL_FEATURES_LIBRARIES} ${PCL_REGISTRATION_LIBRARIES}
             ${PCL_KDTREE_LIBRARIES} ${PCL_SEARCH_LIBRARIES} ${PCL_KEYPOINTS_LIBRARIES}
-            ${PCL_RECOGNITION_LIBRARIES})
+            ${PCL_RECOGNITION_LIBRARIES} FLANN::FLANN)  # FLANN: PCL finds it (batched search)
 lasergrasp_warnings(lasergrasp_core_pose)
 
 # Arm model (Kinova Jaco kinematics through orocos KDL, kept out of the public headers).

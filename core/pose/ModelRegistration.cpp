@@ -11,7 +11,9 @@
 #include <pcl/common/transforms.h>
 #include <pcl/registration/icp.h>
 #include <pcl/registration/transformation_estimation_point_to_plane.h>
+#include <pcl/registration/transformation_estimation_point_to_plane_lls.h>
 #include <pcl/registration/warp_point_rigid_3d.h>
+#include <flann/flann.hpp>
 
 #include "pose/CloudPreparation.h"
 
@@ -20,6 +22,9 @@ namespace lasergrasp::core {
 namespace {
 
 using PointN = pcl::PointXYZRGBNormal;
+
+constexpr double kStepM = 1e-5;
+constexpr double kStepRad = 0.01 * M_PI / 180.0;
 using CloudN = pcl::PointCloud<PointN>;
 
 CloudN::Ptr withNormals(const CloudXYZRGB::Ptr& cloud, double normalRadiusM) {
@@ -35,18 +40,93 @@ CloudN::Ptr withNormals(const CloudXYZRGB::Ptr& cloud, double normalRadiusM) {
     return finite;
 }
 
+/// Point-to-plane estimation: for the planar motion (a turn about z and a shift in x and y),
+/// PCL's Levenberg-Marquardt one with the 3-parameter warp; for the free motion, PCL's linear
+/// least squares one (small-angle linearization, a 6x6 solve per iteration), which is an order
+/// of magnitude faster than Levenberg-Marquardt with numeric derivatives on 6 parameters.
+pcl::registration::TransformationEstimation<PointN, PointN>::Ptr pointToPlaneEstimation(
+    bool planar) {
+    if (!planar) {
+        return std::make_shared<
+            pcl::registration::TransformationEstimationPointToPlaneLLS<PointN, PointN>>();
+    }
+    auto lm =
+        std::make_shared<pcl::registration::TransformationEstimationPointToPlane<PointN, PointN>>();
+    lm->setWarpFunction(std::make_shared<pcl::registration::WarpPointRigid3D<PointN, PointN>>());
+    return lm;
+}
+
+/// The nearest model point of every source point, found in one batched FLANN query per ICP
+/// iteration. PCL's CorrespondenceEstimation asks its k-d tree point by point, and FLANN opens
+/// an OpenMP region for every query: on this machine's virtualised CPUs that costs a system
+/// call each, two thirds of an ICP's time. Written by hand because PCL has no batched
+/// correspondence estimation; the search itself is FLANN's.
+class BatchedCorrespondences : public pcl::registration::CorrespondenceEstimation<PointN, PointN> {
+public:
+    BatchedCorrespondences(CloudN::ConstPtr model,
+                           std::shared_ptr<const flann::Index<flann::L2_Simple<float>>> index)
+        : model_(std::move(model)), index_(std::move(index)) {
+        corr_name_ = "BatchedCorrespondences";
+        setInputTarget(model_);
+    }
+
+    void determineCorrespondences(pcl::Correspondences& correspondences,
+                                  double maxDistance) override {
+        correspondences.clear();
+        if (!input_ || input_->empty()) return;
+        std::vector<float> queries;
+        queries.reserve(3 * input_->size());
+        for (const auto& p : input_->points) queries.insert(queries.end(), {p.x, p.y, p.z});
+        const flann::Matrix<float> query(queries.data(), input_->size(), 3);
+        std::vector<std::vector<std::size_t>> nearest;
+        std::vector<std::vector<float>> sqDistances;
+        flann::SearchParams params(-1);
+        params.cores = kPoseThreads;
+        index_->knnSearch(query, nearest, sqDistances, 1, params);
+        const double limit = maxDistance * maxDistance;
+        for (std::size_t i = 0; i < nearest.size(); ++i) {
+            if (!nearest[i].empty() && sqDistances[i][0] <= limit)
+                correspondences.emplace_back(int(i), int(nearest[i][0]), sqDistances[i][0]);
+        }
+    }
+
+    void determineReciprocalCorrespondences(pcl::Correspondences& correspondences,
+                                            double maxDistance) override {
+        determineCorrespondences(correspondences, maxDistance);  // not used by this ICP
+    }
+
+    pcl::registration::CorrespondenceEstimationBase<PointN, PointN>::Ptr clone() const override {
+        return std::make_shared<BatchedCorrespondences>(model_, index_);
+    }
+
+private:
+    CloudN::ConstPtr model_;
+    std::shared_ptr<const flann::Index<flann::L2_Simple<float>>> index_;
+};
+
 }  // namespace
 
 struct ModelTarget::Prepared {
     CloudN::Ptr model;
-    pcl::search::KdTree<PointN>::Ptr tree;
+    pcl::search::KdTree<PointN>::Ptr tree;  ///< for the fitness
+    std::vector<float> xyz;                 ///< the model's points for FLANN, x y z each
+    std::shared_ptr<const flann::Index<flann::L2_Simple<float>>> index;  ///< over `xyz`
 };
 
 ModelTarget::ModelTarget(const CloudXYZRGB& model, double normalRadiusM) {
     auto prepared = std::make_shared<Prepared>();
     prepared->model = withNormals(finitePoints(model), normalRadiusM);
     prepared->tree = std::make_shared<pcl::search::KdTree<PointN>>();
-    if (!prepared->model->empty()) prepared->tree->setInputCloud(prepared->model);
+    if (!prepared->model->empty()) {
+        prepared->tree->setInputCloud(prepared->model);
+        for (const auto& p : prepared->model->points)
+            prepared->xyz.insert(prepared->xyz.end(), {p.x, p.y, p.z});
+        auto index = std::make_shared<flann::Index<flann::L2_Simple<float>>>(
+            flann::Matrix<float>(prepared->xyz.data(), prepared->model->size(), 3),
+            flann::KDTreeSingleIndexParams(15));
+        index->buildIndex();
+        prepared->index = index;
+    }
     prepared_ = prepared;
 }
 
@@ -69,12 +149,7 @@ RegistrationResult ModelTarget::refine(const CloudXYZRGB& observed, const Eigen:
                        std::to_string(s.minPoints) + " of each";
             return r;
         }
-        using Estimation = pcl::registration::TransformationEstimationPointToPlane<PointN, PointN>;
-        auto estimation = std::make_shared<Estimation>();
-        if (s.icpPlanar) {
-            estimation->setWarpFunction(
-                std::make_shared<pcl::registration::WarpPointRigid3D<PointN, PointN>>());
-        }
+        const auto estimation = pointToPlaneEstimation(s.icpPlanar);
         bool converged = true;
         timeStage(r.timings, "icp", [&] {
             for (double d = std::max(s.icpStartDistanceM, s.icpMaxDistanceM);; d /= 2.0) {
@@ -82,11 +157,15 @@ RegistrationResult ModelTarget::refine(const CloudXYZRGB& observed, const Eigen:
                 pcl::IterativeClosestPoint<PointN, PointN> icp;
                 icp.setInputSource(src);
                 icp.setInputTarget(prepared_->model);
-                icp.setSearchMethodTarget(prepared_->tree, true);
+                icp.setCorrespondenceEstimation(
+                    std::make_shared<BatchedCorrespondences>(prepared_->model, prepared_->index));
                 icp.setTransformationEstimation(estimation);
                 icp.setMaxCorrespondenceDistance(distance);
                 icp.setMaximumIterations(s.icpIterations);
-                icp.setTransformationEpsilon(1e-12);
+                // Converged when a step moves the points by less than 10 um and turns them by
+                // less than 0.01 deg: far below the sensor noise.
+                icp.setTransformationEpsilon(kStepM * kStepM);
+                icp.setTransformationRotationEpsilon(std::cos(kStepRad));
                 CloudN aligned;
                 icp.align(aligned, r.transform);
                 converged = icp.hasConverged();

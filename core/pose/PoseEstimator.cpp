@@ -12,6 +12,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include "common/Percentiles.h"
 #include "pose/CloudPreparation.h"
 #include "pose/KeypointRegistration.h"
 #include "pose/ModelRegistration.h"
@@ -95,7 +96,9 @@ struct ModelSettings {
     double modelLeafM = 0.002;
     int templates = 6, turns = 3, keep = 2;
     bool freeRefinement = true;
-    double freeGain = 0.1;
+    double minTiltRad = 0.044, maxTiltRad = 0.17;
+    double freeInlierLoss = 0.02;
+    double maxTiltErrorDeg = 1.5;
     double ambiguityMargin = 0.02;
 
     explicit ModelSettings(const ParameterSet& p)
@@ -105,27 +108,61 @@ struct ModelSettings {
         rough.icpIterations = p.getInt("pose.model.coarse_iterations");
         fine.icpStartDistanceM = rough.icpMaxDistanceM;
         free.icpStartDistanceM = free.icpMaxDistanceM;  // it starts from a fine fit
+        free.voxelLeafM = p.getDouble("pose.model.free_voxel_leaf_m");
         modelLeafM = p.getDouble("pose.model.voxel_leaf_m");
         templates = p.getInt("pose.model.templates");
         turns = p.getInt("pose.model.turns");
         keep = p.getInt("pose.model.keep");
         freeRefinement = p.getBool("pose.model.free_refinement");
-        freeGain = p.getDouble("pose.model.free_gain");
+        minTiltRad = p.getDouble("pose.model.min_tilt_deg") * M_PI / 180.0;
+        maxTiltRad = p.getDouble("pose.model.max_tilt_deg") * M_PI / 180.0;
+        freeInlierLoss = p.getDouble("pose.model.free_inlier_loss");
+        maxTiltErrorDeg = p.getDouble("pose.model.max_tilt_error_deg");
         ambiguityMargin = p.getDouble("pose.model.ambiguity_margin");
     }
 };
 
-/// Every view of the library turned back onto the initial template and merged (table frame):
-/// the object from all around, where each view alone shows one side.
+/// View `i` of the library turned back onto the initial template (table frame).
+CloudXYZRGB viewAtInitial(const TemplateLibrary& library, std::size_t i,
+                          const Eigen::Matrix4f& tableFromCamera) {
+    const TemplateView& view = library.views[i];
+    CloudXYZRGB turned;
+    pcl::transformPointCloud(*view.cloud, turned, turnAboutZ(-view.yawRad) * tableFromCamera);
+    return turned;
+}
+
+/// Every view of the library but `except` (if any) turned back onto the initial template and
+/// merged (table frame): the object from all around, where each view alone shows one side.
 CloudXYZRGB fusedModel(const TemplateLibrary& library, const Eigen::Matrix4f& tableFromCamera,
-                       double leafM) {
+                       double leafM, std::optional<std::size_t> except = std::nullopt) {
     auto merged = std::make_shared<CloudXYZRGB>();
-    for (const auto& view : library.views) {
-        CloudXYZRGB turned;
-        pcl::transformPointCloud(*view.cloud, turned, turnAboutZ(-view.yawRad) * tableFromCamera);
-        *merged += turned;
+    for (std::size_t i = 0; i < library.views.size(); ++i) {
+        if (i != except) *merged += viewAtInitial(library, i, tableFromCamera);
     }
     return *voxelDownsample(merged, leafM);
+}
+
+/// How far a rotation tilts the z axis, in radians.
+double tiltOf(const Eigen::Matrix3f& rotation) {
+    return std::acos(std::clamp(double(rotation(2, 2)), -1.0, 1.0));
+}
+
+/// LibraryModel::tiltErrorDeg: each view (upright) fitted upright, then freely, onto the model
+/// fused from the others. Infinite with fewer than 3 views or no fit.
+double freeTiltErrorDeg(const TemplateLibrary& library, const Eigen::Matrix4f& tableFromCamera,
+                        const ModelSettings& s, double normalRadiusM) {
+    std::vector<double> tilts;
+    for (std::size_t i = 0; library.views.size() >= 3 && i < library.views.size(); ++i) {
+        const ModelTarget others(fusedModel(library, tableFromCamera, s.modelLeafM, i),
+                                 normalRadiusM);
+        const CloudXYZRGB view = viewAtInitial(library, i, tableFromCamera);
+        const RegistrationResult upright = others.refine(view, Eigen::Matrix4f::Identity(), s.fine);
+        if (!upright.converged) continue;
+        const RegistrationResult free = others.refine(view, upright.transform, s.free);
+        if (free.converged)
+            tilts.push_back(tiltOf(free.transform.block<3, 3>(0, 0)) * 180.0 / M_PI);
+    }
+    return tilts.empty() ? std::numeric_limits<double>::infinity() : percentile(tilts, 50);
 }
 
 /// The turn about z between two motions, in [0, pi].
@@ -150,19 +187,31 @@ std::vector<RegistrationResult> distinctBest(std::vector<RegistrationResult> hyp
     return kept;
 }
 
-/// The upright fit of the observation onto the model from `seed` (table frame), then a free
-/// (6-DoF) ICP for small tilts, kept only when it lowers the inlier RMSE by freeGain without
-/// losing inliers: on a smooth dome (a mouse) a free ICP otherwise slides into a tilt the data
-/// do not support.
-RegistrationResult finalFit(const ModelTarget& model, const CloudXYZRGB& observed,
-                            const Eigen::Matrix4f& seed, const ModelSettings& s) {
-    RegistrationResult upright = model.refine(observed, seed, s.fine);
-    if (!upright.converged || !s.freeRefinement) return upright;
+/// The tilt of the upright fit `upright` (observed -> model, table frame) refined by a free
+/// (6-DoF) ICP on denser points (pose.model.free_voxel_leaf_m: a tilt of a few degrees moves
+/// points by a millimetre or two, which 5 mm voxels average away). The upright fit of a tilted
+/// object is off in its shift too (by 8 mm for a banana tilted 5 deg), which this corrects.
+/// Kept when it tilts the object by at most pose.model.max_tilt_deg and loses at most
+/// pose.model.free_inlier_loss of the inlier share: where the data hardly hold the tilt (a cup
+/// whose handle is out of sight), a free ICP can slide off along the object instead, keeping a
+/// low RMSE on a third of the points.
+std::optional<RegistrationResult> tiltRefinement(const ModelTarget& model,
+                                                 const CloudXYZRGB& observed,
+                                                 const RegistrationResult& upright,
+                                                 const ModelSettings& s) {
     RegistrationResult free = model.refine(observed, upright.transform, s.free);
-    const bool better = free.converged && free.inlierRatio >= upright.inlierRatio &&
-                        free.inlierRmseM <= (1.0 - s.freeGain) * upright.inlierRmseM;
-    return better ? free : upright;
+    const double tilt =
+        tiltOf(free.transform.block<3, 3>(0, 0) * upright.transform.block<3, 3>(0, 0).transpose());
+    const bool kept = free.converged && tilt >= s.minTiltRad && tilt <= s.maxTiltRad &&
+                      free.inlierRatio >= upright.inlierRatio - s.freeInlierLoss;
+    return kept ? std::optional(std::move(free)) : std::nullopt;
 }
+
+/// A basin's final fit, and whether its tilt was refined.
+struct BasinFit {
+    RegistrationResult fit;
+    bool tilted = false;
+};
 
 /// Ours. Registering one template view to the target is biased: each sees parts of the object
 /// the other does not, and ICP settles up to 6 degrees towards the template's own turn half-way
@@ -172,13 +221,15 @@ RegistrationResult finalFit(const ModelTarget& model, const CloudXYZRGB& observe
 /// (PCL's 2D transformation estimation in the table frame), seeded from each of the VFH-nearest
 /// pose.model.templates templates turned by pose.model.turns seeds over one template step. Every
 /// seed gets a few coarse iterations; the pose.model.keep best of distinct basins are refined
-/// to the end (finalFit) and the one fitting most observed points wins; a rival basin fitting
-/// within pose.model.ambiguity_margin makes the estimate ambiguous. `templateIndex` becomes the
+/// to the end and the one fitting most observed points wins; a rival basin fitting within
+/// pose.model.ambiguity_margin makes the estimate ambiguous. The winner's tilt is then refined
+/// (tiltRefinement). `templateIndex` becomes the
 /// template nearest to the estimated turn; the result takes that template onto the target (camera
 /// frame).
-RegistrationResult modelIcp(const TemplateLibrary& library, const ModelTarget& model,
+RegistrationResult modelIcp(const TemplateLibrary& library, const LibraryModel& model,
                             const CloudXYZRGB& target, const ParameterSet& params,
                             PoseEstimate& e) {
+    const ModelTarget& fused = *model.fused;
     const CoarseMatchResult& coarse = e.coarse;
     int& templateIndex = e.templateIndex;
     const ModelSettings s(params);
@@ -196,32 +247,42 @@ RegistrationResult modelIcp(const TemplateLibrary& library, const ModelTarget& m
             const double yaw = ((j + 1) / 2) * (j % 2 ? 1.0 : -1.0) * step / s.turns;
             const Eigen::Matrix4f initialToObserved =
                 uprightSeed(x, observed, yaw) * turnAboutZ(view.yawRad);
-            RegistrationResult r = model.refine(observed, initialToObserved.inverse(), s.rough);
+            RegistrationResult r = fused.refine(observed, initialToObserved.inverse(), s.rough);
             if (r.converged) hypotheses.push_back(std::move(r));
         }
     }
-    std::vector<RegistrationResult> finals;
+    // Each basin's tilt is refined before they compare: upright, the wrong turn of a tilted fork
+    // fits more points than the right one.
+    const bool refineTilt = s.freeRefinement && model.tiltErrorDeg <= s.maxTiltErrorDeg;
+    std::vector<BasinFit> finals;
     for (const RegistrationResult& h : distinctBest(std::move(hypotheses), s.keep, step / 2.0)) {
-        RegistrationResult r = finalFit(model, observed, h.transform, s);
-        if (r.converged) finals.push_back(std::move(r));
+        BasinFit f{fused.refine(observed, h.transform, s.fine)};
+        if (!f.fit.converged) continue;
+        if (auto tilted = refineTilt ? tiltRefinement(fused, observed, f.fit, s) : std::nullopt)
+            f = {std::move(*tilted), true};
+        finals.push_back(std::move(f));
     }
-    std::stable_sort(finals.begin(), finals.end(),
-                     [](const auto& a, const auto& b) { return a.inlierRatio > b.inlierRatio; });
-    RegistrationResult best = finals.empty() ? RegistrationResult() : finals.front();
+    std::stable_sort(finals.begin(), finals.end(), [](const auto& a, const auto& b) {
+        return a.fit.inlierRatio > b.fit.inlierRatio;
+    });
+    if (finals.empty()) {
+        RegistrationResult failed;
+        failed.status = "no ICP seed converged";
+        return failed;
+    }
     // Another basin fitting about as well: the object looks the same turned (a cup whose handle
     // is out of sight, a ball), and the turn is a guess. Said, not hidden.
     for (std::size_t i = 1; i < finals.size(); ++i) {
-        const double turn = turnBetween(finals[i].transform, best.transform);
-        if (turn > step / 2.0 && finals[i].inlierRatio >= best.inlierRatio - s.ambiguityMargin) {
+        const double turn = turnBetween(finals[i].fit.transform, finals.front().fit.transform);
+        if (turn > step / 2.0 &&
+            finals[i].fit.inlierRatio >= finals.front().fit.inlierRatio - s.ambiguityMargin) {
             e.ambiguous = true;
             e.rivalTurnDeg = turn * 180.0 / M_PI;
             break;
         }
     }
-    if (!best.converged) {
-        best.status = "no ICP seed converged";
-        return best;
-    }
+    e.tiltRefined = finals.front().tilted;
+    RegistrationResult best = std::move(finals.front().fit);
     const Eigen::Matrix4f initialToObserved = best.transform.inverse();
     const double turn = yawOf(initialToObserved);
     templateIndex = int(std::lround(turn / step) % library.k + library.k) % library.k;
@@ -281,12 +342,13 @@ std::string fitStatus(const TemplateLibrary& library, const PoseEstimate& e) {
                       e.rivalTurnDeg);
         status += text;
     }
+    if (e.tiltRefined) status += "; tilt refined";
     return status;
 }
 
 PoseEstimate estimateUnchecked(const TemplateLibrary& library, const CloudXYZRGB& target,
                                PoseMethod method, const ParameterSet& params,
-                               const ModelTarget* model) {
+                               const LibraryModel* model) {
     PoseEstimate e;
     e.method = method;
     if (library.views.empty()) {
@@ -353,17 +415,22 @@ std::optional<PoseMethod> poseMethodFromName(const std::string& name) {
     return std::nullopt;
 }
 
-std::shared_ptr<const ModelTarget> buildLibraryModel(const TemplateLibrary& library,
-                                                     const ParameterSet& params) {
+std::shared_ptr<const LibraryModel> buildLibraryModel(const TemplateLibrary& library,
+                                                      const ParameterSet& params) {
     const Eigen::Matrix4f tableFromCamera =
         library.cameraFromTurntable.matrix().cast<float>().inverse();
-    return std::make_shared<const ModelTarget>(
-        fusedModel(library, tableFromCamera, params.getDouble("pose.model.voxel_leaf_m")),
-        params.getDouble("pose.registration.normal_radius_m"));
+    const ModelSettings s(params);
+    const double normalRadiusM = params.getDouble("pose.registration.normal_radius_m");
+    auto model = std::make_shared<LibraryModel>();
+    model->fused = std::make_shared<const ModelTarget>(
+        fusedModel(library, tableFromCamera, s.modelLeafM), normalRadiusM);
+    model->tiltErrorDeg = freeTiltErrorDeg(library, tableFromCamera, s, normalRadiusM);
+    return model;
 }
 
 PoseEstimate estimatePose(const TemplateLibrary& library, const CloudXYZRGB& target,
-                          PoseMethod method, const ParameterSet& params, const ModelTarget* model) {
+                          PoseMethod method, const ParameterSet& params,
+                          const LibraryModel* model) {
     const auto start = std::chrono::steady_clock::now();
     PoseEstimate e;
     try {

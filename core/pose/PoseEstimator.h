@@ -51,24 +51,38 @@ struct PoseEstimate {
     /// object looks alike turned, so the turn is a guess.
     bool ambiguous = false;
     double rivalTurnDeg = 0.0;
+    /// The free ICP refined the tilt (vfh+model-icp): the library's tilt error allowed it and
+    /// the fit kept its inliers.
+    bool tiltRefined = false;
     std::vector<StageTiming> timings;  ///< vfh, coarse match, overlap filter, registration
     double totalMs = 0.0;
     std::string status;  ///< "cup: template 2, 0.4 mm RMSE, 93% inliers", "poor fit: ..."
+};
+
+/// A library's model for the vfh+model-icp method, built once per library (buildLibraryModel).
+struct LibraryModel {
+    /// Every view turned back onto the initial template and merged (voxel grid
+    /// pose.model.voxel_leaf_m), with normals: what the target is registered onto.
+    std::shared_ptr<const ModelTarget> fused;
+    /// The free ICP's own tilt error on this object: the median tilt it gives each template
+    /// view (upright by construction) against the model fused from the other views. The tilt is
+    /// refined only where this stays within pose.model.max_tilt_error_deg.
+    double tiltErrorDeg = 0.0;
 };
 
 /// Coarse-to-precise pose of a segmented target against a template library (sections 3.3-3.4):
 /// VFH picks template X; the chosen registration takes X onto the target; composed with X's
 /// known turn from the initial template as in Eq. (2). Never throws: an empty library, an
 /// empty or tiny target or a failed registration come back with found = false and a status.
-/// `model`: the library's fused model from buildLibraryModel(), for the vfh+model-icp method;
-/// built on the fly when null (tens of milliseconds: callers that estimate often keep one).
+/// `model`: the library's model from buildLibraryModel(), for the vfh+model-icp method; built
+/// on the fly when null (about a second: callers that estimate often keep one).
 PoseEstimate estimatePose(const TemplateLibrary& library, const CloudXYZRGB& target,
                           PoseMethod method, const ParameterSet& params,
-                          const ModelTarget* model = nullptr);
+                          const LibraryModel* model = nullptr);
 
-/// Every view of the library turned back onto the initial template and merged (voxel grid
-/// pose.model.voxel_leaf_m), with normals: what vfh+model-icp registers the target onto.
-std::shared_ptr<const ModelTarget> buildLibraryModel(const TemplateLibrary& library,
-                                                     const ParameterSet& params);
+/// The library's fused model and the free ICP's tilt error on it (LibraryModel). Never throws:
+/// a library too small to measure the tilt error (fewer than 3 views) gets an infinite one.
+std::shared_ptr<const LibraryModel> buildLibraryModel(const TemplateLibrary& library,
+                                                      const ParameterSet& params);
 
 }  // namespace lasergrasp::core

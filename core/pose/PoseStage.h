@@ -60,7 +60,7 @@ public:
 private:
     ParameterSet params_;
     std::vector<std::shared_ptr<const TemplateLibrary>> libraries_;
-    std::vector<std::shared_ptr<const ModelTarget>> models_;  ///< buildLibraryModel(), per library
+    std::vector<std::shared_ptr<const LibraryModel>> models_;  ///< buildLibraryModel(), per library
     std::shared_ptr<const PoseResult> last_;
     Eigen::Vector3f lastCentroid_ = Eigen::Vector3f::Zero();
 };

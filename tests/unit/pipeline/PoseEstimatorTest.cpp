@@ -77,6 +77,44 @@ TEST(PoseEstimator, VfhAloneIsOneTemplateStepOffAndSaysSo) {
     EXPECT_NEAR(error, 15.0, 3.0);  // the nearest template is 60 deg, the truth 45 deg
 }
 
+TEST(PoseEstimator, ATiltedBananaIsFoundTiltedWhereTheUprightFitMissesIt) {
+    Library banana(ObjectKind::Banana);
+    // 6 deg of tilt: more than the success limit of 5, so the upright fit cannot succeed.
+    Eigen::Isometry3d truth(Eigen::Translation3d(0.012, -0.008, 0.0));
+    truth.rotate(Eigen::AngleAxisd(1.2, Eigen::Vector3d::UnitZ()) *
+                 Eigen::AngleAxisd(6.0 * M_PI / 180.0, Eigen::Vector3d(1, 1, 0).normalized()));
+    const auto target = banana.target(truth);
+    const ParameterSet params;
+    const auto model = buildLibraryModel(banana.library, params);
+    const PoseEstimate e =
+        estimatePose(banana.library, *target, PoseMethod::VfhModelIcp, params, model.get());
+    ASSERT_TRUE(e.found) << e.status;
+    EXPECT_TRUE(e.tiltRefined) << e.status;
+    const PoseError tilted = poseError(banana.inTurntableFrame(e), truth);
+    EXPECT_LT(tilted.degrees, 2.5) << e.status;
+    EXPECT_LT(tilted.translationM, 0.003) << e.status;
+
+    ParameterSet upright = params;
+    upright.set("pose.model.free_refinement", false);
+    const PoseEstimate u =
+        estimatePose(banana.library, *target, PoseMethod::VfhModelIcp, upright, model.get());
+    ASSERT_TRUE(u.found) << u.status;
+    EXPECT_FALSE(u.tiltRefined);
+    EXPECT_GT(poseError(banana.inTurntableFrame(u), truth).degrees, 5.0) << u.status;
+}
+
+TEST(PoseEstimator, TheLibraryMeasuresHowWellTheFreeFitTellsItsObjectsTilt) {
+    const ParameterSet params;
+    const double limit = params.getDouble("pose.model.max_tilt_error_deg");
+    // The banana's long curved body holds a tilt; a ball has none to tell (any rotation fits).
+    EXPECT_LT(buildLibraryModel(Library(ObjectKind::Banana).library, params)->tiltErrorDeg, limit);
+    EXPECT_GT(buildLibraryModel(Library(ObjectKind::Ball).library, params)->tiltErrorDeg, limit);
+    // Too few views to leave one out: the tilt error cannot be measured, so it is infinite.
+    TemplateLibrary two = Library(ObjectKind::Banana).library;
+    two.views.resize(2);
+    EXPECT_TRUE(std::isinf(buildLibraryModel(two, params)->tiltErrorDeg));
+}
+
 TEST(PoseEstimator, BadInputIsReportedNotThrown) {
     Library ball(ObjectKind::Ball);
     for (const PoseMethod method : allPoseMethods()) {
