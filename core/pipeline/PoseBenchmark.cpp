@@ -280,6 +280,7 @@ PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const Paramete
     const Scene scene = demoScene();
     std::map<std::string, std::map<std::string, std::vector<Sample>>> samples;
     std::map<std::string, MeshSymmetry> symmetry;
+    std::map<std::string, double> tiltErrorDeg;  // LibraryModel::tiltErrorDeg
     for (const ObjectKind kind : options.objects) {
         const SceneObject& object = demoObject(scene, kind);
         const std::string name = kindName(kind);
@@ -288,6 +289,7 @@ PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const Paramete
         const TemplateLibrary library =
             captureTemplates(turntable, name, kind, options.k, simParams);
         const auto model = buildLibraryModel(library, params);
+        tiltErrorDeg[name] = model->tiltErrorDeg;
         for (int r = 0; r < options.repeats; ++r) {
             const Eigen::Isometry3d truth =
                 options.randomPoses ? randomMotion(options.seed, r) : paperProtocolMotion();
@@ -308,6 +310,7 @@ PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const Paramete
         for (const auto& [name, list] : byObject) {
             objects[name] = objectJson(list, symmetry[name]);
             objects[name]["estimates"] = estimatesJson(list);
+            objects[name]["free_fit_tilt_error_deg"] = tiltErrorDeg[name];
             all.insert(all.end(), list.begin(), list.end());
         }
         nlohmann::json m = objectJson(all, MeshSymmetry());

@@ -107,6 +107,7 @@ struct ModelSettings {
         rough.icpMaxDistanceM = p.getDouble("pose.model.coarse_distance_m");
         rough.icpIterations = p.getInt("pose.model.coarse_iterations");
         fine.icpStartDistanceM = rough.icpMaxDistanceM;
+        fine.voxelLeafM = p.getDouble("pose.model.fine_voxel_leaf_m");
         free.icpStartDistanceM = free.icpMaxDistanceM;  // it starts from a fine fit
         free.voxelLeafM = p.getDouble("pose.model.free_voxel_leaf_m");
         modelLeafM = p.getDouble("pose.model.voxel_leaf_m");

@@ -111,6 +111,8 @@ TEST(PoseBenchmark, ReportsEveryMethodAndTheTables) {
     EXPECT_EQ(ours["success_rate"], 1.0);
     EXPECT_TRUE(ours["objects"]["mouse"].contains("euler_deg_mean"));
     // Each estimate against its truth: the paper's 45 deg and (10, 10, 0) mm.
+    // The library's own check of how well the free fit tells the mouse's tilt.
+    EXPECT_GE(ours["objects"]["mouse"]["free_fit_tilt_error_deg"].get<double>(), 0.0);
     const auto& estimates = ours["objects"]["mouse"]["estimates"];
     ASSERT_EQ(estimates.size(), 1u);
     EXPECT_NEAR(estimates[0]["truth_euler_deg"][2].get<double>(), 45.0, 1e-6);
