@@ -322,7 +322,7 @@ std::vector<ParameterSpec> makeTable() {
                     "Pose: a fit with a larger inlier RMSE is poor"),
         boolParam("pose.model.free_refinement", true,
                   "Pose (vfh+model-icp): a free 6-DoF ICP after the upright one (tilts)"),
-        doubleParam("pose.model.fine_voxel_leaf_m", 0.0035, "m", 0.0005, 0.02,
+        doubleParam("pose.model.fine_voxel_leaf_m", 0.005, "m", 0.0005, 0.02,
                     "Pose (vfh+model-icp): voxel leaf of the observed points in the fine upright "
                     "ICP (the coarse rounds use pose.registration.voxel_leaf_m)"),
         doubleParam("pose.model.free_voxel_leaf_m", 0.002, "m", 0.0005, 0.02,
