@@ -153,7 +153,8 @@ double tiltOf(const Eigen::Matrix3f& rotation) {
 double freeTiltErrorDeg(const TemplateLibrary& library, const Eigen::Matrix4f& tableFromCamera,
                         const ModelSettings& s, double normalRadiusM) {
     std::vector<double> tilts;
-    for (std::size_t i = 0; library.views.size() >= 3 && i < library.views.size(); ++i) {
+    if (library.views.size() < 3) return std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < library.views.size(); ++i) {
         const ModelTarget others(fusedModel(library, tableFromCamera, s.modelLeafM, i),
                                  normalRadiusM);
         const CloudXYZRGB view = viewAtInitial(library, i, tableFromCamera);
@@ -192,7 +193,8 @@ std::vector<RegistrationResult> distinctBest(std::vector<RegistrationResult> hyp
 /// (6-DoF) ICP on denser points (pose.model.free_voxel_leaf_m: a tilt of a few degrees moves
 /// points by a millimetre or two, which 5 mm voxels average away). The upright fit of a tilted
 /// object is off in its shift too (by 8 mm for a banana tilted 5 deg), which this corrects.
-/// Kept when it tilts the object by at most pose.model.max_tilt_deg and loses at most
+/// Kept when it tilts the object by pose.model.min_tilt_deg (less is the free fit's own noise:
+/// the object stays upright) to pose.model.max_tilt_deg and loses at most
 /// pose.model.free_inlier_loss of the inlier share: where the data hardly hold the tilt (a cup
 /// whose handle is out of sight), a free ICP can slide off along the object instead, keeping a
 /// low RMSE on a third of the points.
@@ -223,10 +225,10 @@ struct BasinFit {
 /// pose.model.templates templates turned by pose.model.turns seeds over one template step. Every
 /// seed gets a few coarse iterations; the pose.model.keep best of distinct basins are refined
 /// to the end and the one fitting most observed points wins; a rival basin fitting within
-/// pose.model.ambiguity_margin makes the estimate ambiguous. The winner's tilt is then refined
-/// (tiltRefinement). `templateIndex` becomes the
-/// template nearest to the estimated turn; the result takes that template onto the target (camera
-/// frame).
+/// pose.model.ambiguity_margin makes the estimate ambiguous. Each basin's tilt is refined
+/// (tiltRefinement) before they compare, where the library's tilt error allows it. `templateIndex`
+/// becomes the template nearest to the estimated turn; the result takes that template onto the
+/// target (camera frame).
 RegistrationResult modelIcp(const TemplateLibrary& library, const LibraryModel& model,
                             const CloudXYZRGB& target, const ParameterSet& params,
                             PoseEstimate& e) {
