@@ -339,6 +339,18 @@ std::vector<ParameterSpec> makeTable() {
                     "Pose (vfh+model-icp): a free ICP losing more of the inlier share is not kept"),
         doubleParam("pose.model.ambiguity_margin", 0.02, "", 0.0, 1.0,
                     "Pose (vfh+model-icp): a rival turn within this inlier share is ambiguous"),
+        doubleParam("pose.model.visibility_step_deg", 10.0, "deg", 1.0, 90.0,
+                    "Pose (vfh+model-icp): an ambiguous turn is looked for in steps of this "
+                    "among the turns that keep out of view what the camera did not see"),
+        doubleParam("pose.model.visibility_ray_rad", 0.006, "rad", 0.001, 0.1,
+                    "Pose (vfh+model-icp): rays of the model's visibility test are this far "
+                    "apart (the nearest model point on each is seen)"),
+        doubleParam("pose.model.visibility_explain_m", 0.006, "m", 0.0005, 0.05,
+                    "Pose (vfh+model-icp): a model point in view is explained by an observed "
+                    "point this close"),
+        doubleParam("pose.model.visibility_tolerance", 0.01, "", 0.0, 1.0,
+                    "Pose (vfh+model-icp): turns leaving at most this share of the model's "
+                    "points in view unexplained, more than the best turn, count as hidden"),
         intParam("pose.model.keep", 2, "", 1, 100,
                  "Pose (vfh+model-icp): seeds of distinct turns refined to the end"),
         doubleParam("pose.model.coarse_distance_m", 0.01, "m", 0.001, 0.1,

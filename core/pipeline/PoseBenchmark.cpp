@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <random>
 #include <sstream>
@@ -23,6 +24,13 @@ namespace lasergrasp::core {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
+/// An unseen turn (unseenTurnOfTruth): ideal depths further apart than this differ (about twice
+/// the simulated sensor's noise at the table) ...
+constexpr double kUnseenDepthM = 0.003;
+/// ... and at most this share of the object's pixels may differ (a handle's sliver is seen).
+constexpr double kUnseenShare = 0.01;
+/// Turns smaller than this are not rendered: nothing to forgive.
+constexpr double kMinUnseenTurnDeg = 0.5;
 constexpr double kSuccessDeg = 5.0;  // the success: rotation error < 5 deg ...
 constexpr double kSuccessMm = 5.0;   // ... and translation error < 5 mm
 
@@ -37,8 +45,12 @@ struct Sample {
     double translationErrorMm = 0.0;
     double seconds = 0.0;
     bool success = false;
-    bool ambiguous = false;  ///< the method said the turn is a guess
-    bool found = false;      ///< the method gave a transform (a failure scores as the identity)
+    /// The turn about the object's axis forgiven because the camera cannot see it (0: none).
+    double unseenTurnDeg = 0.0;
+    double frobeniusRatioStrict = 0.0;  ///< E_r not forgiving the unseen turn
+    bool successStrict = false;         ///< success not forgiving the unseen turn
+    bool ambiguous = false;             ///< the method said the turn is a guess
+    bool found = false;  ///< the method gave a transform (a failure scores as the identity)
 };
 
 /// Mean and (population) standard deviation of each component.
@@ -79,22 +91,60 @@ Eigen::Vector3d eulerXyzDeg(const Eigen::Matrix3d& r) {
     return Eigen::Vector3d(std::atan2(r(2, 1), r(2, 2)), y, std::atan2(r(1, 0), r(0, 0))) / kDeg;
 }
 
-Sample scoreEstimate(const PoseEstimate& e, const Eigen::Isometry3d& cameraFromTurntable,
-                     const Eigen::Isometry3d& truth, const MeshSymmetry& symmetry) {
-    const Eigen::Isometry3d estimated(cameraFromTurntable.inverse() *
-                                      Eigen::Isometry3d(e.targetFromInitial.cast<double>()) *
-                                      cameraFromTurntable);
+/// The turn phi about z (object frame) whose R * Rz(phi) is nearest `estimated`: phi maximising
+/// trace(R_est^T R Rz(phi)) minimises ||R_est - R Rz(phi)||_F.
+double nearestTurnAboutZ(const Eigen::Matrix3d& estimated, const Eigen::Matrix3d& truth) {
+    const Eigen::Matrix3d a = estimated.transpose() * truth;
+    return std::atan2(a(0, 1) - a(1, 0), a(0, 0) + a(1, 1));
+}
+
+/// The object's pixels that two ideal views disagree on: shown in one only, or in both with
+/// depths more than kUnseenDepthM apart; as a share of the pixels either shows it in.
+double viewDifference(const RenderOutput& a, const RenderOutput& b, int objectId) {
+    int shown = 0, differ = 0;
+    for (int v = 0; v < a.labels.rows; ++v) {
+        for (int u = 0; u < a.labels.cols; ++u) {
+            const bool inA = a.labels.at<std::uint16_t>(v, u) == objectId;
+            const bool inB = b.labels.at<std::uint16_t>(v, u) == objectId;
+            if (!inA && !inB) continue;
+            ++shown;
+            if (inA != inB ||
+                std::abs(a.depth.at<float>(v, u) - b.depth.at<float>(v, u)) > kUnseenDepthM)
+                ++differ;
+        }
+    }
+    return shown ? double(differ) / shown : 0.0;
+}
+
+/// `estimated` and `truth` (turntable frame) scored; `unseen`, if set, is the truth turned by a
+/// turn the camera cannot see, forgiven when it gives the smaller error.
+Sample scoreEstimate(const PoseEstimate& e, const Eigen::Isometry3d& estimated,
+                     const Eigen::Isometry3d& truth, const std::optional<Eigen::Isometry3d>& unseen,
+                     const MeshSymmetry& symmetry) {
     Sample s;
     s.eulerDeg = eulerXyzDeg(estimated.linear());
     s.translationMm = estimated.translation() * 1000.0;
     s.truthEulerDeg = eulerXyzDeg(truth.linear());
     s.truthTranslationMm = truth.translation() * 1000.0;
-    const PoseError error = poseError(estimated, truth, symmetry);
+    const auto succeeds = [&](const PoseError& error) {
+        return e.found && error.degrees < kSuccessDeg && error.translationM * 1000.0 < kSuccessMm;
+    };
+    const PoseError strict = poseError(estimated, truth, symmetry);
+    PoseError error = strict;
+    if (unseen) {
+        const PoseError forgiven = poseError(estimated, *unseen, symmetry);
+        if (forgiven.degrees < strict.degrees - kMinUnseenTurnDeg) {
+            error = forgiven;
+            s.unseenTurnDeg = std::abs(nearestTurnAboutZ(unseen->linear(), truth.linear())) / kDeg;
+        }
+    }
     s.frobeniusRatio = error.frobeniusRatio;
     s.rotationDeg = error.degrees;
     s.translationErrorMm = error.translationM * 1000.0;
+    s.success = succeeds(error);
+    s.frobeniusRatioStrict = strict.frobeniusRatio;
+    s.successStrict = succeeds(strict);
     s.seconds = e.totalMs / 1000.0;
-    s.success = e.found && s.rotationDeg < kSuccessDeg && s.translationErrorMm < kSuccessMm;
     s.ambiguous = e.ambiguous;
     s.found = e.found;
     return s;
@@ -117,6 +167,8 @@ nlohmann::json estimatesJson(const std::vector<Sample>& samples) {
                         {"found", s.found},
                         {"ambiguous", s.ambiguous},
                         {"success", s.success},
+                        {"unseen_turn_deg", s.unseenTurnDeg},
+                        {"success_strict", s.successStrict},
                         {"t_s", s.seconds}});
     }
     return list;
@@ -149,6 +201,11 @@ nlohmann::json objectJson(const std::vector<Sample>& samples, const MeshSymmetry
         {"found_rate", meanOf(samples, [](const Sample& s) { return s.found ? 1.0 : 0.0; })},
         {"ambiguous_rate",
          meanOf(samples, [](const Sample& s) { return s.ambiguous ? 1.0 : 0.0; })},
+        {"E_r_strict", meanOf(samples, [](const Sample& s) { return s.frobeniusRatioStrict; })},
+        {"success_rate_strict",
+         meanOf(samples, [](const Sample& s) { return s.successStrict ? 1.0 : 0.0; })},
+        {"unseen_turn_rate",
+         meanOf(samples, [](const Sample& s) { return s.unseenTurnDeg > 0.0 ? 1.0 : 0.0; })},
         {"E_r_confident",
          meanOf(confident(samples), [](const Sample& s) { return s.frobeniusRatio; })},
         {"success_rate_confident",
@@ -193,13 +250,19 @@ std::string methodTable(const std::string& method, const nlohmann::json& m) {
 
 std::string summaryTable(const nlohmann::json& methods) {
     std::ostringstream out;
-    out << "| method | E_r (%) | P_r (mm) | success | found | said ambiguous | E_r when not (%) | "
-           "success when not | t per estimate p50 (s) |\n"
-        << "|---|---|---|---|---|---|---|---|---|\n";
+    out << "| method | E_r (%) | P_r (mm) | success | unseen turn forgiven | E_r strict (%) | "
+           "success strict | found | said ambiguous | E_r when not (%) | success when not | "
+           "t per estimate p50 (s) |\n"
+        << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    const auto percent = [](const nlohmann::json& value, int decimals) {
+        return fixed(100.0 * value.get<double>(), decimals);
+    };
     for (const auto& [name, m] : methods.items()) {
-        out << "| " << name << " | " << fixed(100.0 * m["E_r"].get<double>(), 2) << " | "
-            << fixed(m["P_r_mm"], 2) << " | " << fixed(100.0 * m["success_rate"].get<double>(), 1)
-            << "% | " << fixed(100.0 * m["found_rate"].get<double>(), 1) << "% | "
+        out << "| " << name << " | " << percent(m["E_r"], 2) << " | " << fixed(m["P_r_mm"], 2)
+            << " | " << percent(m["success_rate"], 1) << "% | " << percent(m["unseen_turn_rate"], 1)
+            << "% | " << percent(m["E_r_strict"], 2) << " | "
+            << percent(m["success_rate_strict"], 1) << "% | "
+            << fixed(100.0 * m["found_rate"].get<double>(), 1) << "% | "
             << fixed(100.0 * m["ambiguous_rate"].get<double>(), 1) << "% | "
             << fixed(100.0 * m["E_r_confident"].get<double>(), 2) << " | "
             << fixed(100.0 * m["success_rate_confident"].get<double>(), 1) << "% | "
@@ -227,6 +290,18 @@ CloudXYZRGBConstPtr segmentTarget(const Frame& frame, const ParameterSet& params
 
 }  // namespace
 
+std::optional<Eigen::Isometry3d> unseenTurnOfTruth(const SimulatedTurntable& turntable,
+                                                   const RenderOutput& truthView,
+                                                   const Eigen::Isometry3d& truth,
+                                                   const Eigen::Isometry3d& estimated) {
+    const double phi = nearestTurnAboutZ(estimated.linear(), truth.linear());
+    if (std::abs(phi) < kMinUnseenTurnDeg * kDeg) return std::nullopt;
+    const Eigen::Isometry3d turned = truth * Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitZ());
+    const double difference =
+        viewDifference(truthView, turntable.idealRender(turned), turntable.object().id);
+    return difference <= kUnseenShare ? std::optional(turned) : std::nullopt;
+}
+
 Eigen::Isometry3d paperProtocolMotion() {
     Eigen::Isometry3d m = Eigen::Isometry3d::Identity();
     m.translate(Eigen::Vector3d(0.010, 0.010, 0.0));
@@ -234,7 +309,7 @@ Eigen::Isometry3d paperProtocolMotion() {
     return m;
 }
 
-Eigen::Isometry3d randomMotion(std::uint64_t seed, int index) {
+Eigen::Isometry3d randomMotion(std::uint64_t seed, int index, const Mesh& mesh) {
     std::mt19937_64 rng(mixSeed(seed, std::uint64_t(index)));
     std::uniform_real_distribution<double> yaw(-M_PI, M_PI), tilt(-5.0 * kDeg, 5.0 * kDeg),
         shift(-0.03, 0.03);
@@ -243,6 +318,10 @@ Eigen::Isometry3d randomMotion(std::uint64_t seed, int index) {
     m.rotate(Eigen::AngleAxisd(yaw(rng), Eigen::Vector3d::UnitZ()) *
              Eigen::AngleAxisd(tilt(rng), Eigen::Vector3d::UnitY()) *
              Eigen::AngleAxisd(tilt(rng), Eigen::Vector3d::UnitX()));
+    double lowest = std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3f& v : mesh.vertices)
+        lowest = std::min(lowest, (m * v.cast<double>()).z());
+    if (std::isfinite(lowest)) m.pretranslate(Eigen::Vector3d(0.0, 0.0, -lowest));
     return m;
 }
 
@@ -253,10 +332,9 @@ PoseError poseError(const Eigen::Isometry3d& estimated, const Eigen::Isometry3d&
     if (symmetry.sphereCentre) {
         reference = r;
     } else if (symmetry.bodyOfRevolution()) {
-        // The phi maximising trace(R_est^T R Rz(phi)) minimises ||R_est - R Rz(phi)||_F.
-        const Eigen::Matrix3d a = r.transpose() * truth.linear();
-        const double phi = std::atan2(a(0, 1) - a(1, 0), a(0, 0) + a(1, 1));
-        reference = truth.linear() * Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitZ()).matrix();
+        reference = truth.linear() * Eigen::AngleAxisd(nearestTurnAboutZ(r, truth.linear()),
+                                                       Eigen::Vector3d::UnitZ())
+                                         .matrix();
     } else {
         for (int j = 1; j < symmetry.turnsAboutZ; ++j) {
             const Eigen::Matrix3d turned =
@@ -291,15 +369,22 @@ PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const Paramete
         const auto model = buildLibraryModel(library, params);
         tiltErrorDeg[name] = model->tiltErrorDeg;
         for (int r = 0; r < options.repeats; ++r) {
-            const Eigen::Isometry3d truth =
-                options.randomPoses ? randomMotion(options.seed, r) : paperProtocolMotion();
+            const Eigen::Isometry3d truth = options.randomPoses
+                                                ? randomMotion(options.seed, r, *object.mesh)
+                                                : paperProtocolMotion();
             const auto target = segmentTarget(turntable.frame(truth, 1000 + r), simParams,
                                               name + " target " + std::to_string(r + 1));
+            const RenderOutput truthView = turntable.idealRender(truth);
             for (const PoseMethod method : options.methods) {
                 std::srand(unsigned(mixSeed(options.seed, std::uint64_t(r)) % 65536u));
                 const PoseEstimate e = estimatePose(library, *target, method, params, model.get());
-                samples[poseMethodName(method)][name].push_back(
-                    scoreEstimate(e, library.cameraFromTurntable, truth, symmetry[name]));
+                const Eigen::Isometry3d estimated(
+                    library.cameraFromTurntable.inverse() *
+                    Eigen::Isometry3d(e.targetFromInitial.cast<double>()) *
+                    library.cameraFromTurntable);
+                samples[poseMethodName(method)][name].push_back(scoreEstimate(
+                    e, estimated, truth, unseenTurnOfTruth(turntable, truthView, truth, estimated),
+                    symmetry[name]));
             }
         }
     }
@@ -318,6 +403,9 @@ PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const Paramete
                            {"P_r_mm", m["P_r_mm"]},
                            {"t_s", m["t_s"]},
                            {"success_rate", m["success_rate"]},
+                           {"E_r_strict", m["E_r_strict"]},
+                           {"success_rate_strict", m["success_rate_strict"]},
+                           {"unseen_turn_rate", m["unseen_turn_rate"]},
                            {"rotation_error_deg_p50", m["rotation_error_deg_p50"]},
                            {"found_rate", m["found_rate"]},
                            {"ambiguous_rate", m["ambiguous_rate"]},
@@ -338,8 +426,11 @@ PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const Paramete
     for (const auto& [name, m] : methods.items()) md << methodTable(name, m);
     md << "(revolution), (half turn): the object looks the same turned about its axis by any "
           "angle or by half a turn, so its errors ignore that turn; (sphere): it looks the same "
-          "rotated any way about its centre, so only the centre's shift is an error. An estimate "
-          "that failed (not found) is scored as the identity.\n";
+          "rotated any way about its centre, so only the centre's shift is an error. A turn about "
+          "the object's axis that the camera cannot see (rendered without noise, at most 1% of "
+          "the object's pixels change by more than 3 mm: a cup with its handle behind it) is "
+          "forgiven too; the strict columns do not forgive it. An estimate that failed (not "
+          "found) is scored as the identity.\n";
     return {report.dump(2), md.str()};
 }
 

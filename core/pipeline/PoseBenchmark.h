@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -8,6 +9,7 @@
 
 #include "common/ObjectKind.h"
 #include "params/ParameterTable.h"
+#include "pipeline/TemplateCapture.h"
 #include "pose/PoseEstimator.h"
 #include "sim/MeshSymmetry.h"
 
@@ -26,9 +28,11 @@ struct PoseBenchOptions {
 /// The paper's true transform: x = y = 0 deg, z = 45 deg, P = (10, 10, 0) mm (turntable frame).
 Eigen::Isometry3d paperProtocolMotion();
 
-/// Repetition `index` of the random protocol: any yaw, tilts up to 5 deg, translations up to
-/// 3 cm on the table; the same (seed, index) gives the same motion.
-Eigen::Isometry3d randomMotion(std::uint64_t seed, int index);
+/// Repetition `index` of the random protocol: any yaw, tilts up to 5 deg about x and y,
+/// translations up to 3 cm on the table, lifted so that the tilted `mesh` rests on the table
+/// (z = 0 in its initial frame) by its lowest point, as if propped there, instead of sinking
+/// into it; the same (seed, index) gives the same motion.
+Eigen::Isometry3d randomMotion(std::uint64_t seed, int index, const Mesh& mesh);
 
 /// An estimated motion's errors against the true one (turntable frame): the rotation as the
 /// paper's E_r = ||R_est - R||_F / ||R||_F and in degrees, and the translation. Rotations the
@@ -42,6 +46,18 @@ struct PoseError {
 };
 PoseError poseError(const Eigen::Isometry3d& estimated, const Eigen::Isometry3d& truth,
                     const MeshSymmetry& symmetry = {});
+
+/// The truth turned about the object's own axis (z) onto `estimated` (turntable frame), when
+/// the camera cannot tell the two apart: rendered without noise, at most 1% of the object's
+/// pixels change depth by more than 3 mm (`truthView` is the truth's ideal render). A cup whose
+/// handle is behind it looks the same turned by some tens of degrees, and no method can find
+/// that turn; like a symmetry, the benchmark does not count it as an error (as BOP's visible
+/// surface discrepancy treats view-dependent ambiguity). nullopt when the turn is seen or
+/// under half a degree.
+std::optional<Eigen::Isometry3d> unseenTurnOfTruth(const SimulatedTurntable& turntable,
+                                                   const RenderOutput& truthView,
+                                                   const Eigen::Isometry3d& truth,
+                                                   const Eigen::Isometry3d& estimated);
 
 /// The benchmark's results: JSON as the issue specifies, and markdown tables shaped like the
 /// paper's Tables 1 and 2 (one per method).

@@ -66,6 +66,12 @@ Frame SimulatedTurntable::frame(const Eigen::Isometry3d& motion, int take) {
     return *frame;
 }
 
+RenderOutput SimulatedTurntable::idealRender(const Eigen::Isometry3d& motion) const {
+    Scene moved = scene_;
+    moved.objects.front().worldFromObject = object().worldFromObject * motion;
+    return Rasterizer(CameraIntrinsics{}).render(moved);
+}
+
 int clusterOnAxis(const TabletopSegmentation& segmentation,
                   const Eigen::Isometry3d& cameraFromTurntable, double maxDistanceM) {
     const Eigen::Vector3d origin = cameraFromTurntable.translation();

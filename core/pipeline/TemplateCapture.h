@@ -11,6 +11,7 @@
 #include "params/ParameterTable.h"
 #include "pose/TemplateLibrary.h"
 #include "sensor/Frame.h"
+#include "sim/Rasterizer.h"
 #include "sim/Scene.h"
 
 namespace lasergrasp::core {
@@ -40,6 +41,10 @@ public:
     Eigen::Isometry3d cameraFromTurntable() const override;
     /// Renders the object at worldFromObject * motion with noise seeded by (sim.seed, take).
     Frame frame(const Eigen::Isometry3d& motion, int take) override;
+
+    /// The object at worldFromObject * motion as the camera would see it without noise: its
+    /// ideal depth and labels (the benchmark's ground truth).
+    RenderOutput idealRender(const Eigen::Isometry3d& motion) const;
 
     /// The object as placed initially.
     const SceneObject& object() const { return scene_.objects.front(); }

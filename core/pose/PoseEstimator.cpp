@@ -100,6 +100,8 @@ struct ModelSettings {
     double freeInlierLoss = 0.02;
     double maxTiltErrorDeg = 1.5;
     double ambiguityMargin = 0.02;
+    double visibilityStepRad = 0.17, visibilityRayRad = 0.006, visibilityExplainM = 0.006;
+    double visibilityTolerance = 0.01;
 
     explicit ModelSettings(const ParameterSet& p)
         : rough(RegistrationSettings::fromParameters(p)), fine(rough), free(rough) {
@@ -120,6 +122,10 @@ struct ModelSettings {
         freeInlierLoss = p.getDouble("pose.model.free_inlier_loss");
         maxTiltErrorDeg = p.getDouble("pose.model.max_tilt_error_deg");
         ambiguityMargin = p.getDouble("pose.model.ambiguity_margin");
+        visibilityStepRad = p.getDouble("pose.model.visibility_step_deg") * M_PI / 180.0;
+        visibilityRayRad = p.getDouble("pose.model.visibility_ray_rad");
+        visibilityExplainM = p.getDouble("pose.model.visibility_explain_m");
+        visibilityTolerance = p.getDouble("pose.model.visibility_tolerance");
     }
 };
 
@@ -210,6 +216,49 @@ std::optional<RegistrationResult> tiltRefinement(const ModelTarget& model,
     return kept ? std::optional(std::move(free)) : std::nullopt;
 }
 
+/// The middle of the longest run of consecutive `kept` entries, going round (index).
+std::size_t middleOfLongestRun(const std::vector<bool>& kept) {
+    const std::size_t n = kept.size();
+    std::size_t bestStart = 0, bestLength = 0;
+    for (std::size_t start = 0; start < n; ++start) {
+        if (!kept[start] || (kept[(start + n - 1) % n] && bestLength < n)) continue;
+        std::size_t length = 0;
+        while (length < n && kept[(start + length) % n]) ++length;
+        if (length > bestLength) bestStart = start, bestLength = length;
+    }
+    if (bestLength == 0 && n > 0 && kept[0]) return 0;  // every entry kept
+    return (bestStart + bestLength / 2) % n;
+}
+
+/// `fit` (observed -> model, table frame) turned about the model's axis into the middle of the
+/// turns whose view of the model the camera's points explain as well as the best one does
+/// (ModelTarget::unexplainedShare within pose.model.visibility_tolerance), and refined there.
+/// Where an object looks alike turned, a cup with its handle behind it, ICP settles anywhere,
+/// often where the handle would be in view; no points were seen there, so that turn is wrong.
+/// The middle of the turns that hide it is the smallest worst-case error. nullopt when the
+/// refined fit loses more than pose.model.ambiguity_margin of the inlier share.
+std::optional<RegistrationResult> turnFromVisibility(
+    const ModelTarget& model, const CloudXYZRGB& observed, const CloudXYZRGB& target,
+    const RegistrationResult& fit, const Eigen::Matrix4f& cameraFromTable, const ModelSettings& s) {
+    const int steps = std::max(1, int(std::lround(2.0 * M_PI / s.visibilityStepRad)));
+    std::vector<double> unexplained;
+    for (int i = 0; i < steps; ++i) {
+        const Eigen::Matrix4f turned = turnAboutZ(2.0 * M_PI * i / steps) * fit.transform;
+        unexplained.push_back(model.unexplainedShare(cameraFromTable * turned.inverse(), target,
+                                                     s.visibilityRayRad, s.visibilityExplainM));
+    }
+    const double least = *std::min_element(unexplained.begin(), unexplained.end());
+    std::vector<bool> kept;
+    for (const double u : unexplained) kept.push_back(u <= least + s.visibilityTolerance);
+    const std::size_t middle = middleOfLongestRun(kept);
+    if (middle == 0) return std::nullopt;  // the fit is where it belongs
+    RegistrationResult turned = model.refine(
+        observed, turnAboutZ(2.0 * M_PI * double(middle) / steps) * fit.transform, s.fine);
+    if (!turned.converged || turned.inlierRatio < fit.inlierRatio - s.ambiguityMargin)
+        return std::nullopt;
+    return turned;
+}
+
 /// A basin's final fit, and whether its tilt was refined.
 struct BasinFit {
     RegistrationResult fit;
@@ -286,6 +335,12 @@ RegistrationResult modelIcp(const TemplateLibrary& library, const LibraryModel& 
     }
     e.tiltRefined = finals.front().tilted;
     RegistrationResult best = std::move(finals.front().fit);
+    if (e.ambiguous) {
+        if (auto turned = turnFromVisibility(fused, observed, target, best, cameraFromTable, s)) {
+            best = std::move(*turned);
+            e.turnFromVisibility = true;
+        }
+    }
     const Eigen::Matrix4f initialToObserved = best.transform.inverse();
     const double turn = yawOf(initialToObserved);
     templateIndex = int(std::lround(turn / step) % library.k + library.k) % library.k;
@@ -346,6 +401,7 @@ std::string fitStatus(const TemplateLibrary& library, const PoseEstimate& e) {
         status += text;
     }
     if (e.tiltRefined) status += "; tilt refined";
+    if (e.turnFromVisibility) status += "; turned to keep the unseen out of view";
     return status;
 }
 

@@ -54,6 +54,9 @@ struct PoseEstimate {
     /// The free ICP refined the tilt (vfh+model-icp): the library's tilt error allowed it and
     /// the fit kept its inliers.
     bool tiltRefined = false;
+    /// Ambiguous, the turn was taken from the middle of the turns that keep out of the camera's
+    /// view what it did not see (vfh+model-icp: a cup's handle behind it).
+    bool turnFromVisibility = false;
     std::vector<StageTiming> timings;  ///< vfh, coarse match, overlap filter, registration
     double totalMs = 0.0;
     std::string status;  ///< "cup: template 2, 0.4 mm RMSE, 93% inliers", "poor fit: ..."

@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -6,6 +8,7 @@
 #include "pipeline/PoseBenchmark.h"
 #include "sim/MeshSymmetry.h"
 #include "sim/ProceduralMeshes.h"
+#include "sim/SceneLoader.h"
 
 using namespace lasergrasp::core;
 
@@ -85,15 +88,52 @@ TEST(PoseBenchmark, ThePaperProtocolAndRandomMotions) {
     const Eigen::Isometry3d paper = paperProtocolMotion();
     EXPECT_TRUE(paper.translation().isApprox(Eigen::Vector3d(0.010, 0.010, 0.0)));
     EXPECT_NEAR(Eigen::AngleAxisd(paper.linear()).angle(), M_PI / 4, 1e-12);
-    EXPECT_TRUE(randomMotion(3, 7).isApprox(randomMotion(3, 7)));
-    EXPECT_FALSE(randomMotion(3, 7).isApprox(randomMotion(3, 8)));
+    const Mesh fork = makeObjectMesh(ObjectKind::Fork);
+    EXPECT_TRUE(randomMotion(3, 7, fork).isApprox(randomMotion(3, 7, fork)));
+    EXPECT_FALSE(randomMotion(3, 7, fork).isApprox(randomMotion(3, 8, fork)));
+    int lifted = 0;
     for (int i = 0; i < 50; ++i) {
-        const Eigen::Isometry3d m = randomMotion(1, i);
+        const Eigen::Isometry3d m = randomMotion(1, i, fork);
         EXPECT_LE(m.translation().head<2>().cwiseAbs().maxCoeff(), 0.03);
-        EXPECT_EQ(m.translation().z(), 0.0);
         // Tilts of at most 5 deg about x and y each keep the object's axis within ~7.1 deg.
         EXPECT_LE(std::acos(m.linear()(2, 2)), 7.1 * M_PI / 180.0);
+        // The tilted fork rests on the table by its lowest point: none below, one on it.
+        double lowest = std::numeric_limits<double>::infinity();
+        for (const Eigen::Vector3f& v : fork.vertices)
+            lowest = std::min(lowest, (m * v.cast<double>()).z());
+        EXPECT_NEAR(lowest, 0.0, 1e-9);
+        if (m.translation().z() > 0.005) ++lifted;
     }
+    // Tilted about its handle's end, the fork's tines would sink by up to 1.5 cm.
+    EXPECT_GT(lifted, 5);
+}
+
+TEST(PoseBenchmark, ATurnKeepingTheCupsHandleOutOfSightIsForgivenOneShowingItIsNot) {
+    const Scene scene = demoScene();
+    int cup = -1;
+    for (const auto& o : scene.objects) {
+        if (o.kind == ObjectKind::Cup) cup = o.id;
+    }
+    const SimulatedTurntable turntable(scene, cup, ParameterSet());
+    const Eigen::Isometry3d truth = paperProtocolMotion();  // the handle behind the cup
+    const RenderOutput view = turntable.idealRender(truth);
+    const auto turned = [&](double deg) {
+        return truth * Eigen::AngleAxisd(deg * M_PI / 180.0, Eigen::Vector3d::UnitZ());
+    };
+    const auto hidden = unseenTurnOfTruth(turntable, view, truth, turned(25.0));
+    ASSERT_TRUE(hidden.has_value());
+    EXPECT_LT(poseError(turned(25.0), *hidden).degrees, 0.01);
+    // Half a turn brings the handle to the front, a quarter turn back to the side.
+    EXPECT_FALSE(unseenTurnOfTruth(turntable, view, truth, turned(180.0)).has_value());
+    EXPECT_FALSE(unseenTurnOfTruth(turntable, view, truth, turned(-90.0)).has_value());
+    // The fork shows every turn.
+    int fork = -1;
+    for (const auto& o : scene.objects) {
+        if (o.kind == ObjectKind::Fork) fork = o.id;
+    }
+    const SimulatedTurntable forks(scene, fork, ParameterSet());
+    EXPECT_FALSE(
+        unseenTurnOfTruth(forks, forks.idealRender(truth), truth, turned(10.0)).has_value());
 }
 
 TEST(PoseBenchmark, ReportsEveryMethodAndTheTables) {

@@ -67,6 +67,27 @@ TEST(PoseEstimator, OursRecoversThePapersTransformOfTheBanana) {
     EXPECT_EQ(e.coarse.distances.size(), 6u);
 }
 
+TEST(PoseEstimator, ACupWithItsHandleOutOfSightIsTurnedToKeepItThere) {
+    Library cup(ObjectKind::Cup);
+    const Eigen::Isometry3d truth = paperProtocolMotion();  // the handle behind the cup
+    const RenderOutput view = cup.turntable.idealRender(truth);
+    for (int take = 0; take < 3; ++take) {
+        const Frame frame = cup.turntable.frame(truth, 2000 + take);
+        const TabletopSegmentation s = TabletopSegmenter(ParameterSet()).segment(frame);
+        const PoseEstimate e =
+            estimatePose(cup.library, *clusterPointsAtFullResolution(frame, s, 0, ParameterSet()),
+                         PoseMethod::VfhModelIcp, ParameterSet());
+        ASSERT_TRUE(e.found) << e.status;
+        EXPECT_TRUE(e.ambiguous) << e.status;
+        // The turn is a guess, but one that keeps the handle out of sight, as it is.
+        const Eigen::Isometry3d estimated = cup.inTurntableFrame(e);
+        const auto unseen = unseenTurnOfTruth(cup.turntable, view, truth, estimated);
+        const PoseError error = poseError(estimated, unseen.value_or(truth));
+        EXPECT_LT(error.degrees, 3.0) << e.status;
+        EXPECT_LT(error.translationM, 0.003) << e.status;
+    }
+}
+
 TEST(PoseEstimator, VfhAloneIsOneTemplateStepOffAndSaysSo) {
     Library banana(ObjectKind::Banana);
     const Eigen::Isometry3d truth = paperProtocolMotion();
