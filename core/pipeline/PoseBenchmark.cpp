@@ -24,15 +24,19 @@ namespace lasergrasp::core {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
+constexpr double kSuccessDeg = 5.0;  // the success: rotation error < 5 deg ...
+constexpr double kSuccessMm = 5.0;   // ... and translation error < 5 mm
 /// An unseen turn (unseenTurnOfTruth): ideal depths further apart than this differ (about twice
 /// the simulated sensor's noise at the table) ...
 constexpr double kUnseenDepthM = 0.003;
 /// ... and at most this share of the object's pixels may differ (a handle's sliver is seen).
 constexpr double kUnseenShare = 0.01;
-/// Turns smaller than this are not rendered: nothing to forgive.
-constexpr double kMinUnseenTurnDeg = 0.5;
-constexpr double kSuccessDeg = 5.0;  // the success: rotation error < 5 deg ...
-constexpr double kSuccessMm = 5.0;   // ... and translation error < 5 mm
+/// Turns smaller than the success threshold are scored as they are: turned by a degree or two,
+/// any object's view changes by little, and the view test would forgive a small real error.
+constexpr double kMinUnseenTurnDeg = kSuccessDeg;
+/// An unseen turn counts as forgiven when it lowers the error by more than this (a symmetry's
+/// turn, the toy's half turn, is forgiven already).
+constexpr double kUnseenGainDeg = 0.5;
 
 /// One estimate against the truth, in the turntable frame.
 struct Sample {
@@ -133,7 +137,7 @@ Sample scoreEstimate(const PoseEstimate& e, const Eigen::Isometry3d& estimated,
     PoseError error = strict;
     if (unseen) {
         const PoseError forgiven = poseError(estimated, *unseen, symmetry);
-        if (forgiven.degrees < strict.degrees - kMinUnseenTurnDeg) {
+        if (forgiven.degrees < strict.degrees - kUnseenGainDeg) {
             error = forgiven;
             s.unseenTurnDeg = std::abs(nearestTurnAboutZ(unseen->linear(), truth.linear())) / kDeg;
         }

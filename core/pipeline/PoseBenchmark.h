@@ -53,7 +53,7 @@ PoseError poseError(const Eigen::Isometry3d& estimated, const Eigen::Isometry3d&
 /// handle is behind it looks the same turned by some tens of degrees, and no method can find
 /// that turn; like a symmetry, the benchmark does not count it as an error (as BOP's visible
 /// surface discrepancy treats view-dependent ambiguity). nullopt when the turn is seen or
-/// under half a degree.
+/// under 5 deg (the success threshold: a small turn changes any object's view by little).
 std::optional<Eigen::Isometry3d> unseenTurnOfTruth(const SimulatedTurntable& turntable,
                                                    const RenderOutput& truthView,
                                                    const Eigen::Isometry3d& truth,
