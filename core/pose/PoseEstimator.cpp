@@ -216,17 +216,17 @@ std::optional<RegistrationResult> tiltRefinement(const ModelTarget& model,
     return kept ? std::optional(std::move(free)) : std::nullopt;
 }
 
-/// The middle of the longest run of consecutive `kept` entries, going round (index).
+/// The middle of the longest run of consecutive `kept` entries, going round (index; 0 when every
+/// entry is kept: no run starts anywhere). `kept` is not empty.
 std::size_t middleOfLongestRun(const std::vector<bool>& kept) {
     const std::size_t n = kept.size();
     std::size_t bestStart = 0, bestLength = 0;
     for (std::size_t start = 0; start < n; ++start) {
-        if (!kept[start] || (kept[(start + n - 1) % n] && bestLength < n)) continue;
+        if (!kept[start] || kept[(start + n - 1) % n]) continue;  // not where a run starts
         std::size_t length = 0;
         while (length < n && kept[(start + length) % n]) ++length;
         if (length > bestLength) bestStart = start, bestLength = length;
     }
-    if (bestLength == 0 && n > 0 && kept[0]) return 0;  // every entry kept
     return (bestStart + bestLength / 2) % n;
 }
 
