@@ -327,9 +327,15 @@ std::vector<ParameterSpec> makeTable() {
                     "ICP (the coarse rounds use pose.registration.voxel_leaf_m)"),
         doubleParam("pose.model.free_voxel_leaf_m", 0.002, "m", 0.0005, 0.02,
                     "Pose (vfh+model-icp): voxel leaf of the observed points in the free ICP"),
+        doubleParam("pose.model.tilt_min_eigenvalue", 0.02, "", 0.0, 1.0,
+                    "Pose (vfh+model-icp): the tilt-only ICP leaves out directions of motion "
+                    "the points hold less than this (per point, 0..1)"),
         doubleParam("pose.model.min_tilt_deg", 2.5, "deg", 0.0, 90.0,
                     "Pose (vfh+model-icp): a free ICP tilting the object less is within its "
                     "noise: the object stays upright"),
+        doubleParam("pose.model.tilt_noise_factor", 0.0, "", 0.0, 100.0,
+                    "Pose (vfh+model-icp): a refined tilt under this many times the solver's "
+                    "own tilt error on the object (LibraryModel) is its noise: upright"),
         doubleParam("pose.model.max_tilt_deg", 10.0, "deg", 0.0, 90.0,
                     "Pose (vfh+model-icp): a free ICP tilting the object more is not kept"),
         doubleParam("pose.model.max_tilt_error_deg", 1.5, "deg", 0.0, 90.0,

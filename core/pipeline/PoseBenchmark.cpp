@@ -362,7 +362,7 @@ PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const Paramete
     const Scene scene = demoScene();
     std::map<std::string, std::map<std::string, std::vector<Sample>>> samples;
     std::map<std::string, MeshSymmetry> symmetry;
-    std::map<std::string, double> tiltErrorDeg;  // LibraryModel::tiltErrorDeg
+    std::map<std::string, std::pair<double, double>> tiltErrorDeg;  // free, tilt-only
     for (const ObjectKind kind : options.objects) {
         const SceneObject& object = demoObject(scene, kind);
         const std::string name = kindName(kind);
@@ -371,7 +371,7 @@ PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const Paramete
         const TemplateLibrary library =
             captureTemplates(turntable, name, kind, options.k, simParams);
         const auto model = buildLibraryModel(library, params);
-        tiltErrorDeg[name] = model->tiltErrorDeg;
+        tiltErrorDeg[name] = {model->tiltErrorDeg, model->tiltOnlyErrorDeg};
         for (int r = 0; r < options.repeats; ++r) {
             const Eigen::Isometry3d truth = options.randomPoses
                                                 ? randomMotion(options.seed, r, *object.mesh)
@@ -399,7 +399,8 @@ PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const Paramete
         for (const auto& [name, list] : byObject) {
             objects[name] = objectJson(list, symmetry[name]);
             objects[name]["estimates"] = estimatesJson(list);
-            objects[name]["free_fit_tilt_error_deg"] = tiltErrorDeg[name];
+            objects[name]["free_fit_tilt_error_deg"] = tiltErrorDeg[name].first;
+            objects[name]["tilt_only_fit_tilt_error_deg"] = tiltErrorDeg[name].second;
             all.insert(all.end(), list.begin(), list.end());
         }
         nlohmann::json m = objectJson(all, MeshSymmetry());

@@ -16,6 +16,7 @@
 #include <pcl/registration/transformation_estimation_point_to_plane.h>
 #include <pcl/registration/transformation_estimation_point_to_plane_lls.h>
 #include <pcl/registration/warp_point_rigid_3d.h>
+#include <Eigen/Eigenvalues>
 #include <flann/flann.hpp>
 
 #include "pose/CloudPreparation.h"
@@ -43,13 +44,102 @@ CloudN::Ptr withNormals(const CloudXYZRGB::Ptr& cloud, double normalRadiusM) {
     return finite;
 }
 
+/// Point-to-plane estimation of a tilt and a height change alone (a turn about the horizontal
+/// axes through the source's centroid and a shift along z, table frame), moving only along the
+/// directions the data hold. A free 6-DoF ICP of a cup slides it 4-5 cm down its own axis: the
+/// wall is a cylinder, which holds nothing along its axis, and once the few rim points fall
+/// beyond the rejection distance they cost nothing either. So each step solves the linearized
+/// least squares (small turns, scaled by the points' RMS radius so that the unknowns are all
+/// lengths) in the eigenbasis of its 3x3 normal matrix and leaves out the eigen-directions whose
+/// eigenvalue per correspondence is under `minEigenvalue` (degeneracy-aware, after Zhang, Kaess
+/// and Singh, ICRA 2016): there the motion stays as it was. The turn about z and the shift along
+/// the table are the planar fit's job. Written by hand because PCL's point-to-plane estimations
+/// solve the whole 6-DoF system; the linearization is theirs.
+class TiltPointToPlane : public pcl::registration::TransformationEstimation<PointN, PointN> {
+public:
+    explicit TiltPointToPlane(double minEigenvalue) : minEigenvalue_(minEigenvalue) {}
+
+    void estimateRigidTransformation(const CloudN& source, const CloudN& target,
+                                     Matrix4& transform) const override {
+        pcl::Correspondences c;
+        for (std::size_t i = 0; i < source.size(); ++i) c.emplace_back(int(i), int(i), 0.0f);
+        estimateRigidTransformation(source, target, c, transform);
+    }
+
+    void estimateRigidTransformation(const CloudN& source, const pcl::Indices& sourceIndices,
+                                     const CloudN& target, Matrix4& transform) const override {
+        pcl::Correspondences c;
+        for (std::size_t i = 0; i < sourceIndices.size(); ++i)
+            c.emplace_back(sourceIndices[i], int(i), 0.0f);
+        estimateRigidTransformation(source, target, c, transform);
+    }
+
+    void estimateRigidTransformation(const CloudN& source, const pcl::Indices& sourceIndices,
+                                     const CloudN& target, const pcl::Indices& targetIndices,
+                                     Matrix4& transform) const override {
+        pcl::Correspondences c;
+        for (std::size_t i = 0; i < sourceIndices.size(); ++i)
+            c.emplace_back(sourceIndices[i], targetIndices[i], 0.0f);
+        estimateRigidTransformation(source, target, c, transform);
+    }
+
+    void estimateRigidTransformation(const CloudN& source, const CloudN& target,
+                                     const pcl::Correspondences& correspondences,
+                                     Matrix4& transform) const override {
+        transform.setIdentity();
+        if (correspondences.size() < 3) return;
+        const auto point = [&](const pcl::Correspondence& c) {
+            return source[std::size_t(c.index_query)].getVector3fMap().cast<double>();
+        };
+        Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+        for (const auto& c : correspondences) centre += point(c);
+        centre /= double(correspondences.size());
+        double radius = 0.0;
+        for (const auto& c : correspondences) radius += (point(c) - centre).squaredNorm();
+        radius = std::max(std::sqrt(radius / double(correspondences.size())), 1e-3);
+        // Unknowns x = (radius * wx, radius * wy, tz): p' = p + (wx, wy, 0) x (p - c) + tz z.
+        Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+        Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+        for (const auto& c : correspondences) {
+            const Eigen::Vector3d p = point(c);
+            const auto& q = target[std::size_t(c.index_match)];
+            const Eigen::Vector3d n = q.getNormalVector3fMap().cast<double>();
+            const Eigen::Vector3d arm = (p - centre).cross(n) / radius;
+            const Eigen::Vector3d row(arm.x(), arm.y(), n.z());
+            ata += row * row.transpose();
+            atb += row * n.dot(q.getVector3fMap().cast<double>() - p);
+        }
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(ata);
+        Eigen::Vector3d x = Eigen::Vector3d::Zero();
+        const double floor = minEigenvalue_ * double(correspondences.size());
+        for (int i = 0; i < 3; ++i) {
+            const double lambda = eigen.eigenvalues()(i);
+            if (lambda >= floor && lambda > 0.0)
+                x += eigen.eigenvectors().col(i) * (eigen.eigenvectors().col(i).dot(atb) / lambda);
+        }
+        const Eigen::Vector3d w(x.x() / radius, x.y() / radius, 0.0);
+        const Eigen::Matrix3d r = w.norm() > 0.0
+                                      ? Eigen::AngleAxisd(w.norm(), w.normalized()).matrix()
+                                      : Eigen::Matrix3d::Identity();
+        Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+        m.block<3, 3>(0, 0) = r;
+        m.block<3, 1>(0, 3) = centre + Eigen::Vector3d(0.0, 0.0, x.z()) - r * centre;
+        transform = m.cast<float>();
+    }
+
+private:
+    double minEigenvalue_;  ///< per correspondence, in the unit-normal scale (0..1)
+};
+
 /// Point-to-plane estimation: for the planar motion (a turn about z and a shift in x and y),
-/// PCL's Levenberg-Marquardt one with the 3-parameter warp; for the free motion, PCL's linear
-/// least squares one (small-angle linearization, a 6x6 solve per iteration), which is an order
-/// of magnitude faster than Levenberg-Marquardt with numeric derivatives on 6 parameters.
+/// PCL's Levenberg-Marquardt one with the 3-parameter warp; for a tilt alone, TiltPointToPlane;
+/// for the free motion, PCL's linear least squares one (small-angle linearization, a 6x6 solve
+/// per iteration), an order of magnitude faster than Levenberg-Marquardt with numeric
+/// derivatives on 6 parameters.
 pcl::registration::TransformationEstimation<PointN, PointN>::Ptr pointToPlaneEstimation(
-    bool planar) {
-    if (!planar) {
+    const RegistrationSettings& settings) {
+    if (settings.icpTiltOnly) return std::make_shared<TiltPointToPlane>(settings.icpMinEigenvalue);
+    if (!settings.icpPlanar) {
         return std::make_shared<
             pcl::registration::TransformationEstimationPointToPlaneLLS<PointN, PointN>>();
     }
@@ -194,7 +284,7 @@ RegistrationResult ModelTarget::refine(const CloudXYZRGB& observed, const Eigen:
                        std::to_string(s.minPoints) + " of each";
             return r;
         }
-        const auto estimation = pointToPlaneEstimation(s.icpPlanar);
+        const auto estimation = pointToPlaneEstimation(s);
         bool converged = true;
         timeStage(r.timings, "icp", [&] {
             for (double d = std::max(s.icpStartDistanceM, s.icpMaxDistanceM);; d /= 2.0) {

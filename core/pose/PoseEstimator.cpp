@@ -92,11 +92,11 @@ double yawOf(const Eigen::Matrix4f& m) {
 
 /// The tunables of the model method (pose.model.* and pose.registration.*).
 struct ModelSettings {
-    RegistrationSettings rough, fine, free;
+    RegistrationSettings rough, fine, free, tiltOnly, settle;
     double modelLeafM = 0.002;
     int templates = 6, turns = 3, keep = 2;
     bool freeRefinement = true;
-    double minTiltRad = 0.044, maxTiltRad = 0.17;
+    double minTiltRad = 0.044, maxTiltRad = 0.17, tiltNoiseFactor = 0.0;
     double freeInlierLoss = 0.02;
     double maxTiltErrorDeg = 1.5;
     double ambiguityMargin = 0.02;
@@ -104,7 +104,11 @@ struct ModelSettings {
     double visibilityTolerance = 0.01;
 
     explicit ModelSettings(const ParameterSet& p)
-        : rough(RegistrationSettings::fromParameters(p)), fine(rough), free(rough) {
+        : rough(RegistrationSettings::fromParameters(p)),
+          fine(rough),
+          free(rough),
+          tiltOnly(rough),
+          settle(rough) {
         rough.icpPlanar = fine.icpPlanar = true;
         rough.icpMaxDistanceM = p.getDouble("pose.model.coarse_distance_m");
         rough.icpIterations = p.getInt("pose.model.coarse_iterations");
@@ -112,12 +116,19 @@ struct ModelSettings {
         fine.voxelLeafM = p.getDouble("pose.model.fine_voxel_leaf_m");
         free.icpStartDistanceM = free.icpMaxDistanceM;  // it starts from a fine fit
         free.voxelLeafM = p.getDouble("pose.model.free_voxel_leaf_m");
+        tiltOnly = free;
+        tiltOnly.icpTiltOnly = true;
+        tiltOnly.icpMinEigenvalue = p.getDouble("pose.model.tilt_min_eigenvalue");
+        settle = fine;
+        settle.voxelLeafM = free.voxelLeafM;
+        settle.icpStartDistanceM = settle.icpMaxDistanceM;
         modelLeafM = p.getDouble("pose.model.voxel_leaf_m");
         templates = p.getInt("pose.model.templates");
         turns = p.getInt("pose.model.turns");
         keep = p.getInt("pose.model.keep");
         freeRefinement = p.getBool("pose.model.free_refinement");
         minTiltRad = p.getDouble("pose.model.min_tilt_deg") * M_PI / 180.0;
+        tiltNoiseFactor = p.getDouble("pose.model.tilt_noise_factor");
         maxTiltRad = p.getDouble("pose.model.max_tilt_deg") * M_PI / 180.0;
         freeInlierLoss = p.getDouble("pose.model.free_inlier_loss");
         maxTiltErrorDeg = p.getDouble("pose.model.max_tilt_error_deg");
@@ -154,10 +165,12 @@ double tiltOf(const Eigen::Matrix3f& rotation) {
     return std::acos(std::clamp(double(rotation(2, 2)), -1.0, 1.0));
 }
 
-/// LibraryModel::tiltErrorDeg: each view (upright) fitted upright, then freely, onto the model
-/// fused from the others. Infinite with fewer than 3 views or no fit.
+/// LibraryModel::tiltErrorDeg (`solver` the free ICP's settings) or tiltOnlyErrorDeg: each view
+/// (upright) fitted upright, then by `solver`, onto the model fused from the others. Infinite
+/// with fewer than 3 views or no fit.
 double freeTiltErrorDeg(const TemplateLibrary& library, const Eigen::Matrix4f& tableFromCamera,
-                        const ModelSettings& s, double normalRadiusM) {
+                        const ModelSettings& s, const RegistrationSettings& solver,
+                        double normalRadiusM) {
     std::vector<double> tilts;
     if (library.views.size() < 3) return std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < library.views.size(); ++i) {
@@ -166,7 +179,7 @@ double freeTiltErrorDeg(const TemplateLibrary& library, const Eigen::Matrix4f& t
         const CloudXYZRGB view = viewAtInitial(library, i, tableFromCamera);
         const RegistrationResult upright = others.refine(view, Eigen::Matrix4f::Identity(), s.fine);
         if (!upright.converged) continue;
-        const RegistrationResult free = others.refine(view, upright.transform, s.free);
+        const RegistrationResult free = others.refine(view, upright.transform, solver);
         if (free.converged)
             tilts.push_back(tiltOf(free.transform.block<3, 3>(0, 0)) * 180.0 / M_PI);
     }
@@ -207,11 +220,16 @@ std::vector<RegistrationResult> distinctBest(std::vector<RegistrationResult> hyp
 std::optional<RegistrationResult> tiltRefinement(const ModelTarget& model,
                                                  const CloudXYZRGB& observed,
                                                  const RegistrationResult& upright,
-                                                 const ModelSettings& s) {
-    RegistrationResult free = model.refine(observed, upright.transform, s.free);
+                                                 const RegistrationSettings& solver,
+                                                 double minTiltRad, const ModelSettings& s) {
+    RegistrationResult free = model.refine(observed, upright.transform, solver);
+    // The tilt-only fit leaves the turn and the shift along the table where the upright fit had
+    // them; an upright-motion fit from the tilted pose settles them.
+    if (free.converged && solver.icpTiltOnly)
+        free = model.refine(observed, free.transform, s.settle);
     const double tilt =
         tiltOf(free.transform.block<3, 3>(0, 0) * upright.transform.block<3, 3>(0, 0).transpose());
-    const bool kept = free.converged && tilt >= s.minTiltRad && tilt <= s.maxTiltRad &&
+    const bool kept = free.converged && tilt >= minTiltRad && tilt <= s.maxTiltRad &&
                       free.inlierRatio >= upright.inlierRatio - s.freeInlierLoss;
     return kept ? std::optional(std::move(free)) : std::nullopt;
 }
@@ -305,12 +323,22 @@ RegistrationResult modelIcp(const TemplateLibrary& library, const LibraryModel& 
     }
     // Each basin's tilt is refined before they compare: upright, the wrong turn of a tilted fork
     // fits more points than the right one.
-    const bool refineTilt = s.freeRefinement && model.tiltErrorDeg <= s.maxTiltErrorDeg;
+    const RegistrationSettings* tiltSolver = nullptr;
+    double tiltErrorDeg = 0.0;
+    if (s.freeRefinement && model.tiltErrorDeg <= s.maxTiltErrorDeg)
+        tiltSolver = &s.free, tiltErrorDeg = model.tiltErrorDeg;
+    else if (s.freeRefinement && model.tiltOnlyErrorDeg <= s.maxTiltErrorDeg)
+        tiltSolver = &s.tiltOnly, tiltErrorDeg = model.tiltOnlyErrorDeg;
+    // A tilt within a few times the solver's own error on this object is its noise.
+    const double minTiltRad =
+        std::max(s.minTiltRad, s.tiltNoiseFactor * tiltErrorDeg * M_PI / 180.0);
     std::vector<BasinFit> finals;
     for (const RegistrationResult& h : distinctBest(std::move(hypotheses), s.keep, step / 2.0)) {
         BasinFit f{fused.refine(observed, h.transform, s.fine)};
         if (!f.fit.converged) continue;
-        if (auto tilted = refineTilt ? tiltRefinement(fused, observed, f.fit, s) : std::nullopt)
+        if (auto tilted = tiltSolver
+                              ? tiltRefinement(fused, observed, f.fit, *tiltSolver, minTiltRad, s)
+                              : std::nullopt)
             f = {std::move(*tilted), true};
         finals.push_back(std::move(f));
     }
@@ -483,7 +511,9 @@ std::shared_ptr<const LibraryModel> buildLibraryModel(const TemplateLibrary& lib
     auto model = std::make_shared<LibraryModel>();
     model->fused = std::make_shared<const ModelTarget>(
         fusedModel(library, tableFromCamera, s.modelLeafM), normalRadiusM);
-    model->tiltErrorDeg = freeTiltErrorDeg(library, tableFromCamera, s, normalRadiusM);
+    model->tiltErrorDeg = freeTiltErrorDeg(library, tableFromCamera, s, s.free, normalRadiusM);
+    model->tiltOnlyErrorDeg =
+        freeTiltErrorDeg(library, tableFromCamera, s, s.tiltOnly, normalRadiusM);
     return model;
 }
 

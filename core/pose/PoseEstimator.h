@@ -67,10 +67,14 @@ struct LibraryModel {
     /// Every view turned back onto the initial template and merged (voxel grid
     /// pose.model.voxel_leaf_m), with normals: what the target is registered onto.
     std::shared_ptr<const ModelTarget> fused;
-    /// The free ICP's own tilt error on this object: the median tilt it gives each template
-    /// view (upright by construction) against the model fused from the other views. The tilt is
-    /// refined only where this stays within pose.model.max_tilt_error_deg.
+    /// The free (6-DoF) ICP's own tilt error on this object: the median tilt it gives each
+    /// template view (upright by construction) against the model fused from the other views.
     double tiltErrorDeg = 0.0;
+    /// The same for the tilt-only ICP (TiltPointToPlane: a tilt and a height change, along the
+    /// directions the points hold). The tilt is refined by the free ICP where its error stays
+    /// within pose.model.max_tilt_error_deg, else by the tilt-only one where its error does
+    /// (a cup, whose free fit slides along its axis), else not at all.
+    double tiltOnlyErrorDeg = 0.0;
 };
 
 /// Coarse-to-precise pose of a segmented target against a template library (sections 3.3-3.4):
@@ -83,8 +87,9 @@ PoseEstimate estimatePose(const TemplateLibrary& library, const CloudXYZRGB& tar
                           PoseMethod method, const ParameterSet& params,
                           const LibraryModel* model = nullptr);
 
-/// The library's fused model and the free ICP's tilt error on it (LibraryModel). Never throws:
-/// a library too small to measure the tilt error (fewer than 3 views) gets an infinite one.
+/// The library's fused model and the tilt errors of the free and tilt-only ICPs on it
+/// (LibraryModel). Never throws: a library too small to measure them (fewer than 3 views) gets
+/// infinite ones.
 std::shared_ptr<const LibraryModel> buildLibraryModel(const TemplateLibrary& library,
                                                       const ParameterSet& params);
 

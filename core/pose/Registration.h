@@ -31,6 +31,12 @@ struct RegistrationSettings {
     /// a frame whose z is the table normal): an object standing on the table moves so. Not a
     /// table parameter: the model method sets it.
     bool icpPlanar = false;
+    /// ModelTarget's ICP solves only for a tilt (turns about x and y through the observed
+    /// centroid) and a shift along z, leaving out the directions of that motion the points
+    /// hold less than icpMinEigenvalue per point (TiltPointToPlane). Not table parameters
+    /// either: the model method sets them (pose.model.tilt_min_eigenvalue).
+    bool icpTiltOnly = false;
+    double icpMinEigenvalue = 0.0;
 
     /// Reads pose.registration.* from a parameter set.
     static RegistrationSettings fromParameters(const ParameterSet& params);

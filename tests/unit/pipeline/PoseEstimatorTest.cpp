@@ -67,6 +67,28 @@ TEST(PoseEstimator, OursRecoversThePapersTransformOfTheBanana) {
     EXPECT_EQ(e.coarse.distances.size(), 6u);
 }
 
+TEST(PoseEstimator, ATiltedCupIsFoundTiltedByTheTiltOnlyFit) {
+    Library cup(ObjectKind::Cup);
+    const ParameterSet params;
+    const auto model = buildLibraryModel(cup.library, params);
+    // The free fit slides the cup along its axis, so the library does not trust it; the
+    // tilt-only fit keeps the height and is trusted.
+    const double limit = params.getDouble("pose.model.max_tilt_error_deg");
+    EXPECT_GT(model->tiltErrorDeg, limit);
+    EXPECT_LT(model->tiltOnlyErrorDeg, limit);
+    // Handle in view (turned back by 60 deg), tilted 6 deg and propped on the table.
+    Eigen::Isometry3d truth(Eigen::Translation3d(0.01, -0.01, 0.003));
+    truth.rotate(Eigen::AngleAxisd(-60.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()) *
+                 Eigen::AngleAxisd(6.0 * M_PI / 180.0, Eigen::Vector3d(1, -1, 0).normalized()));
+    const PoseEstimate e =
+        estimatePose(cup.library, *cup.target(truth), PoseMethod::VfhModelIcp, params, model.get());
+    ASSERT_TRUE(e.found) << e.status;
+    EXPECT_TRUE(e.tiltRefined) << e.status;
+    const PoseError error = poseError(cup.inTurntableFrame(e), truth);
+    EXPECT_LT(error.degrees, 3.0) << e.status;
+    EXPECT_LT(error.translationM, 0.004) << e.status;
+}
+
 TEST(PoseEstimator, ACupWithItsHandleOutOfSightIsTurnedToKeepItThere) {
     Library cup(ObjectKind::Cup);
     const Eigen::Isometry3d truth = paperProtocolMotion();  // the handle behind the cup
