@@ -333,9 +333,6 @@ std::vector<ParameterSpec> makeTable() {
         doubleParam("pose.model.min_tilt_deg", 2.5, "deg", 0.0, 90.0,
                     "Pose (vfh+model-icp): a free ICP tilting the object less is within its "
                     "noise: the object stays upright"),
-        doubleParam("pose.model.tilt_noise_factor", 0.0, "", 0.0, 100.0,
-                    "Pose (vfh+model-icp): a refined tilt under this many times the solver's "
-                    "own tilt error on the object (LibraryModel) is its noise: upright"),
         doubleParam("pose.model.max_tilt_deg", 10.0, "deg", 0.0, 90.0,
                     "Pose (vfh+model-icp): a free ICP tilting the object more is not kept"),
         doubleParam("pose.model.max_tilt_error_deg", 1.5, "deg", 0.0, 90.0,

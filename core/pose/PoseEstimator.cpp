@@ -96,7 +96,7 @@ struct ModelSettings {
     double modelLeafM = 0.002;
     int templates = 6, turns = 3, keep = 2;
     bool freeRefinement = true;
-    double minTiltRad = 0.044, maxTiltRad = 0.17, tiltNoiseFactor = 0.0;
+    double minTiltRad = 0.044, maxTiltRad = 0.17;
     double freeInlierLoss = 0.02;
     double maxTiltErrorDeg = 1.5;
     double ambiguityMargin = 0.02;
@@ -128,7 +128,6 @@ struct ModelSettings {
         keep = p.getInt("pose.model.keep");
         freeRefinement = p.getBool("pose.model.free_refinement");
         minTiltRad = p.getDouble("pose.model.min_tilt_deg") * M_PI / 180.0;
-        tiltNoiseFactor = p.getDouble("pose.model.tilt_noise_factor");
         maxTiltRad = p.getDouble("pose.model.max_tilt_deg") * M_PI / 180.0;
         freeInlierLoss = p.getDouble("pose.model.free_inlier_loss");
         maxTiltErrorDeg = p.getDouble("pose.model.max_tilt_error_deg");
@@ -208,20 +207,20 @@ std::vector<RegistrationResult> distinctBest(std::vector<RegistrationResult> hyp
     return kept;
 }
 
-/// The tilt of the upright fit `upright` (observed -> model, table frame) refined by a free
-/// (6-DoF) ICP on denser points (pose.model.free_voxel_leaf_m: a tilt of a few degrees moves
-/// points by a millimetre or two, which 5 mm voxels average away). The upright fit of a tilted
-/// object is off in its shift too (by 8 mm for a banana tilted 5 deg), which this corrects.
-/// Kept when it tilts the object by pose.model.min_tilt_deg (less is the free fit's own noise:
-/// the object stays upright) to pose.model.max_tilt_deg and loses at most
-/// pose.model.free_inlier_loss of the inlier share: where the data hardly hold the tilt (a cup
-/// whose handle is out of sight), a free ICP can slide off along the object instead, keeping a
-/// low RMSE on a third of the points.
+/// The tilt of the upright fit `upright` (observed -> model, table frame) refined by `solver`
+/// (the free 6-DoF ICP, or the tilt-only one followed by an upright-motion fit) on denser points
+/// (pose.model.free_voxel_leaf_m: a tilt of a few degrees moves points by a millimetre or two,
+/// which 5 mm voxels average away). The upright fit of a tilted object is off in its shift too (by
+/// 8 mm for a banana tilted 5 deg), which this corrects. Kept when it tilts the object by
+/// pose.model.min_tilt_deg (less is the free fit's own noise: the object stays upright) to
+/// pose.model.max_tilt_deg and loses at most pose.model.free_inlier_loss of the inlier share: where
+/// the data hardly hold the tilt (a cup whose handle is out of sight), a free ICP can slide off
+/// along the object instead, keeping a low RMSE on a third of the points.
 std::optional<RegistrationResult> tiltRefinement(const ModelTarget& model,
                                                  const CloudXYZRGB& observed,
                                                  const RegistrationResult& upright,
                                                  const RegistrationSettings& solver,
-                                                 double minTiltRad, const ModelSettings& s) {
+                                                 const ModelSettings& s) {
     RegistrationResult free = model.refine(observed, upright.transform, solver);
     // The tilt-only fit leaves the turn and the shift along the table where the upright fit had
     // them; an upright-motion fit from the tilted pose settles them.
@@ -229,7 +228,7 @@ std::optional<RegistrationResult> tiltRefinement(const ModelTarget& model,
         free = model.refine(observed, free.transform, s.settle);
     const double tilt =
         tiltOf(free.transform.block<3, 3>(0, 0) * upright.transform.block<3, 3>(0, 0).transpose());
-    const bool kept = free.converged && tilt >= minTiltRad && tilt <= s.maxTiltRad &&
+    const bool kept = free.converged && tilt >= s.minTiltRad && tilt <= s.maxTiltRad &&
                       free.inlierRatio >= upright.inlierRatio - s.freeInlierLoss;
     return kept ? std::optional(std::move(free)) : std::nullopt;
 }
@@ -293,9 +292,10 @@ struct BasinFit {
 /// seed gets a few coarse iterations; the pose.model.keep best of distinct basins are refined
 /// to the end and the one fitting most observed points wins; a rival basin fitting within
 /// pose.model.ambiguity_margin makes the estimate ambiguous. Each basin's tilt is refined
-/// (tiltRefinement) before they compare, where the library's tilt error allows it. `templateIndex`
-/// becomes the template nearest to the estimated turn; the result takes that template onto the
-/// target (camera frame).
+/// (tiltRefinement) before they compare, by the free ICP or else the tilt-only one, where the
+/// library's tilt error for it allows. An ambiguous turn is then taken by turnFromVisibility.
+/// `templateIndex` becomes the template nearest to the estimated turn; the result takes that
+/// template onto the target (camera frame).
 RegistrationResult modelIcp(const TemplateLibrary& library, const LibraryModel& model,
                             const CloudXYZRGB& target, const ParameterSet& params,
                             PoseEstimate& e) {
@@ -324,21 +324,16 @@ RegistrationResult modelIcp(const TemplateLibrary& library, const LibraryModel& 
     // Each basin's tilt is refined before they compare: upright, the wrong turn of a tilted fork
     // fits more points than the right one.
     const RegistrationSettings* tiltSolver = nullptr;
-    double tiltErrorDeg = 0.0;
     if (s.freeRefinement && model.tiltErrorDeg <= s.maxTiltErrorDeg)
-        tiltSolver = &s.free, tiltErrorDeg = model.tiltErrorDeg;
+        tiltSolver = &s.free;
     else if (s.freeRefinement && model.tiltOnlyErrorDeg <= s.maxTiltErrorDeg)
-        tiltSolver = &s.tiltOnly, tiltErrorDeg = model.tiltOnlyErrorDeg;
-    // A tilt within a few times the solver's own error on this object is its noise.
-    const double minTiltRad =
-        std::max(s.minTiltRad, s.tiltNoiseFactor * tiltErrorDeg * M_PI / 180.0);
+        tiltSolver = &s.tiltOnly;
     std::vector<BasinFit> finals;
     for (const RegistrationResult& h : distinctBest(std::move(hypotheses), s.keep, step / 2.0)) {
         BasinFit f{fused.refine(observed, h.transform, s.fine)};
         if (!f.fit.converged) continue;
-        if (auto tilted = tiltSolver
-                              ? tiltRefinement(fused, observed, f.fit, *tiltSolver, minTiltRad, s)
-                              : std::nullopt)
+        if (auto tilted =
+                tiltSolver ? tiltRefinement(fused, observed, f.fit, *tiltSolver, s) : std::nullopt)
             f = {std::move(*tilted), true};
         finals.push_back(std::move(f));
     }
