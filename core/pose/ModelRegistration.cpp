@@ -1,6 +1,8 @@
 // GCC 12 warns (-Warray-bounds, a false positive) inside Eigen's SSE code that PCL's ICP
-// instantiates; see Registration.cpp.
+// instantiates; see Registration.cpp. Likewise -Wuse-after-free inside Eigen's squaredNorm() of
+// a product temporary (Eigen code that PCL instantiates), issued after inlining.
 #pragma GCC diagnostic ignored "-Warray-bounds"
+#pragma GCC diagnostic ignored "-Wuse-after-free"
 
 #include "pose/ModelRegistration.h"
 
@@ -197,6 +199,43 @@ private:
     std::shared_ptr<const flann::Index<flann::L2_Simple<float>>> index_;
 };
 
+/// ModelTarget::unexplainedShares for one placement of `model`, the observed points in a tree.
+double unexplainedShare(const CloudN& model, const Eigen::Matrix4f& cameraFromModel,
+                        const pcl::search::KdTree<pcl::PointXYZRGB>& observed, double raySpacingRad,
+                        double explainM) {
+    // A z-buffer over ray directions (x/z, y/z) of the model's points, by hand: PCL has no
+    // point visibility test for a given pose. A point within kOcclusionM of the nearest on its
+    // ray counts as seen (the model's points scatter by a millimetre or two). The model's
+    // normals are not used: they face the turntable's origin, not out of the object.
+    constexpr float kOcclusionM = 0.004f;
+    CloudN placed;  // its normals stay as they were: not used
+    pcl::transformPointCloud(model, placed, cameraFromModel);
+    const auto cell = [&](const PointN& p) {
+        const auto u = std::int64_t(std::floor(p.x / p.z / raySpacingRad));
+        const auto v = std::int64_t(std::floor(p.y / p.z / raySpacingRad));
+        return (u << 32) ^ (v & 0xffffffff);
+    };
+    std::unordered_map<std::int64_t, float> nearest;
+    for (const auto& p : placed.points) {
+        if (p.z <= 0.0f) continue;
+        auto [it, inserted] = nearest.emplace(cell(p), p.z);
+        if (!inserted) it->second = std::min(it->second, p.z);
+    }
+    pcl::Indices index(1);
+    std::vector<float> sqDistance(1);
+    int seen = 0, unexplained = 0;
+    for (const auto& p : placed.points) {
+        if (p.z <= 0.0f || p.z > nearest[cell(p)] + kOcclusionM) continue;
+        ++seen;
+        pcl::PointXYZRGB q;
+        q.getVector3fMap() = p.getVector3fMap();
+        if (observed.nearestKSearch(q, 1, index, sqDistance) < 1 ||
+            sqDistance[0] > float(explainM * explainM))
+            ++unexplained;
+    }
+    return seen ? double(unexplained) / seen : 1.0;
+}
+
 }  // namespace
 
 struct ModelTarget::Prepared {
@@ -227,46 +266,18 @@ int ModelTarget::size() const {
     return int(prepared_->model->size());
 }
 
-double ModelTarget::unexplainedShare(const Eigen::Matrix4f& cameraFromModel,
-                                     const CloudXYZRGB& observed, double raySpacingRad,
-                                     double explainM) const {
-    // A z-buffer over ray directions (x/z, y/z) of the model's points, by hand: PCL has no
-    // point visibility test for a given pose. A point within kOcclusionM of the nearest on its
-    // ray counts as seen (the model's points scatter by a millimetre or two). The model's
-    // normals are not used: they face the turntable's origin, not out of the object.
-    constexpr float kOcclusionM = 0.004f;
-    CloudN placed;
-    pcl::transformPointCloudWithNormals(*prepared_->model, placed, cameraFromModel);
-    const auto cell = [&](const PointN& p) {
-        const auto u = std::int64_t(std::floor(p.x / p.z / raySpacingRad));
-        const auto v = std::int64_t(std::floor(p.y / p.z / raySpacingRad));
-        return (u << 32) ^ (v & 0xffffffff);
-    };
-    std::unordered_map<std::int64_t, float> nearest;
-    std::vector<const PointN*> front;
-    for (const auto& p : placed.points) {
-        if (p.z <= 0.0f) continue;
-        front.push_back(&p);
-        auto [it, inserted] = nearest.emplace(cell(p), p.z);
-        if (!inserted) it->second = std::min(it->second, p.z);
-    }
+std::vector<double> ModelTarget::unexplainedShares(
+    const std::vector<Eigen::Matrix4f>& cameraFromModel, const CloudXYZRGB& observed,
+    double raySpacingRad, double explainM) const {
     const auto observedPoints = finitePoints(observed);
-    if (observedPoints->empty()) return 1.0;
+    if (observedPoints->empty()) return std::vector<double>(cameraFromModel.size(), 1.0);
     pcl::search::KdTree<pcl::PointXYZRGB> tree;
     tree.setInputCloud(observedPoints);
-    pcl::Indices index(1);
-    std::vector<float> sqDistance(1);
-    int seen = 0, unexplained = 0;
-    for (const PointN* p : front) {
-        if (p->z > nearest[cell(*p)] + kOcclusionM) continue;
-        ++seen;
-        pcl::PointXYZRGB q;
-        q.getVector3fMap() = p->getVector3fMap();
-        if (tree.nearestKSearch(q, 1, index, sqDistance) < 1 ||
-            sqDistance[0] > float(explainM * explainM))
-            ++unexplained;
-    }
-    return seen ? double(unexplained) / seen : 1.0;
+    std::vector<double> shares;
+    for (const Eigen::Matrix4f& placement : cameraFromModel)
+        shares.push_back(
+            unexplainedShare(*prepared_->model, placement, tree, raySpacingRad, explainM));
+    return shares;
 }
 
 RegistrationResult ModelTarget::refine(const CloudXYZRGB& observed, const Eigen::Matrix4f& initial,

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <memory>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -33,12 +34,14 @@ public:
     /// Points of the model.
     int size() const;
 
-    /// Of the model points that a camera at the origin would see with the model placed by
-    /// `cameraFromModel` (the nearest along their ray, rays `raySpacingRad` apart), the share that
-    /// no point of `observed` (camera frame) lies within `explainM` of: a pose putting a cup's
-    /// handle in view where the camera saw none is wrong. 1 when the model shows nothing.
-    double unexplainedShare(const Eigen::Matrix4f& cameraFromModel, const CloudXYZRGB& observed,
-                            double raySpacingRad, double explainM) const;
+    /// For each placement of the model in `cameraFromModel`: of the model points that a camera
+    /// at the origin would see (the nearest along their ray, rays `raySpacingRad` apart), the
+    /// share that no point of `observed` (camera frame) lies within `explainM` of. A pose putting
+    /// a cup's handle in view where the camera saw none is wrong. 1 where the model shows
+    /// nothing or nothing was observed.
+    std::vector<double> unexplainedShares(const std::vector<Eigen::Matrix4f>& cameraFromModel,
+                                          const CloudXYZRGB& observed, double raySpacingRad,
+                                          double explainM) const;
 
 private:
     struct Prepared;  // PCL types stay out of this header

@@ -164,25 +164,30 @@ double tiltOf(const Eigen::Matrix3f& rotation) {
     return std::acos(std::clamp(double(rotation(2, 2)), -1.0, 1.0));
 }
 
-/// LibraryModel::tiltErrorDeg (`solver` the free ICP's settings) or tiltOnlyErrorDeg: each view
-/// (upright) fitted upright, then by `solver`, onto the model fused from the others. Infinite
-/// with fewer than 3 views or no fit.
-double freeTiltErrorDeg(const TemplateLibrary& library, const Eigen::Matrix4f& tableFromCamera,
-                        const ModelSettings& s, const RegistrationSettings& solver,
-                        double normalRadiusM) {
-    std::vector<double> tilts;
-    if (library.views.size() < 3) return std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < library.views.size(); ++i) {
+/// LibraryModel::tiltErrorDeg and tiltOnlyErrorDeg, one per solver of `solvers` (the free and
+/// the tilt-only ICP's settings): each view (upright) fitted upright, then by the solver, onto
+/// the model fused from the others; the median tilt. Infinite with fewer than 3 views or no fit.
+std::vector<double> tiltErrorsDeg(const TemplateLibrary& library,
+                                  const Eigen::Matrix4f& tableFromCamera, const ModelSettings& s,
+                                  const std::vector<const RegistrationSettings*>& solvers,
+                                  double normalRadiusM) {
+    std::vector<std::vector<double>> tilts(solvers.size());
+    for (std::size_t i = 0; library.views.size() >= 3 && i < library.views.size(); ++i) {
         const ModelTarget others(fusedModel(library, tableFromCamera, s.modelLeafM, i),
                                  normalRadiusM);
         const CloudXYZRGB view = viewAtInitial(library, i, tableFromCamera);
         const RegistrationResult upright = others.refine(view, Eigen::Matrix4f::Identity(), s.fine);
         if (!upright.converged) continue;
-        const RegistrationResult free = others.refine(view, upright.transform, solver);
-        if (free.converged)
-            tilts.push_back(tiltOf(free.transform.block<3, 3>(0, 0)) * 180.0 / M_PI);
+        for (std::size_t j = 0; j < solvers.size(); ++j) {
+            const RegistrationResult free = others.refine(view, upright.transform, *solvers[j]);
+            if (free.converged)
+                tilts[j].push_back(tiltOf(free.transform.block<3, 3>(0, 0)) * 180.0 / M_PI);
+        }
     }
-    return tilts.empty() ? std::numeric_limits<double>::infinity() : percentile(tilts, 50);
+    std::vector<double> medians;
+    for (const auto& t : tilts)
+        medians.push_back(t.empty() ? std::numeric_limits<double>::infinity() : percentile(t, 50));
+    return medians;
 }
 
 /// The turn about z between two motions, in [0, pi].
@@ -249,7 +254,7 @@ std::size_t middleOfLongestRun(const std::vector<bool>& kept) {
 
 /// `fit` (observed -> model, table frame) turned about the model's axis into the middle of the
 /// turns whose view of the model the camera's points explain as well as the best one does
-/// (ModelTarget::unexplainedShare within pose.model.visibility_tolerance), and refined there.
+/// (ModelTarget::unexplainedShares within pose.model.visibility_tolerance), and refined there.
 /// Where an object looks alike turned, a cup with its handle behind it, ICP settles anywhere,
 /// often where the handle would be in view; no points were seen there, so that turn is wrong.
 /// The middle of the turns that hide it is the smallest worst-case error. nullopt when the
@@ -258,12 +263,12 @@ std::optional<RegistrationResult> turnFromVisibility(
     const ModelTarget& model, const CloudXYZRGB& observed, const CloudXYZRGB& target,
     const RegistrationResult& fit, const Eigen::Matrix4f& cameraFromTable, const ModelSettings& s) {
     const int steps = std::max(1, int(std::lround(2.0 * M_PI / s.visibilityStepRad)));
-    std::vector<double> unexplained;
-    for (int i = 0; i < steps; ++i) {
-        const Eigen::Matrix4f turned = turnAboutZ(2.0 * M_PI * i / steps) * fit.transform;
-        unexplained.push_back(model.unexplainedShare(cameraFromTable * turned.inverse(), target,
-                                                     s.visibilityRayRad, s.visibilityExplainM));
-    }
+    std::vector<Eigen::Matrix4f> placements;
+    for (int i = 0; i < steps; ++i)
+        placements.push_back(cameraFromTable *
+                             (turnAboutZ(2.0 * M_PI * i / steps) * fit.transform).inverse());
+    const std::vector<double> unexplained =
+        model.unexplainedShares(placements, target, s.visibilityRayRad, s.visibilityExplainM);
     const double least = *std::min_element(unexplained.begin(), unexplained.end());
     std::vector<bool> kept;
     for (const double u : unexplained) kept.push_back(u <= least + s.visibilityTolerance);
@@ -506,9 +511,10 @@ std::shared_ptr<const LibraryModel> buildLibraryModel(const TemplateLibrary& lib
     auto model = std::make_shared<LibraryModel>();
     model->fused = std::make_shared<const ModelTarget>(
         fusedModel(library, tableFromCamera, s.modelLeafM), normalRadiusM);
-    model->tiltErrorDeg = freeTiltErrorDeg(library, tableFromCamera, s, s.free, normalRadiusM);
-    model->tiltOnlyErrorDeg =
-        freeTiltErrorDeg(library, tableFromCamera, s, s.tiltOnly, normalRadiusM);
+    const std::vector<double> errors =
+        tiltErrorsDeg(library, tableFromCamera, s, {&s.free, &s.tiltOnly}, normalRadiusM);
+    model->tiltErrorDeg = errors[0];
+    model->tiltOnlyErrorDeg = errors[1];
     return model;
 }
 

@@ -1,9 +1,9 @@
 #include <cmath>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <Eigen/Geometry>
 
 #include "pose/ModelRegistration.h"
 
@@ -68,13 +68,16 @@ TEST(ModelTarget, AHandleTurnedIntoViewWhereNoneWasSeenIsUnexplained) {
     const ModelTarget model(mug(true), 0.01);
     // The camera saw the mug with its handle straight behind it (turned 90 deg away).
     const CloudXYZRGB observed = seen(mug(true), inFrontOfTheCamera(90.0));
-    const double hidden = model.unexplainedShare(inFrontOfTheCamera(90.0), observed, 0.006, 0.006);
-    const double shown = model.unexplainedShare(inFrontOfTheCamera(0.0), observed, 0.006, 0.006);
+    const std::vector<double> shares = model.unexplainedShares(
+        {inFrontOfTheCamera(90.0), inFrontOfTheCamera(0.0)}, observed, 0.006, 0.006);
+    const double hidden = shares[0];
+    const double shown = shares[1];
     EXPECT_LT(hidden, 0.02);
     EXPECT_GT(shown, 0.05) << "the handle at the side is in view and was not seen";
     // A plain cylinder leaves nothing unexplained however it is turned.
     const ModelTarget plain(mug(false), 0.01);
-    EXPECT_LT(plain.unexplainedShare(inFrontOfTheCamera(0.0), observed, 0.006, 0.006), 0.02);
+    EXPECT_LT(plain.unexplainedShares({inFrontOfTheCamera(0.0)}, observed, 0.006, 0.006)[0], 0.02);
     // Nothing observed explains nothing.
-    EXPECT_EQ(model.unexplainedShare(inFrontOfTheCamera(0.0), CloudXYZRGB(), 0.006, 0.006), 1.0);
+    EXPECT_EQ(model.unexplainedShares({inFrontOfTheCamera(0.0)}, CloudXYZRGB(), 0.006, 0.006)[0],
+              1.0);
 }
