@@ -327,6 +327,11 @@ std::vector<ParameterSpec> makeTable() {
                     "ICP (the coarse rounds use pose.registration.voxel_leaf_m)"),
         doubleParam("pose.model.free_voxel_leaf_m", 0.002, "m", 0.0005, 0.02,
                     "Pose (vfh+model-icp): voxel leaf of the observed points in the free ICP"),
+        doubleParam("pose.model.planar_min_eigenvalue", 0.005, "", 0.0, 1.0,
+                    "Pose (vfh+model-icp): along the directions of motion the point-to-plane "
+                    "distances hold less than this (per point, 0..1: a flat fork's slide along "
+                    "the table), the upright ICP fits the points beyond the model's outline "
+                    "(further than pose.model.voxel_leaf_m) point to point"),
         doubleParam("pose.model.tilt_min_eigenvalue", 0.02, "", 0.0, 1.0,
                     "Pose (vfh+model-icp): the tilt-only ICP leaves out directions of motion "
                     "the points hold less than this (per point, 0..1)"),

@@ -15,9 +15,7 @@
 #include <pcl/common/io.h>
 #include <pcl/common/transforms.h>
 #include <pcl/registration/icp.h>
-#include <pcl/registration/transformation_estimation_point_to_plane.h>
 #include <pcl/registration/transformation_estimation_point_to_plane_lls.h>
-#include <pcl/registration/warp_point_rigid_3d.h>
 #include <Eigen/Eigenvalues>
 #include <flann/flann.hpp>
 
@@ -46,20 +44,35 @@ CloudN::Ptr withNormals(const CloudXYZRGB::Ptr& cloud, double normalRadiusM) {
     return finite;
 }
 
-/// Point-to-plane estimation of a tilt and a height change alone (a turn about the horizontal
-/// axes through the source's centroid and a shift along z, table frame), moving only along the
-/// directions the data hold. A free 6-DoF ICP of a cup slides it 4-5 cm down its own axis: the
-/// wall is a cylinder, which holds nothing along its axis, and once the few rim points fall
-/// beyond the rejection distance they cost nothing either. So each step solves the linearized
-/// least squares (small turns, scaled by the points' RMS radius so that the unknowns are all
-/// lengths) in the eigenbasis of its 3x3 normal matrix and leaves out the eigen-directions whose
-/// eigenvalue per correspondence is under `minEigenvalue` (degeneracy-aware, after Zhang, Kaess
-/// and Singh, ICRA 2016): there the motion stays as it was. The turn about z and the shift along
-/// the table are the planar fit's job. Written by hand because PCL's point-to-plane estimations
-/// solve the whole 6-DoF system; the linearization is theirs.
-class TiltPointToPlane : public pcl::registration::TransformationEstimation<PointN, PointN> {
+/// Point-to-plane estimation of a constrained motion, moving only along the directions the data
+/// hold: each step solves the linearized least squares (small turns about the source's centroid,
+/// scaled by the points' RMS radius so that the unknowns are all lengths) in the eigenbasis of
+/// its normal matrix, and the eigen-directions whose eigenvalue per correspondence is under
+/// `minEigenvalue` are degenerate (degeneracy-aware, after Zhang, Kaess and Singh, ICRA 2016).
+/// Two motions:
+/// - Tilt: a turn about the horizontal axes and a shift along z (table frame). A free 6-DoF ICP
+///   of a cup slides it 4-5 cm down its own axis: the wall is a cylinder, which holds nothing
+///   along its axis, and once the few rim points fall beyond the rejection distance they cost
+///   nothing either. Degenerate directions stay as they were.
+/// - Planar: a turn about z and a shift along the table. A fork or a spoon lying flat shows its
+///   face, whose normals all point up: the distances to those planes hold nothing along the
+///   table, and the fit slid a fork 5-13 mm along its length. Degenerate directions take the
+///   point-to-point solution of the points beyond the model's outline instead: those whose
+///   nearest model point lies further than `outlineM` along the surface. Inside the outline the
+///   nearest point is a neighbour on the model's sampling grid, and point-to-point ICP sticks
+///   to that grid well short of the truth.
+/// Written by hand because PCL's point-to-plane estimations solve the whole system of their
+/// motion; the linearization is theirs.
+class ConstrainedPointToPlane : public pcl::registration::TransformationEstimation<PointN, PointN> {
 public:
-    explicit TiltPointToPlane(double minEigenvalue) : minEigenvalue_(minEigenvalue) {}
+    /// The unknowns: turns about x, y, z (times the radius), then shifts along x, y, z.
+    using Vector6 = Eigen::Matrix<double, 6, 1>;
+
+    ConstrainedPointToPlane(bool planar, double minEigenvalue, double outlineM)
+        : dofs_(planar ? std::vector<int>{2, 3, 4} : std::vector<int>{0, 1, 5}),
+          pointToPointWhereDegenerate_(planar),
+          minEigenvalue_(minEigenvalue),
+          outlineM_(outlineM) {}
 
     void estimateRigidTransformation(const CloudN& source, const CloudN& target,
                                      Matrix4& transform) const override {
@@ -99,56 +112,97 @@ public:
         double radius = 0.0;
         for (const auto& c : correspondences) radius += (point(c) - centre).squaredNorm();
         radius = std::max(std::sqrt(radius / double(correspondences.size())), 1e-3);
-        // Unknowns x = (radius * wx, radius * wy, tz): p' = p + (wx, wy, 0) x (p - c) + tz z.
-        Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
-        Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+        // p' = p + w x (p - c) + t: a residual along direction u has the row ((p - c) x u, u).
+        NormalEquations plane(dofs_.size()), pointToPoint(dofs_.size());
         for (const auto& c : correspondences) {
             const Eigen::Vector3d p = point(c);
-            const auto& q = target[std::size_t(c.index_match)];
-            const Eigen::Vector3d n = q.getNormalVector3fMap().cast<double>();
-            const Eigen::Vector3d arm = (p - centre).cross(n) / radius;
-            const Eigen::Vector3d row(arm.x(), arm.y(), n.z());
-            ata += row * row.transpose();
-            atb += row * n.dot(q.getVector3fMap().cast<double>() - p);
+            const auto& match = target[std::size_t(c.index_match)];
+            const Eigen::Vector3d q = match.getVector3fMap().cast<double>();
+            const Eigen::Vector3d n = match.getNormalVector3fMap().cast<double>();
+            plane.add(row(p - centre, n, radius), n.dot(q - p));
+            const Eigen::Vector3d along = (q - p) - n * n.dot(q - p);
+            if (!pointToPointWhereDegenerate_ || along.norm() < outlineM_) continue;
+            for (int k = 0; k < 3; ++k)
+                pointToPoint.add(row(p - centre, Eigen::Vector3d::Unit(k), radius), (q - p)(k));
         }
-        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(ata);
-        Eigen::Vector3d x = Eigen::Vector3d::Zero();
-        const double floor = minEigenvalue_ * double(correspondences.size());
-        for (int i = 0; i < 3; ++i) {
-            const double lambda = eigen.eigenvalues()(i);
-            if (lambda >= floor && lambda > 0.0)
-                x += eigen.eigenvectors().col(i) * (eigen.eigenvectors().col(i).dot(atb) / lambda);
-        }
-        const Eigen::Vector3d w(x.x() / radius, x.y() / radius, 0.0);
+        const Eigen::VectorXd x = solve(plane, pointToPoint, double(correspondences.size()));
+        Vector6 motion = Vector6::Zero();
+        for (std::size_t i = 0; i < dofs_.size(); ++i) motion(dofs_[i]) = x(Eigen::Index(i));
+        const Eigen::Vector3d w = motion.head<3>() / radius;
         const Eigen::Matrix3d r = w.norm() > 0.0
                                       ? Eigen::AngleAxisd(w.norm(), w.normalized()).matrix()
                                       : Eigen::Matrix3d::Identity();
         Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
         m.block<3, 3>(0, 0) = r;
-        m.block<3, 1>(0, 3) = centre + Eigen::Vector3d(0.0, 0.0, x.z()) - r * centre;
+        m.block<3, 1>(0, 3) = centre + motion.tail<3>() - r * centre;
         transform = m.cast<float>();
     }
 
 private:
+    /// Keeps a solve finite where no row was added (no point lies beyond the outline).
+    static constexpr double kRidge = 1e-9;
+
+    /// The least-squares normal equations A^T A x = A^T b over the chosen unknowns.
+    struct NormalEquations {
+        explicit NormalEquations(std::size_t n)
+            : ata(Eigen::MatrixXd::Zero(Eigen::Index(n), Eigen::Index(n))),
+              atb(Eigen::VectorXd::Zero(Eigen::Index(n))) {}
+        void add(const Eigen::VectorXd& row, double b) {
+            ata += row * row.transpose();
+            atb += row * b;
+        }
+        /// The solution, finite (no motion) where no row was added.
+        Eigen::VectorXd ridgeSolution() const {
+            const auto n = atb.size();
+            return (ata + kRidge * Eigen::MatrixXd::Identity(n, n)).ldlt().solve(atb);
+        }
+        Eigen::MatrixXd ata;
+        Eigen::VectorXd atb;
+    };
+
+    /// The row of a residual along `u` at `arm` from the centre, over the chosen unknowns.
+    Eigen::VectorXd row(const Eigen::Vector3d& arm, const Eigen::Vector3d& u, double radius) const {
+        Vector6 full;
+        full << arm.cross(u) / radius, u;
+        Eigen::VectorXd chosen(Eigen::Index(dofs_.size()));
+        for (std::size_t i = 0; i < dofs_.size(); ++i) chosen(Eigen::Index(i)) = full(dofs_[i]);
+        return chosen;
+    }
+
+    /// The point-to-plane solution along the directions it holds; along the others the
+    /// point-to-point one (planar) or none (tilt).
+    Eigen::VectorXd solve(const NormalEquations& plane, const NormalEquations& pointToPoint,
+                          double count) const {
+        const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(plane.ata);
+        const Eigen::VectorXd fallback = pointToPointWhereDegenerate_
+                                             ? pointToPoint.ridgeSolution()
+                                             : Eigen::VectorXd::Zero(plane.atb.size());
+        Eigen::VectorXd x = Eigen::VectorXd::Zero(plane.atb.size());
+        for (Eigen::Index i = 0; i < x.size(); ++i) {
+            const double lambda = eigen.eigenvalues()(i);
+            const Eigen::VectorXd v = eigen.eigenvectors().col(i);
+            x += v * (lambda >= minEigenvalue_ * count && lambda > 0.0 ? v.dot(plane.atb) / lambda
+                                                                       : v.dot(fallback));
+        }
+        return x;
+    }
+
+    std::vector<int> dofs_;
+    bool pointToPointWhereDegenerate_;
     double minEigenvalue_;  ///< per correspondence, in the unit-normal scale (0..1)
+    double outlineM_;
 };
 
-/// Point-to-plane estimation: for the planar motion (a turn about z and a shift in x and y),
-/// PCL's Levenberg-Marquardt one with the 3-parameter warp; for a tilt alone, TiltPointToPlane;
-/// for the free motion, PCL's linear least squares one (small-angle linearization, a 6x6 solve
-/// per iteration), an order of magnitude faster than Levenberg-Marquardt with numeric
-/// derivatives on 6 parameters.
+/// Point-to-plane estimation: for the planar motion and for a tilt alone,
+/// ConstrainedPointToPlane; for the free motion, PCL's linear least squares one (small-angle
+/// linearization, a 6x6 solve per iteration).
 pcl::registration::TransformationEstimation<PointN, PointN>::Ptr pointToPlaneEstimation(
     const RegistrationSettings& settings) {
-    if (settings.icpTiltOnly) return std::make_shared<TiltPointToPlane>(settings.icpMinEigenvalue);
-    if (!settings.icpPlanar) {
-        return std::make_shared<
-            pcl::registration::TransformationEstimationPointToPlaneLLS<PointN, PointN>>();
-    }
-    auto lm =
-        std::make_shared<pcl::registration::TransformationEstimationPointToPlane<PointN, PointN>>();
-    lm->setWarpFunction(std::make_shared<pcl::registration::WarpPointRigid3D<PointN, PointN>>());
-    return lm;
+    if (settings.icpTiltOnly || settings.icpPlanar)
+        return std::make_shared<ConstrainedPointToPlane>(
+            settings.icpPlanar, settings.icpMinEigenvalue, settings.icpOutlineM);
+    return std::make_shared<
+        pcl::registration::TransformationEstimationPointToPlaneLLS<PointN, PointN>>();
 }
 
 /// The nearest model point of every source point, found in one batched FLANN query per ICP

@@ -17,8 +17,8 @@ namespace lasergrasp::core {
 /// on its own pixel grid, the nearest-point distance is bumpy at the sampling scale, and
 /// point-to-point ICP stops in those bumps up to a degree from the best pose. The distance to
 /// the tangent plane is smooth. With settings.icpPlanar the motion is a turn about z and a shift
-/// in x and y (PCL's LM estimation with WarpPointRigid3D, clouds in the table frame); otherwise
-/// it is free (6-DoF).
+/// in x and y (clouds in the table frame), point-to-point along the directions the planes do not
+/// hold; with settings.icpTiltOnly a tilt and a height change; otherwise it is free (6-DoF).
 class ModelTarget {
 public:
     /// Normals from the neighbours within `normalRadiusM`.

@@ -110,6 +110,9 @@ struct ModelSettings {
           tiltOnly(rough),
           settle(rough) {
         rough.icpPlanar = fine.icpPlanar = true;
+        rough.icpMinEigenvalue = fine.icpMinEigenvalue =
+            p.getDouble("pose.model.planar_min_eigenvalue");
+        rough.icpOutlineM = fine.icpOutlineM = p.getDouble("pose.model.voxel_leaf_m");
         rough.icpMaxDistanceM = p.getDouble("pose.model.coarse_distance_m");
         rough.icpIterations = p.getInt("pose.model.coarse_iterations");
         fine.icpStartDistanceM = rough.icpMaxDistanceM;

@@ -32,11 +32,15 @@ struct RegistrationSettings {
     /// table parameter: the model method sets it.
     bool icpPlanar = false;
     /// ModelTarget's ICP solves only for a tilt (turns about x and y through the observed
-    /// centroid) and a shift along z, leaving out the directions of that motion the points
-    /// hold less than icpMinEigenvalue per point (TiltPointToPlane). Not table parameters
-    /// either: the model method sets them (pose.model.tilt_min_eigenvalue).
+    /// centroid) and a shift along z. Not a table parameter either: the model method sets it.
     bool icpTiltOnly = false;
+    /// With icpPlanar or icpTiltOnly: the directions of the motion that the point-to-plane
+    /// distances hold less than this per point are degenerate (ConstrainedPointToPlane). The
+    /// model method sets it (pose.model.planar_min_eigenvalue, pose.model.tilt_min_eigenvalue).
     double icpMinEigenvalue = 0.0;
+    /// With icpPlanar: along the degenerate directions, only points whose nearest model point
+    /// lies further than this along the surface fit point to point (the model's point spacing).
+    double icpOutlineM = 0.002;
 
     /// Reads pose.registration.* from a parameter set.
     static RegistrationSettings fromParameters(const ParameterSet& params);

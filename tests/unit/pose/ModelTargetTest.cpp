@@ -81,3 +81,49 @@ TEST(ModelTarget, AHandleTurnedIntoViewWhereNoneWasSeenIsUnexplained) {
     EXPECT_EQ(model.unexplainedShares({inFrontOfTheCamera(0.0)}, CloudXYZRGB(), 0.006, 0.006)[0],
               1.0);
 }
+
+namespace {
+
+/// A flat fork-like plate at z = 0 (points `spacing` apart): a 15 cm handle 1 cm wide along +x
+/// and a 4 cm head 2.6 cm wide. Every normal points up.
+CloudXYZRGB flatUtensil(float spacing) {
+    CloudXYZRGB cloud;
+    for (float x = 0.0f; x <= 0.19f; x += spacing) {
+        const float halfWidth = x < 0.15f ? 0.005f : 0.013f;
+        for (float y = -halfWidth; y <= halfWidth; y += spacing) {
+            pcl::PointXYZRGB p;
+            p.x = x, p.y = y, p.z = 0.0f;
+            cloud.push_back(p);
+        }
+    }
+    return cloud;
+}
+
+}  // namespace
+
+TEST(ModelTarget, AFlatUtensilSlidAlongItsLengthIsFoundByItsOutline) {
+    // A model merged from many views is dense; the observed points are voxelized at 5 mm.
+    const ModelTarget model(flatUtensil(0.001f), 0.01);
+    CloudXYZRGB observed = flatUtensil(0.001f);
+    for (auto& p : observed.points) p.x += 0.006f;
+    RegistrationSettings s;
+    s.icpPlanar = true;
+    s.icpStartDistanceM = 0.01;
+    s.icpMaxDistanceM = 0.005;
+    s.voxelLeafM = 0.005;
+    s.icpMinEigenvalue = 0.005;
+    // The planes hold nothing along the table: point-to-plane alone leaves the slide (no point
+    // is taken for beyond the outline).
+    s.icpOutlineM = 1.0;
+    const RegistrationResult planesOnly = model.refine(observed, Eigen::Matrix4f::Identity(), s);
+    ASSERT_TRUE(planesOnly.converged) << planesOnly.status;
+    EXPECT_NEAR(planesOnly.transform(0, 3), 0.0f, 1e-4f);
+    // Point to point along those directions, of the points beyond the outline (the tines' tips
+    // here): the slide is undone to within the 5 mm voxels' resolution of the tips.
+    s.icpOutlineM = 0.002;
+    const RegistrationResult found = model.refine(observed, Eigen::Matrix4f::Identity(), s);
+    ASSERT_TRUE(found.converged) << found.status;
+    EXPECT_NEAR(found.transform(0, 3), -0.006f, 0.002f);
+    EXPECT_NEAR(found.transform(1, 3), 0.0f, 0.001f);
+    EXPECT_NEAR(std::atan2(found.transform(1, 0), found.transform(0, 0)), 0.0f, 0.01f);
+}
