@@ -359,6 +359,11 @@ std::vector<ParameterSpec> makeTable() {
         doubleParam("pose.model.visibility_tolerance", 0.01, "", 0.0, 1.0,
                     "Pose (vfh+model-icp): turns leaving at most this share of the model's "
                     "points in view unexplained, more than the best turn, count as hidden"),
+        doubleParam("pose.model.retry_inlier_ratio", 0.8, "", 0.0, 1.0,
+                    "Pose (vfh+model-icp): a best fit with a smaller inlier share is searched "
+                    "again from seeds tilted by pose.model.seed_tilt_deg"),
+        doubleParam("pose.model.seed_tilt_deg", 4.0, "deg", 0.0, 45.0,
+                    "Pose (vfh+model-icp): the tilt of the seeds of a repeated search"),
         intParam("pose.model.keep", 2, "", 1, 100,
                  "Pose (vfh+model-icp): seeds of distinct turns refined to the end"),
         doubleParam("pose.model.coarse_distance_m", 0.01, "m", 0.001, 0.1,

@@ -102,6 +102,7 @@ struct ModelSettings {
     double ambiguityMargin = 0.02;
     double visibilityStepRad = 0.17, visibilityRayRad = 0.006, visibilityExplainM = 0.006;
     double visibilityTolerance = 0.01;
+    double retryInlierRatio = 0.8, seedTiltRad = 0.07;
 
     explicit ModelSettings(const ParameterSet& p)
         : rough(RegistrationSettings::fromParameters(p)),
@@ -139,6 +140,8 @@ struct ModelSettings {
         visibilityRayRad = p.getDouble("pose.model.visibility_ray_rad");
         visibilityExplainM = p.getDouble("pose.model.visibility_explain_m");
         visibilityTolerance = p.getDouble("pose.model.visibility_tolerance");
+        retryInlierRatio = p.getDouble("pose.model.retry_inlier_ratio");
+        seedTiltRad = p.getDouble("pose.model.seed_tilt_deg") * M_PI / 180.0;
     }
 };
 
@@ -215,11 +218,12 @@ std::vector<RegistrationResult> distinctBest(std::vector<RegistrationResult> hyp
     return kept;
 }
 
-/// The tilt of the upright fit `upright` (observed -> model, table frame) refined by `solver`
+/// The tilt of the upright fit `upright` (observed -> model, table frame; or a fit seeded tilted,
+/// which the planar ICP keeps so) refined by `solver`
 /// (the free 6-DoF ICP, or the tilt-only one followed by an upright-motion fit) on denser points
 /// (pose.model.free_voxel_leaf_m: a tilt of a few degrees moves points by a millimetre or two,
 /// which 5 mm voxels average away). The upright fit of a tilted object is off in its shift too (by
-/// 8 mm for a banana tilted 5 deg), which this corrects. Kept when it tilts the object by
+/// 8 mm for a banana tilted 5 deg), which this corrects. Kept when the object ends up tilted by
 /// pose.model.min_tilt_deg (less is the free fit's own noise: the object stays upright) to
 /// pose.model.max_tilt_deg and loses at most pose.model.free_inlier_loss of the inlier share: where
 /// the data hardly hold the tilt (a cup whose handle is out of sight), a free ICP can slide off
@@ -234,8 +238,7 @@ std::optional<RegistrationResult> tiltRefinement(const ModelTarget& model,
     // them; an upright-motion fit from the tilted pose settles them.
     if (free.converged && solver.icpTiltOnly)
         free = model.refine(observed, free.transform, s.settle);
-    const double tilt =
-        tiltOf(free.transform.block<3, 3>(0, 0) * upright.transform.block<3, 3>(0, 0).transpose());
+    const double tilt = tiltOf(free.transform.block<3, 3>(0, 0));
     const bool kept = free.converged && tilt >= s.minTiltRad && tilt <= s.maxTiltRad &&
                       free.inlierRatio >= upright.inlierRatio - s.freeInlierLoss;
     return kept ? std::optional(std::move(free)) : std::nullopt;
@@ -290,6 +293,57 @@ struct BasinFit {
     bool tilted = false;
 };
 
+/// The fits of the pose.model.keep best distinct basins that the `seeds` (observed -> model,
+/// table frame) fall into, best first (most inliers): a few coarse upright iterations from each
+/// seed, then the fine upright fit and, with a `tiltSolver`, tiltRefinement. With `mustTilt`
+/// (the seeds were tilted), a basin whose tilt refinement fails is left out: its tilt is the
+/// seed's guess.
+std::vector<BasinFit> basinFits(const ModelTarget& model, const CloudXYZRGB& observed,
+                                const std::vector<Eigen::Matrix4f>& seeds,
+                                const RegistrationSettings* tiltSolver, double step,
+                                const ModelSettings& s, bool mustTilt) {
+    std::vector<RegistrationResult> hypotheses;
+    for (const Eigen::Matrix4f& seed : seeds) {
+        RegistrationResult r = model.refine(observed, seed, s.rough);
+        if (r.converged) hypotheses.push_back(std::move(r));
+    }
+    std::vector<BasinFit> finals;
+    for (const RegistrationResult& h : distinctBest(std::move(hypotheses), s.keep, step / 2.0)) {
+        BasinFit f{model.refine(observed, h.transform, s.fine)};
+        if (!f.fit.converged) continue;
+        if (auto tilted =
+                tiltSolver ? tiltRefinement(model, observed, f.fit, *tiltSolver, s) : std::nullopt)
+            f = {std::move(*tilted), true};
+        if (f.tilted || !mustTilt) finals.push_back(std::move(f));
+    }
+    std::stable_sort(finals.begin(), finals.end(), [](const auto& a, const auto& b) {
+        return a.fit.inlierRatio > b.fit.inlierRatio;
+    });
+    return finals;
+}
+
+/// Each seed (observed -> model, table frame) tilted by `tiltRad` about the model's own x and y
+/// axes, both ways, through the observed centroid: where no upright seed reaches a tilted
+/// object's basin (a spoon whose bowl end is raised 1 cm fits better reversed), a tilted one can.
+std::vector<Eigen::Matrix4f> tiltedSeeds(const std::vector<Eigen::Matrix4f>& seeds,
+                                         const CloudXYZRGB& observed, double tiltRad) {
+    Eigen::Vector4f centroid;
+    pcl::compute3DCentroid(observed, centroid);
+    std::vector<Eigen::Matrix4f> tilted;
+    for (const Eigen::Matrix4f& seed : seeds) {
+        const Eigen::Vector3f c = (seed * centroid).head<3>();
+        for (const Eigen::Vector3f& axis : {Eigen::Vector3f::UnitX(), Eigen::Vector3f::UnitY()}) {
+            for (const double sign : {1.0, -1.0}) {
+                const Eigen::Affine3f turn = Eigen::Translation3f(c) *
+                                             Eigen::AngleAxisf(float(sign * tiltRad), axis) *
+                                             Eigen::Translation3f(-c);
+                tilted.push_back(turn.matrix() * seed);
+            }
+        }
+    }
+    return tilted;
+}
+
 /// Ours. Registering one template view to the target is biased: each sees parts of the object
 /// the other does not, and ICP settles up to 6 degrees towards the template's own turn half-way
 /// between templates. So the target is registered onto the fused model of all views instead,
@@ -301,7 +355,9 @@ struct BasinFit {
 /// to the end and the one fitting most observed points wins; a rival basin fitting within
 /// pose.model.ambiguity_margin makes the estimate ambiguous. Each basin's tilt is refined
 /// (tiltRefinement) before they compare, by the free ICP or else the tilt-only one, where the
-/// library's tilt error for it allows. An ambiguous turn is then taken by turnFromVisibility.
+/// library's tilt error for it allows. A best fit with fewer than pose.model.retry_inlier_ratio
+/// inliers is searched again from the seeds tilted (tiltedSeeds). An ambiguous turn is then
+/// taken by turnFromVisibility.
 /// `templateIndex` becomes the template nearest to the estimated turn; the result takes that
 /// template onto the target (camera frame).
 RegistrationResult modelIcp(const TemplateLibrary& library, const LibraryModel& model,
@@ -316,17 +372,14 @@ RegistrationResult modelIcp(const TemplateLibrary& library, const LibraryModel& 
     const CloudXYZRGB observed = inTableFrame(target, tableFromCamera);
     const std::vector<int> order = templatesByDistance(coarse);
     const double step = 2.0 * M_PI / library.k;
-    std::vector<RegistrationResult> hypotheses;
+    std::vector<Eigen::Matrix4f> seeds;
     for (int c = 0; c < std::min(int(order.size()), s.templates); ++c) {
         const TemplateView& view = library.views[std::size_t(order[std::size_t(c)])];
         const CloudXYZRGB x = inTableFrame(*view.cloud, tableFromCamera);
         for (int j = 0; j < s.turns; ++j) {
             // Seeds at 0, +-step/turns, +-2 step/turns, ...: nearest the template's own turn first.
             const double yaw = ((j + 1) / 2) * (j % 2 ? 1.0 : -1.0) * step / s.turns;
-            const Eigen::Matrix4f initialToObserved =
-                uprightSeed(x, observed, yaw) * turnAboutZ(view.yawRad);
-            RegistrationResult r = fused.refine(observed, initialToObserved.inverse(), s.rough);
-            if (r.converged) hypotheses.push_back(std::move(r));
+            seeds.push_back((uprightSeed(x, observed, yaw) * turnAboutZ(view.yawRad)).inverse());
         }
     }
     // Each basin's tilt is refined before they compare: upright, the wrong turn of a tilted fork
@@ -336,18 +389,18 @@ RegistrationResult modelIcp(const TemplateLibrary& library, const LibraryModel& 
         tiltSolver = &s.free;
     else if (s.freeRefinement && model.tiltOnlyErrorDeg <= s.maxTiltErrorDeg)
         tiltSolver = &s.tiltOnly;
-    std::vector<BasinFit> finals;
-    for (const RegistrationResult& h : distinctBest(std::move(hypotheses), s.keep, step / 2.0)) {
-        BasinFit f{fused.refine(observed, h.transform, s.fine)};
-        if (!f.fit.converged) continue;
-        if (auto tilted =
-                tiltSolver ? tiltRefinement(fused, observed, f.fit, *tiltSolver, s) : std::nullopt)
-            f = {std::move(*tilted), true};
-        finals.push_back(std::move(f));
+    std::vector<BasinFit> finals = basinFits(fused, observed, seeds, tiltSolver, step, s, false);
+    // A poor best fit: the object may be tilted too far for upright seeds to reach its basin.
+    if (tiltSolver && (finals.empty() || finals.front().fit.inlierRatio < s.retryInlierRatio)) {
+        std::vector<BasinFit> tilted =
+            basinFits(fused, observed, tiltedSeeds(seeds, observed, s.seedTiltRad), tiltSolver,
+                      step, s, true);
+        finals.insert(finals.end(), std::make_move_iterator(tilted.begin()),
+                      std::make_move_iterator(tilted.end()));
+        std::stable_sort(finals.begin(), finals.end(), [](const auto& a, const auto& b) {
+            return a.fit.inlierRatio > b.fit.inlierRatio;
+        });
     }
-    std::stable_sort(finals.begin(), finals.end(), [](const auto& a, const auto& b) {
-        return a.fit.inlierRatio > b.fit.inlierRatio;
-    });
     if (finals.empty()) {
         RegistrationResult failed;
         failed.status = "no ICP seed converged";

@@ -182,3 +182,30 @@ TEST(PoseEstimator, MethodNamesRoundTripAndAreThePoseMethodChoices) {
     EXPECT_EQ(parameterSpec("pose.method").choices, names);
     EXPECT_FALSE(poseMethodFromName("icp-only"));
 }
+
+TEST(PoseEstimator, ASpoonWithItsBowlRaisedIsFoundFromTiltedSeedsNotReversed) {
+    Library spoon(ObjectKind::Spoon);
+    ParameterSet params;
+    const auto model = buildLibraryModel(spoon.library, params);
+    // Two random-protocol poses with the bowl end raised by 3 deg: from upright seeds the spoon
+    // fits best reversed (bowl where the handle is), with half of its points.
+    for (const auto& [seed, index] : {std::pair{1, 6}, {2, 2}}) {
+        const Eigen::Isometry3d truth =
+            randomMotion(std::uint64_t(seed), index, *spoon.turntable.object().mesh);
+        const auto target = spoon.target(truth);
+        params.set("pose.model.retry_inlier_ratio", 0.0);  // upright seeds only
+        const PoseEstimate upright =
+            estimatePose(spoon.library, *target, PoseMethod::VfhModelIcp, params, model.get());
+        EXPECT_GT(poseError(spoon.inTurntableFrame(upright), truth).degrees, 90.0)
+            << upright.status;
+        EXPECT_FALSE(upright.good) << upright.status;
+        params.set("pose.model.retry_inlier_ratio", 0.8);
+        const PoseEstimate e =
+            estimatePose(spoon.library, *target, PoseMethod::VfhModelIcp, params, model.get());
+        EXPECT_TRUE(e.good) << e.status;
+        EXPECT_TRUE(e.tiltRefined) << e.status;
+        const PoseError error = poseError(spoon.inTurntableFrame(e), truth);
+        EXPECT_LT(error.degrees, 5.0) << e.status;
+        EXPECT_LT(error.translationM, 0.004) << e.status;
+    }
+}
