@@ -35,6 +35,12 @@ struct Library {
         return clusterPointsAtFullResolution(frame, s, 0, ParameterSet());
     }
 
+    /// Ours on `target` with `params` and the library's `model`.
+    PoseEstimate ours(const CloudXYZRGB& target, const ParameterSet& params,
+                      const LibraryModel& model) const {
+        return estimatePose(library, target, PoseMethod::VfhModelIcp, params, &model);
+    }
+
     /// The estimate in the turntable frame.
     Eigen::Isometry3d inTurntableFrame(const PoseEstimate& e) const {
         return Eigen::Isometry3d(library.cameraFromTurntable.inverse() *
@@ -80,8 +86,7 @@ TEST(PoseEstimator, ATiltedCupIsFoundTiltedByTheTiltOnlyFit) {
     Eigen::Isometry3d truth(Eigen::Translation3d(0.01, -0.01, 0.003));
     truth.rotate(Eigen::AngleAxisd(-60.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()) *
                  Eigen::AngleAxisd(6.0 * M_PI / 180.0, Eigen::Vector3d(1, -1, 0).normalized()));
-    const PoseEstimate e =
-        estimatePose(cup.library, *cup.target(truth), PoseMethod::VfhModelIcp, params, model.get());
+    const PoseEstimate e = cup.ours(*cup.target(truth), params, *model);
     ASSERT_TRUE(e.found) << e.status;
     EXPECT_TRUE(e.tiltRefined) << e.status;
     const PoseError error = poseError(cup.inTurntableFrame(e), truth);
@@ -129,8 +134,7 @@ TEST(PoseEstimator, ATiltedBananaIsFoundTiltedWhereTheUprightFitMissesIt) {
     const auto target = banana.target(truth);
     const ParameterSet params;
     const auto model = buildLibraryModel(banana.library, params);
-    const PoseEstimate e =
-        estimatePose(banana.library, *target, PoseMethod::VfhModelIcp, params, model.get());
+    const PoseEstimate e = banana.ours(*target, params, *model);
     ASSERT_TRUE(e.found) << e.status;
     EXPECT_TRUE(e.tiltRefined) << e.status;
     const PoseError tilted = poseError(banana.inTurntableFrame(e), truth);
@@ -139,8 +143,7 @@ TEST(PoseEstimator, ATiltedBananaIsFoundTiltedWhereTheUprightFitMissesIt) {
 
     ParameterSet upright = params;
     upright.set("pose.model.free_refinement", false);
-    const PoseEstimate u =
-        estimatePose(banana.library, *target, PoseMethod::VfhModelIcp, upright, model.get());
+    const PoseEstimate u = banana.ours(*target, upright, *model);
     ASSERT_TRUE(u.found) << u.status;
     EXPECT_FALSE(u.tiltRefined);
     EXPECT_GT(poseError(banana.inTurntableFrame(u), truth).degrees, 5.0) << u.status;
@@ -194,14 +197,12 @@ TEST(PoseEstimator, ASpoonWithItsBowlRaisedIsFoundFromTiltedSeedsNotReversed) {
             randomMotion(std::uint64_t(seed), index, *spoon.turntable.object().mesh);
         const auto target = spoon.target(truth);
         params.set("pose.model.retry_inlier_ratio", 0.0);  // upright seeds only
-        const PoseEstimate upright =
-            estimatePose(spoon.library, *target, PoseMethod::VfhModelIcp, params, model.get());
+        const PoseEstimate upright = spoon.ours(*target, params, *model);
         EXPECT_GT(poseError(spoon.inTurntableFrame(upright), truth).degrees, 90.0)
             << upright.status;
         EXPECT_FALSE(upright.good) << upright.status;
         params.set("pose.model.retry_inlier_ratio", 0.8);
-        const PoseEstimate e =
-            estimatePose(spoon.library, *target, PoseMethod::VfhModelIcp, params, model.get());
+        const PoseEstimate e = spoon.ours(*target, params, *model);
         EXPECT_TRUE(e.good) << e.status;
         EXPECT_TRUE(e.tiltRefined) << e.status;
         const PoseError error = poseError(spoon.inTurntableFrame(e), truth);
