@@ -335,6 +335,9 @@ std::vector<ParameterSpec> makeTable() {
         doubleParam("pose.model.tilt_min_eigenvalue", 0.02, "", 0.0, 1.0,
                     "Pose (vfh+model-icp): the tilt-only ICP leaves out directions of motion "
                     "the points hold less than this (per point, 0..1)"),
+        intParam("pose.model.tilt_rounds", 3, "", 1, 20,
+                 "Pose (vfh+model-icp): rounds of the tilt-only ICP and the upright one after "
+                 "it, in turn"),
         doubleParam("pose.model.min_tilt_deg", 2.5, "deg", 0.0, 90.0,
                     "Pose (vfh+model-icp): a free ICP tilting the object less is within its "
                     "noise: the object stays upright"),

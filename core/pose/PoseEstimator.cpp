@@ -103,6 +103,7 @@ struct ModelSettings {
     double visibilityStepRad = 0.17, visibilityRayRad = 0.006, visibilityExplainM = 0.006;
     double visibilityTolerance = 0.01;
     double retryInlierRatio = 0.8, seedTiltRad = 0.07;
+    int tiltRounds = 3;
 
     explicit ModelSettings(const ParameterSet& p)
         : rough(RegistrationSettings::fromParameters(p)),
@@ -142,6 +143,7 @@ struct ModelSettings {
         visibilityTolerance = p.getDouble("pose.model.visibility_tolerance");
         retryInlierRatio = p.getDouble("pose.model.retry_inlier_ratio");
         seedTiltRad = p.getDouble("pose.model.seed_tilt_deg") * M_PI / 180.0;
+        tiltRounds = p.getInt("pose.model.tilt_rounds");
     }
 };
 
@@ -233,11 +235,16 @@ std::optional<RegistrationResult> tiltRefinement(const ModelTarget& model,
                                                  const RegistrationResult& upright,
                                                  const RegistrationSettings& solver,
                                                  const ModelSettings& s) {
-    RegistrationResult free = model.refine(observed, upright.transform, solver);
     // The tilt-only fit leaves the turn and the shift along the table where the upright fit had
-    // them; an upright-motion fit from the tilted pose settles them.
-    if (free.converged && solver.icpTiltOnly)
+    // them; an upright-motion fit from the tilted pose settles them. They take turns
+    // (pose.model.tilt_rounds): a spoon's roll and its sideways shift trade for one another, and
+    // one round of each can stop at the roll's wrong sign.
+    RegistrationResult free = model.refine(observed, upright.transform, solver);
+    for (int round = 1; solver.icpTiltOnly && free.converged; ++round) {
         free = model.refine(observed, free.transform, s.settle);
+        if (round >= s.tiltRounds || !free.converged) break;
+        free = model.refine(observed, free.transform, solver);
+    }
     const double tilt = tiltOf(free.transform.block<3, 3>(0, 0));
     const bool kept = free.converged && tilt >= s.minTiltRad && tilt <= s.maxTiltRad &&
                       free.inlierRatio >= upright.inlierRatio - s.freeInlierLoss;

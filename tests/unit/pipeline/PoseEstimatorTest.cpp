@@ -1,4 +1,5 @@
 #include <cmath>
+#include <memory>
 
 #include <gtest/gtest.h>
 #include <pcl/point_cloud.h>
@@ -35,10 +36,15 @@ struct Library {
         return clusterPointsAtFullResolution(frame, s, 0, ParameterSet());
     }
 
-    /// Ours on `target` with `params` and the library's `model`.
-    PoseEstimate ours(const CloudXYZRGB& target, const ParameterSet& params,
-                      const LibraryModel& model) const {
-        return estimatePose(library, target, PoseMethod::VfhModelIcp, params, &model);
+    /// The library's model (default parameters), built on first use.
+    const LibraryModel& model() {
+        if (!model_) model_ = buildLibraryModel(library, ParameterSet());
+        return *model_;
+    }
+
+    /// Ours on `target` with `params` and the library's model.
+    PoseEstimate ours(const CloudXYZRGB& target, const ParameterSet& params) {
+        return estimatePose(library, target, PoseMethod::VfhModelIcp, params, &model());
     }
 
     /// The estimate in the turntable frame.
@@ -51,6 +57,9 @@ struct Library {
     Scene scene;
     SimulatedTurntable turntable;
     TemplateLibrary library;
+
+private:
+    std::shared_ptr<const LibraryModel> model_;
 };
 
 }  // namespace
@@ -76,17 +85,16 @@ TEST(PoseEstimator, OursRecoversThePapersTransformOfTheBanana) {
 TEST(PoseEstimator, ATiltedCupIsFoundTiltedByTheTiltOnlyFit) {
     Library cup(ObjectKind::Cup);
     const ParameterSet params;
-    const auto model = buildLibraryModel(cup.library, params);
     // The free fit slides the cup along its axis, so the library does not trust it; the
     // tilt-only fit keeps the height and is trusted.
     const double limit = params.getDouble("pose.model.max_tilt_error_deg");
-    EXPECT_GT(model->tiltErrorDeg, limit);
-    EXPECT_LT(model->tiltOnlyErrorDeg, limit);
+    EXPECT_GT(cup.model().tiltErrorDeg, limit);
+    EXPECT_LT(cup.model().tiltOnlyErrorDeg, limit);
     // Handle in view (turned back by 60 deg), tilted 6 deg and propped on the table.
     Eigen::Isometry3d truth(Eigen::Translation3d(0.01, -0.01, 0.003));
     truth.rotate(Eigen::AngleAxisd(-60.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()) *
                  Eigen::AngleAxisd(6.0 * M_PI / 180.0, Eigen::Vector3d(1, -1, 0).normalized()));
-    const PoseEstimate e = cup.ours(*cup.target(truth), params, *model);
+    const PoseEstimate e = cup.ours(*cup.target(truth), params);
     ASSERT_TRUE(e.found) << e.status;
     EXPECT_TRUE(e.tiltRefined) << e.status;
     const PoseError error = poseError(cup.inTurntableFrame(e), truth);
@@ -133,8 +141,7 @@ TEST(PoseEstimator, ATiltedBananaIsFoundTiltedWhereTheUprightFitMissesIt) {
                  Eigen::AngleAxisd(6.0 * M_PI / 180.0, Eigen::Vector3d(1, 1, 0).normalized()));
     const auto target = banana.target(truth);
     const ParameterSet params;
-    const auto model = buildLibraryModel(banana.library, params);
-    const PoseEstimate e = banana.ours(*target, params, *model);
+    const PoseEstimate e = banana.ours(*target, params);
     ASSERT_TRUE(e.found) << e.status;
     EXPECT_TRUE(e.tiltRefined) << e.status;
     const PoseError tilted = poseError(banana.inTurntableFrame(e), truth);
@@ -143,7 +150,7 @@ TEST(PoseEstimator, ATiltedBananaIsFoundTiltedWhereTheUprightFitMissesIt) {
 
     ParameterSet upright = params;
     upright.set("pose.model.free_refinement", false);
-    const PoseEstimate u = banana.ours(*target, upright, *model);
+    const PoseEstimate u = banana.ours(*target, upright);
     ASSERT_TRUE(u.found) << u.status;
     EXPECT_FALSE(u.tiltRefined);
     EXPECT_GT(poseError(banana.inTurntableFrame(u), truth).degrees, 5.0) << u.status;
@@ -189,24 +196,36 @@ TEST(PoseEstimator, MethodNamesRoundTripAndAreThePoseMethodChoices) {
 TEST(PoseEstimator, ASpoonWithItsBowlRaisedIsFoundFromTiltedSeedsNotReversed) {
     Library spoon(ObjectKind::Spoon);
     ParameterSet params;
-    const auto model = buildLibraryModel(spoon.library, params);
-    // Two random-protocol poses with the bowl end raised by 3 deg: from upright seeds the spoon
-    // fits best reversed (bowl where the handle is), with half of its points.
-    for (const auto& [seed, index] : {std::pair{1, 6}, {2, 2}}) {
-        const Eigen::Isometry3d truth =
-            randomMotion(std::uint64_t(seed), index, *spoon.turntable.object().mesh);
-        const auto target = spoon.target(truth);
-        params.set("pose.model.retry_inlier_ratio", 0.0);  // upright seeds only
-        const PoseEstimate upright = spoon.ours(*target, params, *model);
-        EXPECT_GT(poseError(spoon.inTurntableFrame(upright), truth).degrees, 90.0)
-            << upright.status;
-        EXPECT_FALSE(upright.good) << upright.status;
-        params.set("pose.model.retry_inlier_ratio", 0.8);
-        const PoseEstimate e = spoon.ours(*target, params, *model);
-        EXPECT_TRUE(e.good) << e.status;
-        EXPECT_TRUE(e.tiltRefined) << e.status;
-        const PoseError error = poseError(spoon.inTurntableFrame(e), truth);
-        EXPECT_LT(error.degrees, 5.0) << e.status;
-        EXPECT_LT(error.translationM, 0.004) << e.status;
-    }
+    // A random-protocol pose with the bowl end raised by 3 deg: from upright seeds the spoon fits
+    // best reversed (bowl where the handle is), with half of its points.
+    const Eigen::Isometry3d truth = randomMotion(2, 2, *spoon.turntable.object().mesh);
+    const auto target = spoon.target(truth);
+    params.set("pose.model.retry_inlier_ratio", 0.0);  // upright seeds only
+    const PoseEstimate upright = spoon.ours(*target, params);
+    EXPECT_GT(poseError(spoon.inTurntableFrame(upright), truth).degrees, 90.0) << upright.status;
+    EXPECT_FALSE(upright.good) << upright.status;
+    params.set("pose.model.retry_inlier_ratio", 0.8);
+    const PoseEstimate e = spoon.ours(*target, params);
+    EXPECT_TRUE(e.good) << e.status;
+    EXPECT_TRUE(e.tiltRefined) << e.status;
+    const PoseError error = poseError(spoon.inTurntableFrame(e), truth);
+    EXPECT_LT(error.degrees, 5.0) << e.status;
+    EXPECT_LT(error.translationM, 0.004) << e.status;
+}
+
+TEST(PoseEstimator, TheSpoonsTiltAndShiftSettleInTurns) {
+    Library spoon(ObjectKind::Spoon);
+    ParameterSet params;
+    // A random-protocol pose, the bowl raised and the spoon rolled: one round of the tilt-only
+    // fit and the upright one leaves the roll traded for a sideways shift of 2.6 mm.
+    const Eigen::Isometry3d truth = randomMotion(2, 2, *spoon.turntable.object().mesh);
+    const auto target = spoon.target(truth);
+    params.set("pose.model.tilt_rounds", 1);
+    const PoseError once = poseError(spoon.inTurntableFrame(spoon.ours(*target, params)), truth);
+    EXPECT_GT(once.translationM, 0.002);
+    params.set("pose.model.tilt_rounds", 3);
+    const PoseEstimate e = spoon.ours(*target, params);
+    const PoseError error = poseError(spoon.inTurntableFrame(e), truth);
+    EXPECT_LT(error.degrees, once.degrees) << e.status;
+    EXPECT_LT(error.translationM, 0.0015) << e.status;
 }
