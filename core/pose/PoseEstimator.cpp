@@ -238,12 +238,20 @@ std::optional<RegistrationResult> tiltRefinement(const ModelTarget& model,
     // The tilt-only fit leaves the turn and the shift along the table where the upright fit had
     // them; an upright-motion fit from the tilted pose settles them. They take turns
     // (pose.model.tilt_rounds): a spoon's roll and its sideways shift trade for one another, and
-    // one round of each can stop at the roll's wrong sign.
+    // one round of each can stop at the roll's wrong sign. A round that moves the object by less
+    // than kSettledM and kSettledRad ends them.
+    constexpr float kSettledM = 1e-4f;
+    constexpr double kSettledRad = 0.05 * M_PI / 180.0;
     RegistrationResult free = model.refine(observed, upright.transform, solver);
     for (int round = 1; solver.icpTiltOnly && free.converged; ++round) {
         free = model.refine(observed, free.transform, s.settle);
         if (round >= s.tiltRounds || !free.converged) break;
+        const Eigen::Matrix4f settled = free.transform;
         free = model.refine(observed, free.transform, solver);
+        const Eigen::Matrix4f step = free.transform * settled.inverse();
+        if (step.block<3, 1>(0, 3).norm() < kSettledM &&
+            Eigen::AngleAxisf(step.block<3, 3>(0, 0)).angle() < kSettledRad)
+            break;
     }
     const double tilt = tiltOf(free.transform.block<3, 3>(0, 0));
     const bool kept = free.converged && tilt >= s.minTiltRad && tilt <= s.maxTiltRad &&
