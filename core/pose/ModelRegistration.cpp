@@ -7,9 +7,11 @@
 #include "pose/ModelRegistration.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <exception>
+#include <optional>
 #include <unordered_map>
 
 #include <pcl/common/io.h>
@@ -69,7 +71,7 @@ public:
     using Vector6 = Eigen::Matrix<double, 6, 1>;
 
     ConstrainedPointToPlane(bool planar, double minEigenvalue, double outlineM)
-        : dofs_(planar ? std::vector<int>{2, 3, 4} : std::vector<int>{0, 1, 5}),
+        : dofs_(planar ? std::array<int, 3>{2, 3, 4} : std::array<int, 3>{0, 1, 5}),
           pointToPointWhereDegenerate_(planar),
           minEigenvalue_(minEigenvalue),
           outlineM_(outlineM) {}
@@ -113,19 +115,19 @@ public:
         for (const auto& c : correspondences) radius += (point(c) - centre).squaredNorm();
         radius = std::max(std::sqrt(radius / double(correspondences.size())), 1e-3);
         // p' = p + w x (p - c) + t: a residual along direction u has the row ((p - c) x u, u).
-        NormalEquations plane(dofs_.size()), pointToPoint(dofs_.size());
+        NormalEquations plane, pointToPoint;
         for (const auto& c : correspondences) {
             const Eigen::Vector3d p = point(c);
             const auto& match = target[std::size_t(c.index_match)];
             const Eigen::Vector3d q = match.getVector3fMap().cast<double>();
             const Eigen::Vector3d n = match.getNormalVector3fMap().cast<double>();
             plane.add(row(p - centre, n, radius), n.dot(q - p));
-            const Eigen::Vector3d along = (q - p) - n * n.dot(q - p);
-            if (!pointToPointWhereDegenerate_ || along.norm() < outlineM_) continue;
+            if (!pointToPointWhereDegenerate_ || ((q - p) - n * n.dot(q - p)).norm() < outlineM_)
+                continue;
             for (int k = 0; k < 3; ++k)
                 pointToPoint.add(row(p - centre, Eigen::Vector3d::Unit(k), radius), (q - p)(k));
         }
-        const Eigen::VectorXd x = solve(plane, pointToPoint, double(correspondences.size()));
+        const Eigen::Vector3d x = solve(plane, pointToPoint, double(correspondences.size()));
         Vector6 motion = Vector6::Zero();
         for (std::size_t i = 0; i < dofs_.size(); ++i) motion(dofs_[i]) = x(Eigen::Index(i));
         const Eigen::Vector3d w = motion.head<3>() / radius;
@@ -142,52 +144,48 @@ private:
     /// Keeps a solve finite where no row was added (no point lies beyond the outline).
     static constexpr double kRidge = 1e-9;
 
-    /// The least-squares normal equations A^T A x = A^T b over the chosen unknowns.
+    /// The least-squares normal equations A^T A x = A^T b over the three chosen unknowns.
     struct NormalEquations {
-        explicit NormalEquations(std::size_t n)
-            : ata(Eigen::MatrixXd::Zero(Eigen::Index(n), Eigen::Index(n))),
-              atb(Eigen::VectorXd::Zero(Eigen::Index(n))) {}
-        void add(const Eigen::VectorXd& row, double b) {
+        void add(const Eigen::Vector3d& row, double b) {
             ata += row * row.transpose();
             atb += row * b;
         }
         /// The solution, finite (no motion) where no row was added.
-        Eigen::VectorXd ridgeSolution() const {
-            const auto n = atb.size();
-            return (ata + kRidge * Eigen::MatrixXd::Identity(n, n)).ldlt().solve(atb);
+        Eigen::Vector3d ridgeSolution() const {
+            return (ata + kRidge * Eigen::Matrix3d::Identity()).ldlt().solve(atb);
         }
-        Eigen::MatrixXd ata;
-        Eigen::VectorXd atb;
+        Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+        Eigen::Vector3d atb = Eigen::Vector3d::Zero();
     };
 
     /// The row of a residual along `u` at `arm` from the centre, over the chosen unknowns.
-    Eigen::VectorXd row(const Eigen::Vector3d& arm, const Eigen::Vector3d& u, double radius) const {
+    Eigen::Vector3d row(const Eigen::Vector3d& arm, const Eigen::Vector3d& u, double radius) const {
         Vector6 full;
         full << arm.cross(u) / radius, u;
-        Eigen::VectorXd chosen(Eigen::Index(dofs_.size()));
-        for (std::size_t i = 0; i < dofs_.size(); ++i) chosen(Eigen::Index(i)) = full(dofs_[i]);
-        return chosen;
+        return {full(dofs_[0]), full(dofs_[1]), full(dofs_[2])};
     }
 
     /// The point-to-plane solution along the directions it holds; along the others the
-    /// point-to-point one (planar) or none (tilt).
-    Eigen::VectorXd solve(const NormalEquations& plane, const NormalEquations& pointToPoint,
+    /// point-to-point one (planar, solved only when some direction is degenerate) or none (tilt).
+    Eigen::Vector3d solve(const NormalEquations& plane, const NormalEquations& pointToPoint,
                           double count) const {
-        const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(plane.ata);
-        const Eigen::VectorXd fallback = pointToPointWhereDegenerate_
-                                             ? pointToPoint.ridgeSolution()
-                                             : Eigen::VectorXd::Zero(plane.atb.size());
-        Eigen::VectorXd x = Eigen::VectorXd::Zero(plane.atb.size());
-        for (Eigen::Index i = 0; i < x.size(); ++i) {
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(plane.ata);
+        std::optional<Eigen::Vector3d> fallback;
+        Eigen::Vector3d x = Eigen::Vector3d::Zero();
+        for (int i = 0; i < 3; ++i) {
             const double lambda = eigen.eigenvalues()(i);
-            const Eigen::VectorXd v = eigen.eigenvectors().col(i);
-            x += v * (lambda >= minEigenvalue_ * count && lambda > 0.0 ? v.dot(plane.atb) / lambda
-                                                                       : v.dot(fallback));
+            const Eigen::Vector3d v = eigen.eigenvectors().col(i);
+            if (lambda >= minEigenvalue_ * count && lambda > 0.0) {
+                x += v * (v.dot(plane.atb) / lambda);
+            } else if (pointToPointWhereDegenerate_) {
+                if (!fallback) fallback = pointToPoint.ridgeSolution();
+                x += v * v.dot(*fallback);
+            }
         }
         return x;
     }
 
-    std::vector<int> dofs_;
+    std::array<int, 3> dofs_;
     bool pointToPointWhereDegenerate_;
     double minEigenvalue_;  ///< per correspondence, in the unit-normal scale (0..1)
     double outlineM_;

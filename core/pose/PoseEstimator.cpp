@@ -308,6 +308,13 @@ struct BasinFit {
     bool tilted = false;
 };
 
+/// `fits` sorted best first: most inliers.
+void sortByInliers(std::vector<BasinFit>& fits) {
+    std::stable_sort(fits.begin(), fits.end(), [](const auto& a, const auto& b) {
+        return a.fit.inlierRatio > b.fit.inlierRatio;
+    });
+}
+
 /// The fits of the pose.model.keep best distinct basins that the `seeds` (observed -> model,
 /// table frame) fall into, best first (most inliers): a few coarse upright iterations from each
 /// seed, then the fine upright fit and, with a `tiltSolver`, tiltRefinement. With `mustTilt`
@@ -331,9 +338,7 @@ std::vector<BasinFit> basinFits(const ModelTarget& model, const CloudXYZRGB& obs
             f = {std::move(*tilted), true};
         if (f.tilted || !mustTilt) finals.push_back(std::move(f));
     }
-    std::stable_sort(finals.begin(), finals.end(), [](const auto& a, const auto& b) {
-        return a.fit.inlierRatio > b.fit.inlierRatio;
-    });
+    sortByInliers(finals);
     return finals;
 }
 
@@ -412,9 +417,7 @@ RegistrationResult modelIcp(const TemplateLibrary& library, const LibraryModel& 
                       step, s, true);
         finals.insert(finals.end(), std::make_move_iterator(tilted.begin()),
                       std::make_move_iterator(tilted.end()));
-        std::stable_sort(finals.begin(), finals.end(), [](const auto& a, const auto& b) {
-            return a.fit.inlierRatio > b.fit.inlierRatio;
-        });
+        sortByInliers(finals);
     }
     if (finals.empty()) {
         RegistrationResult failed;
