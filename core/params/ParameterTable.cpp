@@ -340,7 +340,11 @@ std::vector<ParameterSpec> makeTable() {
                  "it, in turn"),
         doubleParam("pose.model.min_tilt_deg", 2.5, "deg", 0.0, 90.0,
                     "Pose (vfh+model-icp): a free ICP tilting the object less is within its "
-                    "noise: the object stays upright"),
+                    "noise: the object stays upright, unless the tilt gains "
+                    "pose.model.small_tilt_inlier_gain"),
+        doubleParam("pose.model.small_tilt_inlier_gain", 0.05, "", 0.0, 1.0,
+                    "Pose (vfh+model-icp): a tilt under pose.model.min_tilt_deg gaining this much "
+                    "of the inlier share is kept (a long fork tilted 2 deg)"),
         doubleParam("pose.model.max_tilt_deg", 10.0, "deg", 0.0, 90.0,
                     "Pose (vfh+model-icp): a free ICP tilting the object more is not kept"),
         doubleParam("pose.model.max_tilt_error_deg", 1.5, "deg", 0.0, 90.0,
@@ -351,8 +355,9 @@ std::vector<ParameterSpec> makeTable() {
         doubleParam("pose.model.ambiguity_margin", 0.02, "", 0.0, 1.0,
                     "Pose (vfh+model-icp): a rival turn within this inlier share is ambiguous"),
         doubleParam("pose.model.visibility_step_deg", 10.0, "deg", 1.0, 90.0,
-                    "Pose (vfh+model-icp): an ambiguous turn is looked for in steps of this "
-                    "among the turns that keep out of view what the camera did not see"),
+                    "Pose (vfh+model-icp): a rival turned more than this is ambiguous; an "
+                    "ambiguous turn is looked for in steps of this among the turns that keep out "
+                    "of view what the camera did not see"),
         doubleParam("pose.model.visibility_ray_rad", 0.006, "rad", 0.001, 0.1,
                     "Pose (vfh+model-icp): rays of the model's visibility test are this far "
                     "apart (the nearest model point on each is seen)"),
@@ -377,6 +382,9 @@ std::vector<ParameterSpec> makeTable() {
                     "Pose: object points this close to the table are left out of registration"),
         doubleParam("pose.model.voxel_leaf_m", 0.002, "m", 0.0005, 0.02,
                     "Pose (vfh+model-icp): voxel leaf of the model fused from all views"),
+        doubleParam("pose.model.normal_radius_m", 0.008, "m", 0.002, 0.05,
+                    "Pose (vfh+model-icp): normals of the fused model from the neighbours within "
+                    "this (wider ones blur a spoon's bowl and its roll is found the wrong way)"),
         intParam("pose.model.templates", 4, "", 1, 72,
                  "Pose (vfh+model-icp): VFH-nearest templates ICP starts from"),
         intParam("pose.model.turns", 3, "", 1, 36,

@@ -288,6 +288,34 @@ double unexplainedShare(const CloudN& model, const Eigen::Matrix4f& cameraFromMo
     return seen ? double(unexplained) / seen : 1.0;
 }
 
+/// ICP of `source` onto `model` (FLANN `index` over its points) from `transform`, the rejection
+/// distance halving from icpStartDistanceM to icpMaxDistanceM; `transform` becomes the result.
+/// False when an ICP round does not converge (`transform` stays at the last converged round).
+bool alignOntoModel(const CloudN::ConstPtr& source, const CloudN::ConstPtr& model,
+                    const std::shared_ptr<const flann::Index<flann::L2_Simple<float>>>& index,
+                    const RegistrationSettings& s, Eigen::Matrix4f& transform) {
+    const auto estimation = pointToPlaneEstimation(s);
+    for (double d = std::max(s.icpStartDistanceM, s.icpMaxDistanceM);; d /= 2.0) {
+        const double distance = std::max(d, s.icpMaxDistanceM);
+        pcl::IterativeClosestPoint<PointN, PointN> icp;
+        icp.setInputSource(source);
+        icp.setInputTarget(model);
+        icp.setCorrespondenceEstimation(std::make_shared<BatchedCorrespondences>(model, index));
+        icp.setTransformationEstimation(estimation);
+        icp.setMaxCorrespondenceDistance(distance);
+        icp.setMaximumIterations(s.icpIterations);
+        // Converged when a step moves the points by less than 10 um and turns them by less
+        // than 0.01 deg: far below the sensor noise.
+        icp.setTransformationEpsilon(kStepM * kStepM);
+        icp.setTransformationRotationEpsilon(std::cos(kStepRad));
+        CloudN aligned;
+        icp.align(aligned, transform);
+        if (!icp.hasConverged()) return false;
+        transform = icp.getFinalTransformation();
+        if (distance <= s.icpMaxDistanceM) return true;
+    }
+}
+
 }  // namespace
 
 struct ModelTarget::Prepared {
@@ -334,6 +362,17 @@ std::vector<double> ModelTarget::unexplainedShares(
 
 RegistrationResult ModelTarget::refine(const CloudXYZRGB& observed, const Eigen::Matrix4f& initial,
                                        const RegistrationSettings& s) const {
+    return placed(observed, initial, s, true);
+}
+
+RegistrationResult ModelTarget::fitness(const CloudXYZRGB& observed,
+                                        const Eigen::Matrix4f& transform,
+                                        const RegistrationSettings& s) const {
+    return placed(observed, transform, s, false);
+}
+
+RegistrationResult ModelTarget::placed(const CloudXYZRGB& observed, const Eigen::Matrix4f& initial,
+                                       const RegistrationSettings& s, bool move) const {
     RegistrationResult r;
     r.transform = r.coarseTransform = initial;
     try {
@@ -347,30 +386,12 @@ RegistrationResult ModelTarget::refine(const CloudXYZRGB& observed, const Eigen:
                        std::to_string(s.minPoints) + " of each";
             return r;
         }
-        const auto estimation = pointToPlaneEstimation(s);
         bool converged = true;
-        timeStage(r.timings, "icp", [&] {
-            for (double d = std::max(s.icpStartDistanceM, s.icpMaxDistanceM);; d /= 2.0) {
-                const double distance = std::max(d, s.icpMaxDistanceM);
-                pcl::IterativeClosestPoint<PointN, PointN> icp;
-                icp.setInputSource(src);
-                icp.setInputTarget(prepared_->model);
-                icp.setCorrespondenceEstimation(
-                    std::make_shared<BatchedCorrespondences>(prepared_->model, prepared_->index));
-                icp.setTransformationEstimation(estimation);
-                icp.setMaxCorrespondenceDistance(distance);
-                icp.setMaximumIterations(s.icpIterations);
-                // Converged when a step moves the points by less than 10 um and turns them by
-                // less than 0.01 deg: far below the sensor noise.
-                icp.setTransformationEpsilon(kStepM * kStepM);
-                icp.setTransformationRotationEpsilon(std::cos(kStepRad));
-                CloudN aligned;
-                icp.align(aligned, r.transform);
-                converged = icp.hasConverged();
-                if (converged) r.transform = icp.getFinalTransformation();
-                if (!converged || distance <= s.icpMaxDistanceM) break;
-            }
-        });
+        if (move) {
+            timeStage(r.timings, "icp", [&] {
+                converged = alignOntoModel(src, prepared_->model, prepared_->index, s, r.transform);
+            });
+        }
         CloudN moved;
         pcl::transformPointCloud(*src, moved, r.transform);
         fitnessAgainstTree(moved, *prepared_->tree, s.inlierDistanceM, r);

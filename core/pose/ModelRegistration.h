@@ -31,6 +31,12 @@ public:
     RegistrationResult refine(const CloudXYZRGB& observed, const Eigen::Matrix4f& initial,
                               const RegistrationSettings& settings) const;
 
+    /// The fitness of `observed` (downsampled to settings.voxelLeafM) placed on the model by
+    /// `transform`, as refine() measures it, without moving it. converged = false and a status
+    /// when too few points are left.
+    RegistrationResult fitness(const CloudXYZRGB& observed, const Eigen::Matrix4f& transform,
+                               const RegistrationSettings& settings) const;
+
     /// Points of the model.
     int size() const;
 
@@ -44,6 +50,10 @@ public:
                                           double explainM) const;
 
 private:
+    /// refine() with `move`, fitness() without.
+    RegistrationResult placed(const CloudXYZRGB& observed, const Eigen::Matrix4f& initial,
+                              const RegistrationSettings& settings, bool move) const;
+
     struct Prepared;  // PCL types stay out of this header
     std::shared_ptr<const Prepared> prepared_;
 };

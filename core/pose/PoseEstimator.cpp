@@ -97,7 +97,7 @@ struct ModelSettings {
     int templates = 6, turns = 3, keep = 2;
     bool freeRefinement = true;
     double minTiltRad = 0.044, maxTiltRad = 0.17;
-    double freeInlierLoss = 0.02;
+    double freeInlierLoss = 0.02, smallTiltInlierGain = 0.05;
     double maxTiltErrorDeg = 1.5;
     double ambiguityMargin = 0.02;
     double visibilityStepRad = 0.17, visibilityRayRad = 0.006, visibilityExplainM = 0.006;
@@ -135,6 +135,7 @@ struct ModelSettings {
         minTiltRad = p.getDouble("pose.model.min_tilt_deg") * M_PI / 180.0;
         maxTiltRad = p.getDouble("pose.model.max_tilt_deg") * M_PI / 180.0;
         freeInlierLoss = p.getDouble("pose.model.free_inlier_loss");
+        smallTiltInlierGain = p.getDouble("pose.model.small_tilt_inlier_gain");
         maxTiltErrorDeg = p.getDouble("pose.model.max_tilt_error_deg");
         ambiguityMargin = p.getDouble("pose.model.ambiguity_margin");
         visibilityStepRad = p.getDouble("pose.model.visibility_step_deg") * M_PI / 180.0;
@@ -226,10 +227,12 @@ std::vector<RegistrationResult> distinctBest(std::vector<RegistrationResult> hyp
 /// (pose.model.free_voxel_leaf_m: a tilt of a few degrees moves points by a millimetre or two,
 /// which 5 mm voxels average away). The upright fit of a tilted object is off in its shift too (by
 /// 8 mm for a banana tilted 5 deg), which this corrects. Kept when the object ends up tilted by
-/// pose.model.min_tilt_deg (less is the free fit's own noise: the object stays upright) to
-/// pose.model.max_tilt_deg and loses at most pose.model.free_inlier_loss of the inlier share: where
-/// the data hardly hold the tilt (a cup whose handle is out of sight), a free ICP can slide off
-/// along the object instead, keeping a low RMSE on a third of the points.
+/// pose.model.min_tilt_deg (less is the free fit's own noise: the object stays upright, unless
+/// the tilt gains pose.model.small_tilt_inlier_gain of the inlier share: a 19 cm fork tilted 2 deg
+/// raises its end by 7 mm) to pose.model.max_tilt_deg and loses at most
+/// pose.model.free_inlier_loss of the inlier share: where the data hardly hold the tilt (a cup
+/// whose handle is out of sight), a free ICP can slide off along the object instead, keeping a
+/// low RMSE on a third of the points.
 std::optional<RegistrationResult> tiltRefinement(const ModelTarget& model,
                                                  const CloudXYZRGB& observed,
                                                  const RegistrationResult& upright,
@@ -254,7 +257,9 @@ std::optional<RegistrationResult> tiltRefinement(const ModelTarget& model,
             break;
     }
     const double tilt = tiltOf(free.transform.block<3, 3>(0, 0));
-    const bool kept = free.converged && tilt >= s.minTiltRad && tilt <= s.maxTiltRad &&
+    const bool seen =
+        tilt >= s.minTiltRad || free.inlierRatio >= upright.inlierRatio + s.smallTiltInlierGain;
+    const bool kept = free.converged && seen && tilt <= s.maxTiltRad &&
                       free.inlierRatio >= upright.inlierRatio - s.freeInlierLoss;
     return kept ? std::optional(std::move(free)) : std::nullopt;
 }
@@ -275,11 +280,13 @@ std::size_t middleOfLongestRun(const std::vector<bool>& kept) {
 
 /// `fit` (observed -> model, table frame) turned about the model's axis into the middle of the
 /// turns whose view of the model the camera's points explain as well as the best one does
-/// (ModelTarget::unexplainedShares within pose.model.visibility_tolerance), and refined there.
-/// Where an object looks alike turned, a cup with its handle behind it, ICP settles anywhere,
-/// often where the handle would be in view; no points were seen there, so that turn is wrong.
-/// The middle of the turns that hide it is the smallest worst-case error. nullopt when the
-/// refined fit loses more than pose.model.ambiguity_margin of the inlier share.
+/// (ModelTarget::unexplainedShares within pose.model.visibility_tolerance), and its fitness
+/// measured there. Where an object looks alike turned, a cup with its handle behind it, ICP
+/// settles anywhere, often where the handle would be in view; no points were seen there, so that
+/// turn is wrong. The middle of the turns that hide it is the smallest worst-case error. Not
+/// refined by ICP there: nothing holds the turn, and ICP slid a cup 40 deg off the middle, back
+/// to where its handle shows. nullopt when the turned fit loses more than
+/// pose.model.ambiguity_margin of the inlier share.
 std::optional<RegistrationResult> turnFromVisibility(
     const ModelTarget& model, const CloudXYZRGB& observed, const CloudXYZRGB& target,
     const RegistrationResult& fit, const Eigen::Matrix4f& cameraFromTable, const ModelSettings& s) {
@@ -295,7 +302,7 @@ std::optional<RegistrationResult> turnFromVisibility(
     for (const double u : unexplained) kept.push_back(u <= least + s.visibilityTolerance);
     const std::size_t middle = middleOfLongestRun(kept);
     if (middle == 0) return std::nullopt;  // the fit is where it belongs
-    RegistrationResult turned = model.refine(
+    RegistrationResult turned = model.fitness(
         observed, turnAboutZ(2.0 * M_PI * double(middle) / steps) * fit.transform, s.fine);
     if (!turned.converged || turned.inlierRatio < fit.inlierRatio - s.ambiguityMargin)
         return std::nullopt;
@@ -352,7 +359,7 @@ std::vector<Eigen::Matrix4f> tiltedSeeds(const std::vector<Eigen::Matrix4f>& see
     std::vector<Eigen::Matrix4f> tilted;
     for (const Eigen::Matrix4f& seed : seeds) {
         const Eigen::Vector3f c = (seed * centroid).head<3>();
-        for (const Eigen::Vector3f& axis : {Eigen::Vector3f::UnitX(), Eigen::Vector3f::UnitY()}) {
+        for (const Eigen::Vector3f axis : {Eigen::Vector3f::UnitX(), Eigen::Vector3f::UnitY()}) {
             for (const double sign : {1.0, -1.0}) {
                 const Eigen::Affine3f turn = Eigen::Translation3f(c) *
                                              Eigen::AngleAxisf(float(sign * tiltRad), axis) *
@@ -424,11 +431,13 @@ RegistrationResult modelIcp(const TemplateLibrary& library, const LibraryModel& 
         failed.status = "no ICP seed converged";
         return failed;
     }
-    // Another basin fitting about as well: the object looks the same turned (a cup whose handle
-    // is out of sight, a ball), and the turn is a guess. Said, not hidden.
+    // Another basin fitting about as well, turned by more than a step of the visibility sweep:
+    // the object looks the same turned (a cup whose handle is out of sight, a ball), and the turn
+    // is a guess. Said, not hidden. Two basins of a cup can settle 14 deg apart, both with the
+    // handle in view: closer than half a template step, but still a guess.
     for (std::size_t i = 1; i < finals.size(); ++i) {
         const double turn = turnBetween(finals[i].fit.transform, finals.front().fit.transform);
-        if (turn > step / 2.0 &&
+        if (turn > s.visibilityStepRad &&
             finals[i].fit.inlierRatio >= finals.front().fit.inlierRatio - s.ambiguityMargin) {
             e.ambiguous = true;
             e.rivalTurnDeg = turn * 180.0 / M_PI;
@@ -581,7 +590,7 @@ std::shared_ptr<const LibraryModel> buildLibraryModel(const TemplateLibrary& lib
     const Eigen::Matrix4f tableFromCamera =
         library.cameraFromTurntable.matrix().cast<float>().inverse();
     const ModelSettings s(params);
-    const double normalRadiusM = params.getDouble("pose.registration.normal_radius_m");
+    const double normalRadiusM = params.getDouble("pose.model.normal_radius_m");
     auto model = std::make_shared<LibraryModel>();
     model->fused = std::make_shared<const ModelTarget>(
         fusedModel(library, tableFromCamera, s.modelLeafM), normalRadiusM);

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <map>
 #include <memory>
 
 #include <gtest/gtest.h>
@@ -15,12 +16,12 @@ using namespace lasergrasp::core;
 
 namespace {
 
-/// A 6-view library of the demo scene's object of `kind` and its simulated turntable.
+/// A k-view library of the demo scene's object of `kind` and its simulated turntable.
 struct Library {
-    explicit Library(ObjectKind kind)
+    explicit Library(ObjectKind kind, int k = 6)
         : scene(demoScene()),
           turntable(scene, idOf(scene, kind), ParameterSet()),
-          library(captureTemplates(turntable, kindName(kind), kind, 6, ParameterSet())) {}
+          library(captureTemplates(turntable, kindName(kind), kind, k, ParameterSet())) {}
 
     static int idOf(const Scene& scene, ObjectKind kind) {
         for (const auto& o : scene.objects) {
@@ -29,22 +30,25 @@ struct Library {
         return -1;
     }
 
-    /// The object's points at full resolution after `motion`, with fresh noise.
-    CloudXYZRGBConstPtr target(const Eigen::Isometry3d& motion) {
-        const Frame frame = turntable.frame(motion, 1000);
+    /// The object's points at full resolution after `motion`, with the noise of frame `index`
+    /// (bench-pose's repetition r is frame 1000 + r).
+    CloudXYZRGBConstPtr target(const Eigen::Isometry3d& motion, int index = 1000) {
+        const Frame frame = turntable.frame(motion, index);
         const TabletopSegmentation s = TabletopSegmenter(ParameterSet()).segment(frame);
         return clusterPointsAtFullResolution(frame, s, 0, ParameterSet());
     }
 
-    /// The library's model (default parameters), built on first use.
-    const LibraryModel& model() {
-        if (!model_) model_ = buildLibraryModel(library, ParameterSet());
-        return *model_;
+    /// The library's model built with `params`, on first use for its normal radius (the one
+    /// model parameter the tests vary).
+    const LibraryModel& model(const ParameterSet& params = ParameterSet()) {
+        auto& model = models_[params.getDouble("pose.model.normal_radius_m")];
+        if (!model) model = buildLibraryModel(library, params);
+        return *model;
     }
 
-    /// Ours on `target` with `params` and the library's model.
+    /// Ours on `target` with `params` and the library's model for them.
     PoseEstimate ours(const CloudXYZRGB& target, const ParameterSet& params) {
-        return estimatePose(library, target, PoseMethod::VfhModelIcp, params, &model());
+        return estimatePose(library, target, PoseMethod::VfhModelIcp, params, &model(params));
     }
 
     /// The estimate in the turntable frame.
@@ -59,7 +63,7 @@ struct Library {
     TemplateLibrary library;
 
 private:
-    std::shared_ptr<const LibraryModel> model_;
+    std::map<double, std::shared_ptr<const LibraryModel>> models_;
 };
 
 }  // namespace
@@ -196,8 +200,10 @@ TEST(PoseEstimator, MethodNamesRoundTripAndAreThePoseMethodChoices) {
 TEST(PoseEstimator, ASpoonWithItsBowlRaisedIsFoundFromTiltedSeedsNotReversed) {
     Library spoon(ObjectKind::Spoon);
     ParameterSet params;
-    // A random-protocol pose with the bowl end raised by 3 deg: from upright seeds the spoon fits
-    // best reversed (bowl where the handle is), with half of its points.
+    // A random-protocol pose with the bowl end raised by 3 deg. On a model whose normals are
+    // blurred over 15 mm, from upright seeds, the spoon fits best reversed (bowl where the handle
+    // is), with half of its points.
+    params.set("pose.model.normal_radius_m", 0.015);
     const Eigen::Isometry3d truth = randomMotion(2, 2, *spoon.turntable.object().mesh);
     const auto target = spoon.target(truth);
     params.set("pose.model.retry_inlier_ratio", 0.0);  // upright seeds only
@@ -216,8 +222,10 @@ TEST(PoseEstimator, ASpoonWithItsBowlRaisedIsFoundFromTiltedSeedsNotReversed) {
 TEST(PoseEstimator, TheSpoonsTiltAndShiftSettleInTurns) {
     Library spoon(ObjectKind::Spoon);
     ParameterSet params;
-    // A random-protocol pose, the bowl raised and the spoon rolled: one round of the tilt-only
-    // fit and the upright one leaves the roll traded for a sideways shift of 2.6 mm.
+    // A random-protocol pose, the bowl raised and the spoon rolled. On a model whose normals are
+    // blurred over 15 mm, one round of the tilt-only fit and the upright one leaves the roll
+    // traded for a sideways shift of 2.6 mm.
+    params.set("pose.model.normal_radius_m", 0.015);
     const Eigen::Isometry3d truth = randomMotion(2, 2, *spoon.turntable.object().mesh);
     const auto target = spoon.target(truth);
     params.set("pose.model.tilt_rounds", 1);
@@ -228,4 +236,60 @@ TEST(PoseEstimator, TheSpoonsTiltAndShiftSettleInTurns) {
     const PoseError error = poseError(spoon.inTurntableFrame(e), truth);
     EXPECT_LT(error.degrees, once.degrees) << e.status;
     EXPECT_LT(error.translationM, 0.0015) << e.status;
+}
+
+TEST(PoseEstimator, TheSpoonsRollIsFoundOnAModelWithSharpNormals) {
+    Library spoon(ObjectKind::Spoon);
+    // Random-protocol poses, the spoon rolled about its length. Normals over 15 mm blur the
+    // bowl's curve: its roll is found the wrong way (2, 7), or the spoon reversed (3, 1).
+    for (const auto& [seed, index] : {std::pair{2, 7}, std::pair{3, 1}}) {
+        const Eigen::Isometry3d truth = randomMotion(seed, index, *spoon.turntable.object().mesh);
+        const auto target = spoon.target(truth);
+        ParameterSet params;
+        params.set("pose.model.normal_radius_m", 0.015);
+        const PoseEstimate blurred = spoon.ours(*target, params);
+        EXPECT_GT(poseError(spoon.inTurntableFrame(blurred), truth).degrees, 7.0)
+            << seed << "/" << index << ": " << blurred.status;
+        const PoseEstimate e = spoon.ours(*target, ParameterSet());  // 8 mm
+        const PoseError error = poseError(spoon.inTurntableFrame(e), truth);
+        EXPECT_LT(error.degrees, 3.0) << seed << "/" << index << ": " << e.status;
+        EXPECT_LT(error.translationM, 0.002) << seed << "/" << index << ": " << e.status;
+    }
+}
+
+TEST(PoseEstimator, AForkTiltedUnderTheMinimumTiltIsKeptTiltedWhenItFitsMuchBetter) {
+    Library fork(ObjectKind::Fork);
+    ParameterSet params;
+    // A random-protocol pose: the fork tilted 2 deg, its tines' end 7 mm up. Upright, it fits
+    // so poorly that the reversed fork, tilted, fits better.
+    const Eigen::Isometry3d truth = randomMotion(1, 4, *fork.turntable.object().mesh);
+    const auto target = fork.target(truth);
+    params.set("pose.model.small_tilt_inlier_gain", 1.0);  // tilts under 2.5 deg never kept
+    const PoseEstimate upright = fork.ours(*target, params);
+    EXPECT_GT(poseError(fork.inTurntableFrame(upright), truth).degrees, 90.0) << upright.status;
+    params.set("pose.model.small_tilt_inlier_gain", 0.05);
+    const PoseEstimate e = fork.ours(*target, params);
+    EXPECT_TRUE(e.tiltRefined) << e.status;
+    const PoseError error = poseError(fork.inTurntableFrame(e), truth);
+    EXPECT_LT(error.degrees, 5.0) << e.status;
+    EXPECT_LT(error.translationM, 0.004) << e.status;
+}
+
+TEST(PoseEstimator, ACupsBasinsSettledCloseTogetherAreAmbiguousAndTurnedOutOfSight) {
+    Library cup(ObjectKind::Cup, 9);
+    const Eigen::Isometry3d truth = paperProtocolMotion();
+    const RenderOutput truthView = cup.turntable.idealRender(truth);
+    // bench-pose --templates 9 --seed 1, repetitions 4 and 6: the handle is out of sight.
+    // In 4 the two best basins settle 14 deg apart, both with the handle in view: under half a
+    // template step (20 deg), yet still a guess. In 6, ICP from the middle of the turns that
+    // hide the handle slid the cup 40 deg back to where it shows.
+    for (const int repetition : {4, 6}) {
+        const PoseEstimate e = cup.ours(*cup.target(truth, 1000 + repetition), ParameterSet());
+        EXPECT_TRUE(e.ambiguous) << repetition << ": " << e.status;
+        const Eigen::Isometry3d estimated = cup.inTurntableFrame(e);
+        const bool hidden = unseenTurnOfTruth(cup.turntable, truthView, truth, estimated) ||
+                            poseError(estimated, truth).degrees < 5.0;
+        EXPECT_TRUE(hidden) << repetition << ": " << poseError(estimated, truth).degrees << " deg, "
+                            << e.status;
+    }
 }

@@ -127,3 +127,26 @@ TEST(ModelTarget, AFlatUtensilSlidAlongItsLengthIsFoundByItsOutline) {
     EXPECT_NEAR(found.transform(1, 3), 0.0f, 0.001f);
     EXPECT_NEAR(std::atan2(found.transform(1, 0), found.transform(0, 0)), 0.0f, 0.01f);
 }
+
+TEST(ModelTarget, FitnessMeasuresAPlacementWithoutMovingIt) {
+    const ModelTarget model(mug(true), 0.01);
+    const CloudXYZRGB observed = mug(true);
+    RegistrationSettings s;
+    s.voxelLeafM = 0.005;
+    s.icpStartDistanceM = 0.02;
+    // 8 mm off along x: more than the 3 mm inlier distance for most of the wall.
+    Eigen::Matrix4f off = Eigen::Matrix4f::Identity();
+    off(0, 3) = 0.008f;
+    const RegistrationResult measured = model.fitness(observed, off, s);
+    ASSERT_TRUE(measured.converged) << measured.status;
+    EXPECT_EQ(measured.transform, off);
+    EXPECT_LT(measured.inlierRatio, 0.7);
+    const RegistrationResult refined = model.refine(observed, off, s);
+    ASSERT_TRUE(refined.converged) << refined.status;
+    EXPECT_GT(refined.inlierRatio, 0.95);
+    EXPECT_DOUBLE_EQ(model.fitness(observed, refined.transform, s).inlierRatio,
+                     refined.inlierRatio);
+    // Too few points are said, not measured.
+    s.minPoints = 100000;
+    EXPECT_FALSE(model.fitness(observed, off, s).converged);
+}
