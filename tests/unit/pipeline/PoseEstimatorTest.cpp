@@ -260,8 +260,9 @@ TEST(PoseEstimator, TheSpoonsRollIsFoundOnAModelWithSharpNormals) {
 TEST(PoseEstimator, AForkTiltedUnderTheMinimumTiltIsKeptTiltedWhenItFitsMuchBetter) {
     Library fork(ObjectKind::Fork);
     ParameterSet params;
-    // A random-protocol pose: the fork tilted 2 deg, its tines' end 7 mm up. Upright, it fits
-    // so poorly that the reversed fork, tilted, fits better.
+    // A random-protocol pose: the fork tilted 5 deg, mostly rolled about its length, which its
+    // flat face hardly shows; the tilt found is 2.3 deg, under pose.model.min_tilt_deg. Upright,
+    // the fork fits so poorly that the reversed fork, tilted, fits better.
     const Eigen::Isometry3d truth = randomMotion(1, 4, *fork.turntable.object().mesh);
     const auto target = fork.target(truth);
     params.set("pose.model.small_tilt_inlier_gain", 1.0);  // tilts under 2.5 deg never kept
