@@ -342,7 +342,7 @@ std::vector<ParameterSpec> makeTable() {
                     "Pose (vfh+model-icp): a free ICP tilting the object less is within its "
                     "noise: the object stays upright, unless the tilt gains "
                     "pose.model.small_tilt_inlier_gain"),
-        doubleParam("pose.model.small_tilt_inlier_gain", 0.05, "", 0.0, 1.0,
+        doubleParam("pose.model.small_tilt_inlier_gain", 0.02, "", 0.0, 1.0,
                     "Pose (vfh+model-icp): a tilt under pose.model.min_tilt_deg gaining this much "
                     "of the inlier share is kept (a long fork tilted 2 deg)"),
         doubleParam("pose.model.max_tilt_deg", 10.0, "deg", 0.0, 90.0,

@@ -97,7 +97,7 @@ struct ModelSettings {
     int templates = 6, turns = 3, keep = 2;
     bool freeRefinement = true;
     double minTiltRad = 0.044, maxTiltRad = 0.17;
-    double freeInlierLoss = 0.02, smallTiltInlierGain = 0.05;
+    double freeInlierLoss = 0.02, smallTiltInlierGain = 0.02;
     double maxTiltErrorDeg = 1.5;
     double ambiguityMargin = 0.02;
     double visibilityStepRad = 0.17, visibilityRayRad = 0.006, visibilityExplainM = 0.006;

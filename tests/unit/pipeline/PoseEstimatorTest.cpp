@@ -268,7 +268,7 @@ TEST(PoseEstimator, AForkTiltedUnderTheMinimumTiltIsKeptTiltedWhenItFitsMuchBett
     params.set("pose.model.small_tilt_inlier_gain", 1.0);  // tilts under 2.5 deg never kept
     const PoseEstimate upright = fork.ours(*target, params);
     EXPECT_GT(poseError(fork.inTurntableFrame(upright), truth).degrees, 90.0) << upright.status;
-    params.set("pose.model.small_tilt_inlier_gain", 0.05);
+    params.set("pose.model.small_tilt_inlier_gain", 0.02);
     const PoseEstimate e = fork.ours(*target, params);
     EXPECT_TRUE(e.tiltRefined) << e.status;
     const PoseError error = poseError(fork.inTurntableFrame(e), truth);
