@@ -37,13 +37,17 @@ constexpr MethodName kMethodNames[] = {
     {PoseMethod::VfhModelIcp, "vfh+model-icp"},
 };
 
+/// The centroid of `cloud`.
+Eigen::Vector3f centroidOf(const CloudXYZRGB& cloud) {
+    Eigen::Vector4f c;
+    pcl::compute3DCentroid(cloud, c);
+    return c.head<3>();
+}
+
 /// The translation taking the centroid of `source` onto that of `target`.
 Eigen::Matrix4f centroidAlignment(const CloudXYZRGB& source, const CloudXYZRGB& target) {
-    Eigen::Vector4f s, t;
-    pcl::compute3DCentroid(source, s);
-    pcl::compute3DCentroid(target, t);
     Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
-    m.block<3, 1>(0, 3) = (t - s).head<3>();
+    m.block<3, 1>(0, 3) = centroidOf(target) - centroidOf(source);
     return m;
 }
 
@@ -59,16 +63,14 @@ std::vector<int> templatesByDistance(const CoarseMatchResult& coarse) {
     return order;
 }
 
-/// `source` turned by `yaw` about z through its centroid, then shifted in x and y onto the
-/// target's centroid: an ICP seed for an object standing on the table (clouds in the table frame).
-Eigen::Matrix4f uprightSeed(const CloudXYZRGB& source, const CloudXYZRGB& target, double yaw) {
-    Eigen::Vector4f s, t;
-    pcl::compute3DCentroid(source, s);
-    pcl::compute3DCentroid(target, t);
+/// A source cloud centred at `s` turned by `yaw` about z through its centroid, then shifted in x
+/// and y onto the target's centroid `t`: an ICP seed for an object standing on the table (clouds
+/// in the table frame).
+Eigen::Matrix4f uprightSeed(const Eigen::Vector3f& s, const Eigen::Vector3f& t, double yaw) {
     const Eigen::Vector3f shift(t.x(), t.y(), s.z());
     const Eigen::Affine3f seed = Eigen::Translation3f(shift) *
                                  Eigen::AngleAxisf(float(yaw), Eigen::Vector3f::UnitZ()) *
-                                 Eigen::Translation3f(-s.head<3>());
+                                 Eigen::Translation3f(-s);
     return seed.matrix();
 }
 
@@ -90,20 +92,21 @@ double yawOf(const Eigen::Matrix4f& m) {
     return std::atan2(double(m(1, 0)), double(m(0, 0)));
 }
 
-/// The tunables of the model method (pose.model.* and pose.registration.*).
+/// The tunables of the model method (pose.model.* and pose.registration.*). Every value comes
+/// from the parameter table, which holds the defaults.
 struct ModelSettings {
     RegistrationSettings rough, fine, free, tiltOnly, settle;
-    double modelLeafM = 0.002;
-    int templates = 6, turns = 3, keep = 2;
-    bool freeRefinement = true;
-    double minTiltRad = 0.044, maxTiltRad = 0.17;
-    double freeInlierLoss = 0.02, smallTiltInlierGain = 0.02;
-    double maxTiltErrorDeg = 1.5;
-    double ambiguityMargin = 0.02;
-    double visibilityStepRad = 0.17, visibilityRayRad = 0.006, visibilityExplainM = 0.006;
-    double visibilityTolerance = 0.01;
-    double retryInlierRatio = 0.8, seedTiltRad = 0.07;
-    int tiltRounds = 3;
+    double modelLeafM;
+    int templates, turns, keep;
+    bool freeRefinement;
+    double minTiltRad, maxTiltRad;
+    double freeInlierLoss, smallTiltInlierGain;
+    double maxTiltErrorDeg;
+    double ambiguityMargin;
+    double visibilityStepRad, visibilityRayRad, visibilityExplainM;
+    double visibilityTolerance;
+    double retryInlierRatio, seedTiltRad;
+    int tiltRounds;
 
     explicit ModelSettings(const ParameterSet& p)
         : rough(RegistrationSettings::fromParameters(p)),
@@ -350,15 +353,14 @@ std::vector<BasinFit> basinFits(const ModelTarget& model, const CloudXYZRGB& obs
 }
 
 /// Each seed (observed -> model, table frame) tilted by `tiltRad` about the model's own x and y
-/// axes, both ways, through the observed centroid: where no upright seed reaches a tilted
-/// object's basin (a spoon whose bowl end is raised 1 cm fits better reversed), a tilted one can.
+/// axes, both ways, through the observed centroid `centroid`: where no upright seed reaches a
+/// tilted object's basin (a spoon whose bowl end is raised 1 cm fits better reversed), a tilted
+/// one can.
 std::vector<Eigen::Matrix4f> tiltedSeeds(const std::vector<Eigen::Matrix4f>& seeds,
-                                         const CloudXYZRGB& observed, double tiltRad) {
-    Eigen::Vector4f centroid;
-    pcl::compute3DCentroid(observed, centroid);
+                                         const Eigen::Vector3f& centroid, double tiltRad) {
     std::vector<Eigen::Matrix4f> tilted;
     for (const Eigen::Matrix4f& seed : seeds) {
-        const Eigen::Vector3f c = (seed * centroid).head<3>();
+        const Eigen::Vector3f c = (seed * centroid.homogeneous()).head<3>();
         for (const Eigen::Vector3f axis : {Eigen::Vector3f::UnitX(), Eigen::Vector3f::UnitY()}) {
             for (const double sign : {1.0, -1.0}) {
                 const Eigen::Affine3f turn = Eigen::Translation3f(c) *
@@ -399,14 +401,17 @@ RegistrationResult modelIcp(const TemplateLibrary& library, const LibraryModel& 
     const CloudXYZRGB observed = inTableFrame(target, tableFromCamera);
     const std::vector<int> order = templatesByDistance(coarse);
     const double step = 2.0 * M_PI / library.k;
+    const Eigen::Vector3f observedCentroid = centroidOf(observed);
     std::vector<Eigen::Matrix4f> seeds;
     for (int c = 0; c < std::min(int(order.size()), s.templates); ++c) {
         const TemplateView& view = library.views[std::size_t(order[std::size_t(c)])];
-        const CloudXYZRGB x = inTableFrame(*view.cloud, tableFromCamera);
+        const Eigen::Vector3f viewCentroid = centroidOf(inTableFrame(*view.cloud, tableFromCamera));
         for (int j = 0; j < s.turns; ++j) {
             // Seeds at 0, +-step/turns, +-2 step/turns, ...: nearest the template's own turn first.
             const double yaw = ((j + 1) / 2) * (j % 2 ? 1.0 : -1.0) * step / s.turns;
-            seeds.push_back((uprightSeed(x, observed, yaw) * turnAboutZ(view.yawRad)).inverse());
+            seeds.push_back(
+                (uprightSeed(viewCentroid, observedCentroid, yaw) * turnAboutZ(view.yawRad))
+                    .inverse());
         }
     }
     // Each basin's tilt is refined before they compare: upright, the wrong turn of a tilted fork
@@ -420,8 +425,8 @@ RegistrationResult modelIcp(const TemplateLibrary& library, const LibraryModel& 
     // A poor best fit: the object may be tilted too far for upright seeds to reach its basin.
     if (tiltSolver && (finals.empty() || finals.front().fit.inlierRatio < s.retryInlierRatio)) {
         std::vector<BasinFit> tilted =
-            basinFits(fused, observed, tiltedSeeds(seeds, observed, s.seedTiltRad), tiltSolver,
-                      step, s, true);
+            basinFits(fused, observed, tiltedSeeds(seeds, observedCentroid, s.seedTiltRad),
+                      tiltSolver, step, s, true);
         finals.insert(finals.end(), std::make_move_iterator(tilted.begin()),
                       std::make_move_iterator(tilted.end()));
         sortByInliers(finals);
