@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-# C is enabled because Debian's VTK config refers to MPI::MPI_C (see ARCHITECTURE.md, platform facts).
+# C is enabled because Debian's VTK config refers to MPI::MPI_C (see docs/architecture.md, platform facts).
 project(LaserGrasp VERSION 0.1.0 DESCRIPTION "Assistive grasping by laser-point detection" LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
@@ -19,6 +19,7 @@ option(LASERGRASP_BUILD_GUI "Build the Qt/VTK GUI" ON)
 option(LASERGRASP_BUILD_TESTS "Build the tests" ON)
 
 include(cmake/LaserGraspWarnings.cmake)
+include(cmake/LaserGraspLayers.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs dnn)
@@ -39,6 +40,19 @@ if(LASERGRASP_BUILD_GUI)
     add_subdirectory(ui)
 endif()
 add_subdirectory(app)
+
+# The layers, on the link closure: no stage reaches the runtime, the simulation or the
+# evaluations; the runtime no simulation; the GUI neither simulation nor evaluation.
+foreach(stage common sensor cloud vision pose arm grasp)
+    lasergrasp_forbid_links(lasergrasp_core_${stage}
+        FORBIDDEN lasergrasp_core_runtime lasergrasp_core_sim lasergrasp_core_eval)
+endforeach()
+lasergrasp_forbid_links(lasergrasp_core_runtime FORBIDDEN lasergrasp_core_sim lasergrasp_core_eval)
+lasergrasp_forbid_links(lasergrasp_core_sim FORBIDDEN lasergrasp_core_runtime lasergrasp_core_eval)
+if(LASERGRASP_BUILD_GUI)
+    lasergrasp_forbid_links(lasergrasp_ui FORBIDDEN lasergrasp_core_sim lasergrasp_core_eval)
+    lasergrasp_forbid_links(lasergrasp FORBIDDEN lasergrasp_core_eval)
+endif()
 
 if(LASERGRASP_BUILD_TESTS)
     enable_testing()

@@ -1,76 +1,85 @@
-# lasergrasp::core: the whole pipeline, no Qt Widgets, no GUI rendering.
-# Split in two libraries so that the simulation can change without rebuilding the rest.
+# lasergrasp::core: the whole pipeline, no Qt Widgets, no GUI rendering. One static library per
+# folder, in layers (docs/architecture.md, "Layers"):
+#
+#   eval      benchmarks, trials, headless runs: linked by lasergrasp-cli and the tests only
+#   sim       the simulated world and its adapters (turntable, arm set-up, grasp world): a leaf
+#   runtime   Pipeline, Worker, FrameProcessor, FrameResult, GraspStage: wires the stages
+#   stages    sensor, cloud, vision, pose, arm, grasp: know nothing of the simulation
+#   common    common/ and params/: value types, paths, meshes, the parameter table
+#
+# A library links only the layers below it. tests/architecture/CheckLayers.cmake keeps the
+# includes so, and lasergrasp_check_link_closure (below) the links.
 
-file(GLOB CORE_BASE_SOURCES CONFIGURE_DEPENDS
-     common/*.cpp params/*.cpp sensor/*.cpp cloud/*.cpp)
-list(APPEND CORE_BASE_SOURCES pipeline/Worker.cpp pipeline/HeadlessRun.cpp)
-add_library(lasergrasp_core_base STATIC ${CORE_BASE_SOURCES})
-target_include_directories(lasergrasp_core_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+# lasergrasp_core_library(NAME FOLDERS f... PUBLIC libs... PRIVATE libs...): a library of the
+# sources of its folders, with the project's warnings.
+function(lasergrasp_core_library name)
+    cmake_parse_arguments(ARG "" "" "FOLDERS;PUBLIC;PRIVATE" ${ARGN})
+    set(sources)
+    foreach(folder IN LISTS ARG_FOLDERS)
+        file(GLOB folder_sources CONFIGURE_DEPENDS ${folder}/*.cpp)
+        list(APPEND sources ${folder_sources})
+    endforeach()
+    add_library(lasergrasp_core_${name} STATIC ${sources})
+    target_link_libraries(lasergrasp_core_${name} PUBLIC ${ARG_PUBLIC} PRIVATE ${ARG_PRIVATE})
+    lasergrasp_warnings(lasergrasp_core_${name})
+endfunction()
+
+lasergrasp_core_library(common FOLDERS common params
+    PUBLIC Eigen3::Eigen opencv_core Threads::Threads
+    PRIVATE nlohmann_json::nlohmann_json assimp::assimp)
+target_include_directories(lasergrasp_core_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${CMAKE_BINARY_DIR}/generated)
-target_include_directories(lasergrasp_core_base SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
-target_compile_definitions(lasergrasp_core_base PUBLIC ${PCL_DEFINITIONS}
+target_include_directories(lasergrasp_core_common SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
+target_compile_definitions(lasergrasp_core_common PUBLIC ${PCL_DEFINITIONS}
                            PRIVATE LASERGRASP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(lasergrasp_core_base
-    PUBLIC Eigen3::Eigen opencv_core opencv_imgproc Threads::Threads
-    PRIVATE nlohmann_json::nlohmann_json ${PCL_COMMON_LIBRARIES} ${PCL_FILTERS_LIBRARIES}
-            ${PCL_SEGMENTATION_LIBRARIES} ${PCL_SEARCH_LIBRARIES} ${PCL_KDTREE_LIBRARIES}
-            ${PCL_SAMPLE_CONSENSUS_LIBRARIES})
-lasergrasp_warnings(lasergrasp_core_base)
 
-file(GLOB CORE_SIM_SOURCES CONFIGURE_DEPENDS sim/*.cpp)
-add_library(lasergrasp_core_sim STATIC ${CORE_SIM_SOURCES})
-target_link_libraries(lasergrasp_core_sim
-    PUBLIC lasergrasp_core_base
-    PRIVATE assimp::assimp nlohmann_json::nlohmann_json opencv_imgcodecs ${PCL_KDTREE_LIBRARIES})
-lasergrasp_warnings(lasergrasp_core_sim)
-
-file(GLOB CORE_VISION_SOURCES CONFIGURE_DEPENDS vision/*.cpp)
-add_library(lasergrasp_core_vision STATIC ${CORE_VISION_SOURCES})
-target_link_libraries(lasergrasp_core_vision
-    PUBLIC lasergrasp_core_base
+# The stages.
+lasergrasp_core_library(sensor FOLDERS sensor
+    PUBLIC lasergrasp_core_common opencv_imgproc)
+lasergrasp_core_library(cloud FOLDERS cloud
+    PUBLIC lasergrasp_core_sensor
+    PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_FILTERS_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES}
+            ${PCL_SEARCH_LIBRARIES} ${PCL_KDTREE_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES})
+lasergrasp_core_library(vision FOLDERS vision
+    PUBLIC lasergrasp_core_sensor
     PRIVATE opencv_dnn opencv_imgcodecs nlohmann_json::nlohmann_json)
-lasergrasp_warnings(lasergrasp_core_vision)
-
-# The composed pipeline and its evaluations: every stage together.
-file(GLOB CORE_PIPELINE_SOURCES CONFIGURE_DEPENDS pipeline/*.cpp)
-list(REMOVE_ITEM CORE_PIPELINE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/Worker.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/HeadlessRun.cpp)
-add_library(lasergrasp_core_pipeline STATIC ${CORE_PIPELINE_SOURCES})
-target_link_libraries(lasergrasp_core_pipeline
-    PUBLIC lasergrasp_core_base lasergrasp_core_vision lasergrasp_core_sim lasergrasp_core_pose
-           lasergrasp_core_grasp
-    PRIVATE nlohmann_json::nlohmann_json ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES}
-            ${PCL_KDTREE_LIBRARIES})
-lasergrasp_warnings(lasergrasp_core_pipeline)
-
-# Pose estimation (template matching, registration): the heaviest PCL templates, kept apart.
-file(GLOB CORE_POSE_SOURCES CONFIGURE_DEPENDS pose/*.cpp)
-add_library(lasergrasp_core_pose STATIC ${CORE_POSE_SOURCES})
-target_link_libraries(lasergrasp_core_pose
-    PUBLIC lasergrasp_core_base
+# Pose estimation (template matching, registration): the heaviest PCL templates.
+lasergrasp_core_library(pose FOLDERS pose
+    PUBLIC lasergrasp_core_cloud
     PRIVATE nlohmann_json::nlohmann_json ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES}
             ${PCL_FILTERS_LIBRARIES} ${PCL_FEATURES_LIBRARIES} ${PCL_REGISTRATION_LIBRARIES}
             ${PCL_KDTREE_LIBRARIES} ${PCL_SEARCH_LIBRARIES} ${PCL_KEYPOINTS_LIBRARIES}
             ${PCL_RECOGNITION_LIBRARIES} FLANN::FLANN)  # FLANN: PCL finds it (batched search)
-lasergrasp_warnings(lasergrasp_core_pose)
-
 # Arm model (Kinova Jaco kinematics through orocos KDL, kept out of the public headers).
-file(GLOB CORE_ARM_SOURCES CONFIGURE_DEPENDS arm/*.cpp)
-add_library(lasergrasp_core_arm STATIC ${CORE_ARM_SOURCES})
+lasergrasp_core_library(arm FOLDERS arm
+    PUBLIC lasergrasp_core_common
+    PRIVATE ${orocos_kdl_LIBRARIES} nlohmann_json::nlohmann_json)
 target_include_directories(lasergrasp_core_arm SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
-target_link_libraries(lasergrasp_core_arm PUBLIC lasergrasp_core_base lasergrasp_core_sim
-                      PRIVATE ${orocos_kdl_LIBRARIES} nlohmann_json::nlohmann_json)
-lasergrasp_warnings(lasergrasp_core_arm)
+lasergrasp_core_library(grasp FOLDERS grasp
+    PUBLIC lasergrasp_core_arm)
 
-# Grasp planning and its outcome in the simulation: the arm model placed in the scene.
-file(GLOB CORE_GRASP_SOURCES CONFIGURE_DEPENDS grasp/*.cpp)
-add_library(lasergrasp_core_grasp STATIC ${CORE_GRASP_SOURCES})
-target_link_libraries(lasergrasp_core_grasp
-    PUBLIC lasergrasp_core_arm lasergrasp_core_sim lasergrasp_core_base)
-lasergrasp_warnings(lasergrasp_core_grasp)
+# The runtime above the stages.
+lasergrasp_core_library(runtime FOLDERS runtime
+    PUBLIC lasergrasp_core_sensor lasergrasp_core_cloud lasergrasp_core_vision
+           lasergrasp_core_pose lasergrasp_core_arm lasergrasp_core_grasp
+    PRIVATE ${PCL_COMMON_LIBRARIES})
 
+# The simulation: a leaf over the stages' value types.
+lasergrasp_core_library(sim FOLDERS sim
+    PUBLIC lasergrasp_core_sensor lasergrasp_core_pose lasergrasp_core_grasp
+    PRIVATE nlohmann_json::nlohmann_json opencv_imgcodecs ${PCL_KDTREE_LIBRARIES})
+
+# The evaluations: every stage, the runtime and the simulation together.
+lasergrasp_core_library(eval FOLDERS eval
+    PUBLIC lasergrasp_core_runtime lasergrasp_core_sim
+    PRIVATE nlohmann_json::nlohmann_json ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES}
+            ${PCL_KDTREE_LIBRARIES})
+
+# What a product (the GUI) links: the runtime and the simulation, never the evaluations.
 add_library(lasergrasp_core INTERFACE)
-target_link_libraries(lasergrasp_core INTERFACE lasergrasp_core_pipeline lasergrasp_core_base
-                      lasergrasp_core_sim lasergrasp_core_vision lasergrasp_core_pose
-                      lasergrasp_core_arm lasergrasp_core_grasp)
+target_link_libraries(lasergrasp_core INTERFACE lasergrasp_core_runtime lasergrasp_core_sim)
 add_library(lasergrasp::core ALIAS lasergrasp_core)
+# What the CLI and the tests link: everything.
+add_library(lasergrasp_core_all INTERFACE)
+target_link_libraries(lasergrasp_core_all INTERFACE lasergrasp_core lasergrasp_core_eval)
+add_library(lasergrasp::core_all ALIAS lasergrasp_core_all)

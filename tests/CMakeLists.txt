@@ -16,7 +16,7 @@ function(lasergrasp_unit_tests stage)
     endif()
     set(target unit_${stage})
     add_executable(${target} ${sources})
-    target_link_libraries(${target} PRIVATE lasergrasp::core lasergrasp_test_support
+    target_link_libraries(${target} PRIVATE lasergrasp::core_all lasergrasp_test_support
                           GTest::gtest GTest::gtest_main ${ARGN})
     target_compile_definitions(${target} PRIVATE
         LASERGRASP_SHARED_DATA="${LASERGRASP_SHARED_DATA}"
@@ -29,7 +29,7 @@ endfunction()
 file(GLOB SUPPORT_SOURCES CONFIGURE_DEPENDS support/*.cpp)
 add_library(lasergrasp_test_support STATIC ${SUPPORT_SOURCES})
 target_include_directories(lasergrasp_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(lasergrasp_test_support PUBLIC lasergrasp::core opencv_imgcodecs GTest::gtest
+target_link_libraries(lasergrasp_test_support PUBLIC lasergrasp::core_all opencv_imgcodecs GTest::gtest
                       ${PCL_IO_LIBRARIES})  # PoseFixtures reads milk.pcd
 target_compile_definitions(lasergrasp_test_support PRIVATE
     LASERGRASP_SHARED_DATA="${LASERGRASP_SHARED_DATA}" LASERGRASP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -38,7 +38,8 @@ lasergrasp_warnings(lasergrasp_test_support)
 lasergrasp_unit_tests(common)
 lasergrasp_unit_tests(params)
 lasergrasp_unit_tests(sensor)
-lasergrasp_unit_tests(pipeline ${PCL_IO_LIBRARIES})  # mOSD scenes are PCD files
+lasergrasp_unit_tests(runtime)
+lasergrasp_unit_tests(eval ${PCL_IO_LIBRARIES})  # mOSD scenes are PCD files
 lasergrasp_unit_tests(sim)
 lasergrasp_unit_tests(cloud ${PCL_IO_LIBRARIES})  # the Kinect-frame check reads a PCD
 lasergrasp_unit_tests(vision ${PCL_IO_LIBRARIES})  # the CNN test reads a real Kinect scene (PCD)
@@ -49,6 +50,14 @@ lasergrasp_unit_tests(grasp)
 if(LASERGRASP_BUILD_GUI)
     add_subdirectory(gui)
 endif()
+
+# The layers of docs/architecture.md: no folder includes a folder above it (a stage no sim/, the
+# GUI no eval/ or sim/ header); the link closure is checked when CMake configures.
+add_test(NAME architecture_layers
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/CheckLayers.cmake)
+set_tests_properties(architecture_layers PROPERTIES LABELS unit
+                     PASS_REGULAR_EXPRESSION "files follow the rules")
 
 # The headless tool end to end: version, a short run with a JSON report, and bad input.
 add_test(NAME cli_version COMMAND lasergrasp-cli --version)
@@ -109,7 +118,9 @@ set_tests_properties(cli_bench_arm PROPERTIES
 add_test(NAME cli_grasp_trials_small
          COMMAND lasergrasp-cli grasp-trials --trials 1 --objects ball --json -)
 set_tests_properties(cli_grasp_trials_small PROPERTIES
-    PASS_REGULAR_EXPRESSION "\"ball\": {.*\"laser_detections\": 1,.*\"trials\": 1" LABELS cli)
+    PASS_REGULAR_EXPRESSION
+    "\"ball\": {.*\"laser_detections\": 1,.*\"redraws\": [0-9]+,.*\"successes\": 1,.*\"trials\": 1.*\"teaching\": {.*\"centroid\": {.*\"judged\": {"
+    LABELS cli)
 add_test(NAME cli_grasp_trials_unknown_object
          COMMAND lasergrasp-cli grasp-trials --trials 1 --objects ball,knife)
 set_tests_properties(cli_grasp_trials_unknown_object PROPERTIES

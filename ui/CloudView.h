@@ -13,8 +13,8 @@
 
 #include "arm/ArmGeometry.h"
 #include "params/ParameterTable.h"
-#include "pipeline/FrameResult.h"
-#include "pipeline/Worker.h"
+#include "runtime/FrameResult.h"
+#include "runtime/Worker.h"
 
 namespace pcl::visualization {
 class PCLVisualizer;

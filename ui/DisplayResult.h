@@ -2,7 +2,7 @@
 
 #include <QImage>
 
-#include "pipeline/FrameResult.h"
+#include "runtime/FrameResult.h"
 
 namespace lasergrasp::ui {
 

@@ -11,8 +11,8 @@
 #include <QWidget>
 
 #include "grasp/GraspResult.h"
-#include "pipeline/FrameResult.h"
-#include "pipeline/Worker.h"
+#include "runtime/FrameResult.h"
+#include "runtime/Worker.h"
 
 namespace lasergrasp::ui {
 

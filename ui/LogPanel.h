@@ -4,7 +4,7 @@
 #include <QString>
 #include <QWidget>
 
-#include "pipeline/Worker.h"
+#include "runtime/Worker.h"
 
 namespace lasergrasp::ui {
 

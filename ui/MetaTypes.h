@@ -3,7 +3,7 @@
 #include <QMetaType>
 
 #include "params/ParameterTable.h"
-#include "pipeline/Worker.h"
+#include "runtime/Worker.h"
 #include "ui/DisplayResult.h"
 
 // Values that travel in signals; queued (cross-thread) signals need them registered.

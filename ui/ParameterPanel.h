@@ -7,7 +7,7 @@
 #include <QWidget>
 
 #include "params/ParameterTable.h"
-#include "pipeline/Worker.h"
+#include "runtime/Worker.h"
 #include "ui/MetaTypes.h"
 
 namespace lasergrasp::ui {

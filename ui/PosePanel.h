@@ -6,7 +6,7 @@
 #include <QTableWidget>
 #include <QWidget>
 
-#include "pipeline/FrameResult.h"
+#include "runtime/FrameResult.h"
 
 class QFormLayout;
 

@@ -15,9 +15,9 @@
 #include <QWidget>
 
 #include "params/ParameterTable.h"
-#include "pipeline/FrameProcessor.h"
-#include "pipeline/TemplateCapture.h"
-#include "pipeline/Worker.h"
+#include "pose/TemplateCapture.h"
+#include "runtime/FrameProcessor.h"
+#include "runtime/Worker.h"
 
 namespace lasergrasp::ui {
 

@@ -14,7 +14,7 @@
 #include <QString>
 #include <QTimer>
 
-#include "pipeline/Worker.h"
+#include "runtime/Worker.h"
 #include "ui/DisplayResult.h"
 #include "ui/MetaTypes.h"
 

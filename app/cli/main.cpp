@@ -1,28 +1,37 @@
 // lasergrasp-cli: the headless tool. Thin: parse arguments, wire objects, print results.
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
+#include <optional>
 #include <sstream>
+#include <thread>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "arm/ArmBenchmark.h"
+#include "common/AtomicFile.h"
+#include "common/Paths.h"
+#include "eval/ArmBenchmark.h"
+#include "eval/DetectionEvaluation.h"
+#include "eval/GraspTrials.h"
+#include "eval/HeadlessRun.h"
+#include "eval/ModelSearch.h"
+#include "eval/PoseBenchmark.h"
+#include "eval/ResultsReport.h"
+#include "eval/SegmentationEvaluation.h"
 #include "lasergrasp/Version.h"
 #include "params/ParameterTable.h"
-#include "pipeline/DetectionEvaluation.h"
-#include "pipeline/GraspTrials.h"
-#include "pipeline/HeadlessRun.h"
-#include "pipeline/ModelSearch.h"
-#include "pipeline/Pipeline.h"
-#include "pipeline/PoseBenchmark.h"
-#include "pipeline/SegmentationEvaluation.h"
-#include "pipeline/TemplateCapture.h"
+#include "pose/TemplateCapture.h"
 #include "pose/TemplateLibrary.h"
+#include "runtime/Pipeline.h"
 #include "sim/SceneLoader.h"
 #include "sim/SimulatedSource.h"
+#include "sim/SimulatedTurntable.h"
 #include "vision/LaserDetector.h"
 
 namespace core = lasergrasp::core;
@@ -84,9 +93,12 @@ int runCommand(const WorldOptions& world, std::uint64_t frames, bool realtime,
 /// ground-truth labels of simulated frame `index`.
 int snapshotCommand(const WorldOptions& world, std::uint64_t index, const std::string& prefix) {
     core::SimulatedSource source(loadWorld(world), loadParameters(world), false);
-    std::optional<core::Frame> frame;
-    for (std::uint64_t i = 0; i <= index; ++i) frame = source.grab();
-    if (!frame) throw std::runtime_error("the simulation produced no frame: " + source.lastError());
+    std::optional<core::SimulatedFrame> simulated;
+    for (std::uint64_t i = 0; i <= index; ++i) simulated = source.grabWithTruth();
+    if (!simulated) {
+        throw std::runtime_error("the simulation produced no frame: " + source.lastError());
+    }
+    const core::Frame* frame = &simulated->frame;
     cv::Mat depthMm;
     cv::Mat valid = frame->depth == frame->depth;  // false for NaN
     frame->depth.convertTo(depthMm, CV_16UC1, 1000.0);
@@ -94,7 +106,7 @@ int snapshotCommand(const WorldOptions& world, std::uint64_t index, const std::s
     const std::pair<std::string, cv::Mat> images[] = {
         {prefix + "color.png", frame->color},
         {prefix + "depth.png", depthMm},
-        {prefix + "labels.png", frame->truth ? frame->truth->labels : cv::Mat()}};
+        {prefix + "labels.png", simulated->truth.labels}};
     for (const auto& [path, image] : images) {
         if (image.empty()) continue;
         if (!cv::imwrite(path, image)) throw std::runtime_error(path + ": cannot write the file");
@@ -244,8 +256,17 @@ struct GraspTrialArgs {
     int trials = 30;
     std::string objects;  ///< comma-separated kinds; empty: all eight
     double fps = 5.0;
+    std::string teaching = "judged,centroid";  ///< the first is the headline
     std::string markdownPath;
 };
+
+/// "judged" or "centroid" (GraspTeaching).
+std::optional<core::GraspTeaching> teachingFromName(const std::string& name) {
+    for (const auto t : {core::GraspTeaching::Judged, core::GraspTeaching::Centroid}) {
+        if (core::teachingName(t) == name) return t;
+    }
+    return std::nullopt;
+}
 
 int graspTrialsCommand(const WorldOptions& world, const GraspTrialArgs& args,
                        const std::string& jsonPath) {
@@ -256,6 +277,7 @@ int graspTrialsCommand(const WorldOptions& world, const GraspTrialArgs& args,
     options.seed = static_cast<std::uint64_t>(params.getInt("sim.seed"));
     if (!args.objects.empty())
         options.objects = parseList<core::ObjectKind>(args.objects, "object", core::kindFromName);
+    options.teachings = parseList<core::GraspTeaching>(args.teaching, "teaching", teachingFromName);
     const core::GraspTrialReport report = core::runGraspTrials(options, params);
     writeJson(report.json, jsonPath);
     if (!args.markdownPath.empty()) {
@@ -264,6 +286,72 @@ int graspTrialsCommand(const WorldOptions& world, const GraspTrialArgs& args,
         (jsonPath.empty() || jsonPath == "-" ? std::cerr : std::cout) << report.markdown;
     }
     std::cerr << "seconds per trial: " << report.secondsPerTrial << '\n';
+    return 0;
+}
+
+/// The first line a shell command prints, or "" (the commit and the load for the report's
+/// stamp; neither is worth a library).
+std::string firstLineOf(const std::string& command) {
+    std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
+    if (!pipe) return {};
+    char line[256] = {};
+    if (!std::fgets(line, sizeof line, pipe.get())) return {};
+    std::string text(line);
+    while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+    return text;
+}
+
+/// Replaces what stands between the README's headline markers with `table`; false when the
+/// file has no markers (it is then left alone).
+bool updateReadmeHeadline(const std::string& readmePath, const std::string& table) {
+    std::ifstream in(readmePath);
+    if (!in) return false;
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string readme = text.str();
+    const std::string begin = "<!-- headline:begin -->", end = "<!-- headline:end -->";
+    const auto from = readme.find(begin), to = readme.find(end);
+    if (from == std::string::npos || to == std::string::npos || to < from) return false;
+    readme.replace(from + begin.size(), to - from - begin.size(), "\n" + table);
+    core::writeFileAtomically(readmePath, readme);
+    return true;
+}
+
+/// Runs every benchmark at one size and writes docs/results.md (and the README's headline).
+int reportCommand(const WorldOptions& world, bool quick, const std::string& outPath,
+                  const std::string& readmePath) {
+    const core::ParameterSet params = loadParameters(world);
+    const std::string root = core::repositoryRoot();
+    const std::string loadBefore = firstLineOf("cat /proc/loadavg");
+    core::ResultsReportOptions options;
+    options.quick = quick;
+    const std::string mosd = core::sharedDataRoot(root) + "/mosd/learn";
+    if (std::filesystem::is_directory(mosd)) options.mosdDir = mosd;
+    std::ostringstream stamp;
+    const std::string commit = firstLineOf("git -C '" + root + "' rev-parse --short HEAD");
+    const bool dirty = !firstLineOf("git -C '" + root + "' status --porcelain").empty();
+    stamp << "- commit: " << (commit.empty() ? "unknown" : commit)
+          << (dirty ? " with uncommitted changes" : "") << "\n"
+          << "- machine: " << std::thread::hardware_concurrency() << " cores, "
+          << firstLineOf("uname -sr") << "\n"
+          << "- date: " << firstLineOf("date -u +%Y-%m-%dT%H:%M:%SZ") << "\n"
+          << "- load average before the run: " << loadBefore << "\n";
+    options.stamp = stamp.str();
+    if (options.mosdDir.empty()) {
+        std::cerr << "report: " << mosd << " not found: the mOSD segmentation is left out\n";
+    }
+    core::ResultsReport report = core::runResultsReport(
+        options, params, [](const std::string& what) { std::cerr << "report: " << what << "\n"; });
+    report.markdown += "\nLoad average after the run: " + firstLineOf("cat /proc/loadavg") + "\n";
+    core::writeFileAtomically(outPath, report.markdown);
+    std::cout << "wrote " << outPath << '\n';
+    if (!readmePath.empty()) {
+        if (updateReadmeHeadline(readmePath, report.headline)) {
+            std::cout << "updated the headline table of " << readmePath << '\n';
+        } else {
+            std::cerr << "report: " << readmePath << " has no headline markers; not updated\n";
+        }
+    }
     return 0;
 }
 
@@ -431,12 +519,28 @@ int main(int argc, char** argv) {
         ->capture_default_str()
         ->check(CLI::PositiveNumber);
     graspTrials->add_option("--objects", trialArgs.objects, "Comma-separated kinds (default: all)");
+    graspTrials
+        ->add_option("--teaching", trialArgs.teaching,
+                     "Comma-separated teaching modes, the first the headline: judged (the "
+                     "simulated judgement picks the grasp), centroid (a fixed rule)")
+        ->capture_default_str();
     graspTrials->add_option("--fps", trialArgs.fps, "Camera rate during the trials (sim.fps)")
         ->capture_default_str()
         ->check(CLI::Range(1.0, 120.0));
     graspTrials->add_option("--json", jsonPath,
                             "Write the JSON report here ('-' or absent: stdout)");
     graspTrials->add_option("--markdown", trialArgs.markdownPath, "Write the table here");
+
+    bool reportQuick = false;
+    std::string reportOut = "docs/results.md";
+    std::string reportReadme = "README.md";
+    CLI::App* report = app.add_subcommand(
+        "report", "Run every benchmark and write docs/results.md and the README's headline table");
+    report->add_option("--params", world.params, "Parameter JSON file");
+    report->add_flag("--quick", reportQuick, "A few minutes instead of the full size");
+    report->add_option("--out", reportOut, "The results page to write")->capture_default_str();
+    report->add_option("--readme", reportReadme, "README whose headline table to update ('': none)")
+        ->capture_default_str();
 
     std::string captureKind;
     int captureK = 0;
@@ -479,6 +583,7 @@ int main(int argc, char** argv) {
             return evalSegmentationCommand(world, mosdDir, simScenes, imagesDir, jsonPath);
         if (benchPose->parsed()) return benchPoseCommand(world, benchArgs, jsonPath);
         if (graspTrials->parsed()) return graspTrialsCommand(world, trialArgs, jsonPath);
+        if (report->parsed()) return reportCommand(world, reportQuick, reportOut, reportReadme);
         if (benchArm->parsed()) {
             writeJson(core::runArmBenchmark(armPoses, std::uint64_t(std::max(world.seed, 1))),
                       jsonPath);

@@ -5,7 +5,7 @@
 #include <memory>
 #include <mutex>
 
-#include "pipeline/FrameProcessor.h"
+#include "runtime/FrameProcessor.h"
 #include "sensor/FrameSource.h"
 
 namespace lasergrasp::app {

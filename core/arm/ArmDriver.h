@@ -32,8 +32,8 @@ struct ArmFault {
 
 /// What every arm implements: the simulated Jaco now, a real Kinova driver later.
 ///
-/// Threading (see ARCHITECTURE.md, section 3): one owner thread (the pipeline worker) calls every
-/// function; only stop() may be called from any thread at any time, so that an E-stop never
+/// Threading (see docs/architecture.md, section 3): one owner thread (the pipeline worker) calls
+/// every function; only stop() may be called from any thread at any time, so that an E-stop never
 /// waits for a queue. The owner calls advance() once per control step (controlStepS()): the
 /// simulation integrates that much motion there, so tests and benches run as fast as they can
 /// and deterministically; a real driver, whose own thread talks to the arm, copies its latest

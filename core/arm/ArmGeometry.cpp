@@ -1,9 +1,9 @@
 #include "arm/ArmGeometry.h"
 
+#include "common/MeshLoader.h"
 #include "common/Paths.h"
+#include "common/SceneError.h"
 #include "params/ParameterTable.h"
-#include "sim/MeshLoader.h"
-#include "sim/SceneError.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 #pragma once
 
 #include "arm/ArmState.h"
-#include "sim/Mesh.h"
+#include "common/Mesh.h"
 
 #include <Eigen/Geometry>
 

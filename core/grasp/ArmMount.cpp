@@ -1,7 +1,6 @@
 #include "grasp/ArmMount.h"
 
 #include "params/ParameterTable.h"
-#include "sim/Scene.h"
 
 #include <cmath>
 
@@ -20,14 +19,6 @@ Eigen::Isometry3d cameraFromArmBaseParams(const ParameterSet& params) {
          Eigen::AngleAxisd(angle("arm.camera_to_base.roll_deg"), Eigen::Vector3d::UnitX()))
             .toRotationMatrix();
     return pose;
-}
-
-Eigen::Isometry3d cameraFromArmBase(const Scene& scene) {
-    return scene.worldFromCamera.inverse() * scene.worldFromArmBase;
-}
-
-Eigen::Isometry3d cameraFromArmBase(const Scene* scene, const ParameterSet& params) {
-    return scene ? cameraFromArmBase(*scene) : cameraFromArmBaseParams(params);
 }
 
 }  // namespace lasergrasp::core

@@ -1,7 +1,6 @@
 #include "grasp/GraspPlanner.h"
 
 #include "params/ParameterTable.h"
-#include "sim/Scene.h"
 
 #include <algorithm>
 #include <cmath>
@@ -82,14 +81,6 @@ TableTop TableTop::transformed(const Eigen::Isometry3d& newFromOld) const {
     TableTop out = *this;
     out.frame = newFromOld * frame;
     return out;
-}
-
-TableTop tableTopInCamera(const Scene& scene) {
-    TableTop top;
-    top.width = scene.table.width;
-    top.depth = scene.table.depth;
-    top.frame = scene.worldFromCamera.inverse();  // the table top is the world's z = 0, centred
-    return top;
 }
 
 GraspPlannerOptions graspPlannerOptionsFrom(const ParameterSet& params) {

@@ -14,7 +14,6 @@
 namespace lasergrasp::core {
 
 class ParameterSet;
-struct Scene;
 
 /// The table top the arm must keep clear of: a rectangle, or an unbounded plane when only a
 /// fitted plane is known, in some frame (the camera's or the arm base's).
@@ -37,9 +36,6 @@ struct TableTop {
     /// The same table in another frame: newFromOld maps this one's frame to the new one.
     TableTop transformed(const Eigen::Isometry3d& newFromOld) const;
 };
-
-/// The scene's table in its camera frame.
-TableTop tableTopInCamera(const Scene& scene);
 
 /// How the planner places the poses around the grasp and how far it keeps the arm from the table.
 struct GraspPlannerOptions {

@@ -2,12 +2,10 @@
 
 #include <cstdint>
 #include <memory>
-#include <optional>
 
 #include <opencv2/core.hpp>
 
 #include "sensor/CameraIntrinsics.h"
-#include "sensor/GroundTruth.h"
 
 namespace lasergrasp::core {
 
@@ -18,7 +16,6 @@ struct Frame {
     CameraIntrinsics intrinsics;
     double timestampS = 0.0;  ///< seconds since the source started
     std::uint64_t sequence = 0;
-    std::optional<GroundTruth> truth;  ///< present for simulated frames
 
     /// Whether both images are present and of the intrinsics' size.
     bool isValid() const;

@@ -7,7 +7,7 @@
 
 #include "params/ParameterTable.h"
 #include "sensor/CameraIntrinsics.h"
-#include "sensor/GroundTruth.h"
+#include "sim/GroundTruth.h"
 #include "sim/Scene.h"
 #include "sim/SceneRayCaster.h"
 

@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-#include "sim/Mesh.h"
+#include "common/Mesh.h"
 
 namespace lasergrasp::core {
 

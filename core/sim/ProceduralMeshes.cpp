@@ -9,7 +9,7 @@
 
 #include <Eigen/Geometry>
 
-#include "sim/MeshLoader.h"
+#include "common/MeshLoader.h"
 
 namespace lasergrasp::core {
 

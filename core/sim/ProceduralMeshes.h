@@ -1,7 +1,7 @@
 #pragma once
 
+#include "common/Mesh.h"
 #include "common/ObjectKind.h"
-#include "sim/Mesh.h"
 #include "sim/Scene.h"
 
 namespace lasergrasp::core {

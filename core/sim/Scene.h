@@ -6,8 +6,8 @@
 
 #include <Eigen/Geometry>
 
+#include "common/Mesh.h"
 #include "common/ObjectKind.h"
-#include "sim/Mesh.h"
 
 namespace lasergrasp::core {
 

@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
-#include "sim/MeshLoader.h"
+#include "common/MeshLoader.h"
 #include "sim/ProceduralMeshes.h"
 
 namespace lasergrasp::core {

@@ -3,8 +3,8 @@
 #include <cstdint>
 #include <string>
 
+#include "common/SceneError.h"
 #include "sim/Scene.h"
-#include "sim/SceneError.h"
 
 namespace lasergrasp::core {
 

@@ -6,7 +6,7 @@
 
 #include <Eigen/Geometry>
 
-#include "sim/Mesh.h"
+#include "common/Mesh.h"
 #include "sim/Scene.h"
 
 namespace lasergrasp::core {

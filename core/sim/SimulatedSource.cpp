@@ -5,7 +5,7 @@
 #include <set>
 #include <thread>
 
-#include "sim/SceneError.h"
+#include "common/SceneError.h"
 #include "sim/SeedHash.h"
 
 namespace lasergrasp::core {
@@ -143,6 +143,12 @@ void SimulatedSource::pace() {
 }
 
 std::optional<Frame> SimulatedSource::grab() {
+    std::optional<SimulatedFrame> simulated = grabWithTruth();
+    if (!simulated) return std::nullopt;
+    return std::move(simulated->frame);
+}
+
+std::optional<SimulatedFrame> SimulatedSource::grabWithTruth() {
     std::optional<cv::Point2f> mouse;
     std::optional<ParameterSet> parameters;
     bool moved = false;
@@ -181,22 +187,22 @@ std::optional<Frame> SimulatedSource::grab() {
     }
     noise_.applyColor(render.color, rng);
 
-    Frame frame;
+    SimulatedFrame out;
+    Frame& frame = out.frame;
     frame.depth = noise_.applyDepth(render.depth, render.cosIncidence, rng);
     frame.color = render.color;
     frame.intrinsics = k;
     frame.timestampS = sensorTimeS_;
     frame.sequence = index;
-    GroundTruth truth;
+    GroundTruth& truth = out.truth;
     truth.objects = objectTruths(scene_, render.labels);
     truth.laser = shot.truth;
     truth.laser.addedLevels = addedLevels;
     truth.labels = render.labels;
-    frame.truth = std::move(truth);
 
     sensorTimeS_ += 1.0 / fps_;
     pace();
-    return frame;
+    return out;
 }
 
 }  // namespace lasergrasp::core

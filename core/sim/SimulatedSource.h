@@ -10,6 +10,7 @@
 
 #include "sensor/FrameSource.h"
 #include "sim/DepthNoiseModel.h"
+#include "sim/GroundTruth.h"
 #include "sim/HandTremor.h"
 #include "sim/LaserPointer.h"
 #include "sim/LaserScript.h"
@@ -20,13 +21,13 @@ namespace lasergrasp::core {
 
 /// The simulated RGB-D camera looking at a Scene, with the user's laser pointer in it.
 ///
-/// Each grab() renders the scene, draws the laser dot, applies the sensor noise and attaches the
-/// full ground truth. Frame i depends only on (scene, parameters, sim.seed, i, aim): its random
-/// draws come from an RNG seeded with a hash of the seed and i, and its time is the sensor clock
-/// (i / sim.fps), not the wall clock. The laser follows a LaserScript until aimLaserAt() is
-/// called, then the mouse aim. grab() runs on one thread (the capture thread); aimLaserAt(),
-/// followScript(), setParameters() and setObjectPose() may be called from any thread and take
-/// effect on the next frame.
+/// Each grab() renders the scene, draws the laser dot and applies the sensor noise;
+/// grabWithTruth() hands the full ground truth beside the frame, to the harnesses only. Frame i
+/// depends only on (scene, parameters, sim.seed, i, aim): its random draws come from an RNG seeded
+/// with a hash of the seed and i, and its time is the sensor clock (i / sim.fps), not the wall
+/// clock. The laser follows a LaserScript until aimLaserAt() is called, then the mouse aim. grab()
+/// runs on one thread (the capture thread); aimLaserAt(), followScript(), setParameters() and
+/// setObjectPose() may be called from any thread and take effect on the next frame.
 class SimulatedSource : public FrameSource {
 public:
     /// A source for the scene. realtime = true paces grab() to sim.fps (it sleeps until the next
@@ -38,6 +39,9 @@ public:
     std::string name() const override;
     /// The next frame; never ends.
     std::optional<Frame> grab() override;
+    /// The next frame with what the simulation knows of it (for the harnesses and tests); the
+    /// same frame grab() would have given.
+    std::optional<SimulatedFrame> grabWithTruth();
     /// Aims the laser at what the camera sees at this pixel from the next frame on; false when
     /// the pixel is outside the image.
     bool aimLaserAt(const cv::Point2f& pixel) override;

@@ -1,6 +1,6 @@
 #pragma once
 
-#include "sim/Mesh.h"
+#include "common/Mesh.h"
 #include "sim/Scene.h"
 
 namespace lasergrasp::core {

@@ -16,21 +16,23 @@ namespace lasergrasp::ui {
 namespace {
 
 using test::demoResult;
+using test::demoTruth;
 using test::kDemoCup;
 using test::kDemoTable;
 
-/// The ground-truth object id at the pixel each point of `cloud` projects to; -1 for points
-/// without depth.
-std::vector<int> truthAtPoints(const core::CloudXYZRGB& cloud, const core::Frame& frame) {
-    std::vector<int> truth(cloud.size(), -1);
+/// The ground-truth object id (`truth` of `frame`) at the pixel each point of `cloud` projects to;
+/// -1 for points without depth.
+std::vector<int> truthAtPoints(const core::CloudXYZRGB& cloud, const core::Frame& frame,
+                               const core::GroundTruth& truth) {
+    std::vector<int> ids(cloud.size(), -1);
     for (std::size_t i = 0; i < cloud.size(); ++i) {
         const Eigen::Vector3f p = cloud.points[i].getVector3fMap();
         if (!p.allFinite() || p.z() <= 0.0f) continue;
         const Eigen::Vector2d uv = frame.intrinsics.project(p.cast<double>());
         const int u = int(std::lround(uv.x())), v = int(std::lround(uv.y()));
-        if (frame.intrinsics.contains(u, v)) truth[i] = frame.truth->labels.at<std::uint16_t>(v, u);
+        if (frame.intrinsics.contains(u, v)) ids[i] = truth.labels.at<std::uint16_t>(v, u);
     }
-    return truth;
+    return ids;
 }
 
 CloudRoleSettings defaults() {
@@ -77,14 +79,15 @@ struct RoleAgreement {
     int table = 0;
 };
 
-RoleAgreement agreement(const core::CloudXYZRGB& cloud, const core::FrameResult& result) {
+RoleAgreement agreement(const core::CloudXYZRGB& cloud, const core::FrameResult& result,
+                        const core::GroundTruth& groundTruth) {
     std::vector<int> clusterOf;
     const auto roles = classifyPoints(cloud, *result.segmentation, result.determination.cluster,
                                       result.frame->intrinsics, defaults(), &clusterOf);
     EXPECT_EQ(roles.size(), cloud.size());
     const auto reference = referenceClusters(cloud, *result.segmentation, defaults());
-    const auto truth = truthAtPoints(cloud, *result.frame);
-    const int locked = result.frame->truth->laser.hitObjectId;
+    const auto truth = truthAtPoints(cloud, *result.frame, groundTruth);
+    const int locked = groundTruth.laser.hitObjectId;
     int selected = 0, selectedOnLocked = 0, tableOnObjects = 0;
     std::map<int, int> both, either;
     RoleAgreement a;
@@ -129,8 +132,9 @@ RoleAgreement agreement(const core::CloudXYZRGB& cloud, const core::FrameResult&
 // the cup into 12 clusters: 0.955 / 0.83 raw, 0.940 / 0.86 filtered). Without the splat (each
 // cluster point marking one cell) the raw IoU is 0.47 and the test fails; the variants without
 // the depth check or with the nearest depth per cell stay within 0.005 of these figures here.
-void expectRolesAgreeWithTruth(const core::CloudXYZRGB& cloud, const core::FrameResult& result) {
-    const RoleAgreement a = agreement(cloud, result);
+void expectRolesAgreeWithTruth(const core::CloudXYZRGB& cloud, const core::FrameResult& result,
+                               const core::GroundTruth& truth) {
+    const RoleAgreement a = agreement(cloud, result, truth);
     EXPECT_EQ(a.clusterIou.size(), result.segmentation->clusters.size());
     EXPECT_GT(a.iou, 0.92);
     for (const auto& [cluster, iou] : a.clusterIou) {
@@ -143,17 +147,20 @@ void expectRolesAgreeWithTruth(const core::CloudXYZRGB& cloud, const core::Frame
 
 TEST(CloudViewRolesTest, TheLockedCupsDisplayPointsAreTheSelectedOnes) {
     const auto result = demoResult(kDemoCup);
-    ASSERT_TRUE(result && result->ok() && result->frame->truth);
+    const core::GroundTruth& truth = demoTruth(kDemoCup);
+    ASSERT_TRUE(result && result->ok() && result->frame);
+    ASSERT_FALSE(truth.labels.empty());
+    ASSERT_EQ(truth.labels.size(), result->frame->color.size());
     ASSERT_TRUE(result->determination.found()) << result->determination.status;
-    ASSERT_GT(result->frame->truth->laser.hitObjectId, 0);
-    expectRolesAgreeWithTruth(*result->cloud, *result);
+    ASSERT_GT(truth.laser.hitObjectId, 0);
+    expectRolesAgreeWithTruth(*result->cloud, *result, truth);
 }
 
 TEST(CloudViewRolesTest, TheFilteredCloudGetsTheSameRoles) {
     const auto result = demoResult(kDemoCup);
     ASSERT_TRUE(result && result->segmentation && result->segmentation->filtered);
     ASSERT_TRUE(result->determination.found()) << result->determination.status;
-    expectRolesAgreeWithTruth(*result->segmentation->filtered, *result);
+    expectRolesAgreeWithTruth(*result->segmentation->filtered, *result, demoTruth(kDemoCup));
 }
 
 TEST(CloudViewRolesTest, WithoutAPlaneOrClustersNothingIsTableOrObject) {

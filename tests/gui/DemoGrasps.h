@@ -8,6 +8,7 @@
 #include "grasp/ArmMount.h"
 #include "grasp/GraspPlanner.h"
 #include "grasp/GraspResult.h"
+#include "sim/SimulatedArmSetup.h"
 
 namespace lasergrasp::test {
 

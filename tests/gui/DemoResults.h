@@ -8,10 +8,11 @@
 
 #include <opencv2/core.hpp>
 
-#include "pipeline/Pipeline.h"
-#include "pipeline/TemplateCapture.h"
+#include "pose/TemplateCapture.h"
+#include "runtime/Pipeline.h"
 #include "sim/SceneLoader.h"
 #include "sim/SimulatedSource.h"
+#include "sim/SimulatedTurntable.h"
 
 namespace lasergrasp::test {
 
@@ -48,30 +49,51 @@ inline std::shared_ptr<const core::TemplateLibrary> demoCupLibrary(int k = 6) {
     return library;
 }
 
-/// The real pipeline's result for the last of `frames` frames of the demo scene (seed 1, not
-/// paced) with the laser aimed at `aim`, with `library` in the pose stage when given: enough
-/// frames for the lock's dwell. Computed once per aim, library and test run, since each costs
-/// about a second on two cores.
-inline core::FrameResultPtr demoResult(
+/// One run of the real pipeline on the demo scene: the result for its last frame, and that frame's
+/// ground truth (which the result's frame does not carry: only the simulation knows it).
+struct DemoRun {
+    core::FrameResultPtr result;
+    core::GroundTruth truth;
+};
+
+/// The real pipeline's run over `frames` frames of the demo scene (seed 1, not paced) with the
+/// laser aimed at `aim`, with `library` in the pose stage when given: enough frames for the lock's
+/// dwell. Computed once per aim, library and test run, since each costs about a second on two
+/// cores.
+inline const DemoRun& demoRun(
     const cv::Point2f& aim, int frames = 12,
     const std::shared_ptr<const core::TemplateLibrary>& library = nullptr) {
-    static std::map<std::tuple<float, float, const void*>, core::FrameResultPtr> cache;
-    const auto key = std::make_tuple(aim.x, aim.y, static_cast<const void*>(library.get()));
+    static std::map<std::tuple<float, float, int, const void*>, DemoRun> cache;
+    const auto key = std::make_tuple(aim.x, aim.y, frames, static_cast<const void*>(library.get()));
     if (const auto found = cache.find(key); found != cache.end()) return found->second;
     const core::ParameterSet params = demoParameters();
     core::SimulatedSource source(core::demoScene(), params, /*realtime=*/false);
     source.aimLaserAt(aim);
     core::Pipeline pipeline(params);
     if (library) pipeline.addTemplateLibrary(library);
-    core::FrameResultPtr result;
+    DemoRun run;
     for (int i = 0; i < frames; ++i) {
-        auto frame = source.grab();
-        if (!frame) break;
-        result = std::make_shared<const core::FrameResult>(
-            pipeline.process(std::make_shared<const core::Frame>(std::move(*frame))));
+        auto simulated = source.grabWithTruth();
+        if (!simulated) break;
+        run.result = std::make_shared<const core::FrameResult>(
+            pipeline.process(std::make_shared<const core::Frame>(std::move(simulated->frame))));
+        run.truth = std::move(simulated->truth);
     }
-    cache[key] = result;
-    return result;
+    return cache[key] = std::move(run);
+}
+
+/// The real pipeline's result for the last of `frames` frames of the demo scene (see demoRun()).
+inline core::FrameResultPtr demoResult(
+    const cv::Point2f& aim, int frames = 12,
+    const std::shared_ptr<const core::TemplateLibrary>& library = nullptr) {
+    return demoRun(aim, frames, library).result;
+}
+
+/// The ground truth of that last frame.
+inline const core::GroundTruth& demoTruth(
+    const cv::Point2f& aim, int frames = 12,
+    const std::shared_ptr<const core::TemplateLibrary>& library = nullptr) {
+    return demoRun(aim, frames, library).truth;
 }
 
 /// The demo result with the laser on the cup and the cup's 6-view library in the pose stage.

@@ -5,7 +5,7 @@
 
 #include "LockstepGate.h"
 #include "SyntheticSource.h"
-#include "pipeline/Worker.h"
+#include "runtime/Worker.h"
 
 namespace lasergrasp::app {
 namespace {

@@ -17,7 +17,7 @@
 #include "DemoGrasps.h"
 #include "SyntheticSource.h"
 #include "lasergrasp/Version.h"
-#include "pipeline/Pipeline.h"
+#include "runtime/Pipeline.h"
 #include "ui/CloudView.h"
 #include "ui/DetectionOverlay.h"
 #include "ui/GraspPanel.h"

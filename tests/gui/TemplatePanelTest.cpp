@@ -96,14 +96,34 @@ TEST_F(TemplatePanelTest, CaptureIsEnabledByALockOnAKnownObjectAndOtherwiseSaysW
     EXPECT_TRUE(capture->isEnabled());
     EXPECT_TRUE(capture->toolTip().contains("3 views of cup")) << capture->toolTip().toStdString();
 
-    // A locked frame without ground truth, as a real camera gives it.
-    auto camera = std::make_shared<core::FrameResult>(*locked);
-    auto frame = std::make_shared<core::Frame>(*locked->frame);
-    frame->truth.reset();
-    camera->frame = frame;
-    panel_->setResult(camera);
+    // Locked, but no cluster is the locked object: nothing to put on the turntable.
+    auto noCluster = std::make_shared<core::FrameResult>(*locked);
+    noCluster->determination = core::ObjectDetermination{};
+    noCluster->determination.status = "no object under the locked box";
+    panel_->setResult(noCluster);
     EXPECT_FALSE(capture->isEnabled());
-    EXPECT_EQ(capture->toolTip(), TemplatePanel::kNeedsTurntable);
+    EXPECT_TRUE(capture->toolTip().startsWith("The locked object has no cloud to capture"))
+        << capture->toolTip().toStdString();
+    EXPECT_TRUE(capture->toolTip().contains("no object under the locked box"))
+        << capture->toolTip().toStdString();
+    EXPECT_EQ(shownTooltip(*capture), capture->toolTip());
+
+    // Locked on a cluster that stands on no scene object's axis (moved 1 m aside).
+    ASSERT_TRUE(locked->segmentation && locked->determination.found());
+    auto moved = std::make_shared<core::TabletopSegmentation>(*locked->segmentation);
+    moved->clusters[std::size_t(locked->determination.cluster)].centroid.x() += 1.0f;
+    auto nowhere = std::make_shared<core::FrameResult>(*locked);
+    nowhere->segmentation = moved;
+    panel_->setResult(nowhere);
+    EXPECT_FALSE(capture->isEnabled());
+    EXPECT_TRUE(
+        capture->toolTip().startsWith("No object of the scene stands where the locked "
+                                      "cluster is"))
+        << capture->toolTip().toStdString();
+
+    // The lock again: capture is back.
+    panel_->setResult(locked);
+    EXPECT_TRUE(capture->isEnabled()) << capture->toolTip().toStdString();
 
     TemplatePanel withoutTurntable(bridge_.get());
     withoutTurntable.show();

@@ -6,7 +6,7 @@
 #include <QTimer>
 
 #include "SyntheticSource.h"
-#include "pipeline/Pipeline.h"
+#include "runtime/Pipeline.h"
 #include "ui/WorkerBridge.h"
 
 namespace lasergrasp::ui {

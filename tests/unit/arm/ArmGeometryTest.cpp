@@ -9,9 +9,9 @@
 
 #include <gtest/gtest.h>
 
-#include "arm/ArmBenchmark.h"
 #include "arm/ArmGeometry.h"
 #include "arm/JacoKinematics.h"
+#include "eval/ArmBenchmark.h"
 #include "grasp/MeshProximity.h"
 #include "params/ParameterTable.h"
 #include "support/TestData.h"

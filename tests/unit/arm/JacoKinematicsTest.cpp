@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include "arm/ArmBenchmark.h"
 #include "arm/JacoKinematics.h"
+#include "eval/ArmBenchmark.h"
 #include "params/ParameterTable.h"
 #include "support/TestData.h"
 #include "support/Xacro.h"

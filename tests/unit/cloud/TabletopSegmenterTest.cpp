@@ -115,11 +115,11 @@ TEST(TabletopSegmenter, NoDominantPlaneIsReported) {
 TEST(TabletopSegmenter, FindsEveryObjectOfTheSimulatedDemoScene) {
     ParameterSet params;
     SimulatedSource source(demoScene(), params, false);
-    const auto frame = source.grab();
-    ASSERT_TRUE(frame && frame->truth);
-    const auto s = TabletopSegmenter(params).segment(*frame);
+    const auto frame = source.grabWithTruth();
+    ASSERT_TRUE(frame);
+    const auto s = TabletopSegmenter(params).segment(frame->frame);
     ASSERT_TRUE(s.planeFound) << s.status;
-    for (const auto& object : frame->truth->objects) {
+    for (const auto& object : frame->truth.objects) {
         double best = 0;
         for (const auto& c : s.clusters) {
             best =
@@ -137,9 +137,9 @@ std::pair<double, double> boxSideAgreement(const ParameterSet& params) {
     int sides = 0, close = 0;
     double distance = 0;
     for (int frame = 0; frame < 3; ++frame) {
-        const auto f = source.grab();
-        const auto s = TabletopSegmenter(params).segment(*f);
-        for (const auto& object : f->truth->objects) {
+        const auto f = source.grabWithTruth();
+        const auto s = TabletopSegmenter(params).segment(f->frame);
+        for (const auto& object : f->truth.objects) {
             for (const auto& c : s.clusters) {
                 const cv::Rect& box = c.outlineBox;
                 if ((box & object.box).area() < 0.8 * (box | object.box).area()) continue;

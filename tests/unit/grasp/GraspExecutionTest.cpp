@@ -3,15 +3,16 @@
 
 #include <gtest/gtest.h>
 
-#include "arm/SimulatedArm.h"
+#include "eval/GraspTrials.h"
 #include "grasp/ArmMount.h"
 #include "grasp/GraspExecution.h"
 #include "grasp/GraspPlanner.h"
 #include "grasp/MeshProximity.h"
-#include "grasp/SimulatedGraspWorld.h"
 #include "params/ParameterTable.h"
-#include "pipeline/GraspTrials.h"
 #include "sim/SceneLoader.h"
+#include "sim/SimulatedArm.h"
+#include "sim/SimulatedArmSetup.h"
+#include "sim/SimulatedGraspWorld.h"
 #include "sim/SimulatedSource.h"
 
 using namespace lasergrasp::core;
@@ -206,10 +207,10 @@ TEST(SimulatedGraspWorld, AGraspedCupRisesWithTheHandAndTheCameraSeesIt) {
                   .maxCoeff(),
               1e-9);
     // The next frame renders the cup where the hand holds it.
-    const std::optional<Frame> frame = source.grab();
-    ASSERT_TRUE(frame && frame->truth);
+    const std::optional<SimulatedFrame> frame = source.grabWithTruth();
+    ASSERT_TRUE(frame);
     const Eigen::Isometry3d seenCup =
-        scene.worldFromCamera * frame->truth->objects.front().cameraFromObject;
+        scene.worldFromCamera * frame->truth.objects.front().cameraFromObject;
     EXPECT_LT((seenCup.translation() - worldFromCup.translation()).norm(), 1e-9);
 }
 

@@ -3,11 +3,12 @@
 
 #include <gtest/gtest.h>
 
-#include "arm/ArmBenchmark.h"
+#include "eval/ArmBenchmark.h"
 #include "grasp/ArmMount.h"
 #include "grasp/GraspPlanner.h"
 #include "params/ParameterTable.h"
 #include "sim/SceneLoader.h"
+#include "sim/SimulatedArmSetup.h"
 
 using namespace lasergrasp::core;
 
@@ -211,11 +212,9 @@ TEST(ArmMount, TheParameterDefaultsAreTheDemoMount) {
     EXPECT_LT(distance(fromParams, fromScene), 1e-3);
     EXPECT_LT(Eigen::AngleAxisd(fromParams.linear().transpose() * fromScene.linear()).angle(),
               0.1 * kDeg);
-    const Scene scene = demoScene();
-    EXPECT_TRUE(cameraFromArmBase(&scene, ParameterSet()).isApprox(fromScene));
     ParameterSet moved;
     moved.set("arm.camera_to_base.x", 0.5);
-    EXPECT_NEAR(cameraFromArmBase(nullptr, moved).translation().x(), 0.5, 1e-12);
+    EXPECT_NEAR(cameraFromArmBaseParams(moved).translation().x(), 0.5, 1e-12);
 }
 
 TEST(TableTop, FromAFittedPlaneItIsTheTableSeenFromTheCamera) {

@@ -20,10 +20,16 @@ TEST(Frame, ValidOnlyWithBothImagesOfTheRightSizeAndType) {
 TEST(Frame, SharedFramesAreImmutableValues) {
     Frame f;
     f.sequence = 7;
-    f.truth = GroundTruth{};
-    f.truth->laser.hitObjectId = 3;
+    f.timestampS = 0.25;
+    f.color = cv::Mat(4, 4, CV_8UC3, cv::Scalar::all(3));
     const FramePtr shared = std::make_shared<const Frame>(f);
-    f.truth->laser.hitObjectId = 4;  // the published copy does not see later changes
-    EXPECT_EQ(shared->truth->laser.hitObjectId, 3);
+    // The published copy does not see later changes to the fields it was copied from.
+    f.sequence = 8;
+    f.timestampS = 0.5;
     EXPECT_EQ(shared->sequence, 7u);
+    EXPECT_DOUBLE_EQ(shared->timestampS, 0.25);
+    // cv::Mat copies share their pixels: a producer that draws into a published image must clone
+    // it first (reassigning the Mat, as every producer does, leaves the published copy alone).
+    f.color = cv::Mat(4, 4, CV_8UC3, cv::Scalar::all(9));
+    EXPECT_EQ(shared->color.at<cv::Vec3b>(0, 0), cv::Vec3b(3, 3, 3));
 }

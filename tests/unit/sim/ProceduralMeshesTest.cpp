@@ -5,9 +5,9 @@
 
 #include <gtest/gtest.h>
 
-#include "SimTestSupport.h"
 #include "sim/ProceduralMeshes.h"
 #include "sim/RayTriangle.h"
+#include "support/MeshTestFiles.h"
 
 namespace lasergrasp::core {
 namespace {

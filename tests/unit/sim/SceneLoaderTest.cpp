@@ -4,10 +4,10 @@
 
 #include <gtest/gtest.h>
 
-#include "SimTestSupport.h"
 #include "sensor/CameraIntrinsics.h"
 #include "sim/ProceduralMeshes.h"
 #include "sim/SceneLoader.h"
+#include "support/MeshTestFiles.h"
 #include "support/TestData.h"
 
 namespace lasergrasp::core {

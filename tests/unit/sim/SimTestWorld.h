@@ -8,7 +8,7 @@
 
 #include <Eigen/Geometry>
 
-#include "sim/Mesh.h"
+#include "common/Mesh.h"
 #include "sim/Scene.h"
 #include "sim/TableMesh.h"
 

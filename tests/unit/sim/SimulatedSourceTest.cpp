@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
-#include "sim/SceneError.h"
+#include "common/SceneError.h"
 #include "sim/SceneLoader.h"
 #include "sim/SimulatedSource.h"
 #include "unit/sim/SimTestWorld.h"
@@ -46,17 +46,18 @@ ParameterSet withSeed(int seed) {
 TEST(SimulatedSource, FramesAreCompleteAndNamed) {
     SimulatedSource source(threeObjects(), ParameterSet{}, false);
     EXPECT_EQ(source.name(), "simulation: test");
-    const auto frame = source.grab();
-    ASSERT_TRUE(frame);
+    const auto simulated = source.grabWithTruth();
+    ASSERT_TRUE(simulated);
+    const Frame* frame = &simulated->frame;
+    const GroundTruth& truth = simulated->truth;
     EXPECT_TRUE(frame->isValid());
     EXPECT_EQ(frame->sequence, 0u);
     EXPECT_DOUBLE_EQ(frame->timestampS, 0.0);
-    ASSERT_TRUE(frame->truth);
-    EXPECT_EQ(frame->truth->labels.type(), CV_16UC1);
-    EXPECT_EQ(frame->truth->labels.size(), frame->color.size());
-    ASSERT_EQ(frame->truth->objects.size(), 3u);
-    EXPECT_EQ(frame->truth->objects[1].kind, ObjectKind::Orange);
-    EXPECT_EQ(frame->truth->objects[1].name, "object2");
+    EXPECT_EQ(truth.labels.type(), CV_16UC1);
+    EXPECT_EQ(truth.labels.size(), frame->color.size());
+    ASSERT_EQ(truth.objects.size(), 3u);
+    EXPECT_EQ(truth.objects[1].kind, ObjectKind::Orange);
+    EXPECT_EQ(truth.objects[1].name, "object2");
     const auto second = source.grab();
     EXPECT_EQ(second->sequence, 1u);
     EXPECT_NEAR(second->timestampS, 1.0 / 30.0, 1e-12) << "the sensor clock at sim.fps";
@@ -71,40 +72,75 @@ TEST(SimulatedSource, SameSeedGivesIdenticalFramesAndOtherSeedsDiffer) {
     SimulatedSource b(threeObjects(), withSeed(5), false);
     SimulatedSource c(threeObjects(), withSeed(6), false);
     for (int i = 0; i < 3; ++i) {
-        const auto fa = a.grab();
-        const auto fb = b.grab();
+        const auto sa = a.grabWithTruth();
+        const auto sb = b.grabWithTruth();
         const auto fc = c.grab();
-        EXPECT_TRUE(sameBits(fa->color, fb->color)) << "frame " << i;
-        EXPECT_TRUE(sameBits(fa->depth, fb->depth)) << "frame " << i;
-        EXPECT_EQ(fa->truth->laser.pixel, fb->truth->laser.pixel);
-        EXPECT_FALSE(sameBits(fa->color, fc->color)) << "frame " << i;
-        EXPECT_FALSE(sameBits(fa->depth, fc->depth)) << "frame " << i;
+        ASSERT_TRUE(sa && sb && fc);
+        const Frame& fa = sa->frame;
+        const Frame& fb = sb->frame;
+        EXPECT_TRUE(sameBits(fa.color, fb.color)) << "frame " << i;
+        EXPECT_TRUE(sameBits(fa.depth, fb.depth)) << "frame " << i;
+        EXPECT_EQ(sa->truth.laser.pixel, sb->truth.laser.pixel);
+        EXPECT_FALSE(sameBits(fa.color, fc->color)) << "frame " << i;
+        EXPECT_FALSE(sameBits(fa.depth, fc->depth)) << "frame " << i;
+    }
+}
+
+TEST(SimulatedSource, GrabAndGrabWithTruthGiveTheSameFrames) {
+    // Two identical sources, one grabbed with truth and one without, frame by frame and in a
+    // mixed order on the first: frame i is the same image whichever call made it.
+    SimulatedSource plain(threeObjects(), withSeed(3), false);
+    SimulatedSource withTruth(threeObjects(), withSeed(3), false);
+    for (int i = 0; i < 4; ++i) {
+        const auto frame = plain.grab();
+        const auto simulated = withTruth.grabWithTruth();
+        ASSERT_TRUE(frame && simulated) << "frame " << i;
+        EXPECT_EQ(frame->sequence, std::uint64_t(i));
+        EXPECT_EQ(simulated->frame.sequence, frame->sequence) << "frame " << i;
+        EXPECT_DOUBLE_EQ(simulated->frame.timestampS, frame->timestampS) << "frame " << i;
+        EXPECT_TRUE(sameBits(simulated->frame.color, frame->color)) << "frame " << i;
+        EXPECT_TRUE(sameBits(simulated->frame.depth, frame->depth)) << "frame " << i;
+        EXPECT_EQ(simulated->truth.labels.size(), frame->color.size()) << "frame " << i;
+    }
+    // Mixing the calls on one source keeps the frame index running.
+    SimulatedSource mixed(threeObjects(), withSeed(3), false);
+    SimulatedSource reference(threeObjects(), withSeed(3), false);
+    for (int i = 0; i < 4; ++i) {
+        const auto expected = reference.grab();
+        const std::optional<Frame> got =
+            i % 2 == 0 ? mixed.grab() : std::optional<Frame>(mixed.grabWithTruth()->frame);
+        ASSERT_TRUE(expected && got) << "frame " << i;
+        EXPECT_EQ(got->sequence, expected->sequence) << "frame " << i;
+        EXPECT_TRUE(sameBits(got->color, expected->color)) << "frame " << i;
+        EXPECT_TRUE(sameBits(got->depth, expected->depth)) << "frame " << i;
     }
 }
 
 TEST(SimulatedSource, GroundTruthBoxesContainTheObjectCentresAndMatchTheLabels) {
     SimulatedSource source(threeObjects(), ParameterSet{}, false);
-    const auto frame = source.grab();
-    const CameraIntrinsics& k = frame->intrinsics;
-    for (const ObjectTruth& object : frame->truth->objects) {
+    const auto simulated = source.grabWithTruth();
+    ASSERT_TRUE(simulated);
+    const GroundTruth& truth = simulated->truth;
+    const CameraIntrinsics& k = simulated->frame.intrinsics;
+    for (const ObjectTruth& object : truth.objects) {
         SCOPED_TRACE(object.name);
         ASSERT_GT(object.visiblePixels, 100);
-        EXPECT_EQ(object.visiblePixels, cv::countNonZero(frame->truth->labels == object.id));
+        EXPECT_EQ(object.visiblePixels, cv::countNonZero(truth.labels == object.id));
         // The middle of each object (its origin lifted by a few cm) projects into its box.
         const Eigen::Vector3d centre = object.cameraFromObject * Eigen::Vector3d(0.0, 0.0, 0.02);
         const Eigen::Vector2d pixel = k.project(centre);
         EXPECT_TRUE(object.box.contains(cv::Point(int(pixel.x()), int(pixel.y()))));
         // Tight: every edge row and column of the box holds a label pixel.
-        const cv::Mat inside = frame->truth->labels(object.box) == object.id;
+        const cv::Mat inside = truth.labels(object.box) == object.id;
         EXPECT_GT(cv::countNonZero(inside.row(0)), 0);
         EXPECT_GT(cv::countNonZero(inside.row(inside.rows - 1)), 0);
         EXPECT_GT(cv::countNonZero(inside.col(0)), 0);
         EXPECT_GT(cv::countNonZero(inside.col(inside.cols - 1)), 0);
-        EXPECT_EQ(cv::countNonZero(frame->truth->labels == object.id), object.visiblePixels);
+        EXPECT_EQ(cv::countNonZero(truth.labels == object.id), object.visiblePixels);
     }
     const Eigen::Isometry3d expected =
         source.scene().worldFromCamera.inverse() * source.scene().objects[0].worldFromObject;
-    EXPECT_TRUE(frame->truth->objects[0].cameraFromObject.isApprox(expected));
+    EXPECT_TRUE(truth.objects[0].cameraFromObject.isApprox(expected));
 }
 
 TEST(SimulatedSource, MouseAimPutsTheDotOnThePickedObjectUntilTheScriptResumes) {
@@ -112,40 +148,45 @@ TEST(SimulatedSource, MouseAimPutsTheDotOnThePickedObjectUntilTheScriptResumes) 
     params.set("sim.laser.tremor_deg", 0.0);
     params.set("sim.color.noise_sigma", 0.0);
     SimulatedSource source(threeObjects(), params, false);
-    const auto first = source.grab();
-    const ObjectTruth& ball = first->truth->objects[1];
+    const auto first = source.grabWithTruth();
+    ASSERT_TRUE(first);
+    const ObjectTruth& ball = first->truth.objects[1];
     const cv::Point2f pick(ball.box.x + ball.box.width / 2.0f, ball.box.y + ball.box.height / 2.0f);
     EXPECT_FALSE(source.aimLaserAt({-5.0f, 10.0f}));
     ASSERT_TRUE(source.aimLaserAt(pick));
-    const auto aimed = source.grab();
-    const LaserTruth& laser = aimed->truth->laser;
+    const auto aimed = source.grabWithTruth();
+    ASSERT_TRUE(aimed);
+    const LaserTruth& laser = aimed->truth.laser;
     ASSERT_TRUE(laser.on);
     EXPECT_EQ(laser.hitObjectId, 2);
     ASSERT_TRUE(laser.visible);
     EXPECT_LT(cv::norm(laser.pixel - pick), 4.0) << "the dot lands where the user pointed";
     // The dot is drawn saturated at the reported pixel.
     const cv::Vec3b dot =
-        aimed->color.at<cv::Vec3b>(cvRound(laser.pixel.y), cvRound(laser.pixel.x));
+        aimed->frame.color.at<cv::Vec3b>(cvRound(laser.pixel.y), cvRound(laser.pixel.x));
     EXPECT_EQ(dot[2], 255);
     EXPECT_GT(std::min(dot[0], dot[1]), 200);
 
     source.followScript();
-    const auto scripted = source.grab();  // frame 2 of the script: sweeping from the middle
-    EXPECT_GT(cv::norm(scripted->truth->laser.pixel - laser.pixel), 4.0);
+    const auto scripted =
+        source.grabWithTruth();  // frame 2 of the script: sweeping from the middle
+    ASSERT_TRUE(scripted);
+    EXPECT_GT(cv::norm(scripted->truth.laser.pixel - laser.pixel), 4.0);
 }
 
 TEST(SimulatedSource, ParametersTakeEffectOnTheNextFrame) {
     SimulatedSource source(threeObjects(), ParameterSet{}, false);
-    EXPECT_TRUE(source.grab()->truth->laser.on);
+    EXPECT_TRUE(source.grabWithTruth()->truth.laser.on);
     ParameterSet off;
     off.set("sim.laser.enabled", false);
     off.set("sim.noise.enabled", false);
     off.set("sim.color.noise_sigma", 0.0);
     source.setParameters(off);
-    const auto frame = source.grab();
-    EXPECT_FALSE(frame->truth->laser.on);
+    const auto simulated = source.grabWithTruth();
+    ASSERT_TRUE(simulated);
+    EXPECT_FALSE(simulated->truth.laser.on);
     // Without noise the depth is the ideal one: the table at exactly 0.7 m in the corner.
-    EXPECT_NEAR(frame->depth.at<float>(5, 5), 0.7f, 1e-5);
+    EXPECT_NEAR(simulated->frame.depth.at<float>(5, 5), 0.7f, 1e-5);
 }
 
 TEST(SimulatedSource, ScenesItCannotRenderAreRejectedWithTheObjectNamed) {
@@ -186,11 +227,11 @@ TEST(SimulatedSource, RealtimePacingFollowsSimFps) {
 
 TEST(SimulatedSource, DemoSceneShowsAllEightObjectsAndALaserDot) {
     SimulatedSource source(demoScene(), ParameterSet{}, false);
-    std::optional<Frame> frame;
+    std::optional<SimulatedFrame> frame;
     const int frames = 30;
     const auto start = std::chrono::steady_clock::now();
     const std::clock_t cpuStart = std::clock();
-    for (int i = 0; i < frames; ++i) frame = source.grab();
+    for (int i = 0; i < frames; ++i) frame = source.grabWithTruth();
     const double wallMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     const double cpuMs = 1000.0 * double(std::clock() - cpuStart) / CLOCKS_PER_SEC;
@@ -199,23 +240,23 @@ TEST(SimulatedSource, DemoSceneShowsAllEightObjectsAndALaserDot) {
               << wallMs / frames << " ms per frame wall clock, " << cpuMs / frames
               << " ms CPU (one thread), over " << frames << " frames\n";
     ASSERT_TRUE(frame);
-    ASSERT_EQ(frame->truth->objects.size(), 8u);
+    ASSERT_EQ(frame->truth.objects.size(), 8u);
     std::set<ObjectKind> kinds;
-    for (const ObjectTruth& object : frame->truth->objects) {
+    for (const ObjectTruth& object : frame->truth.objects) {
         EXPECT_GT(object.visiblePixels, 200) << object.name;
         EXPECT_FALSE(object.box.empty()) << object.name;
         kinds.insert(object.kind);
     }
     EXPECT_EQ(kinds.size(), 8u) << "one object of each kind";
     // Frame 29 of the script dwells on the first object: the dot is on it and visible.
-    EXPECT_TRUE(frame->truth->laser.visible);
-    EXPECT_GT(frame->truth->laser.hitObjectId, 0);
+    EXPECT_TRUE(frame->truth.laser.visible);
+    EXPECT_GT(frame->truth.laser.hitObjectId, 0);
     // Next to the test executable, i.e. in the build tree wherever the test is started from.
     std::error_code error;
     const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
     const std::filesystem::path folder =
         error ? std::filesystem::current_path() : exe.parent_path();
     const std::string path = (folder / "sim_demo_frame.png").string();
-    ASSERT_TRUE(cv::imwrite(path, frame->color)) << path;
+    ASSERT_TRUE(cv::imwrite(path, frame->frame.color)) << path;
     std::cout << "[ artifact ] " << path << "\n";
 }

@@ -508,11 +508,11 @@ TEST(CnnDetectorYoloFastest, FindsBothCupsOfARealKinectFrameWhereTheyAre) {
 TEST(CnnDetectorYoloFastest, FindsTheCupAndTheBallOfASimulatedFrameWhereTheTruthIs) {
     LASERGRASP_REQUIRE_SHARED_DATA(kYoloDir + "/yolo-fastest-1.1.weights");
     SimulatedSource source(demoScene(), ParameterSet(), false);
-    const auto frame = source.grab();
-    ASSERT_TRUE(frame && frame->truth);
+    const auto frame = source.grabWithTruth();
+    ASSERT_TRUE(frame);
     CnnModelConfig config = shippedConfig();
     config.scoreThreshold = 0.2f;
-    const Detections d = CnnDetector(config).detect(frame->color);
+    const Detections d = CnnDetector(config).detect(frame->frame.color);
     ASSERT_FALSE(d.objects.empty()) << d.status;
     auto bestIou = [&](ObjectKind kind, const cv::Rect2f& truth) {
         float best = 0.0f;
@@ -521,7 +521,7 @@ TEST(CnnDetectorYoloFastest, FindsTheCupAndTheBallOfASimulatedFrameWhereTheTruth
         }
         return best;
     };
-    for (const ObjectTruth& o : frame->truth->objects) {
+    for (const ObjectTruth& o : frame->truth.objects) {
         // The COCO model knows real cups and balls; the procedural ones look enough like them
         // (about 0.4 here). It takes the procedural orange for a ball, so others are not checked.
         if (o.kind == ObjectKind::Cup || o.kind == ObjectKind::Ball) {
@@ -530,7 +530,7 @@ TEST(CnnDetectorYoloFastest, FindsTheCupAndTheBallOfASimulatedFrameWhereTheTruth
     }
     for (const Detection& det : d.objects) {
         float overlap = 0.0f;
-        for (const ObjectTruth& o : frame->truth->objects) {
+        for (const ObjectTruth& o : frame->truth.objects) {
             overlap = std::max(overlap, iou(det.box, cv::Rect2f(o.box)));
         }
         EXPECT_GT(overlap, 0.3f) << det.modelLabel << " box " << det.box << " is on no object";

@@ -101,8 +101,8 @@ struct SimScore {
     double precision() const { return detections ? double(correct) / detections : 1.0; }
 };
 
-void count(SimScore& s, const Frame& frame, const LaserResult& result) {
-    const LaserTruth& truth = frame.truth->laser;
+void count(SimScore& s, const SimulatedFrame& frame, const LaserResult& result) {
+    const LaserTruth& truth = frame.truth.laser;
     ++s.frames;
     if (truth.visible) ++s.visible;
     if (!result.laser) return;
@@ -118,8 +118,8 @@ SimScore runScript(ParameterSet params, int frames) {
     LaserDetector detector(params);
     SimScore s;
     for (int i = 0; i < frames; ++i) {
-        const auto frame = source.grab();
-        count(s, *frame, detector.detect(frame->color));
+        const auto frame = source.grabWithTruth();
+        count(s, *frame, detector.detect(frame->frame.color));
     }
     return s;
 }
@@ -413,18 +413,19 @@ TEST(LaserDetectorOnSimulation, NoDetectionsWithTheLaserSwitchedOff) {
 TEST(LaserDetectorOnSimulation, FindsTheDotOnGlossyAndRedObjects) {
     ParameterSet params;
     SimulatedSource source(demoScene(), params, false);
-    const auto first = source.grab();
+    const auto first = source.grabWithTruth();
+    ASSERT_TRUE(first);
     LaserDetector detector(params);
     std::map<std::string, SimScore> byObject;
     constexpr int kFramesPerObject = 12;
-    for (const ObjectTruth& object : first->truth->objects) {
+    for (const ObjectTruth& object : first->truth.objects) {
         const cv::Point2f aim(object.box.x + object.box.width / 2.0f,
                               object.box.y + object.box.height / 2.0f);
         ASSERT_TRUE(source.aimLaserAt(aim));
         detector.reset();
         for (int i = 0; i < kFramesPerObject; ++i) {
-            const auto frame = source.grab();
-            count(byObject[object.name], *frame, detector.detect(frame->color));
+            const auto frame = source.grabWithTruth();
+            count(byObject[object.name], *frame, detector.detect(frame->frame.color));
         }
     }
     SimScore all;
@@ -462,9 +463,9 @@ int hitsOnTheDemoScene(const cv::Point2f& pixel, int learnFrames, int frames,
     EXPECT_TRUE(source.aimLaserAt(pixel));
     int hits = 0;
     for (int i = 0; i < frames; ++i) {
-        const auto frame = source.grab();
-        const LaserResult r = detector.detect(frame->color);
-        hits += r.laser && cv::norm(centreOf(*r.laser) - frame->truth->laser.pixel) <= kHitRadiusPx;
+        const auto frame = source.grabWithTruth();
+        const LaserResult r = detector.detect(frame->frame.color);
+        hits += r.laser && cv::norm(centreOf(*r.laser) - frame->truth.laser.pixel) <= kHitRadiusPx;
     }
     return hits;
 }

@@ -1,0 +1,92 @@
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "params/ParameterTable.h"
+#include "sim/Scene.h"
+
+namespace lasergrasp::core {
+
+/// The hard cases of the detection benchmark, each an episode of consecutive frames.
+enum class LaserCase { ObjectInterior, ObjectEdge, Table, Absent, Sweep };
+
+/// Name of a case in the JSON report ("object_interior", ...).
+std::string laserCaseName(LaserCase c);
+
+/// One detector configuration to compare: a name and the parameter values that make it.
+struct DetectorVariant {
+    std::string name;
+    ParameterSet params;
+};
+
+/// What the benchmark generates and runs.
+struct DetectionEvalOptions {
+    int frames = 1000;
+    std::uint64_t seed = 1;
+    int episodeFrames = 20;         ///< frames per scripted case
+    double laserHitRadiusPx = 4.0;  ///< a detection this close to the true dot is correct
+    /// A dot that adds less light than this to every pixel (B + G + R, see
+    /// LaserTruth::addedLevels) is drowned in a clipped highlight: no camera sees it, so it is
+    /// left out of the recall and counted apart (laser_drowned_frames).
+    double minObservableLevels = 30.0;
+    std::vector<DetectorVariant> variants;
+    std::string defaultVariant;
+    std::string missesDir;  ///< when set, the default variant's laser misses are saved here
+};
+
+/// Lock figures over a set of frames, against the ideal lock (the same LockTracker fed the true
+/// boxes and the true dot). "Right" is the object the ideal lock holds or the dot is on.
+struct LockCounts {
+    int frames = 0;
+    int locked = 0;               ///< frames our lock holds an object
+    int lockedRight = 0;          ///< ... and it is the right one
+    int idealOn = 0;              ///< frames the ideal lock holds an object
+    int idealOnSame = 0;          ///< ... and ours holds the same object
+    int idealOff = 0;             ///< frames the ideal lock holds none
+    int lockedWhileIdealOff = 0;  ///< ... and ours holds one
+    int agreeForgiven = 0;        ///< ours equals the ideal, both off included (the old figure)
+};
+
+/// The dot's stay on one object, for the time to lock: from the first frame the dot is seen on
+/// the object to the first frame our lock holds it. Stays the ideal lock never locks (too short
+/// for any lock) are not counted.
+struct LockArrival {
+    int objectId = 0;  ///< 0: the dot is on no object now
+    double startS = 0.0;
+    bool idealLocked = false;
+    std::optional<double> lockedAfterS;
+};
+
+/// Figures of one detector over the benchmark (see toJson for the keys).
+struct DetectorScore {
+    int frames = 0;
+    int visibleLaserFrames = 0;  ///< visible and not drowned
+    int drownedLaserFrames = 0;
+    int laserFoundVisible = 0;  ///< correct detections in those visible frames
+    int laserDetections = 0;
+    int laserCorrect = 0;
+    std::vector<double> laserPxErrors;
+    LockCounts lock;
+    std::map<std::string, LockCounts> lockByCase;
+    LockArrival arrival;               ///< the stay in progress
+    std::vector<double> timeToLockMs;  ///< over the stays our lock took
+    int arrivals = 0;                  ///< stays the ideal lock locked
+    int arrivalsMissed = 0;            ///< ... and ours never did during the stay
+    /// The whole detection path the variant uses (pre-processing, laser, object boxes: CNN or
+    /// depth proposals, lock), and each of its stages apart.
+    std::vector<double> msPerFrame;
+    std::map<std::string, std::vector<double>> stageMs;
+    std::map<std::string, std::pair<int, int>> laserRecallByCase;  ///< case -> (found, visible)
+};
+
+/// Runs every variant on the same simulated frames along scripted laser episodes, with hard
+/// cases in fixed proportions, and returns the JSON report
+/// {"default", "frames", "seed", "cases", "detectors": {NAME: {...}}}.
+std::string runDetectionEvaluation(const Scene& scene, const ParameterSet& simParams,
+                                   const DetectionEvalOptions& options);
+
+}  // namespace lasergrasp::core

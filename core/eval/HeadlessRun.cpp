@@ -1,0 +1,106 @@
+#include "eval/HeadlessRun.h"
+
+#include <chrono>
+#include <mutex>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "common/Percentiles.h"
+#include "runtime/Worker.h"
+#include "sensor/FrameLimitSource.h"
+
+namespace lasergrasp::core {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// Measures the time of every grab() of the source it wraps.
+class TimedSource : public FrameSource {
+public:
+    TimedSource(std::unique_ptr<FrameSource> inner, std::vector<double>& grabMs)
+        : inner_(std::move(inner)), grabMs_(grabMs) {}
+    std::string name() const override { return inner_->name(); }
+    std::string lastError() const override { return inner_->lastError(); }
+    std::optional<Frame> grab() override {
+        const auto start = Clock::now();
+        auto frame = inner_->grab();
+        if (frame) {
+            grabMs_.push_back(
+                std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+        }
+        return frame;
+    }
+
+private:
+    std::unique_ptr<FrameSource> inner_;
+    std::vector<double>& grabMs_;  ///< written on the capture thread, read after it joined
+};
+
+}  // namespace
+
+std::string HeadlessRunReport::toJson() const {
+    const nlohmann::json j = {{"source", source},
+                              {"frames", frames},
+                              {"grabbed", grabbed},
+                              {"dropped", dropped},
+                              {"errors", errors},
+                              {"wall_s", wallS},
+                              {"fps", fps},
+                              {"source_fps", sourceFps},
+                              {"ms_per_frame_p50", msPerFrameP50},
+                              {"ms_per_frame_p95", msPerFrameP95},
+                              {"source_ms_p50", sourceMsP50},
+                              {"source_ms_p95", sourceMsP95},
+                              {"latency_ms_p50", latencyMsP50},
+                              {"latency_ms_p95", latencyMsP95},
+                              {"last_status", lastStatus},
+                              {"last_error", lastError}};
+    return j.dump(2);
+}
+
+HeadlessRunReport runHeadless(std::unique_ptr<FrameSource> source,
+                              std::unique_ptr<FrameProcessor> processor, std::uint64_t frames) {
+    HeadlessRunReport report;
+    report.source = source->name();
+    std::vector<double> grabMs, pipelineMs, latencyMs;
+    std::mutex mutex;
+    Worker::Callbacks callbacks{[&](FrameResultPtr r) {
+                                    std::lock_guard<std::mutex> lock(mutex);
+                                    pipelineMs.push_back(r->pipelineMs);
+                                    latencyMs.push_back(r->latencyMs);
+                                    report.lastStatus = r->status;
+                                    if (!r->ok()) report.lastError = r->error;
+                                },
+                                [&](MessageLevel level, const std::string& text) {
+                                    std::lock_guard<std::mutex> lock(mutex);
+                                    if (level != MessageLevel::Info) report.lastError = text;
+                                }};
+    auto timed = std::make_unique<TimedSource>(std::move(source), grabMs);
+    Worker worker(std::make_unique<FrameLimitSource>(std::move(timed), frames),
+                  std::move(processor), std::move(callbacks));
+    const auto start = Clock::now();
+    worker.start();
+    while (!worker.waitUntilDrained(std::chrono::milliseconds(200))) {
+    }
+    report.wallS = std::chrono::duration<double>(Clock::now() - start).count();
+    const WorkerStats stats = worker.stats();
+    worker.stop();
+
+    report.frames = stats.processed;
+    report.grabbed = stats.grabbed;
+    report.dropped = stats.dropped;
+    report.errors = stats.errors;
+    report.fps = report.wallS > 0 ? stats.processed / report.wallS : 0.0;
+    report.sourceFps = report.wallS > 0 ? stats.grabbed / report.wallS : 0.0;
+    report.msPerFrameP50 = percentile(pipelineMs, 50);
+    report.msPerFrameP95 = percentile(pipelineMs, 95);
+    report.sourceMsP50 = percentile(grabMs, 50);
+    report.sourceMsP95 = percentile(grabMs, 95);
+    report.latencyMsP50 = percentile(latencyMs, 50);
+    report.latencyMsP95 = percentile(latencyMs, 95);
+    return report;
+}
+
+}  // namespace lasergrasp::core

@@ -1,0 +1,39 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "runtime/FrameProcessor.h"
+#include "sensor/FrameSource.h"
+
+namespace lasergrasp::core {
+
+/// Figures of one headless run of a source and the pipeline through the Worker.
+struct HeadlessRunReport {
+    std::string source;
+    std::uint64_t frames = 0;   ///< frames the pipeline processed
+    std::uint64_t grabbed = 0;  ///< frames the source delivered
+    std::uint64_t dropped = 0;  ///< frames replaced by newer ones before processing
+    std::uint64_t errors = 0;   ///< frames whose pipeline failed
+    double wallS = 0.0;
+    double fps = 0.0;            ///< processed frames per second of wall time
+    double sourceFps = 0.0;      ///< delivered frames per second of wall time
+    double msPerFrameP50 = 0.0;  ///< pipeline time per processed frame
+    double msPerFrameP95 = 0.0;
+    double sourceMsP50 = 0.0;  ///< time of one grab() (simulation: render, noise, laser)
+    double sourceMsP95 = 0.0;
+    double latencyMsP50 = 0.0;  ///< from the end of grab() to the result
+    double latencyMsP95 = 0.0;
+    std::string lastStatus;
+    std::string lastError;
+
+    /// The report as a JSON object (keys in snake_case).
+    std::string toJson() const;
+};
+
+/// Runs `source` for `frames` frames through the Worker (as the GUI does) and reports.
+HeadlessRunReport runHeadless(std::unique_ptr<FrameSource> source,
+                              std::unique_ptr<FrameProcessor> processor, std::uint64_t frames);
+
+}  // namespace lasergrasp::core

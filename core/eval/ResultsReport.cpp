@@ -1,0 +1,226 @@
+#include "eval/ResultsReport.h"
+
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "eval/DetectionEvaluation.h"
+#include "eval/GraspTrials.h"
+#include "eval/HeadlessRun.h"
+#include "eval/PoseBenchmark.h"
+#include "eval/SegmentationEvaluation.h"
+#include "runtime/Pipeline.h"
+#include "sim/SceneLoader.h"
+#include "sim/SimulatedSource.h"
+
+namespace lasergrasp::core {
+
+namespace {
+
+// Seeds the report runs on. None of them was used while tuning (docs/benchmarks.md lists the
+// tuned ones: detection 1-8, pose 1-6, grasp 1), so these figures are held out.
+constexpr std::uint64_t kDetectionSeed = 9;
+constexpr std::uint64_t kSegmentationSeed = 9;
+constexpr std::uint64_t kPosePaperSeed = 10;  // the paper's fixed motion; the seed is the noise
+constexpr std::uint64_t kPoseRandomSeed = 7;
+constexpr std::uint64_t kGraspSeed = 2;
+
+/// The sizes of one report.
+struct Sizes {
+    int detectionFrames, segmentationScenes, paperRepeats, randomRepeats, graspTrials, runFrames;
+};
+
+Sizes sizesFor(bool quick) {
+    return quick ? Sizes{300, 3, 1, 2, 1, 100} : Sizes{2000, 20, 10, 10, 30, 300};
+}
+
+std::string number(double value, int decimals) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.*f", decimals, value);
+    return text;
+}
+
+std::string percent(const nlohmann::json& value, int decimals = 1) {
+    return value.is_null() ? "n/a" : number(100.0 * value.get<double>(), decimals) + " %";
+}
+
+std::string ms(const nlohmann::json& value) {
+    return value.is_null() ? "n/a" : number(value.get<double>(), 1) + " ms";
+}
+
+/// One row of a headline table: the figure, its value, where it comes from.
+struct Row {
+    std::string figure, value, data;
+};
+
+std::string table(const std::vector<Row>& rows) {
+    std::ostringstream out;
+    out << "| figure | value | measured on |\n|---|---|---|\n";
+    for (const auto& r : rows)
+        out << "| " << r.figure << " | " << r.value << " | " << r.data << " |\n";
+    return out.str();
+}
+
+nlohmann::json detection(const Sizes& sizes, const ParameterSet& params) {
+    DetectionEvalOptions options;
+    options.frames = sizes.detectionFrames;
+    options.seed = kDetectionSeed;
+    options.variants = {{"classic+depth", params}};
+    options.defaultVariant = "classic+depth";
+    return nlohmann::json::parse(runDetectionEvaluation(demoScene(), params, options));
+}
+
+nlohmann::json poseBench(int repeats, bool random, const ParameterSet& params) {
+    PoseBenchOptions options;
+    options.repeats = repeats;
+    options.randomPoses = random;
+    options.seed = random ? kPoseRandomSeed : kPosePaperSeed;
+    options.methods = {*poseMethodFromName(params.getChoice("pose.method"))};
+    return nlohmann::json::parse(runPoseBenchmark(options, params).json);
+}
+
+nlohmann::json graspTrials(int trials, const ParameterSet& params) {
+    GraspTrialOptions options;
+    options.trials = trials;
+    options.seed = kGraspSeed;
+    return nlohmann::json::parse(runGraspTrials(options, params).json);
+}
+
+HeadlessRunReport liveLoop(int frames, const ParameterSet& params) {
+    return runHeadless(std::make_unique<SimulatedSource>(demoScene(), params, false),
+                       std::make_unique<Pipeline>(params), std::uint64_t(frames));
+}
+
+}  // namespace
+
+ResultsReport runResultsReport(const ResultsReportOptions& options, const ParameterSet& params,
+                               const std::function<void(const std::string&)>& progress) {
+    const Sizes sizes = sizesFor(options.quick);
+    const auto step = [&](const std::string& what) {
+        if (progress) progress(what);
+    };
+    step("detection");
+    const nlohmann::json det = detection(sizes, params)["detectors"]["classic+depth"];
+    step("segmentation");
+    std::optional<nlohmann::json> mosd;
+    if (!options.mosdDir.empty()) {
+        mosd = nlohmann::json::parse(
+            runMosdSegmentationEvaluation(mosdScenePaths(options.mosdDir), params));
+    }
+    SimSegmentationOptions simSeg;
+    simSeg.scenes = sizes.segmentationScenes;
+    simSeg.seed = kSegmentationSeed;
+    const nlohmann::json seg = nlohmann::json::parse(runSimSegmentationEvaluation(simSeg, params));
+    step("pose (paper protocol)");
+    const std::string method = params.getChoice("pose.method");
+    const nlohmann::json paper = poseBench(sizes.paperRepeats, false, params)["methods"][method];
+    step("pose (random poses)");
+    const nlohmann::json random = poseBench(sizes.randomRepeats, true, params)["methods"][method];
+    step("grasp trials");
+    const nlohmann::json grasp = graspTrials(sizes.graspTrials, params);
+    step("live loop");
+    const HeadlessRunReport run = liveLoop(sizes.runFrames, params);
+
+    const std::string simDet = "simulation, seed " + std::to_string(kDetectionSeed) + ", " +
+                               std::to_string(sizes.detectionFrames) + " frames";
+    const std::string paperPoses = "simulation, paper protocol, k = 6, seed " +
+                                   std::to_string(kPosePaperSeed) + ", " +
+                                   std::to_string(sizes.paperRepeats) + " per object";
+    const std::string randomPoses = "simulation, random poses seed " +
+                                    std::to_string(kPoseRandomSeed) + ", " +
+                                    std::to_string(sizes.randomRepeats) + " per object";
+    const std::string trials = "simulation, seed " + std::to_string(kGraspSeed) + ", " +
+                               std::to_string(sizes.graspTrials) + " per object";
+    std::vector<Row> headline = {
+        {"laser recall / precision",
+         percent(det["laser_recall"]) + " / " + percent(det["laser_precision"]), simDet},
+        {"lock precision / recall",
+         percent(det["lock_precision"]) + " / " + percent(det["lock_recall"]), simDet},
+        {"false locks (ideal lock off)", percent(det["false_lock_rate"]), simDet},
+        {"time to lock p50 / p95",
+         ms(det["time_to_lock_ms_p50"]) + " / " + ms(det["time_to_lock_ms_p95"]), simDet},
+        {"detection path p50 / p95",
+         ms(det["ms_per_frame_p50"]) + " / " + ms(det["ms_per_frame_p95"]), simDet},
+    };
+    if (mosd) {
+        headline.push_back(
+            {"segmentation mean IoU", number((*mosd)["overall"]["mean_iou"], 3),
+             "real mOSD scenes of `" + options.mosdDir + "` (development data: tuned on)"});
+    }
+    headline.push_back({"segmentation mean IoU", number(seg["overall"]["mean_iou"], 3),
+                        "simulation, " + std::to_string(sizes.segmentationScenes) +
+                            " random table-tops, seed " + std::to_string(kSegmentationSeed)});
+    headline.push_back({"object determination (Eq. 1)",
+                        percent(seg["overall"]["determination"]["accuracy"]),
+                        "the same simulated table-tops"});
+    headline.push_back({"pose E_r / success",
+                        percent(paper["E_r"], 2) + " / " + percent(paper["success_rate"]),
+                        paperPoses});
+    headline.push_back({"pose E_r / success",
+                        percent(random["E_r"], 2) + " / " + percent(random["success_rate"]),
+                        randomPoses});
+    headline.push_back({"grasp success, judged teaching",
+                        percent(grasp["teaching"]["judged"]["total"]["success_rate"]), trials});
+    headline.push_back({"grasp success, centroid teaching",
+                        percent(grasp["teaching"]["centroid"]["total"]["success_rate"]), trials});
+    headline.push_back(
+        {"live loop",
+         number(run.fps, 1) + " frames/s, latency p50 " + number(run.latencyMsP50, 0) + " ms",
+         "simulation demo, " + std::to_string(sizes.runFrames) + " frames as fast as they come"});
+
+    std::ostringstream md;
+    md << "# Results\n\n"
+       << "Written by `lasergrasp-cli report" << (options.quick ? " --quick" : "")
+       << "`; do not edit by hand. Protocols and scoring: [benchmarks.md](benchmarks.md).\n\n"
+       << options.stamp << "\n"
+       << "## Headline (strict)\n\n"
+       << "A failure a user would count is a failure here. Every figure comes from the "
+          "simulation unless it says otherwise, on seeds not used while tuning.\n\n"
+       << table(headline) << "\n"
+       << "## Forgiving variants, for comparison\n\n"
+       << table(
+              {{"pose E_r_visible / success_rate_visible (unseen turns forgiven)",
+                percent(paper["E_r_visible"], 2) + " / " + percent(paper["success_rate_visible"]),
+                paperPoses},
+               {"pose E_r_visible / success_rate_visible (unseen turns forgiven)",
+                percent(random["E_r_visible"], 2) + " / " + percent(random["success_rate_visible"]),
+                randomPoses},
+               {"lock_accuracy_forgiven (both locks off counted right)",
+                percent(det["lock_accuracy_forgiven"]), simDet}})
+       << "\n## Detection path by stage (p50 / p95)\n\n";
+    std::vector<Row> stages;
+    for (const auto& [stage, t] : det["stages"].items()) {
+        stages.push_back({stage, ms(t["ms_p50"]) + " / " + ms(t["ms_p95"]), simDet});
+    }
+    md << table(stages) << "\n## Grasp trials\n\n";
+    std::vector<Row> graspRows;
+    for (const auto& [teaching, t] : grasp["teaching"].items()) {
+        for (const auto& [object, o] : t["objects"].items()) {
+            graspRows.push_back({teaching + ": " + object,
+                                 std::to_string(o["successes"].get<int>()) + " of " +
+                                     std::to_string(o["trials"].get<int>()) + ", " +
+                                     std::to_string(o["redraws"].get<int>()) + " redraws",
+                                 trials});
+        }
+    }
+    md << table(graspRows) << "\n"
+       << "A redraw is a placement drawn again because the plan on the true pose was not "
+          "feasible there (out of reach).\n";
+    if (mosd) {
+        md << "\n## Segmentation by mOSD category (development data)\n\n";
+        std::vector<Row> categories;
+        for (const auto& [name, c] : (*mosd)["categories"].items()) {
+            categories.push_back({name,
+                                  "mean IoU " + number(c["mean_iou"], 3) + " over " +
+                                      std::to_string(c["objects"].get<int>()) + " objects",
+                                  std::to_string(c["scenes"].get<int>()) + " scenes"});
+        }
+        md << table(categories);
+    }
+    return {md.str(), table(headline)};
+}
+
+}  // namespace lasergrasp::core

@@ -1,0 +1,30 @@
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "params/ParameterTable.h"
+
+namespace lasergrasp::core {
+
+/// What `lasergrasp-cli report` runs: every benchmark at one size.
+struct ResultsReportOptions {
+    bool quick = false;  ///< a few minutes in all; false: the full size (about an hour)
+    /// Lines stamped at the top (commit, machine, load, date): the caller knows them.
+    std::string stamp;
+    std::string mosdDir;  ///< mOSD scenes for the segmentation; empty: left out, and said so
+};
+
+/// docs/results.md and its headline table (the strict figures, one row each).
+struct ResultsReport {
+    std::string markdown;  ///< the whole page, headline table included
+    std::string headline;  ///< the headline table alone, for the README
+};
+
+/// Runs detection, segmentation, pose, grasp and live-loop benchmarks at the chosen size and
+/// writes their figures as markdown, strict figures first and forgiving ones named as such.
+/// `progress` is told which benchmark starts. Throws std::runtime_error when one fails.
+ResultsReport runResultsReport(const ResultsReportOptions& options, const ParameterSet& params,
+                               const std::function<void(const std::string&)>& progress = {});
+
+}  // namespace lasergrasp::core

@@ -1,0 +1,89 @@
+#include "pose/TemplateCapture.h"
+
+#include <cmath>
+#include <ctime>
+#include <stdexcept>
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include "cloud/ClusterPixels.h"
+#include "pose/CoarseMatch.h"
+
+namespace lasergrasp::core {
+
+namespace {
+
+/// "2026-12-14T09:30:00Z": when a library was captured.
+std::string nowUtc() {
+    const std::time_t now = std::time(nullptr);
+    std::tm utc{};
+    gmtime_r(&now, &utc);
+    char text[32];
+    std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+    return text;
+}
+
+std::string viewName(int index, int k) {
+    return "view " + std::to_string(index + 1) + " of " + std::to_string(k);
+}
+
+}  // namespace
+
+int clusterOnAxis(const TabletopSegmentation& segmentation,
+                  const Eigen::Isometry3d& cameraFromTurntable, double maxDistanceM) {
+    const Eigen::Vector3d origin = cameraFromTurntable.translation();
+    const Eigen::Vector3d axis = cameraFromTurntable.linear().col(2);
+    int best = -1;
+    double bestDistance = maxDistanceM;
+    for (std::size_t i = 0; i < segmentation.clusters.size(); ++i) {
+        const Eigen::Vector3d offset = segmentation.clusters[i].centroid.cast<double>() - origin;
+        const double distance = (offset - offset.dot(axis) * axis).norm();
+        if (distance <= bestDistance) {
+            best = int(i);
+            bestDistance = distance;
+        }
+    }
+    return best;
+}
+
+CapturedView captureView(const Frame& frame, const Eigen::Isometry3d& cameraFromTurntable,
+                         int index, int k, const ParameterSet& params) {
+    const TabletopSegmentation segmentation = TabletopSegmenter(params).segment(frame);
+    const double maxDistance = params.getDouble("pose.capture.max_axis_distance_m");
+    const int cluster = clusterOnAxis(segmentation, cameraFromTurntable, maxDistance);
+    if (cluster < 0) {
+        return {std::nullopt, viewName(index, k) + ": no object within " +
+                                  std::to_string(int(std::lround(maxDistance * 1000))) +
+                                  " mm of the turntable axis (" + segmentation.status + ")"};
+    }
+    TemplateView view;
+    view.index = index;
+    view.yawRad = 2.0 * M_PI * index / k;
+    view.cloud = clusterPointsAtFullResolution(frame, segmentation, cluster, params);
+    view.vfh = computeVfh(*view.cloud, VfhSettings::fromParameters(params));
+    return {view, viewName(index, k) + ": " + std::to_string(view.cloud->size()) + " points"};
+}
+
+TemplateLibrary captureTemplates(TurntableSource& source, const std::string& name, ObjectKind kind,
+                                 int k, const ParameterSet& params,
+                                 const CaptureProgress& progress) {
+    TemplateLibrary library;
+    library.name = name;
+    library.kind = kind;
+    library.k = k > 0 ? k : params.getInt("pose.capture.k");
+    library.capture = {source.name(), nowUtc(), params.getDouble("cloud.voxel_leaf_m")};
+    library.cameraFromTurntable = source.cameraFromTurntable();
+    for (int i = 0; i < library.k; ++i) {
+        const double yaw = 2.0 * M_PI * i / library.k;
+        const Eigen::Isometry3d turn(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+        CapturedView captured =
+            captureView(source.frame(turn, i), library.cameraFromTurntable, i, library.k, params);
+        if (!captured.view) throw std::runtime_error(captured.status);
+        library.views.push_back(std::move(*captured.view));
+        if (progress && !progress(i + 1, library.k)) throw std::runtime_error("capture cancelled");
+    }
+    return library;
+}
+
+}  // namespace lasergrasp::core

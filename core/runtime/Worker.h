@@ -1,0 +1,110 @@
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "runtime/FrameProcessor.h"
+#include "sensor/FrameSource.h"
+
+namespace lasergrasp::core {
+
+/// Severity of a worker message shown in the log.
+enum class MessageLevel { Info, Warning, Error };
+
+/// Counters of a running worker, readable from any thread.
+struct WorkerStats {
+    std::uint64_t grabbed = 0;    ///< frames delivered by the source
+    std::uint64_t processed = 0;  ///< frames the pipeline ran on
+    std::uint64_t dropped = 0;    ///< frames replaced by a newer one before processing
+    std::uint64_t errors = 0;     ///< frames whose pipeline threw
+    std::uint64_t commands = 0;   ///< commands run
+};
+
+/// A command for the worker thread (capture templates, teach grasp, set parameters, ...).
+struct WorkerCommand {
+    std::string name;
+    std::function<void(FrameProcessor&)> run;
+};
+
+/// Runs a FrameSource and a FrameProcessor off the caller's thread.
+///
+/// A capture thread grabs frames into a mailbox of one: a frame not yet taken is replaced
+/// by the newer one and counted as dropped, so the pipeline always works on the newest frame.
+/// The processing thread runs queued commands ahead of frames; urgent commands (stop,
+/// E-stop) go ahead of every queued one. A throwing stage or command becomes an error result
+/// or message; the worker keeps running. Results leave through the callbacks, on the
+/// processing thread, as immutable values.
+class Worker {
+public:
+    /// Where results and messages go; both are called on the processing thread.
+    struct Callbacks {
+        std::function<void(FrameResultPtr)> onResult;
+        std::function<void(MessageLevel, const std::string&)> onMessage;
+    };
+
+    Worker(std::unique_ptr<FrameSource> source, std::unique_ptr<FrameProcessor> processor,
+           Callbacks callbacks);
+    ~Worker();
+    Worker(const Worker&) = delete;
+    Worker& operator=(const Worker&) = delete;
+
+    /// Starts both threads; no effect when running.
+    void start();
+    /// Stops and joins both threads; returns within one grab() and one pipeline run.
+    void stop();
+    bool isRunning() const { return running_; }
+
+    /// Queues a command behind the ones already queued.
+    void post(WorkerCommand command);
+    /// Queues a command ahead of every queued one.
+    void postUrgent(WorkerCommand command);
+    /// Applies parameters to the source at once and to the pipeline as a queued command.
+    void setParameters(const ParameterSet& params);
+    /// Forwards a laser aim to the source (see FrameSource::aimLaserAt).
+    bool aimLaserAt(const cv::Point2f& pixel);
+
+    WorkerStats stats() const;
+    /// Name of the source, for the status bar.
+    std::string sourceName() const { return sourceName_; }
+    /// Whether the source has ended (no more frames will come).
+    bool sourceEnded() const { return sourceEnded_; }
+    /// Waits until the source has ended and every frame and command is done; false on timeout.
+    bool waitUntilDrained(std::chrono::milliseconds timeout);
+
+private:
+    void captureLoop();
+    void processLoop();
+    void runCommand(const WorkerCommand& command);
+    void processFrame(const FramePtr& frame, std::chrono::steady_clock::time_point grabbedAt);
+    void message(MessageLevel level, const std::string& text);
+
+    std::unique_ptr<FrameSource> source_;
+    std::unique_ptr<FrameProcessor> processor_;
+    Callbacks callbacks_;
+    std::string sourceName_;
+
+    mutable std::mutex mutex_;
+    std::condition_variable wake_;
+    std::condition_variable idle_;  ///< signalled when the processing thread finishes an item
+    bool busy_ = false;             ///< the processing thread is running a frame or command
+    FramePtr mailbox_;
+    std::chrono::steady_clock::time_point mailboxTime_;
+    std::deque<WorkerCommand> commands_;
+    WorkerStats stats_;
+
+    std::atomic<bool> running_{false};
+    std::atomic<bool> stopRequested_{false};
+    std::atomic<bool> sourceEnded_{false};
+    std::thread captureThread_;
+    std::thread processThread_;
+};
+
+}  // namespace lasergrasp::core

@@ -1,0 +1,219 @@
+#include "sim/SimulatedArm.h"
+
+#include "params/ParameterTable.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace lasergrasp::core {
+
+namespace {
+
+std::string number(double value) {
+    std::ostringstream out;
+    out << value;
+    return out.str();
+}
+
+/// Why the closure is not valid, or empty.
+std::string closureProblem(const FingerClosure& closure) {
+    for (int f = 0; f < 3; ++f) {
+        const double c = closure.value[f];
+        if (!(c >= 0.0 && c <= 1.0)) {
+            return "finger " + std::to_string(f) + " closure " + number(c) + " is outside [0, 1]";
+        }
+    }
+    return {};
+}
+
+/// Why the state is not one the arm can be in, or empty.
+std::string stateProblem(const ArmState& state) {
+    std::string why;
+    if (!withinLimits(state.joints, &why)) return "out of joint limits: " + why;
+    return closureProblem(state.fingers);
+}
+
+}  // namespace
+
+SimulatedArmOptions simulatedArmOptionsFrom(const ParameterSet& params) {
+    SimulatedArmOptions options;
+    options.fingerSpeedPerS = params.getDouble("arm.sim.finger_speed");
+    options.controlStepS = params.getDouble("arm.sim.control_step_s");
+    options.linear = linearPathOptionsFrom(params);
+    options.ik = ikToleranceFrom(params);
+    return options;
+}
+
+SimulatedArm::SimulatedArm(SimulatedArmOptions options, ArmState initial)
+    : options_(options), kinematics_(options.ik) {
+    if (const std::string why = stateProblem(initial); !why.empty()) {
+        throw std::invalid_argument("simulated arm: the initial state is " + why);
+    }
+    if (!(options_.fingerSpeedPerS > 0.0) || !(options_.controlStepS > 0.0)) {
+        throw std::invalid_argument("simulated arm: finger speed and control step must be > 0");
+    }
+    state_ = {canonicalJoints(initial.joints), initial.fingers};
+    fingerTarget_ = initial.fingers;
+}
+
+ArmState SimulatedArm::state() const {
+    return state_;
+}
+
+void SimulatedArm::applyPendingStop() {
+    if (!stopRequested_.exchange(false)) return;
+    segments_.clear();
+    segmentElapsedS_ = 0.0;
+    fingerTarget_ = state_.fingers;
+    fault_ = {"stopped by the user", true};
+}
+
+ArmCommandResult SimulatedArm::refuse(const std::string& reason) {
+    // A refused command leaves a latched fault as it is: that one says why the arm stopped.
+    if (!fault_.latched) fault_ = {reason, false};
+    return {false, reason, 0.0};
+}
+
+std::string SimulatedArm::refusalBeforeMotion() {
+    applyPendingStop();
+    if (fault_.latched) return "faulted: " + fault_.message + " (clear the fault first)";
+    return {};
+}
+
+ArmCommandResult SimulatedArm::start(std::deque<Segment> segments) {
+    double total = 0.0;
+    for (const Segment& s : segments) total += s.durationS;
+    segments_ = std::move(segments);
+    segmentElapsedS_ = 0.0;
+    fault_ = {};
+    return {true, {}, total};
+}
+
+ArmCommandResult SimulatedArm::moveToJoints(const JacoJoints& target, double speedFraction) {
+    if (const std::string why = refusalBeforeMotion(); !why.empty()) return refuse(why);
+    if (!(speedFraction > 0.0 && speedFraction <= 1.0)) {
+        return refuse("speed fraction " + number(speedFraction) + " is outside (0, 1]");
+    }
+    std::string why;
+    if (!withinLimits(target, &why)) return refuse("target out of joint limits: " + why);
+    const std::array<double, 6> delta = jointDelta(state_.joints, target);
+    if (!jointPathWithinLimits(state_.joints, delta, &why)) return refuse(why);
+    return start({Segment{state_.joints, delta, jointMotionSeconds(delta, speedFraction)}});
+}
+
+ArmCommandResult SimulatedArm::moveToPose(const Eigen::Isometry3d& baseFromEndEffector,
+                                          double speedFraction) {
+    if (const std::string why = refusalBeforeMotion(); !why.empty()) return refuse(why);
+    const IkResult ik = kinematics_.inverseKinematics(baseFromEndEffector, state_.joints);
+    switch (ik.failure) {
+        case IkFailure::None:
+            return moveToJoints(ik.joints, speedFraction);
+        case IkFailure::JointLimits:
+            return refuse("outside joint limits: " + ik.status);
+        case IkFailure::InvalidTarget:
+            return refuse(ik.status);
+        case IkFailure::OutOfReach:
+            break;
+    }
+    return refuse("out of reach: " + ik.status);
+}
+
+ArmCommandResult SimulatedArm::moveLinear(const Eigen::Isometry3d& baseFromEndEffector,
+                                          double speedMPerS) {
+    if (const std::string why = refusalBeforeMotion(); !why.empty()) return refuse(why);
+    if (!(speedMPerS > 0.0 && speedMPerS <= kJacoMaxLinearSpeedMps)) {
+        return refuse("linear speed " + number(speedMPerS) + " m/s is outside (0, " +
+                      number(kJacoMaxLinearSpeedMps) + "]");
+    }
+    const LinearPath path =
+        planLinearPath(kinematics_, state_.joints, baseFromEndEffector, options_.linear);
+    if (!path.ok) return refuse("straight line not feasible: " + path.reason);
+    std::deque<Segment> segments;
+    for (std::size_t k = 1; k < path.joints.size(); ++k) {
+        const std::array<double, 6> delta = jointDelta(path.joints[k - 1], path.joints[k]);
+        const double alongLine =
+            (path.poses[k].translation() - path.poses[k - 1].translation()).norm() / speedMPerS;
+        // The hand slows down where a joint would exceed its speed limit at the asked speed.
+        segments.push_back(
+            {path.joints[k - 1], delta, std::max(alongLine, jointMotionSeconds(delta, 1.0))});
+    }
+    return start(std::move(segments));
+}
+
+ArmCommandResult SimulatedArm::setFingers(const FingerClosure& target) {
+    if (const std::string why = refusalBeforeMotion(); !why.empty()) return refuse(why);
+    if (const std::string why = closureProblem(target); !why.empty()) return refuse(why);
+    double farthest = 0.0;
+    for (int f = 0; f < 3; ++f) {
+        farthest = std::max(farthest, std::abs(target.value[f] - state_.fingers.value[f]));
+    }
+    fingerTarget_ = target;
+    if (!fault_.latched) fault_ = {};
+    return {true, {}, farthest / options_.fingerSpeedPerS};
+}
+
+void SimulatedArm::stop() {
+    stopRequested_.store(true);
+}
+
+void SimulatedArm::clearFault() {
+    applyPendingStop();
+    fault_ = {};
+}
+
+bool SimulatedArm::isMoving() const {
+    if (stopRequested_.load()) return false;  // the next step does not move any more
+    return !segments_.empty() || state_.fingers.value != fingerTarget_.value;
+}
+
+ArmFault SimulatedArm::fault() const {
+    if (stopRequested_.load()) return {"stopped by the user", true};
+    return fault_;
+}
+
+void SimulatedArm::advance(double dtSeconds) {
+    applyPendingStop();
+    if (!(dtSeconds > 0.0 && std::isfinite(dtSeconds))) return;
+    double left = dtSeconds;
+    while (!segments_.empty() && left > 0.0) {
+        const Segment& segment = segments_.front();
+        const double remaining = segment.durationS - segmentElapsedS_;
+        if (remaining <= left) {
+            state_.joints = jointsAlong(segment.from, segment.delta, 1.0);
+            left -= remaining;
+            segments_.pop_front();
+            segmentElapsedS_ = 0.0;
+        } else {
+            segmentElapsedS_ += left;
+            state_.joints =
+                jointsAlong(segment.from, segment.delta, segmentElapsedS_ / segment.durationS);
+            left = 0.0;
+        }
+    }
+    const double fingerStep = options_.fingerSpeedPerS * dtSeconds;
+    for (int f = 0; f < 3; ++f) {
+        double& c = state_.fingers.value[f];
+        c += std::clamp(fingerTarget_.value[f] - c, -fingerStep, fingerStep);
+    }
+}
+
+double SimulatedArm::controlStepS() const {
+    return options_.controlStepS;
+}
+
+ArmCommandResult SimulatedArm::resetTo(const ArmState& state) {
+    if (const std::string why = stateProblem(state); !why.empty()) {
+        return {false, "cannot reset to a state " + why, 0.0};
+    }
+    stopRequested_.store(false);
+    state_ = {canonicalJoints(state.joints), state.fingers};
+    fingerTarget_ = state.fingers;
+    segments_.clear();
+    segmentElapsedS_ = 0.0;
+    fault_ = {};
+    return {true, {}, 0.0};
+}
+
+}  // namespace lasergrasp::core

@@ -1,0 +1,297 @@
+#include <cmath>
+#include <map>
+#include <memory>
+
+#include <gtest/gtest.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include "cloud/ClusterPixels.h"
+#include "eval/PoseBenchmark.h"
+#include "pose/PoseEstimator.h"
+#include "pose/TemplateCapture.h"
+#include "sim/SceneLoader.h"
+#include "sim/SimulatedTurntable.h"
+
+using namespace lasergrasp::core;
+
+namespace {
+
+/// A k-view library of the demo scene's object of `kind` and its simulated turntable.
+struct Library {
+    explicit Library(ObjectKind kind, int k = 6)
+        : scene(demoScene()),
+          turntable(scene, idOf(scene, kind), ParameterSet()),
+          library(captureTemplates(turntable, kindName(kind), kind, k, ParameterSet())) {}
+
+    static int idOf(const Scene& scene, ObjectKind kind) {
+        for (const auto& o : scene.objects) {
+            if (o.kind == kind) return o.id;
+        }
+        return -1;
+    }
+
+    /// The object's points at full resolution after `motion`, with the noise of frame `index`
+    /// (bench-pose's repetition r is frame 1000 + r).
+    CloudXYZRGBConstPtr target(const Eigen::Isometry3d& motion, int index = 1000) {
+        const Frame frame = turntable.frame(motion, index);
+        const TabletopSegmentation s = TabletopSegmenter(ParameterSet()).segment(frame);
+        return clusterPointsAtFullResolution(frame, s, 0, ParameterSet());
+    }
+
+    /// The library's model built with `params`, on first use for its normal radius (the one
+    /// model parameter the tests vary).
+    const LibraryModel& model(const ParameterSet& params = ParameterSet()) {
+        auto& model = models_[params.getDouble("pose.model.normal_radius_m")];
+        if (!model) model = buildLibraryModel(library, params);
+        return *model;
+    }
+
+    /// Ours on `target` with `params` and the library's model for them.
+    PoseEstimate ours(const CloudXYZRGB& target, const ParameterSet& params) {
+        return estimatePose(library, target, PoseMethod::VfhModelIcp, params, &model(params));
+    }
+
+    /// The estimate in the turntable frame.
+    Eigen::Isometry3d inTurntableFrame(const PoseEstimate& e) const {
+        return Eigen::Isometry3d(library.cameraFromTurntable.inverse() *
+                                 Eigen::Isometry3d(e.targetFromInitial.cast<double>()) *
+                                 library.cameraFromTurntable);
+    }
+
+    Scene scene;
+    SimulatedTurntable turntable;
+    TemplateLibrary library;
+
+private:
+    std::map<double, std::shared_ptr<const LibraryModel>> models_;
+};
+
+}  // namespace
+
+TEST(PoseEstimator, OursRecoversThePapersTransformOfTheBanana) {
+    Library banana(ObjectKind::Banana);
+    const Eigen::Isometry3d truth = paperProtocolMotion();
+    const PoseEstimate e = estimatePose(banana.library, *banana.target(truth),
+                                        PoseMethod::VfhModelIcp, ParameterSet());
+    ASSERT_TRUE(e.found) << e.status;
+    EXPECT_TRUE(e.good) << e.status;
+    const Eigen::Isometry3d estimated = banana.inTurntableFrame(e);
+    const PoseError error = poseError(estimated, truth);
+    EXPECT_LT(error.degrees, 1.0) << e.status;
+    EXPECT_LT(error.translationM, 0.0015) << e.status;
+    // Template X is the one nearest the estimated turn (45 deg: 0 or 60 deg), and the result
+    // takes it onto the target.
+    EXPECT_TRUE(e.templateIndex == 0 || e.templateIndex == 1) << e.templateIndex;
+    EXPECT_GT(e.confidence, 0.6);
+    EXPECT_EQ(e.coarse.distances.size(), 6u);
+}
+
+TEST(PoseEstimator, ATiltedCupIsFoundTiltedByTheTiltOnlyFit) {
+    Library cup(ObjectKind::Cup);
+    const ParameterSet params;
+    // The free fit slides the cup along its axis, so the library does not trust it; the
+    // tilt-only fit keeps the height and is trusted.
+    const double limit = params.getDouble("pose.model.max_tilt_error_deg");
+    EXPECT_GT(cup.model().tiltErrorDeg, limit);
+    EXPECT_LT(cup.model().tiltOnlyErrorDeg, limit);
+    // Handle in view (turned back by 60 deg), tilted 6 deg and propped on the table.
+    Eigen::Isometry3d truth(Eigen::Translation3d(0.01, -0.01, 0.003));
+    truth.rotate(Eigen::AngleAxisd(-60.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()) *
+                 Eigen::AngleAxisd(6.0 * M_PI / 180.0, Eigen::Vector3d(1, -1, 0).normalized()));
+    const PoseEstimate e = cup.ours(*cup.target(truth), params);
+    ASSERT_TRUE(e.found) << e.status;
+    EXPECT_TRUE(e.tiltRefined) << e.status;
+    const PoseError error = poseError(cup.inTurntableFrame(e), truth);
+    EXPECT_LT(error.degrees, 3.0) << e.status;
+    EXPECT_LT(error.translationM, 0.004) << e.status;
+}
+
+TEST(PoseEstimator, ACupWithItsHandleOutOfSightIsTurnedToKeepItThere) {
+    Library cup(ObjectKind::Cup);
+    const Eigen::Isometry3d truth = paperProtocolMotion();  // the handle behind the cup
+    const RenderOutput view = cup.turntable.idealRender(truth);
+    for (int take = 0; take < 3; ++take) {
+        const Frame frame = cup.turntable.frame(truth, 2000 + take);
+        const TabletopSegmentation s = TabletopSegmenter(ParameterSet()).segment(frame);
+        const PoseEstimate e =
+            estimatePose(cup.library, *clusterPointsAtFullResolution(frame, s, 0, ParameterSet()),
+                         PoseMethod::VfhModelIcp, ParameterSet());
+        ASSERT_TRUE(e.found) << e.status;
+        EXPECT_TRUE(e.ambiguous) << e.status;
+        // The turn is a guess, but one that keeps the handle out of sight, as it is.
+        const Eigen::Isometry3d estimated = cup.inTurntableFrame(e);
+        const auto unseen = unseenTurnOfTruth(cup.turntable, view, truth, estimated);
+        const PoseError error = poseError(estimated, unseen.value_or(truth));
+        EXPECT_LT(error.degrees, 3.0) << e.status;
+        EXPECT_LT(error.translationM, 0.003) << e.status;
+    }
+}
+
+TEST(PoseEstimator, VfhAloneIsOneTemplateStepOffAndSaysSo) {
+    Library banana(ObjectKind::Banana);
+    const Eigen::Isometry3d truth = paperProtocolMotion();
+    const PoseEstimate e =
+        estimatePose(banana.library, *banana.target(truth), PoseMethod::VfhOnly, ParameterSet());
+    ASSERT_TRUE(e.found) << e.status;
+    const double error = poseError(banana.inTurntableFrame(e), truth).degrees;
+    EXPECT_NEAR(error, 15.0, 3.0);  // the nearest template is 60 deg, the truth 45 deg
+}
+
+TEST(PoseEstimator, ATiltedBananaIsFoundTiltedWhereTheUprightFitMissesIt) {
+    Library banana(ObjectKind::Banana);
+    // 6 deg of tilt: more than the success limit of 5, so the upright fit cannot succeed.
+    Eigen::Isometry3d truth(Eigen::Translation3d(0.012, -0.008, 0.0));
+    truth.rotate(Eigen::AngleAxisd(1.2, Eigen::Vector3d::UnitZ()) *
+                 Eigen::AngleAxisd(6.0 * M_PI / 180.0, Eigen::Vector3d(1, 1, 0).normalized()));
+    const auto target = banana.target(truth);
+    const ParameterSet params;
+    const PoseEstimate e = banana.ours(*target, params);
+    ASSERT_TRUE(e.found) << e.status;
+    EXPECT_TRUE(e.tiltRefined) << e.status;
+    const PoseError tilted = poseError(banana.inTurntableFrame(e), truth);
+    EXPECT_LT(tilted.degrees, 2.5) << e.status;
+    EXPECT_LT(tilted.translationM, 0.003) << e.status;
+
+    ParameterSet upright = params;
+    upright.set("pose.model.free_refinement", false);
+    const PoseEstimate u = banana.ours(*target, upright);
+    ASSERT_TRUE(u.found) << u.status;
+    EXPECT_FALSE(u.tiltRefined);
+    EXPECT_GT(poseError(banana.inTurntableFrame(u), truth).degrees, 5.0) << u.status;
+}
+
+TEST(PoseEstimator, TheLibraryMeasuresHowWellTheFreeFitTellsItsObjectsTilt) {
+    const ParameterSet params;
+    const double limit = params.getDouble("pose.model.max_tilt_error_deg");
+    // The banana's long curved body holds a tilt; a ball has none to tell (any rotation fits).
+    EXPECT_LT(buildLibraryModel(Library(ObjectKind::Banana).library, params)->tiltErrorDeg, limit);
+    EXPECT_GT(buildLibraryModel(Library(ObjectKind::Ball).library, params)->tiltErrorDeg, limit);
+    // Too few views to leave one out: the tilt error cannot be measured, so it is infinite.
+    TemplateLibrary two = Library(ObjectKind::Banana).library;
+    two.views.resize(2);
+    EXPECT_TRUE(std::isinf(buildLibraryModel(two, params)->tiltErrorDeg));
+}
+
+TEST(PoseEstimator, BadInputIsReportedNotThrown) {
+    Library ball(ObjectKind::Ball);
+    for (const PoseMethod method : allPoseMethods()) {
+        const PoseEstimate e = estimatePose(ball.library, CloudXYZRGB(), method, ParameterSet());
+        EXPECT_FALSE(e.found) << poseMethodName(method);
+        EXPECT_FALSE(e.status.empty()) << poseMethodName(method);
+    }
+    TemplateLibrary empty;
+    empty.name = "nothing";
+    const PoseEstimate e = estimatePose(empty, *ball.target(paperProtocolMotion()),
+                                        PoseMethod::VfhModelIcp, ParameterSet());
+    EXPECT_FALSE(e.found);
+    EXPECT_EQ(e.status, "the library 'nothing' has no templates");
+}
+
+TEST(PoseEstimator, MethodNamesRoundTripAndAreThePoseMethodChoices) {
+    std::vector<std::string> names;
+    for (const PoseMethod m : allPoseMethods()) {
+        names.push_back(poseMethodName(m));
+        EXPECT_EQ(poseMethodFromName(names.back()), m);
+    }
+    EXPECT_EQ(parameterSpec("pose.method").choices, names);
+    EXPECT_FALSE(poseMethodFromName("icp-only"));
+}
+
+TEST(PoseEstimator, ASpoonWithItsBowlRaisedIsFoundFromTiltedSeedsNotReversed) {
+    Library spoon(ObjectKind::Spoon);
+    ParameterSet params;
+    // A random-protocol pose with the bowl end raised by 3 deg. On a model whose normals are
+    // blurred over 15 mm, from upright seeds, the spoon fits best reversed (bowl where the handle
+    // is), with half of its points.
+    params.set("pose.model.normal_radius_m", 0.015);
+    const Eigen::Isometry3d truth = randomMotion(2, 2, *spoon.turntable.object().mesh);
+    const auto target = spoon.target(truth);
+    params.set("pose.model.retry_inlier_ratio", 0.0);  // upright seeds only
+    const PoseEstimate upright = spoon.ours(*target, params);
+    EXPECT_GT(poseError(spoon.inTurntableFrame(upright), truth).degrees, 90.0) << upright.status;
+    EXPECT_FALSE(upright.good) << upright.status;
+    params.set("pose.model.retry_inlier_ratio", 0.8);
+    const PoseEstimate e = spoon.ours(*target, params);
+    EXPECT_TRUE(e.good) << e.status;
+    EXPECT_TRUE(e.tiltRefined) << e.status;
+    const PoseError error = poseError(spoon.inTurntableFrame(e), truth);
+    EXPECT_LT(error.degrees, 5.0) << e.status;
+    EXPECT_LT(error.translationM, 0.004) << e.status;
+}
+
+TEST(PoseEstimator, TheSpoonsTiltAndShiftSettleInTurns) {
+    Library spoon(ObjectKind::Spoon);
+    ParameterSet params;
+    // A random-protocol pose, the bowl raised and the spoon rolled. On a model whose normals are
+    // blurred over 15 mm, one round of the tilt-only fit and the upright one leaves the roll
+    // traded for a sideways shift of 2.6 mm.
+    params.set("pose.model.normal_radius_m", 0.015);
+    const Eigen::Isometry3d truth = randomMotion(2, 2, *spoon.turntable.object().mesh);
+    const auto target = spoon.target(truth);
+    params.set("pose.model.tilt_rounds", 1);
+    const PoseError once = poseError(spoon.inTurntableFrame(spoon.ours(*target, params)), truth);
+    EXPECT_GT(once.translationM, 0.002);
+    params.set("pose.model.tilt_rounds", 3);
+    const PoseEstimate e = spoon.ours(*target, params);
+    const PoseError error = poseError(spoon.inTurntableFrame(e), truth);
+    EXPECT_LT(error.degrees, once.degrees) << e.status;
+    EXPECT_LT(error.translationM, 0.0015) << e.status;
+}
+
+TEST(PoseEstimator, TheSpoonsRollIsFoundOnAModelWithSharpNormals) {
+    Library spoon(ObjectKind::Spoon);
+    // Random-protocol poses, the spoon rolled about its length. Normals over 15 mm blur the
+    // bowl's curve: its roll is found the wrong way (2, 7), or the spoon reversed (3, 1).
+    for (const auto& [seed, index] : {std::pair{2, 7}, std::pair{3, 1}}) {
+        const Eigen::Isometry3d truth = randomMotion(seed, index, *spoon.turntable.object().mesh);
+        const auto target = spoon.target(truth);
+        ParameterSet params;
+        params.set("pose.model.normal_radius_m", 0.015);
+        const PoseEstimate blurred = spoon.ours(*target, params);
+        EXPECT_GT(poseError(spoon.inTurntableFrame(blurred), truth).degrees, 7.0)
+            << seed << "/" << index << ": " << blurred.status;
+        const PoseEstimate e = spoon.ours(*target, ParameterSet());  // 8 mm
+        const PoseError error = poseError(spoon.inTurntableFrame(e), truth);
+        EXPECT_LT(error.degrees, 3.0) << seed << "/" << index << ": " << e.status;
+        EXPECT_LT(error.translationM, 0.002) << seed << "/" << index << ": " << e.status;
+    }
+}
+
+TEST(PoseEstimator, AForkTiltedUnderTheMinimumTiltIsKeptTiltedWhenItFitsMuchBetter) {
+    Library fork(ObjectKind::Fork);
+    ParameterSet params;
+    // A random-protocol pose: the fork tilted 5 deg, mostly rolled about its length, which its
+    // flat face hardly shows; the tilt found is 2.3 deg, under pose.model.min_tilt_deg. Upright,
+    // the fork fits so poorly that the reversed fork, tilted, fits better.
+    const Eigen::Isometry3d truth = randomMotion(1, 4, *fork.turntable.object().mesh);
+    const auto target = fork.target(truth);
+    params.set("pose.model.small_tilt_inlier_gain", 1.0);  // tilts under 2.5 deg never kept
+    const PoseEstimate upright = fork.ours(*target, params);
+    EXPECT_GT(poseError(fork.inTurntableFrame(upright), truth).degrees, 90.0) << upright.status;
+    params.set("pose.model.small_tilt_inlier_gain", 0.02);
+    const PoseEstimate e = fork.ours(*target, params);
+    EXPECT_TRUE(e.tiltRefined) << e.status;
+    const PoseError error = poseError(fork.inTurntableFrame(e), truth);
+    EXPECT_LT(error.degrees, 5.0) << e.status;
+    EXPECT_LT(error.translationM, 0.004) << e.status;
+}
+
+TEST(PoseEstimator, ACupsBasinsSettledCloseTogetherAreAmbiguousAndTurnedOutOfSight) {
+    Library cup(ObjectKind::Cup, 9);
+    const Eigen::Isometry3d truth = paperProtocolMotion();
+    const RenderOutput truthView = cup.turntable.idealRender(truth);
+    // bench-pose --templates 9 --seed 1, repetitions 4 and 6: the handle is out of sight.
+    // In 4 the two best basins settle 14 deg apart, both with the handle in view: under half a
+    // template step (20 deg), yet still a guess. In 6, ICP from the middle of the turns that
+    // hide the handle slid the cup 40 deg back to where it shows.
+    for (const int repetition : {4, 6}) {
+        const PoseEstimate e = cup.ours(*cup.target(truth, 1000 + repetition), ParameterSet());
+        EXPECT_TRUE(e.ambiguous) << repetition << ": " << e.status;
+        const Eigen::Isometry3d estimated = cup.inTurntableFrame(e);
+        const bool hidden = unseenTurnOfTruth(cup.turntable, truthView, truth, estimated) ||
+                            poseError(estimated, truth).degrees < 5.0;
+        EXPECT_TRUE(hidden) << repetition << ": " << poseError(estimated, truth).degrees << " deg, "
+                            << e.status;
+    }
+}
