@@ -73,6 +73,11 @@ add_test(NAME cli_bad_params_file_is_an_error
          COMMAND lasergrasp-cli run --params /nonexistent/params.json --frames 3)
 set_tests_properties(cli_bad_params_file_is_an_error PROPERTIES
     PASS_REGULAR_EXPRESSION "error: /nonexistent/params.json: cannot open the file" LABELS cli)
+add_test(NAME cli_missing_laser_weights_is_an_error
+         COMMAND lasergrasp-cli run --frames 3
+                 --params ${CMAKE_CURRENT_SOURCE_DIR}/data/params-missing-laser-weights.json)
+set_tests_properties(cli_missing_laser_weights_is_an_error PROPERTIES
+    PASS_REGULAR_EXPRESSION "/nonexistent/laser-weights.json: cannot open" LABELS cli)
 add_test(NAME cli_snapshot_for_detect_laser
          COMMAND lasergrasp-cli snapshot --frame 5 --prefix ${CMAKE_CURRENT_BINARY_DIR}/cli-snap-)
 set_tests_properties(cli_snapshot_for_detect_laser PROPERTIES

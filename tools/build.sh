@@ -7,5 +7,8 @@ preset="${1:-dev}"
 shift || true
 "$root/tools/deps.sh"
 cd "$root"
-cmake --preset "$preset" >/dev/null
+# CI builds with warnings as errors; a developer's build only shows them.
+werror=OFF
+if [ -n "${CI:-}" ]; then werror=ON; fi
+cmake --preset "$preset" -DLASERGRASP_WERROR="$werror" >/dev/null
 cmake --build --preset "$preset" -j "$(nproc)" "$@"

@@ -27,6 +27,7 @@
 #include <vtkTextProperty.h>
 #include <QStringList>
 
+#include "cloud/ClusterPixels.h"
 #include "ui/DetectionOverlay.h"
 #include "ui/GraspPanel.h"
 
@@ -49,9 +50,6 @@ constexpr int kApproxGlyphWidthPx = 7;  ///< VTK's Arial at kFontSize, for wrapp
 /// Vertical view angle of the Xtion-like camera (2 atan(240 / 570)), so that the 3D view frames
 /// the scene as the image does.
 constexpr double kViewAngleDeg = 45.7;
-/// Resolution of the cluster footprint grid of classifyPoints(): 2 px keeps it as fine as the
-/// default display cloud at a quarter of the cells of the full image.
-constexpr int kGridCellPx = 2;
 
 using Rgb = std::array<int, 3>;
 /// Table points are blended toward this grey so that the objects stand out.
@@ -68,14 +66,6 @@ constexpr std::array<Rgb, 8> kPalette{{{230, 159, 0},
                                        {0, 200, 200}}};
 /// The centroid marker: white shows on the lock blue and on the faded table alike.
 constexpr double kCentroidColour[3] = {1.0, 1.0, 1.0};
-
-/// The cluster point projected nearest to a cell's centre: its depth is the object's surface
-/// there (the nearest depth would be the surface's closest edge on a slanted top).
-struct FootprintCell {
-    float distance2 = std::numeric_limits<float>::infinity();  ///< image distance², cells²
-    float z = 0.0f;
-    int cluster = -1;
-};
 
 /// A flat palette colour would hide the object's shape; the camera's brightness keeps it.
 void shade(pcl::PointXYZRGB& p, const Rgb& colour) {
@@ -168,86 +158,31 @@ QStringList wrap(const QString& text, int maxChars) {
 }
 }  // namespace
 
-CloudRoleSettings CloudRoleSettings::fromParameters(const core::ParameterSet& params) {
-    CloudRoleSettings s;
-    s.planeDistanceM = params.getDouble("cloud.plane.distance_m");
-    s.minHeightM = params.getDouble("cloud.object.min_height_m");
-    // The low parts the segmenter adds to a cluster (a fork's flat handle) lie this low.
-    if (params.getBool("cloud.object.grow_enabled")) {
-        s.minHeightM = std::min(s.minHeightM, params.getDouble("cloud.object.grow_height_m"));
-    }
-    s.voxelLeafM = params.getDouble("cloud.voxel_leaf_m");
-    s.clusterToleranceM = params.getDouble("cloud.cluster.tolerance_m");
-    return s;
-}
-
-// Which shown point belongs to which cluster: each cluster's points are projected into a grid
-// over the image (kGridCellPx cells) and splatted over half the spacing of their voxel grid (a
-// leaf seen at depth z spans f * leaf / z pixels), so that the splats close the gaps between
-// them; each cell keeps the cluster point projected nearest to it. A shown point then belongs
-// to the cell's cluster when it is above the table and its depth is within the clustering
-// tolerance of that cluster's surface there. This is linear in the
-// points (no search tree per frame: a few ms for a 320 x 240 display cloud), works for the
-// organized display cloud and the unorganized filtered one alike, and, unlike the clusters'
-// 2D boxes, does not colour the table or a wall seen around or behind an object.
 std::vector<PointRole> classifyPoints(const core::CloudXYZRGB& cloud,
-                                      const core::TabletopSegmentation& segmentation, int selected,
+                                      const core::TabletopSegmentation& segmentation,
+                                      const cv::Mat& clusterLabels, int selected,
                                       const core::CameraIntrinsics& intrinsics,
-                                      const CloudRoleSettings& settings,
-                                      std::vector<int>* clusterOf) {
+                                      double planeDistanceM, std::vector<int>* clusterOf) {
     std::vector<PointRole> roles(cloud.size(), PointRole::Other);
     if (clusterOf) clusterOf->assign(cloud.size(), -1);
     if (!segmentation.planeFound || intrinsics.width <= 0 || intrinsics.height <= 0) return roles;
-
-    const int gridW = (intrinsics.width + kGridCellPx - 1) / kGridCellPx;
-    const int gridH = (intrinsics.height + kGridCellPx - 1) / kGridCellPx;
-    std::vector<FootprintCell> grid(std::size_t(gridW) * gridH);
-    // Grid coordinates of a point (in cells, continuous); false when it is not in the image.
-    const auto project = [&](const Eigen::Vector3f& p, Eigen::Vector2f& g) {
-        if (!(p.z() > 0.0f) || !p.allFinite()) return false;
-        const Eigen::Vector2d uv = intrinsics.project(p.cast<double>());
-        if (!intrinsics.contains(uv.x(), uv.y())) return false;
-        g = (uv.cast<float>() / float(kGridCellPx)).cwiseMax(0.0f);
-        return true;
-    };
-    const double focal = std::max(intrinsics.fx, intrinsics.fy);
-    for (std::size_t k = 0; k < segmentation.clusters.size(); ++k) {
-        const auto& clusterCloud = segmentation.clusters[k].cloud;
-        if (!clusterCloud) continue;
-        for (const auto& pt : clusterCloud->points) {
-            const Eigen::Vector3f p = pt.getVector3fMap();
-            Eigen::Vector2f g;
-            if (!project(p, g)) continue;
-            const int r = int(std::ceil(0.5 * focal * settings.voxelLeafM / p.z() / kGridCellPx));
-            const int gx = std::min(int(g.x()), gridW - 1), gy = std::min(int(g.y()), gridH - 1);
-            for (int y = std::max(0, gy - r); y <= std::min(gridH - 1, gy + r); ++y) {
-                for (int x = std::max(0, gx - r); x <= std::min(gridW - 1, gx + r); ++x) {
-                    FootprintCell& cell = grid[std::size_t(y) * gridW + x];
-                    const float d2 = (g - Eigen::Vector2f(x + 0.5f, y + 0.5f)).squaredNorm();
-                    if (d2 < cell.distance2) cell = {d2, p.z(), int(k)};
-                }
-            }
-        }
-    }
-
+    const bool labelled = clusterLabels.type() == CV_32SC1 &&
+                          clusterLabels.cols == intrinsics.width &&
+                          clusterLabels.rows == intrinsics.height;
     const Eigen::Vector3f normal = segmentation.plane.head<3>();
     const float offset = segmentation.plane[3];
-    const float tolerance = float(std::max(settings.clusterToleranceM, settings.voxelLeafM));
     for (std::size_t i = 0; i < cloud.size(); ++i) {
         const Eigen::Vector3f p = cloud.points[i].getVector3fMap();
-        if (!p.allFinite()) continue;
-        const float height = normal.dot(p) + offset;
-        Eigen::Vector2f g;
-        if (height > settings.minHeightM && project(p, g)) {
-            const FootprintCell& cell = grid[std::size_t(std::min(int(g.y()), gridH - 1)) * gridW +
-                                             std::min(int(g.x()), gridW - 1)];
-            if (cell.cluster >= 0 && std::abs(p.z() - cell.z) <= tolerance) {
-                roles[i] = cell.cluster == selected ? PointRole::Selected : PointRole::Cluster;
-                if (clusterOf) (*clusterOf)[i] = cell.cluster;
-                continue;
-            }
+        if (!p.allFinite() || !(p.z() > 0.0f)) continue;
+        const Eigen::Vector2d uv = intrinsics.project(p.cast<double>());
+        const int u = int(std::lround(uv.x())), v = int(std::lround(uv.y()));
+        const int label = labelled && intrinsics.contains(u, v) ? clusterLabels.at<int>(v, u) : 0;
+        if (label > 0) {
+            roles[i] = label - 1 == selected ? PointRole::Selected : PointRole::Cluster;
+            if (clusterOf) (*clusterOf)[i] = label - 1;
+        } else if (std::abs(normal.dot(p) + offset) <= planeDistanceM) {
+            roles[i] = PointRole::Table;
         }
-        if (std::abs(height) <= settings.planeDistanceM) roles[i] = PointRole::Table;
     }
     return roles;
 }
@@ -360,7 +295,7 @@ void CloudView::setShowFiltered(bool filtered) {
 }
 
 void CloudView::setParameters(const core::ParameterSet& params) {
-    settings_ = CloudRoleSettings::fromParameters(params);
+    params_ = params;
     meshDir_ = params.getText("arm.mesh_dir");
 }
 
@@ -457,8 +392,9 @@ void CloudView::redraw() {
     const int selected = result_->determination.cluster;
     std::vector<int> clusterOf;
     if (shown && segmentation && result_->frame) {
-        roles_ = classifyPoints(*shown, *segmentation, selected, result_->frame->intrinsics,
-                                settings_, &clusterOf);
+        const cv::Mat labels = core::clusterLabelImage(*result_->frame, *segmentation, params_);
+        roles_ = classifyPoints(*shown, *segmentation, labels, selected, result_->frame->intrinsics,
+                                params_.getDouble("cloud.plane.distance_m"), &clusterOf);
     } else if (shown) {
         roles_.assign(shown->size(), PointRole::Other);
     }
@@ -543,10 +479,10 @@ QString CloudView::showTemplate(const core::PoseResult* pose) {
         const vtkIdType id = points->InsertNextPoint(p.x, p.y, p.z);
         vertices->InsertNextCell(1, &id);
     }
-    vtkNew<vtkPolyData> data;
-    data->SetPoints(points);
-    data->SetVerts(vertices);
-    templateMapper_->SetInputData(data);
+    vtkNew<vtkPolyData> templateCloud;
+    templateCloud->SetPoints(points);
+    templateCloud->SetVerts(vertices);
+    templateMapper_->SetInputData(templateCloud);
     const QColor& colour = e.good ? kTemplateGood : kTemplatePoor;
     templateActor_->GetProperty()->SetColor(colour.redF(), colour.greenF(), colour.blueF());
     templatePoints_ = std::size_t(points->GetNumberOfPoints());

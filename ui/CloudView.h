@@ -37,27 +37,18 @@ enum class PointRole : unsigned char {
     Selected,  ///< part of the cluster the determination chose (the locked object)
 };
 
-/// The values of the segmentation's parameters that decide which shown point is what.
-struct CloudRoleSettings {
-    double planeDistanceM = 0.008;  ///< cloud.plane.distance_m
-    /// cloud.object.min_height_m, or cloud.object.grow_height_m when lower and growth is on
-    double minHeightM = 0.005;
-    double voxelLeafM = 0.005;         ///< cloud.voxel_leaf_m
-    double clusterToleranceM = 0.015;  ///< cloud.cluster.tolerance_m
-
-    /// Reads the cloud.* values above from a parameter set.
-    static CloudRoleSettings fromParameters(const core::ParameterSet& params);
-};
-
 /// The role of each point of `cloud` (same order, same size) and, in `clusterOf`, the cluster
-/// index of Cluster and Selected points (-1 for the others). `selected` is the determination's
-/// cluster or -1. Works on the organized display cloud and on the segmentation's filtered cloud
-/// alike; points with NaN coordinates are Other.
+/// index of Cluster and Selected points (-1 for the others). Core decides the clusters: a point
+/// belongs to the cluster that `clusterLabels` (core::clusterLabelImage of the frame: the same
+/// rule the pose stage's points come from) gives the pixel it projects to; a point of no cluster
+/// within `planeDistanceM` (cloud.plane.distance_m) of the table plane is Table. `selected` is
+/// the determination's cluster or -1. Works on the organized display cloud and on the
+/// segmentation's filtered cloud alike; points with NaN coordinates are Other.
 std::vector<PointRole> classifyPoints(const core::CloudXYZRGB& cloud,
-                                      const core::TabletopSegmentation& segmentation, int selected,
+                                      const core::TabletopSegmentation& segmentation,
+                                      const cv::Mat& clusterLabels, int selected,
                                       const core::CameraIntrinsics& intrinsics,
-                                      const CloudRoleSettings& settings,
-                                      std::vector<int>* clusterOf = nullptr);
+                                      double planeDistanceM, std::vector<int>* clusterOf = nullptr);
 
 /// The 3D view of the current frame (camera frame, metres), drawn by a PCLVisualizer inside a
 /// QVTKOpenGLNativeWidget, coloured by the table-top segmentation: the table plane faded,
@@ -148,7 +139,7 @@ private:
     vtkSmartPointer<vtkActor> templateActor_;
     vtkSmartPointer<vtkTextActor> text_;
     core::FrameResultPtr result_;
-    CloudRoleSettings settings_;
+    core::ParameterSet params_;  ///< the segmentation's, for the cluster labels
     bool showFiltered_ = false;
     std::vector<PointRole> roles_;
     std::size_t templatePoints_ = 0;

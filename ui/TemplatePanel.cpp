@@ -7,7 +7,6 @@
 
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
-#include <QDateTime>
 #include <QHBoxLayout>
 #include <QPainter>
 #include <QPointer>
@@ -225,30 +224,22 @@ void TemplatePanel::requestView(int index, int take) {
     const core::ParameterSet params = captureParams_;
     const std::uint64_t generation = generation_;
     setThumbnail(index, placeholder(), tr("%1 ...").arg(index + 1));
-    bridge_->post(
-        tr("capture view %1 of %2").arg(index + 1).arg(k),
-        [self = QPointer<TemplatePanel>(this), turntable, params, generation, index, k,
-         take](core::FrameProcessor&) {
-            ViewOutcome outcome;
-            try {
-                const double yaw = 2.0 * M_PI * index / k;
-                const Eigen::Isometry3d turn(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
-                const core::Frame frame = turntable->frame(turn, take);
-                outcome.cameraFromTurntable = turntable->cameraFromTurntable();
-                outcome.sourceName = turntable->name();
-                outcome.captured =
-                    core::captureView(frame, outcome.cameraFromTurntable, index, k, params);
-                if (outcome.captured.view) {
-                    outcome.thumbnail = thumbnailOf(frame, *outcome.captured.view->cloud);
-                }
-            } catch (const std::exception& e) {
-                outcome.captured = {std::nullopt, "view " + std::to_string(index + 1) + " of " +
-                                                      std::to_string(k) + ": " + e.what()};
-            }
-            return [self, generation, index, outcome] {
-                if (self) self->viewDone(generation, index, outcome);
-            };
-        });
+    bridge_->post(tr("capture view %1 of %2").arg(index + 1).arg(k),
+                  [self = QPointer<TemplatePanel>(this), turntable, params, generation, index, k,
+                   take](core::FrameProcessor&) {
+                      ViewOutcome outcome;
+                      core::Frame frame;
+                      outcome.captured =
+                          core::captureTurntableView(*turntable, index, k, take, params, &frame);
+                      outcome.cameraFromTurntable = turntable->cameraFromTurntable();
+                      outcome.sourceName = turntable->name();
+                      if (outcome.captured.view) {
+                          outcome.thumbnail = thumbnailOf(frame, *outcome.captured.view->cloud);
+                      }
+                      return [self, generation, index, outcome] {
+                          if (self) self->viewDone(generation, index, outcome);
+                      };
+                  });
     updateControls();
 }
 
@@ -289,15 +280,11 @@ void TemplatePanel::viewDone(std::uint64_t generation, int index, const ViewOutc
 
 void TemplatePanel::saveLibrary() {
     if (views_.empty() || nextMissing() >= 0 || pending_ || saving_) return;
-    auto library = std::make_shared<core::TemplateLibrary>();
-    library->name = setup_.name;
-    library->kind = setup_.kind;
-    library->k = int(views_.size());
-    library->capture = {sourceName_,
-                        QDateTime::currentDateTimeUtc().toString(Qt::ISODate).toStdString(),
-                        captureParams_.getDouble("cloud.voxel_leaf_m")};
-    library->cameraFromTurntable = cameraFromTurntable_;
-    for (const auto& view : views_) library->views.push_back(*view);
+    std::vector<core::TemplateView> views;
+    for (const auto& view : views_) views.push_back(*view);
+    auto library = std::make_shared<core::TemplateLibrary>(
+        core::assembleLibrary(setup_.name, setup_.kind, sourceName_, cameraFromTurntable_,
+                              std::move(views), captureParams_));
     const std::string root = params_.getText("pose.library_dir");
     const std::string dir =
         (std::filesystem::path(root.empty() ? core::defaultTemplateDir() : root) / setup_.name)

@@ -12,6 +12,7 @@
 #include <QCommandLineParser>
 #include <QCoreApplication>
 #include <QFileInfo>
+#include <QMessageBox>
 #include <QPointF>
 #include <QRegularExpression>
 #include <QSurfaceFormat>
@@ -258,9 +259,18 @@ int main(int argc, char** argv) {
         return kExitBadArguments;
     }
     // The simulated Jaco and its world: the worker destroys the pipeline before the source.
-    std::unique_ptr<lasergrasp::core::FrameProcessor> pipeline =
-        std::make_unique<lasergrasp::core::Pipeline>(
+    std::unique_ptr<lasergrasp::core::FrameProcessor> pipeline;
+    try {
+        pipeline = std::make_unique<lasergrasp::core::Pipeline>(
             *params, lasergrasp::core::simulatedArmSetup(*simulation, *params));
+    } catch (const std::exception& e) {
+        // A missing or broken resource the stages need (the laser detector's weights): say
+        // which, in the terminal and in a dialog, rather than die.
+        const QString text = QStringLiteral("Cannot start the pipeline: %1").arg(e.what());
+        std::fprintf(stderr, "lasergrasp: %s\n", text.toLocal8Bit().constData());
+        if (!screenshotMode) QMessageBox::critical(nullptr, QStringLiteral("LaserGrasp"), text);
+        return kExitFailure;
+    }
     std::shared_ptr<lasergrasp::app::LockstepGate> gate;
     if (screenshotMode) {
         // A screenshot shows the lock's history and the log: with dropped frames it would

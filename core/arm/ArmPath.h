@@ -36,9 +36,9 @@ double jointMotionSeconds(const std::array<double, 6>& delta, double speedFracti
 /// How finely a straight-line move is cut into IK waypoints and what joint motion between two of
 /// them counts as a jump (a singularity or a change of arm configuration, not a line).
 struct LinearPathOptions {
-    double stepM = 0.005;          ///< largest distance between waypoints
-    double stepRad = 0.035;        ///< largest turn between waypoints
-    double maxJointStepRad = 0.2;  ///< largest turn of any joint between waypoints
+    double stepM{};            ///< largest distance between waypoints
+    double stepRad{};          ///< largest turn between waypoints
+    double maxJointStepRad{};  ///< largest turn of any joint between waypoints
 };
 
 /// The options from the parameter table (arm.linear.*).

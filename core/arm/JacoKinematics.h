@@ -6,9 +6,9 @@
 #include <memory>
 #include <string>
 
-namespace lasergrasp::core {
+#include "params/ParameterTable.h"
 
-class ParameterSet;
+namespace lasergrasp::core {
 
 /// Joint angles of the Jaco 2 (j2n6s300) in rad, in Kinova's convention: the angles the arm
 /// reports and kinova-ros's URDF uses, in which the joint limits are published. Joints 2 and 3
@@ -59,8 +59,8 @@ struct IkResult {
 
 /// How close IK must come to a target to count as reached.
 struct IkTolerance {
-    double positionM = 1e-4;
-    double rotationRad = 0.01;
+    double positionM{};
+    double rotationRad{};
 };
 
 /// The tolerance from the parameter table (arm.ik.*).
@@ -74,7 +74,7 @@ IkTolerance ikToleranceFrom(const ParameterSet& params);
 class JacoKinematics {
 public:
     /// Builds the KDL chain and solvers.
-    explicit JacoKinematics(IkTolerance tolerance = {});
+    explicit JacoKinematics(IkTolerance tolerance = ikToleranceFrom(ParameterSet()));
     ~JacoKinematics();
     JacoKinematics(JacoKinematics&&) noexcept;
     JacoKinematics& operator=(JacoKinematics&&) noexcept;

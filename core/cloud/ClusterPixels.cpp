@@ -27,7 +27,9 @@ void labelPixels(const Frame& frame, const TabletopSegmentation& s,
     auto all = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
     std::vector<int> owner;
     for (const int i : clusters) {
-        for (const auto& p : s.clusters[std::size_t(i)].cloud->points) {
+        const auto& cloud = s.clusters[std::size_t(i)].cloud;
+        if (!cloud) continue;  // a cluster without points labels nothing
+        for (const auto& p : cloud->points) {
             all->push_back({p.x, p.y, p.z});
             owner.push_back(i);
         }

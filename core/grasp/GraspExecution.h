@@ -16,9 +16,9 @@ class ParameterSet;
 
 /// Speeds of an executed grasp and when its approach gives up (grasp.exec.*).
 struct GraspExecutionOptions {
-    double jointSpeedFraction = 0.5;  ///< of each joint's speed limit, to the pre-grasp
-    double linearSpeedMps = 0.05;     ///< of the hand along the approach and the lift
-    double maxObjectMotionM = 0.02;   ///< the object's centroid moving farther aborts
+    double jointSpeedFraction{};  ///< of each joint's speed limit, to the pre-grasp
+    double linearSpeedMps{};      ///< of the hand along the approach and the lift
+    double maxObjectMotionM{};    ///< the object's centroid moving farther aborts
 };
 
 /// The options from the parameter table.

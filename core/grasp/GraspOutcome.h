@@ -16,12 +16,12 @@ class ParameterSet;
 
 /// The thresholds of the simulated closing and of the success judgement (grasp.success.*).
 struct GraspSuccessParams {
-    double contactToleranceM = 0.002;  ///< a pad this close to the surface touches it
-    double closureStep = 0.005;        ///< closure advanced per step while a finger closes
-    double minOpposingAngleRad = 120.0 * 3.14159265358979323846 / 180.0;  ///< between normals
-    double maxCentreOffsetM = 0.06;      ///< object centre to the pad-to-pad segment
-    double maxPalmPenetrationM = 0.002;  ///< of a hand proxy into the object
-    double tableMarginM = 0.0;           ///< a link proxy lower than table top + this collides
+    double contactToleranceM{};    ///< a pad this close to the surface touches it
+    double closureStep{};          ///< closure advanced per step while a finger closes
+    double minOpposingAngleRad{};  ///< between normals
+    double maxCentreOffsetM{};     ///< object centre to the pad-to-pad segment
+    double maxPalmPenetrationM{};  ///< of a hand proxy into the object
+    double tableMarginM{};         ///< a link proxy lower than table top + this collides
 };
 
 /// The thresholds from the parameter table.

@@ -10,10 +10,9 @@
 #include "arm/ArmPath.h"
 #include "arm/ArmState.h"
 #include "arm/JacoKinematics.h"
+#include "params/ParameterTable.h"
 
 namespace lasergrasp::core {
-
-class ParameterSet;
 
 /// The table top the arm must keep clear of: a rectangle, or an unbounded plane when only a
 /// fitted plane is known, in some frame (the camera's or the arm base's).
@@ -39,11 +38,11 @@ struct TableTop {
 
 /// How the planner places the poses around the grasp and how far it keeps the arm from the table.
 struct GraspPlannerOptions {
-    double pregraspDistanceM = 0.10;  ///< pre-grasp: back along the hand's approach axis
-    double liftHeightM = 0.10;        ///< lift: up along the table normal
-    double tableMarginM = 0.04;   ///< the arm's axis from the shoulder to the wrist, above the top
-    double handClearanceM = 0.0;  ///< the hand's axis from the wrist to the tool point
-    int pathSamples = 20;  ///< samples of the joint move to the pre-grasp checked for the table
+    double pregraspDistanceM{};  ///< pre-grasp: back along the hand's approach axis
+    double liftHeightM{};        ///< lift: up along the table normal
+    double tableMarginM{};       ///< the arm's axis from the shoulder to the wrist, above the top
+    double handClearanceM{};     ///< the hand's axis from the wrist to the tool point
+    int pathSamples{};  ///< samples of the joint move to the pre-grasp checked for the table
     LinearPathOptions linear;
     IkTolerance ik;
 };
@@ -108,7 +107,7 @@ struct GraspPlan {
 class GraspPlanner {
 public:
     /// A planner with the options.
-    explicit GraspPlanner(GraspPlannerOptions options = {});
+    explicit GraspPlanner(GraspPlannerOptions options = graspPlannerOptionsFrom(ParameterSet()));
 
     /// The plan for the request (see the class comment).
     GraspPlan plan(const GraspRequest& request) const;

@@ -124,6 +124,8 @@ std::vector<ParameterSpec> makeTable() {
                     "Size of the detector's windows (top-hat, rays, surround) in core radii"),
         doubleParam("vision.laser.min_roundness", 0.6, "", 0.0, 1.0,
                     "Share of 16 rays whose core edge lies near the median core radius"),
+        textParam("vision.laser.weights", "resources/models/laser-classic-weights.json",
+                  "The classical detector's fitted score weights, with their provenance (JSON)"),
         doubleParam("vision.laser.min_confidence", 0.5, "", 0.0, 1.0,
                     "The best candidate is the dot when its confidence reaches this"),
         intParam("vision.laser.max_candidates", 400, "", 1, 10000,

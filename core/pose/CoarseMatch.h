@@ -11,9 +11,9 @@ namespace lasergrasp::core {
 
 /// Tunables of the VFH descriptor of the coarse match (pose.vfh.* in the parameter table).
 struct VfhSettings {
-    double voxelLeafM = 0.005;     ///< the cloud is downsampled to this leaf first
-    double normalRadiusM = 0.015;  ///< normal estimation search radius
-    int minPoints = 30;            ///< fewer points after downsampling: no descriptor (all NaN)
+    double voxelLeafM{};     ///< the cloud is downsampled to this leaf first
+    double normalRadiusM{};  ///< normal estimation search radius
+    int minPoints{};         ///< fewer points after downsampling: no descriptor (all NaN)
 
     /// Reads pose.vfh.* from a parameter set.
     static VfhSettings fromParameters(const ParameterSet& params);

@@ -8,24 +8,24 @@ namespace lasergrasp::core {
 
 /// Tunables of keypoint registration (pose.keypoints.* in the parameter table).
 struct KeypointSettings {
-    double voxelLeafM = 0.004;            ///< both clouds are downsampled to this leaf first
-    int minPoints = 30;                   ///< fewer points than this after downsampling: refused
-    double normalRadiusM = 0.015;         ///< normal estimation search radius
-    double siftMinScaleM = 0.004;         ///< SIFT3D: standard deviation of the smallest scale
-    int siftOctaves = 3;                  ///< SIFT3D: octaves (each doubles the scale)
-    int siftScalesPerOctave = 4;          ///< SIFT3D: scales per octave
-    double siftMinContrast = 0.0005;      ///< SIFT3D: least difference-of-Gaussian of curvature
-    int minKeypoints = 5;                 ///< fewer SIFT keypoints in either cloud: refused
-    double fpfhRadiusM = 0.025;           ///< FPFH radius around each keypoint
-    double maxDescriptorDistance = 50;    ///< L2 distance in FPFH space (bins in percent) to match
-    double lrfRadiusM = 0.03;             ///< BOARD local reference frame radius
-    double houghBinSizeM = 0.02;          ///< Hough voting: bin size of the 3D vote space
-    double houghThreshold = 2.0;          ///< Hough voting: least (interpolated) votes of a group
-    int sacIterations = 500;              ///< SAC-IA iterations
-    double sacMinSampleDistanceM = 0.02;  ///< SAC-IA: least distance between sampled points
-    double sacMaxCorrespondenceM = 0.01;  ///< SAC-IA: error truncation distance
-    int sacRandomness = 1;                ///< SAC-IA: nearest features each sample picks from
-    double inlierDistanceM = 0.003;       ///< fitness: a source point this close to the target fits
+    double voxelLeafM{};             ///< both clouds are downsampled to this leaf first
+    int minPoints{};                 ///< fewer points than this after downsampling: refused
+    double normalRadiusM{};          ///< normal estimation search radius
+    double siftMinScaleM{};          ///< SIFT3D: standard deviation of the smallest scale
+    int siftOctaves{};               ///< SIFT3D: octaves (each doubles the scale)
+    int siftScalesPerOctave{};       ///< SIFT3D: scales per octave
+    double siftMinContrast{};        ///< SIFT3D: least difference-of-Gaussian of curvature
+    int minKeypoints{};              ///< fewer SIFT keypoints in either cloud: refused
+    double fpfhRadiusM{};            ///< FPFH radius around each keypoint
+    double maxDescriptorDistance{};  ///< L2 distance in FPFH space (bins in percent) to match
+    double lrfRadiusM{};             ///< BOARD local reference frame radius
+    double houghBinSizeM{};          ///< Hough voting: bin size of the 3D vote space
+    double houghThreshold{};         ///< Hough voting: least (interpolated) votes of a group
+    int sacIterations{};             ///< SAC-IA iterations
+    double sacMinSampleDistanceM{};  ///< SAC-IA: least distance between sampled points
+    double sacMaxCorrespondenceM{};  ///< SAC-IA: error truncation distance
+    int sacRandomness{};             ///< SAC-IA: nearest features each sample picks from
+    double inlierDistanceM{};        ///< fitness: a source point this close to the target fits
 
     /// Reads pose.keypoints.* from a parameter set.
     static KeypointSettings fromParameters(const ParameterSet& params);

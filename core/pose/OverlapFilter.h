@@ -20,7 +20,7 @@ namespace lasergrasp::core {
 
 /// Tunables of the overlap filter (pose.overlap.* in the parameter table).
 struct OverlapSettings {
-    double fraction = 0.6;  ///< f; clamped into overlapRange(k) by clampOverlapFraction
+    double fraction{};  ///< f; clamped into overlapRange(k) by clampOverlapFraction
 
     /// Reads pose.overlap.* from a parameter set.
     static OverlapSettings fromParameters(const ParameterSet& params);

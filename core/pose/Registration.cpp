@@ -45,12 +45,12 @@ std::string pointsStatus(const char* which, int points, int minimum) {
            std::to_string(minimum);
 }
 
-/// ICP from r.coarseTransform (when `icp`), then the fitness; sets converged and the status.
+/// ICP from r.coarseTransform (when `refine`), then the fitness; sets converged and the status.
 void finishWithIcp(const Cloud::Ptr& src, const Cloud::Ptr& targetFull,
                    const pcl::search::KdTree<Point>::Ptr& targetTree, const RegistrationSettings& s,
-                   bool icp, RegistrationResult& r) {
+                   bool refine, RegistrationResult& r) {
     bool icpOk = true;
-    if (icp) {
+    if (refine) {
         icpOk = timeStage(r.timings, "icp", [&] {
             // Coarse to fine: from icpStartDistanceM the rejection distance halves down to
             // icpMaxDistanceM, so a seed several millimetres off still finds its pairs, and the

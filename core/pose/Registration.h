@@ -13,20 +13,20 @@ namespace lasergrasp::core {
 
 /// Tunables of rigid cloud-to-cloud registration (pose.registration.* in the parameter table).
 struct RegistrationSettings {
-    double voxelLeafM = 0.005;           ///< both clouds are downsampled to this leaf first
-    int minPoints = 30;                  ///< fewer points than this after downsampling: refused
-    double normalRadiusM = 0.015;        ///< normal estimation search radius
-    double fpfhRadiusM = 0.035;          ///< FPFH search radius (must exceed the normal radius)
-    int coarseIterations = 3000;         ///< SampleConsensusPrerejective RANSAC iterations
-    int coarseRandomness = 5;            ///< nearest features each sample picks from at random
-    double coarseSimilarity = 0.9;       ///< polygonal edge-length similarity to keep a sample
-    double coarseInlierFraction = 0.4;   ///< share of source points that must be inliers
-    double coarseMaxDistanceM = 0.0125;  ///< inlier distance during the coarse alignment
-    bool icpEnabled = true;              ///< refine the coarse alignment with ICP
-    int icpIterations = 50;              ///< ICP iteration cap
-    double icpMaxDistanceM = 0.005;      ///< ICP correspondence rejection distance, finally
-    double icpStartDistanceM = 0.005;    ///< ... and at first: it halves down to the final one
-    double inlierDistanceM = 0.003;      ///< fitness: a source point this close to the target fits
+    double voxelLeafM{};            ///< both clouds are downsampled to this leaf first
+    int minPoints{};                ///< fewer points than this after downsampling: refused
+    double normalRadiusM{};         ///< normal estimation search radius
+    double fpfhRadiusM{};           ///< FPFH search radius (must exceed the normal radius)
+    int coarseIterations{};         ///< SampleConsensusPrerejective RANSAC iterations
+    int coarseRandomness{};         ///< nearest features each sample picks from at random
+    double coarseSimilarity{};      ///< polygonal edge-length similarity to keep a sample
+    double coarseInlierFraction{};  ///< share of source points that must be inliers
+    double coarseMaxDistanceM{};    ///< inlier distance during the coarse alignment
+    bool icpEnabled{};              ///< refine the coarse alignment with ICP
+    int icpIterations{};            ///< ICP iteration cap
+    double icpMaxDistanceM{};       ///< ICP correspondence rejection distance, finally
+    double icpStartDistanceM{};     ///< ... and at first: it halves down to the final one
+    double inlierDistanceM{};       ///< fitness: a source point this close to the target fits
     /// ModelTarget's ICP solves only for a turn about z and a shift in x and y (clouds given in
     /// a frame whose z is the table normal): an object standing on the table moves so. Not a
     /// table parameter: the model method sets it.

@@ -65,25 +65,47 @@ CapturedView captureView(const Frame& frame, const Eigen::Isometry3d& cameraFrom
     return {view, viewName(index, k) + ": " + std::to_string(view.cloud->size()) + " points"};
 }
 
-TemplateLibrary captureTemplates(TurntableSource& source, const std::string& name, ObjectKind kind,
-                                 int k, const ParameterSet& params,
-                                 const CaptureProgress& progress) {
+CapturedView captureTurntableView(TurntableSource& source, int index, int k, int take,
+                                  const ParameterSet& params, Frame* shown) {
+    try {
+        const double yaw = 2.0 * M_PI * index / k;
+        const Eigen::Isometry3d turn(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+        Frame frame = source.frame(turn, take);
+        CapturedView captured = captureView(frame, source.cameraFromTurntable(), index, k, params);
+        if (shown) *shown = std::move(frame);
+        return captured;
+    } catch (const std::exception& e) {
+        return {std::nullopt, viewName(index, k) + ": " + e.what()};
+    }
+}
+
+TemplateLibrary assembleLibrary(const std::string& name, ObjectKind kind,
+                                const std::string& sourceName,
+                                const Eigen::Isometry3d& cameraFromTurntable,
+                                std::vector<TemplateView> views, const ParameterSet& params) {
     TemplateLibrary library;
     library.name = name;
     library.kind = kind;
-    library.k = k > 0 ? k : params.getInt("pose.capture.k");
-    library.capture = {source.name(), nowUtc(), params.getDouble("cloud.voxel_leaf_m")};
-    library.cameraFromTurntable = source.cameraFromTurntable();
-    for (int i = 0; i < library.k; ++i) {
-        const double yaw = 2.0 * M_PI * i / library.k;
-        const Eigen::Isometry3d turn(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
-        CapturedView captured =
-            captureView(source.frame(turn, i), library.cameraFromTurntable, i, library.k, params);
-        if (!captured.view) throw std::runtime_error(captured.status);
-        library.views.push_back(std::move(*captured.view));
-        if (progress && !progress(i + 1, library.k)) throw std::runtime_error("capture cancelled");
-    }
+    library.k = int(views.size());
+    library.capture = {sourceName, nowUtc(), params.getDouble("cloud.voxel_leaf_m")};
+    library.cameraFromTurntable = cameraFromTurntable;
+    library.views = std::move(views);
     return library;
+}
+
+TemplateLibrary captureTemplates(TurntableSource& source, const std::string& name, ObjectKind kind,
+                                 int k, const ParameterSet& params,
+                                 const CaptureProgress& progress) {
+    const int views = k > 0 ? k : params.getInt("pose.capture.k");
+    std::vector<TemplateView> captured;
+    for (int i = 0; i < views; ++i) {
+        CapturedView view = captureTurntableView(source, i, views, i, params);
+        if (!view.view) throw std::runtime_error(view.status);
+        captured.push_back(std::move(*view.view));
+        if (progress && !progress(i + 1, views)) throw std::runtime_error("capture cancelled");
+    }
+    return assembleLibrary(name, kind, source.name(), source.cameraFromTurntable(),
+                           std::move(captured), params);
 }
 
 }  // namespace lasergrasp::core

@@ -4,6 +4,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -43,6 +44,19 @@ int clusterOnAxis(const TabletopSegmentation& segmentation,
 /// yaw 2*pi*index/k and its VFH (pose.vfh.*). Never throws for a bad frame.
 CapturedView captureView(const Frame& frame, const Eigen::Isometry3d& cameraFromTurntable,
                          int index, int k, const ParameterSet& params);
+
+/// Turns the turntable to view `index` of `k` (yaw 2*pi*index/k), takes a frame with sensor
+/// noise `take` and captures the view from it (captureView). `shown`, when given, receives the
+/// frame (the GUI's thumbnail). Never throws: a failing turntable is a failed view.
+CapturedView captureTurntableView(TurntableSource& source, int index, int k, int take,
+                                  const ParameterSet& params, Frame* shown = nullptr);
+
+/// The library of a finished capture: `views` in index order (all k of them), the source's name
+/// and turntable frame, the capture time (now) and the voxel leaf (cloud.voxel_leaf_m).
+TemplateLibrary assembleLibrary(const std::string& name, ObjectKind kind,
+                                const std::string& sourceName,
+                                const Eigen::Isometry3d& cameraFromTurntable,
+                                std::vector<TemplateView> views, const ParameterSet& params);
 
 /// Called after each captured view with (views done, k); returning false cancels the capture.
 using CaptureProgress = std::function<bool(int done, int k)>;

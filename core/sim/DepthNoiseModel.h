@@ -13,17 +13,17 @@ namespace lasergrasp::core {
 /// The tunable values of the simulated sensor's noise ("sim.noise.*", "sim.depth.*",
 /// "sim.color.*" in the parameter table).
 struct SensorNoiseSettings {
-    bool depthNoise = true;       ///< axial noise, quantisation, edge shadows, grazing dropout
-    double sigmaZ0Mm = 0.93;      ///< sigma(z) = a + b z^2: a, mm
-    double sigmaZ2Mm = 1.07;      ///< b, mm per m^2
-    double quantizationMm = 1.0;  ///< 0 = off
-    double edgeJumpM = 0.02;      ///< neighbour depth jump that marks an edge
-    int edgeInvalidPx = 1;        ///< pixels invalidated on the far side of an edge
-    double minDepthM = 0.45;      ///< working range of the sensor
-    double maxDepthM = 3.5;
-    double obliqueDeg = 75.0;     ///< incidence angle where grazing dropout starts
-    double obliqueDropout = 0.3;  ///< dropout probability at 90 degrees incidence
-    double colorSigma = 2.0;      ///< Gaussian noise on 8-bit colour levels, 0 = off
+    bool depthNoise{};        ///< axial noise, quantisation, edge shadows, grazing dropout
+    double sigmaZ0Mm{};       ///< sigma(z) = a + b z^2: a, mm
+    double sigmaZ2Mm{};       ///< b, mm per m^2
+    double quantizationMm{};  ///< 0 = off
+    double edgeJumpM{};       ///< neighbour depth jump that marks an edge
+    int edgeInvalidPx{};      ///< pixels invalidated on the far side of an edge
+    double minDepthM{};       ///< working range of the sensor
+    double maxDepthM{};
+    double obliqueDeg{};      ///< incidence angle where grazing dropout starts
+    double obliqueDropout{};  ///< dropout probability at 90 degrees incidence
+    double colorSigma{};      ///< Gaussian noise on 8-bit colour levels, 0 = off
 
     /// The settings stored in a parameter set.
     static SensorNoiseSettings fromParameters(const ParameterSet& params);

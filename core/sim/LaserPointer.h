@@ -15,11 +15,11 @@ namespace lasergrasp::core {
 
 /// The tunable values of the simulated laser pointer ("sim.laser.*" in the parameter table).
 struct LaserSettings {
-    bool enabled = true;
-    double tremorDeg = 0.12;      ///< per-axis standard deviation of the hand's pointing
-    double spotRadiusMm = 1.5;    ///< at the aperture
-    double divergenceMrad = 1.0;  ///< radius growth per metre travelled
-    double power = 1.0;           ///< brightness relative to a typical 5 mW red pointer
+    bool enabled{};
+    double tremorDeg{};       ///< per-axis standard deviation of the hand's pointing
+    double spotRadiusMm{};    ///< at the aperture
+    double divergenceMrad{};  ///< radius growth per metre travelled
+    double power{};           ///< brightness relative to a typical 5 mW red pointer
 
     /// The settings stored in a parameter set.
     static LaserSettings fromParameters(const ParameterSet& params);

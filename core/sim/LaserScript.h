@@ -13,9 +13,9 @@ namespace lasergrasp::core {
 
 /// Timing of the scripted laser path ("sim.laser.script_*" in the parameter table).
 struct LaserScriptSettings {
-    int sweepFrames = 20;  ///< moving from the previous object to the next, across the table
-    int dwellFrames = 45;  ///< resting on an object
-    int offFrames = 15;    ///< switched off after some dwells
+    int sweepFrames{};  ///< moving from the previous object to the next, across the table
+    int dwellFrames{};  ///< resting on an object
+    int offFrames{};    ///< switched off after some dwells
 
     /// The settings stored in a parameter set.
     static LaserScriptSettings fromParameters(const ParameterSet& params);

@@ -578,8 +578,8 @@ RenderOutput Rasterizer::render(const Scene& scene) const {
                 const float tx = woodOrigin.x() + z * (woodFromRay(0, 0) * rayX_[u] + woodRowX);
                 const float ty = woodOrigin.y() + z * (woodFromRay(1, 0) * rayX_[u] + woodRowY);
                 const int col = int(std::clamp(tx, 0.0f, kWoodLimit)) & (kWoodSize - 1);
-                const int row = int(std::clamp(ty, 0.0f, kWoodLimit)) & (kWoodSize - 1);
-                albedo *= woodTexels[row * kWoodSize + col];
+                const int texelRow = int(std::clamp(ty, 0.0f, kWoodLimit)) & (kWoodSize - 1);
+                albedo *= woodTexels[texelRow * kWoodSize + col];
             }
             depthRow[u] = z;
             labelRow[u] = surface.label;

@@ -6,15 +6,14 @@
 #include "arm/ArmDriver.h"
 #include "arm/ArmPath.h"
 #include "arm/JacoKinematics.h"
+#include "params/ParameterTable.h"
 
 namespace lasergrasp::core {
 
-class ParameterSet;
-
 /// Settings of the simulated arm.
 struct SimulatedArmOptions {
-    double fingerSpeedPerS = 1.0;  ///< closure per second: 1 closes an open finger in 1 s
-    double controlStepS = 0.01;    ///< the period the owner advances the arm at
+    double fingerSpeedPerS{};  ///< closure per second: 1 closes an open finger in 1 s
+    double controlStepS{};     ///< the period the owner advances the arm at
     LinearPathOptions linear;
     IkTolerance ik;
 };
@@ -31,7 +30,7 @@ class SimulatedArm final : public ArmDriver {
 public:
     /// The arm at rest at `initial`; throws std::invalid_argument, saying why, when its joints are
     /// out of the limits or a finger closure is outside [0, 1].
-    explicit SimulatedArm(SimulatedArmOptions options = {},
+    explicit SimulatedArm(SimulatedArmOptions options = simulatedArmOptionsFrom(ParameterSet()),
                           ArmState initial = ArmState{homePose(), {}});
 
     ArmState state() const override;

@@ -75,7 +75,7 @@ SimulatedSource::SimulatedSource(Scene scene, const ParameterSet& params, bool r
       rasterizer_(CameraIntrinsics{}),
       laser_(scene_),
       realtime_(realtime),
-      noise_(SensorNoiseSettings{}) {
+      noise_(SensorNoiseSettings::fromParameters(params)) {
     for (const auto& object : scene_.objects) {
         placed_.push_back({object.id, object.name, object.mesh, object.worldFromObject});
     }

@@ -10,14 +10,14 @@ namespace lasergrasp::core {
 
 /// The tunable values of the added-light model ("vision.laser.change.*").
 struct AddedLightSettings {
-    bool enabled = true;
-    double riseRate = 0.05;  ///< share of a brightening the background takes on per frame
-    double fallRate = 0.5;   ///< share of a darkening it takes on per frame
-    int guardPx = 12;        ///< no brightening learnt this close to the detected dot
-    int readyFrames = 4;     ///< steady frames needed before the model is trusted
-    int changedLevel = 40;   ///< added light (sum of 3 channels) that counts a pixel as changed
-    double maxChangedShare = 0.01;  ///< more changed pixels than this: the scene itself moved
-    int clippedLevel = 235;  ///< a channel this bright may have clipped under the camera's noise
+    bool enabled{};
+    double riseRate{};         ///< share of a brightening the background takes on per frame
+    double fallRate{};         ///< share of a darkening it takes on per frame
+    int guardPx{};             ///< no brightening learnt this close to the detected dot
+    int readyFrames{};         ///< steady frames needed before the model is trusted
+    int changedLevel{};        ///< added light (sum of 3 channels) that counts a pixel as changed
+    double maxChangedShare{};  ///< more changed pixels than this: the scene itself moved
+    int clippedLevel{};        ///< a channel this bright may have clipped under the camera's noise
 
     /// The settings stored in a parameter set.
     static AddedLightSettings fromParameters(const ParameterSet& params);
@@ -47,7 +47,8 @@ struct AddedLightSettings {
 class AddedLight {
 public:
     /// A model that has seen no frame.
-    explicit AddedLight(const AddedLightSettings& settings = {});
+    explicit AddedLight(
+        const AddedLightSettings& settings = AddedLightSettings::fromParameters(ParameterSet()));
 
     /// Measures the light `bgr` adds to the background learnt from the frames before it.
     /// Throws std::invalid_argument for an empty or non-CV_8UC3 image.

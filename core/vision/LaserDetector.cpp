@@ -9,6 +9,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "common/Paths.h"
+
 namespace lasergrasp::core {
 
 namespace {
@@ -41,26 +43,6 @@ constexpr int kBrightSeedContrast = 8;
 /// A candidate re-centred on a halo beside a highlight is only taken when the white around it is
 /// irregular (rays leave the white at different radii): an isolated round blob is a highlight.
 constexpr double kMergedMaxRoundness = 0.85;
-
-/// Logistic weights of the features, fitted by class-balanced logistic regression on the
-/// lastCandidates() that passed the gates in labelled simulated demo-scene frames: scripted paths
-/// of seeds 1 and 2, the laser off, the laser aimed at each object and at random points inside the
-/// objects; checked on seeds 3 to 8. A fitted linear score rather than hand-set thresholds because
-/// the cues trade off: on a bright table the halo is faint but the core is perfectly round; on a
-/// yellow banana the halo is invisible (clipped) but the clipping itself is the evidence.
-struct Weights {
-    double haloMedian;  // per level
-    double haloUpper;   // per level
-    double roundness;
-    double saturatedNear;
-    double saturatedFar;
-    double bias;
-};
-constexpr Weights kWeights{-0.00632, 0.3195, 17.12, 17.12, 7.742, -22.21};
-/// The same for a core merged with a highlight (found by haloCentre()), whose roundness is the
-/// highlight's and so is left out. Its bias is 1 lower than the fit's: the edge of a highlight on
-/// a coloured surface can look like part of a halo, so these need a little more evidence.
-constexpr Weights kMergedWeights{-0.08507, 0.3946, 0.0, 19.35, -11.43, -11.66};
 
 /// Value at fraction q (0..1) of sorted values, interpolated like numpy.percentile.
 double quantile(std::array<double, kRays> values, double q) {
@@ -178,6 +160,7 @@ LaserDetectorSettings LaserDetectorSettings::fromParameters(const ParameterSet& 
     s.minAddedLight = params.getDouble("vision.laser.change.min_added");
     s.changeDotLight = params.getDouble("vision.laser.change.dot_added");
     s.changeMaxAreaPx = params.getDouble("vision.laser.change.max_area_px");
+    s.weights = loadLaserWeights(resolveResourcePath(params.getText("vision.laser.weights")));
     return s;
 }
 
@@ -502,7 +485,11 @@ void LaserDetector::score(LaserCandidate& c) const {
                           formatNumber(c.addedLight, "%.0f") + " levels), a highlight";
         }
     }
-    const Weights& w = c.mergedCore ? kMergedWeights : kWeights;
+    // A fitted linear score (vision.laser.weights, with its provenance) rather than hand-set
+    // thresholds, because the cues trade off: on a bright table the halo is faint but the core
+    // is perfectly round; on a yellow banana the halo is invisible (clipped) but the clipping
+    // itself is the evidence.
+    const LaserWeights& w = c.mergedCore ? settings_.weights.merged : settings_.weights.plain;
     c.score = w.haloMedian * c.haloMedian + w.haloUpper * c.haloUpper + w.roundness * c.roundness +
               w.saturatedNear * c.saturatedNear + w.saturatedFar * c.saturatedFar + w.bias;
     applyPrior(c);

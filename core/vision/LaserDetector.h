@@ -9,6 +9,7 @@
 #include "params/ParameterTable.h"
 #include "vision/AddedLight.h"
 #include "vision/LaserDetectorStage.h"
+#include "vision/LaserWeights.h"
 
 namespace lasergrasp::core {
 
@@ -17,26 +18,27 @@ enum class LaserColor { Red, Green, Blue };
 
 /// The tunable values of the classical detector ("vision.laser.*" in the parameter table).
 struct LaserDetectorSettings {
-    LaserColor color = LaserColor::Red;
-    int minCoreContrast = 25;  ///< core brighter than its surroundings by this (8-bit levels)
-    int minCoreLevel = 245;    ///< darkest channel at the core centre at least this (near white)
-    double minCoreRadiusPx = 0.8;   ///< half-contrast radius of the white core
-    double maxCoreRadiusPx = 3.0;   ///< larger white spots are highlights (or need the merged path)
-    int brightSurroundLevel = 200;  ///< surround this bright (steel, white): relaxed core gates
-    double brightMaxCoreRadiusPx = 5.0;  ///< largest core radius on such a bright surround
-    double windowScalePx = 2.6;          ///< sets the size of every window (see LaserDetector)
-    double minRoundness = 0.6;   ///< share of rays whose core edge is near the median radius
-    double minConfidence = 0.5;  ///< a candidate below this is no detection
-    int maxCandidates = 400;     ///< bright spots examined per frame, highest contrast first
-    double boxHalfPx = 3.0;      ///< half side of the laser box; 0: the measured core radius + 1 px
-    bool priorEnabled = true;    ///< favour candidates near the last detection
-    double priorRadiusPx = 10.0;     ///< how far the dot may move between frames
-    double priorBonus = 1.5;         ///< added to the score (log-odds) of a candidate near it
-    int priorFrames = 3;             ///< frames without a detection before the prior is dropped
-    AddedLightSettings change;       ///< the model of the static scene the dot adds light to
-    double minAddedLight = 40.0;     ///< least light a candidate adds to the scene (levels, 3 ch.)
-    double changeDotLight = 45.0;    ///< added light that makes a dot on its own (levels, 3 ch.)
-    double changeMaxAreaPx = 150.0;  ///< larger added-light blobs are not a dot (hand, object)
+    LaserColor color{};
+    int minCoreContrast{};      ///< core brighter than its surroundings by this (8-bit levels)
+    int minCoreLevel{};         ///< darkest channel at the core centre at least this (near white)
+    double minCoreRadiusPx{};   ///< half-contrast radius of the white core
+    double maxCoreRadiusPx{};   ///< larger white spots are highlights (or need the merged path)
+    int brightSurroundLevel{};  ///< surround this bright (steel, white): relaxed core gates
+    double brightMaxCoreRadiusPx{};  ///< largest core radius on such a bright surround
+    double windowScalePx{};          ///< sets the size of every window (see LaserDetector)
+    double minRoundness{};           ///< share of rays whose core edge is near the median radius
+    double minConfidence{};          ///< a candidate below this is no detection
+    int maxCandidates{};             ///< bright spots examined per frame, highest contrast first
+    double boxHalfPx{};         ///< half side of the laser box; 0: the measured core radius + 1 px
+    bool priorEnabled{};        ///< favour candidates near the last detection
+    double priorRadiusPx{};     ///< how far the dot may move between frames
+    double priorBonus{};        ///< added to the score (log-odds) of a candidate near it
+    int priorFrames{};          ///< frames without a detection before the prior is dropped
+    AddedLightSettings change;  ///< the model of the static scene the dot adds light to
+    double minAddedLight{};     ///< least light a candidate adds to the scene (levels, 3 ch.)
+    double changeDotLight{};    ///< added light that makes a dot on its own (levels, 3 ch.)
+    double changeMaxAreaPx{};   ///< larger added-light blobs are not a dot (hand, object)
+    LaserWeightSet weights;     ///< the candidates' fitted score (vision.laser.weights)
 
     /// The settings stored in a parameter set.
     static LaserDetectorSettings fromParameters(const ParameterSet& params);

@@ -10,6 +10,7 @@
 #include <QTest>
 
 #include "DemoResults.h"
+#include "cloud/ClusterPixels.h"
 #include "ui/CloudView.h"
 
 namespace lasergrasp::ui {
@@ -35,16 +36,26 @@ std::vector<int> truthAtPoints(const core::CloudXYZRGB& cloud, const core::Frame
     return ids;
 }
 
-CloudRoleSettings defaults() {
-    return CloudRoleSettings::fromParameters(core::ParameterSet());
+/// cloud.plane.distance_m, the table's reach, at its default.
+double planeDistance() {
+    return core::ParameterSet().getDouble("cloud.plane.distance_m");
 }
 
-/// The reference classifyPoints() is checked against, by brute force in 3D: a point above the
-/// table belongs to the cluster with the nearest cluster point (k-d tree), when that lies within
-/// one voxel leaf (a surface point's distance to its voxel's centroid, plus the noise).
+/// What core decided for the result's frame: its cluster label image.
+cv::Mat labelsOf(const core::FrameResult& result, const core::TabletopSegmentation& segmentation) {
+    return core::clusterLabelImage(*result.frame, segmentation, core::ParameterSet());
+}
+
+/// An independent reference classifyPoints() is checked against, by brute force in 3D: a point
+/// above the table (cloud.object.min_height_m, or the lower grow height) belongs to the cluster
+/// with the nearest cluster point (k-d tree), when that lies within one voxel leaf (a surface
+/// point's distance to its voxel's centroid, plus the noise).
 std::vector<int> referenceClusters(const core::CloudXYZRGB& cloud,
-                                   const core::TabletopSegmentation& segmentation,
-                                   const CloudRoleSettings& settings) {
+                                   const core::TabletopSegmentation& segmentation) {
+    const core::ParameterSet params;
+    const double minHeightM = std::min(params.getDouble("cloud.object.min_height_m"),
+                                       params.getDouble("cloud.object.grow_height_m"));
+    const double voxelLeafM = params.getDouble("cloud.voxel_leaf_m");
     auto all = std::make_shared<core::CloudXYZRGB>();
     std::vector<int> owner;
     for (std::size_t k = 0; k < segmentation.clusters.size(); ++k) {
@@ -61,8 +72,8 @@ std::vector<int> referenceClusters(const core::CloudXYZRGB& cloud,
         const Eigen::Vector3f xyz = p.getVector3fMap();
         if (!xyz.allFinite()) continue;
         const float height = segmentation.plane.head<3>().dot(xyz) + segmentation.plane[3];
-        if (height > settings.minHeightM && tree.nearestKSearch(p, 1, index, distance2) == 1 &&
-            distance2[0] <= settings.voxelLeafM * settings.voxelLeafM) {
+        if (height > minHeightM && tree.nearestKSearch(p, 1, index, distance2) == 1 &&
+            distance2[0] <= voxelLeafM * voxelLeafM) {
             clusterOf[i] = owner[std::size_t(index[0])];
         }
     }
@@ -82,10 +93,11 @@ struct RoleAgreement {
 RoleAgreement agreement(const core::CloudXYZRGB& cloud, const core::FrameResult& result,
                         const core::GroundTruth& groundTruth) {
     std::vector<int> clusterOf;
-    const auto roles = classifyPoints(cloud, *result.segmentation, result.determination.cluster,
-                                      result.frame->intrinsics, defaults(), &clusterOf);
+    const auto roles = classifyPoints(
+        cloud, *result.segmentation, labelsOf(result, *result.segmentation),
+        result.determination.cluster, result.frame->intrinsics, planeDistance(), &clusterOf);
     EXPECT_EQ(roles.size(), cloud.size());
-    const auto reference = referenceClusters(cloud, *result.segmentation, defaults());
+    const auto reference = referenceClusters(cloud, *result.segmentation);
     const auto truth = truthAtPoints(cloud, *result.frame, groundTruth);
     const int locked = groundTruth.laser.hitObjectId;
     int selected = 0, selectedOnLocked = 0, tableOnObjects = 0;
@@ -126,12 +138,10 @@ RoleAgreement agreement(const core::CloudXYZRGB& cloud, const core::FrameResult&
     return a;
 }
 
-// Measured on the demo scene (8 clusters), raw: IoU with the reference 0.964 over all cluster
-// points, worst cluster 0.94, 0.996 of the selected points on the cup, 0.002 of the table
-// points on an object; filtered: 0.947, 0.90, 0.997, 0.002 (with a segmenter variant that split
-// the cup into 12 clusters: 0.955 / 0.83 raw, 0.940 / 0.86 filtered). Without the splat (each
-// cluster point marking one cell) the raw IoU is 0.47 and the test fails; the variants without
-// the depth check or with the nearest depth per cell stay within 0.005 of these figures here.
+// Measured on the demo scene (8 clusters), with the roles read from core's cluster label image:
+// raw, IoU with the reference 0.977 over all cluster points, worst cluster 0.958, 0.996 of the
+// selected points on the cup, 0.002 of the table points on an object; filtered: 0.951, 0.919,
+// 0.994, 0.002.
 void expectRolesAgreeWithTruth(const core::CloudXYZRGB& cloud, const core::FrameResult& result,
                                const core::GroundTruth& truth) {
     const RoleAgreement a = agreement(cloud, result, truth);
@@ -170,7 +180,8 @@ TEST(CloudViewRolesTest, WithoutAPlaneOrClustersNothingIsTableOrObject) {
     core::TabletopSegmentation noPlane = *result->segmentation;
     noPlane.planeFound = false;
     const auto k = result->frame->intrinsics;
-    for (const PointRole role : classifyPoints(*result->cloud, noPlane, -1, k, defaults())) {
+    for (const PointRole role : classifyPoints(*result->cloud, noPlane, labelsOf(*result, noPlane),
+                                               -1, k, planeDistance())) {
         ASSERT_EQ(role, PointRole::Other);
     }
 
@@ -186,18 +197,28 @@ TEST(CloudViewRolesTest, WithoutAPlaneOrClustersNothingIsTableOrObject) {
         strange->push_back(p);
     }
     odd.clusters[1].cloud = strange;
-    const auto roles = classifyPoints(*strange, odd, 1, k, defaults());
+    const cv::Mat oddLabels = labelsOf(*result, odd);
+    const auto roles = classifyPoints(*strange, odd, oddLabels, 1, k, planeDistance());
     ASSERT_EQ(roles.size(), 3u);
     EXPECT_EQ(roles[2], PointRole::Other);  // NaN
     core::CameraIntrinsics none = k;
     none.width = 0;
-    for (const PointRole role : classifyPoints(*result->cloud, odd, 1, none, defaults())) {
+    for (const PointRole role :
+         classifyPoints(*result->cloud, odd, oddLabels, 1, none, planeDistance())) {
         ASSERT_EQ(role, PointRole::Other);
     }
-    EXPECT_TRUE(classifyPoints(core::CloudXYZRGB(), odd, 0, k, defaults()).empty());
+    EXPECT_TRUE(classifyPoints(core::CloudXYZRGB(), odd, oddLabels, 0, k, planeDistance()).empty());
+    // Labels of another size (a stale result) are no cluster's: nothing is Cluster.
+    for (const PointRole role :
+         classifyPoints(*result->cloud, *result->segmentation,
+                        cv::Mat(2, 2, CV_32SC1, cv::Scalar(1)), -1, k, planeDistance())) {
+        ASSERT_NE(role, PointRole::Cluster);
+    }
 
     // Nothing locked: clusters, but none of them selected.
-    const auto unlocked = classifyPoints(*result->cloud, *result->segmentation, -1, k, defaults());
+    const auto unlocked =
+        classifyPoints(*result->cloud, *result->segmentation,
+                       labelsOf(*result, *result->segmentation), -1, k, planeDistance());
     int clusters = 0;
     for (const PointRole role : unlocked) {
         ASSERT_NE(role, PointRole::Selected);

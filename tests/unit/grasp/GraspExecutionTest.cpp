@@ -82,7 +82,7 @@ TEST(GraspExecution, GoesThroughEveryPhaseInOrderAndEndsAtTheLift) {
     const Scene scene = sceneWithOnly(ObjectKind::Banana);
     const GraspPlan plan = topDownPlan(scene, 0.03);
     SimulatedArm arm;
-    GraspExecution execution(arm, nullptr, GraspExecutionOptions{});
+    GraspExecution execution(arm, nullptr, graspExecutionOptionsFrom(ParameterSet()));
     ASSERT_TRUE(execution.start(plan, seen())) << execution.status();
     EXPECT_EQ(execution.phase(), GraspPhase::ToPregrasp);
     execution.advance(0.5, seen());
@@ -101,7 +101,7 @@ TEST(GraspExecution, GoesThroughEveryPhaseInOrderAndEndsAtTheLift) {
 TEST(GraspExecution, StopHaltsWithinOneControlStep) {
     const GraspPlan plan = topDownPlan(sceneWithOnly(ObjectKind::Mouse), 0.03);
     SimulatedArm arm;
-    GraspExecution execution(arm, nullptr, GraspExecutionOptions{});
+    GraspExecution execution(arm, nullptr, graspExecutionOptionsFrom(ParameterSet()));
     ASSERT_TRUE(execution.start(plan, seen()));
     execution.advance(0.4, seen());
     ASSERT_TRUE(arm.isMoving());
@@ -123,7 +123,7 @@ TEST(GraspExecution, StopHaltsWithinOneControlStep) {
 TEST(GraspExecution, AbortsWhenTheLockIsLostDuringTheApproach) {
     const GraspPlan plan = topDownPlan(sceneWithOnly(ObjectKind::Toy), 0.03);
     SimulatedArm arm;
-    GraspExecution execution(arm, nullptr, GraspExecutionOptions{});
+    GraspExecution execution(arm, nullptr, graspExecutionOptionsFrom(ParameterSet()));
     ASSERT_TRUE(execution.start(plan, seen()));
     for (int f = 0; f < 900 && execution.phase() != GraspPhase::Approach; ++f) {
         execution.advance(1.0 / 30.0, seen());
@@ -143,7 +143,7 @@ TEST(GraspExecution, AbortsWhenTheLockIsLostDuringTheApproach) {
 TEST(GraspExecution, AbortsWhenTheObjectMovesTooFarButNotForASmallShift) {
     const GraspPlan plan = topDownPlan(sceneWithOnly(ObjectKind::Orange), 0.03);
     SimulatedArm arm;
-    GraspExecutionOptions options;
+    GraspExecutionOptions options = graspExecutionOptionsFrom(ParameterSet());
     options.maxObjectMotionM = 0.02;
     GraspExecution execution(arm, nullptr, options);
     const Eigen::Vector3d start(0.05, 0.02, 0.6);
@@ -158,7 +158,7 @@ TEST(GraspExecution, AbortsWhenTheObjectMovesTooFarButNotForASmallShift) {
 
 TEST(GraspExecution, RefusesAPlanThatIsNotFeasibleOrADriverThatRefuses) {
     SimulatedArm arm;
-    GraspExecution execution(arm, nullptr, GraspExecutionOptions{});
+    GraspExecution execution(arm, nullptr, graspExecutionOptionsFrom(ParameterSet()));
     GraspPlan infeasible;
     infeasible.reason = "out of reach";
     EXPECT_FALSE(execution.start(infeasible, seen()));
@@ -179,9 +179,9 @@ TEST(SimulatedGraspWorld, AGraspedCupRisesWithTheHandAndTheCameraSeesIt) {
     const double top = (cup.worldFromObject * MeshProximity(cup.mesh).bounds().max()).z();
     const GraspPlan plan = topDownPlan(scene, top + 0.03 - 0.039);
     SimulatedSource source(scene, ParameterSet(), false);
-    SimulatedGraspWorld world(source, GraspSuccessParams{});
+    SimulatedGraspWorld world(source, graspSuccessParamsFrom(ParameterSet()));
     SimulatedArm arm;
-    GraspExecution execution(arm, &world, GraspExecutionOptions{});
+    GraspExecution execution(arm, &world, graspExecutionOptionsFrom(ParameterSet()));
     ASSERT_TRUE(execution.start(plan, seen()));
     std::vector<double> heights;
     const std::vector<GraspPhase> phases = runToEnd(execution, &heights, &source);
@@ -217,7 +217,7 @@ TEST(SimulatedGraspWorld, AGraspedCupRisesWithTheHandAndTheCameraSeesIt) {
 TEST(SimulatedGraspWorld, AHandBesideTheObjectHoldsNothing) {
     const Scene scene = sceneWithOnly(ObjectKind::Ball);
     SimulatedSource source(scene, ParameterSet(), false);
-    SimulatedGraspWorld world(source, GraspSuccessParams{});
+    SimulatedGraspWorld world(source, graspSuccessParamsFrom(ParameterSet()));
     const SceneObject& ball = scene.objects.front();
     const Eigen::Vector3d beside = ball.worldFromObject.translation() + Eigen::Vector3d(0.12, 0, 0);
     const JacoKinematics kinematics;

@@ -165,7 +165,7 @@ TEST(GraspOutcome, ParametersComeFromTheTable) {
     EXPECT_NEAR(p.minOpposingAngleRad, 3.14159265358979 / 2, 1e-12);
     EXPECT_DOUBLE_EQ(p.tableMarginM, 0.01);
     EXPECT_DOUBLE_EQ(p.contactToleranceM, 0.002);
-    EXPECT_DOUBLE_EQ(p.maxCentreOffsetM, GraspSuccessParams{}.maxCentreOffsetM);
+    EXPECT_DOUBLE_EQ(p.maxCentreOffsetM, graspSuccessParamsFrom(ParameterSet()).maxCentreOffsetM);
 }
 
 TEST(MeshProximity, MatchesBruteForceAndTheSphere) {

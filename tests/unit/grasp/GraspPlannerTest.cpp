@@ -184,7 +184,7 @@ TEST_F(GraspPlannerTest, MissingInputsAreNamed) {
 }
 
 TEST_F(GraspPlannerTest, AnApproachWithAJointJumpIsNotFeasible) {
-    GraspPlannerOptions options;
+    GraspPlannerOptions options = graspPlannerOptionsFrom(ParameterSet());
     options.linear.maxJointStepRad = 0.01 * kDeg;  // every waypoint turns some joint more
     const SceneObject& orange = object(ObjectKind::Orange);
     const GraspPlan plan = GraspPlanner(options).plan(requestFor(scene_, orange, topDown(orange)));

@@ -48,14 +48,6 @@ VfhDescriptor oneHot(std::size_t bin, float value) {
 
 }  // namespace
 
-TEST(VfhSettingsTest, DefaultsMatchTheParameterTable) {
-    const VfhSettings table = VfhSettings::fromParameters(ParameterSet());
-    const VfhSettings plain;
-    EXPECT_EQ(table.voxelLeafM, plain.voxelLeafM);
-    EXPECT_EQ(table.normalRadiusM, plain.normalRadiusM);
-    EXPECT_EQ(table.minPoints, plain.minPoints);
-}
-
 TEST(MatchVfhTest, ChiSquareOnUnitSumHistograms) {
     // Scale does not matter (histograms are normalized); disjoint histograms are 2 apart.
     const std::vector<VfhDescriptor> templates = {oneHot(1, 3.0f), oneHot(0, 100.0f)};
@@ -116,7 +108,7 @@ TEST(ComputeVfhTest, TooFewPointsGiveANonFiniteDescriptor) {
     allNan.is_dense = true;  // a lying flag must not let NaN through
     for (const CloudXYZRGB* c : {&empty, &tiny, &allNan}) {
         VfhDescriptor d{};
-        EXPECT_NO_THROW(d = computeVfh(*c, VfhSettings()));
+        EXPECT_NO_THROW(d = computeVfh(*c, VfhSettings::fromParameters(ParameterSet())));
         EXPECT_TRUE(std::isnan(d[0]));
         EXPECT_EQ(matchVfh(d, {oneHot(0, 1.0f)}).best, -1);
     }

@@ -86,29 +86,6 @@ protected:
 
 }  // namespace
 
-TEST(KeypointSettingsTest, DefaultsMatchTheParameterTable) {
-    const KeypointSettings table = KeypointSettings::fromParameters(ParameterSet());
-    const KeypointSettings plain;
-    EXPECT_EQ(table.voxelLeafM, plain.voxelLeafM);
-    EXPECT_EQ(table.minPoints, plain.minPoints);
-    EXPECT_EQ(table.normalRadiusM, plain.normalRadiusM);
-    EXPECT_EQ(table.siftMinScaleM, plain.siftMinScaleM);
-    EXPECT_EQ(table.siftOctaves, plain.siftOctaves);
-    EXPECT_EQ(table.siftScalesPerOctave, plain.siftScalesPerOctave);
-    EXPECT_EQ(table.siftMinContrast, plain.siftMinContrast);
-    EXPECT_EQ(table.minKeypoints, plain.minKeypoints);
-    EXPECT_EQ(table.fpfhRadiusM, plain.fpfhRadiusM);
-    EXPECT_EQ(table.maxDescriptorDistance, plain.maxDescriptorDistance);
-    EXPECT_EQ(table.lrfRadiusM, plain.lrfRadiusM);
-    EXPECT_EQ(table.houghBinSizeM, plain.houghBinSizeM);
-    EXPECT_EQ(table.houghThreshold, plain.houghThreshold);
-    EXPECT_EQ(table.sacIterations, plain.sacIterations);
-    EXPECT_EQ(table.sacMinSampleDistanceM, plain.sacMinSampleDistanceM);
-    EXPECT_EQ(table.sacMaxCorrespondenceM, plain.sacMaxCorrespondenceM);
-    EXPECT_EQ(table.sacRandomness, plain.sacRandomness);
-    EXPECT_EQ(table.inlierDistanceM, plain.inlierDistanceM);
-}
-
 TEST_F(KeypointRegistrationTest, RecoversAKnownTransformOnTheMilkModel) {
     // Keypoints sit on voxel centroids and the transform rests on a few dozen of them, so the
     // error varies with the noise draw: 10 of 10 draws within 1.6 deg, 1.7 mm (measured).

@@ -106,7 +106,7 @@ TEST(ModelTarget, AFlatUtensilSlidAlongItsLengthIsFoundByItsOutline) {
     const ModelTarget model(flatUtensil(0.001f), 0.01);
     CloudXYZRGB observed = flatUtensil(0.001f);
     for (auto& p : observed.points) p.x += 0.006f;
-    RegistrationSettings s;
+    RegistrationSettings s = RegistrationSettings::fromParameters(ParameterSet());
     s.icpPlanar = true;
     s.icpStartDistanceM = 0.01;
     s.icpMaxDistanceM = 0.005;
@@ -131,7 +131,7 @@ TEST(ModelTarget, AFlatUtensilSlidAlongItsLengthIsFoundByItsOutline) {
 TEST(ModelTarget, FitnessMeasuresAPlacementWithoutMovingIt) {
     const ModelTarget model(mug(true), 0.01);
     const CloudXYZRGB observed = mug(true);
-    RegistrationSettings s;
+    RegistrationSettings s = RegistrationSettings::fromParameters(ParameterSet());
     s.voxelLeafM = 0.005;
     s.icpStartDistanceM = 0.02;
     // 8 mm off along x: more than the 3 mm inlier distance for most of the wall.

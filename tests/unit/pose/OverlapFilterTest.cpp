@@ -47,10 +47,6 @@ std::set<std::pair<int, int>> cells(const CloudXYZRGB& c) {
 
 }  // namespace
 
-TEST(OverlapFilterTest, DefaultsMatchTheParameterTable) {
-    EXPECT_EQ(OverlapSettings::fromParameters(ParameterSet()).fraction, OverlapSettings().fraction);
-}
-
 TEST(OverlapFilterTest, RangeFromTheNumberOfTemplates) {
     const OverlapRange k6 = overlapRange(6);
     EXPECT_TRUE(k6.valid);

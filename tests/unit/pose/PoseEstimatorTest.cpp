@@ -1,4 +1,5 @@
 #include <cmath>
+#include <iostream>
 #include <map>
 #include <memory>
 
@@ -293,5 +294,25 @@ TEST(PoseEstimator, ACupsBasinsSettledCloseTogetherAreAmbiguousAndTurnedOutOfSig
                             poseError(estimated, truth).degrees < 5.0;
         EXPECT_TRUE(hidden) << repetition << ": " << poseError(estimated, truth).degrees << " deg, "
                             << e.status;
+    }
+}
+
+// A property over poses no tuning looked at (random-protocol seed 11; seeds 1-9 were tuned on
+// or reported): the thin objects whose single poses above were the hard cases.
+TEST(PoseEstimator, OursFindsTheThinObjectsOnPosesNoTuningSaw) {
+    for (const ObjectKind kind : {ObjectKind::Spoon, ObjectKind::Fork}) {
+        Library object(kind);
+        int found = 0;
+        constexpr int kPoses = 4;
+        for (int index = 0; index < kPoses; ++index) {
+            const Eigen::Isometry3d truth =
+                randomMotion(11, index, *object.turntable.object().mesh);
+            const PoseEstimate e = object.ours(*object.target(truth, 1000 + index), ParameterSet());
+            const PoseError error = poseError(object.inTurntableFrame(e), truth);
+            const bool ok = error.degrees < 5.0 && error.translationM < 0.004;
+            found += ok ? 1 : 0;
+            if (!ok) std::cout << kindName(kind) << " pose " << index << ": " << e.status << "\n";
+        }
+        EXPECT_GE(found, kPoses - 1) << kindName(kind);
     }
 }

@@ -56,24 +56,6 @@ void expectRecovered(const CloudXYZRGB& milk, const Eigen::Matrix4f& truth,
 
 }  // namespace
 
-TEST(RegistrationSettingsTest, DefaultsMatchTheParameterTable) {
-    const RegistrationSettings table = RegistrationSettings::fromParameters(ParameterSet());
-    const RegistrationSettings plain;
-    EXPECT_EQ(table.voxelLeafM, plain.voxelLeafM);
-    EXPECT_EQ(table.minPoints, plain.minPoints);
-    EXPECT_EQ(table.normalRadiusM, plain.normalRadiusM);
-    EXPECT_EQ(table.fpfhRadiusM, plain.fpfhRadiusM);
-    EXPECT_EQ(table.coarseIterations, plain.coarseIterations);
-    EXPECT_EQ(table.coarseRandomness, plain.coarseRandomness);
-    EXPECT_EQ(table.coarseSimilarity, plain.coarseSimilarity);
-    EXPECT_EQ(table.coarseInlierFraction, plain.coarseInlierFraction);
-    EXPECT_EQ(table.coarseMaxDistanceM, plain.coarseMaxDistanceM);
-    EXPECT_EQ(table.icpEnabled, plain.icpEnabled);
-    EXPECT_EQ(table.icpIterations, plain.icpIterations);
-    EXPECT_EQ(table.icpMaxDistanceM, plain.icpMaxDistanceM);
-    EXPECT_EQ(table.inlierDistanceM, plain.inlierDistanceM);
-}
-
 TEST_F(RegistrationTest, RecoversThePaperTransformOnTheMilkModel) {
     // The paper's protocol: 45 degrees about z, then (10, 10, 0) mm.
     expectRecovered(*milk_, makeTransform({0, 0, 45 * kDeg}, {0.01f, 0.01f, 0.0f}), settings_, 1);

@@ -15,7 +15,7 @@ const float kNan = std::numeric_limits<float>::quiet_NaN();
 
 /// Only the axial noise: no quantisation, no edges, no dropout.
 SensorNoiseSettings axialOnly() {
-    SensorNoiseSettings s;
+    SensorNoiseSettings s = SensorNoiseSettings::fromParameters(ParameterSet());
     s.quantizationMm = 0.0;
     s.edgeInvalidPx = 0;
     s.obliqueDropout = 0.0;
@@ -35,7 +35,7 @@ double measuredSigma(const cv::Mat& noisy, float ideal, int* valid = nullptr) {
 }  // namespace
 
 TEST(DepthNoiseModel, SigmaFollowsTheStatedQuadraticModel) {
-    const DepthNoiseModel model{SensorNoiseSettings{}};
+    const DepthNoiseModel model{SensorNoiseSettings::fromParameters(ParameterSet())};
     EXPECT_NEAR(model.sigmaAt(0.5), 1.1975e-3, 1e-9);  // 0.93 + 1.07 * 0.25 mm
     EXPECT_NEAR(model.sigmaAt(1.0), 2.0e-3, 1e-9);
 }
@@ -114,7 +114,8 @@ TEST(DepthNoiseModel, DepthOutsideTheWorkingRangeIsInvalid) {
 }
 
 TEST(DepthNoiseModel, GrazingSurfacesDropOutHeadOnOnesDoNot) {
-    const DepthNoiseModel model{SensorNoiseSettings{}};  // dropout 0.3 from 75 degrees
+    const DepthNoiseModel model{
+        SensorNoiseSettings::fromParameters(ParameterSet())};  // dropout 0.3 from 75 degrees
     const cv::Mat wall(200, 200, CV_32FC1, cv::Scalar(0.8f));
     cv::RNG rng(3);
     const cv::Mat headOn =
@@ -129,7 +130,7 @@ TEST(DepthNoiseModel, GrazingSurfacesDropOutHeadOnOnesDoNot) {
 }
 
 TEST(DepthNoiseModel, SameRngStateGivesIdenticalImagesOtherStatesDiffer) {
-    const DepthNoiseModel model{SensorNoiseSettings{}};
+    const DepthNoiseModel model{SensorNoiseSettings::fromParameters(ParameterSet())};
     cv::Mat ideal(120, 160, CV_32FC1, cv::Scalar(0.7f));
     ideal(cv::Rect(40, 40, 50, 50)).setTo(0.55f);
     const cv::Mat cos(ideal.size(), CV_32FC1, cv::Scalar(0.2f));
@@ -146,7 +147,7 @@ TEST(DepthNoiseModel, SameRngStateGivesIdenticalImagesOtherStatesDiffer) {
 }
 
 TEST(DepthNoiseModel, ColourNoiseHasTheConfiguredSigma) {
-    SensorNoiseSettings settings;
+    SensorNoiseSettings settings = SensorNoiseSettings::fromParameters(ParameterSet());
     settings.colorSigma = 4.0;
     const DepthNoiseModel model{settings};
     const cv::Mat clean(480, 640, CV_8UC3, cv::Scalar(128, 128, 128));
@@ -166,7 +167,7 @@ TEST(DepthNoiseModel, ColourNoiseHasTheConfiguredSigma) {
 }
 
 TEST(DepthNoiseModel, WrongImageTypesAreRejectedWithAMessage) {
-    const DepthNoiseModel model{SensorNoiseSettings{}};
+    const DepthNoiseModel model{SensorNoiseSettings::fromParameters(ParameterSet())};
     cv::RNG rng(1);
     EXPECT_THROW(model.applyDepth(cv::Mat(4, 4, CV_16UC1, cv::Scalar(800)), cv::Mat(), rng),
                  std::invalid_argument);

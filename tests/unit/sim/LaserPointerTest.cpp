@@ -25,7 +25,7 @@ Scene cubeScene() {
 
 LaserShot shoot(const Scene& scene, const Eigen::Vector3d& target,
                 const Eigen::Vector2d& tremor = Eigen::Vector2d::Zero(),
-                const LaserSettings& settings = {}) {
+                const LaserSettings& settings = LaserSettings::fromParameters(ParameterSet())) {
     const CameraIntrinsics k;
     const RenderOutput ideal = Rasterizer(k).render(scene);
     return LaserPointer(scene).shine(LaserAim{true, target, 0}, tremor, settings, k, ideal.depth);
@@ -84,7 +84,7 @@ TEST(LaserPointer, DotOutsideTheImageOrSwitchedOffIsNotVisible) {
     EXPECT_TRUE(outside.truth.hitsTable);
     EXPECT_FALSE(outside.truth.visible);
 
-    LaserSettings off;
+    LaserSettings off = LaserSettings::fromParameters(ParameterSet());
     off.enabled = false;
     EXPECT_FALSE(shoot(scene, {0.0, 0.0, 0.0}, Eigen::Vector2d::Zero(), off).truth.on);
     const CameraIntrinsics k;
@@ -96,7 +96,7 @@ TEST(LaserPointer, DotOutsideTheImageOrSwitchedOffIsNotVisible) {
 
 TEST(LaserPointer, SpotGrowsWithTheDistanceTravelled) {
     const Scene scene = flatScene(0.8);
-    LaserSettings settings;
+    LaserSettings settings = LaserSettings::fromParameters(ParameterSet());
     settings.spotRadiusMm = 2.0;
     settings.divergenceMrad = 5.0;
     const Eigen::Vector3d target(0.0, 0.2, 0.0);

@@ -137,7 +137,7 @@ TEST_P(EveryKind, HasAPlausibleMaterial) {
 }
 
 INSTANTIATE_TEST_SUITE_P(ProceduralMeshes, EveryKind, ::testing::ValuesIn(kAllObjectKinds),
-                         [](const auto& info) { return kindName(info.param); });
+                         [](const auto& test) { return kindName(test.param); });
 
 TEST(ProceduralMeshes, BallVolumeMatchesItsSphere) {
     const double r = (makeObjectMesh(ObjectKind::Ball).maxCorner().z()) / 2.0;

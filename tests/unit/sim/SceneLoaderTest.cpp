@@ -385,7 +385,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "arm_base has an unknown field 'yaw' (known fields: position, yaw_deg)"},
         BadScene{"armarray", R"({"schema": 1, "arm_base": [0, 0, 0], "objects": []})",
                  "arm_base must be a JSON object, got array"}),
-    [](const auto& info) { return std::string(info.param.name); });
+    [](const auto& test) { return std::string(test.param.name); });
 
 TEST_F(SceneFilesTest, MissingSceneFileIsNamed) {
     EXPECT_EQ(sceneError(path("nothere.json")), path("nothere.json") + ": file not found");

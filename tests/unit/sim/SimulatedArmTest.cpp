@@ -88,7 +88,8 @@ TEST(SimulatedArm, JointsArriveTogetherAndTheSpeedFractionSlowsThem) {
 }
 
 TEST(SimulatedArm, ContinuousJointsTakeTheShortWayRound) {
-    SimulatedArm arm({}, ArmState{homeWith(0, 170 * kDeg), {}});
+    SimulatedArm arm(simulatedArmOptionsFrom(ParameterSet()),
+                     ArmState{homeWith(0, 170 * kDeg), {}});
     const ArmCommandResult result = arm.moveToJoints(homeWith(0, -170 * kDeg), 1.0);
     ASSERT_TRUE(result.accepted) << result.reason;
     EXPECT_NEAR(result.expectedDurationS, 20.0 / 36.0, 1e-9);  // 20 deg through 180, not 340
@@ -99,7 +100,7 @@ TEST(SimulatedArm, ContinuousJointsTakeTheShortWayRound) {
 }
 
 TEST(SimulatedArm, LimitedJointsGoTheLongWayRatherThanThroughTheirGap) {
-    SimulatedArm arm({}, ArmState{homeWith(1, 50 * kDeg), {}});
+    SimulatedArm arm(simulatedArmOptionsFrom(ParameterSet()), ArmState{homeWith(1, 50 * kDeg), {}});
     const ArmCommandResult result = arm.moveToJoints(homeWith(1, 310 * kDeg), 1.0);
     ASSERT_TRUE(result.accepted) << result.reason;
     EXPECT_NEAR(result.expectedDurationS, 260.0 / 36.0, 1e-9);
@@ -143,7 +144,9 @@ TEST(SimulatedArm, RefusesBadSpeedsAndClosures) {
     EXPECT_EQ(arm.setFingers({{0.5, 1.5, 0.0}}).reason, "finger 1 closure 1.5 is outside [0, 1]");
     EXPECT_EQ(arm.moveLinear(arm.kinematics().forwardKinematics(homePose()), 0.5).reason,
               "linear speed 0.5 m/s is outside (0, 0.2]");
-    EXPECT_THROW(SimulatedArm({}, ArmState{homeWith(1, 0.0), {}}), std::invalid_argument);
+    EXPECT_THROW(
+        SimulatedArm(simulatedArmOptionsFrom(ParameterSet()), ArmState{homeWith(1, 0.0), {}}),
+        std::invalid_argument);
     EXPECT_FALSE(arm.resetTo(ArmState{homePose(), {{2.0, 0, 0}}}).accepted);
 }
 
@@ -171,7 +174,7 @@ TEST(SimulatedArm, StopFromAnotherThreadHaltsWithinOneStepUntilTheFaultIsCleared
 }
 
 TEST(SimulatedArm, FingersCloseAndOpenAtTheFingerSpeed) {
-    SimulatedArmOptions options;
+    SimulatedArmOptions options = simulatedArmOptionsFrom(ParameterSet());
     options.fingerSpeedPerS = 2.0;
     SimulatedArm arm(options);
     const ArmCommandResult close = arm.setFingers({{1, 1, 0.5}});
@@ -189,7 +192,7 @@ TEST(SimulatedArm, FingersCloseAndOpenAtTheFingerSpeed) {
 
 TEST(SimulatedArm, MoveLinearKeepsTheHandOnTheLineWithin1Mm) {
     const JacoKinematics kinematics;
-    SimulatedArm arm({}, topDownStart(kinematics));
+    SimulatedArm arm(simulatedArmOptionsFrom(ParameterSet()), topDownStart(kinematics));
     const Eigen::Isometry3d start = kinematics.forwardKinematics(arm.state().joints);
     // 12 cm down and 8 cm sideways, turning the hand 30 deg about its axis on the way.
     const Eigen::Isometry3d target = Eigen::Translation3d(0.0, 0.08, -0.12) * start *

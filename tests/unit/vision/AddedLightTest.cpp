@@ -98,7 +98,7 @@ TEST(AddedLight, BadImagesThrowAndADisabledModelIsNeverReady) {
     AddedLight model;
     EXPECT_THROW(model.measure(cv::Mat()), std::invalid_argument);
     EXPECT_THROW(model.measure(cv::Mat(10, 10, CV_8UC1)), std::invalid_argument);
-    AddedLightSettings off;
+    AddedLightSettings off = AddedLightSettings::fromParameters(ParameterSet());
     off.enabled = false;
     AddedLight disabled(off);
     learnScene(disabled, 10);

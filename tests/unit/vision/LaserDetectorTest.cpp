@@ -182,7 +182,7 @@ TEST(LaserDetector, FindsABloomingDotWhenTheLargestCoreIsRaised) {
     const LaserResult standard = LaserDetector().detect(image);
     EXPECT_FALSE(standard.laser.has_value());
     EXPECT_NE(standard.status.find("too large"), std::string::npos) << standard.status;
-    LaserDetectorSettings large;
+    LaserDetectorSettings large = LaserDetectorSettings::fromParameters(ParameterSet());
     large.maxCoreRadiusPx = 4.0;
     const LaserResult r = LaserDetector(large).detect(image);
     ASSERT_TRUE(r.laser.has_value()) << r.status;
@@ -370,7 +370,7 @@ TEST(LaserDetector, FindsTheRealGreenSpotWithTheColourSetToGreenOnly) {
 
     // The photo is a close-up: its core is ~15 px in radius, not the 1.5-3 px of the app's
     // camera, so the size parameters are set to it.
-    LaserDetectorSettings green;
+    LaserDetectorSettings green = LaserDetectorSettings::fromParameters(ParameterSet());
     green.color = LaserColor::Green;
     green.maxCoreRadiusPx = 16.0;
     green.windowScalePx = 16.0;

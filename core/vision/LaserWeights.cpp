@@ -1,0 +1,74 @@
+#include "vision/LaserWeights.h"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+namespace lasergrasp::core {
+
+namespace {
+
+double weight(const nlohmann::json& set, const char* name, const std::string& where) {
+    if (!set.contains(name) || !set.at(name).is_number()) {
+        throw std::runtime_error(where + "." + name + " is missing or not a number");
+    }
+    const double value = set.at(name).get<double>();
+    if (!std::isfinite(value)) throw std::runtime_error(where + "." + name + " is not finite");
+    return value;
+}
+
+LaserWeights weightsOf(const nlohmann::json& root, const char* name) {
+    if (!root.contains(name) || !root.at(name).is_object()) {
+        throw std::runtime_error(std::string("no \"") + name + "\" weights");
+    }
+    const nlohmann::json& set = root.at(name);
+    return {weight(set, "halo_median", name),   weight(set, "halo_upper", name),
+            weight(set, "roundness", name),     weight(set, "saturated_near", name),
+            weight(set, "saturated_far", name), weight(set, "bias", name)};
+}
+
+LaserWeightSet parse(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error(path + ": cannot open the laser detector's weights");
+    std::stringstream text;
+    text << in.rdbuf();
+    try {
+        const nlohmann::json root = nlohmann::json::parse(text.str(), nullptr, true, false);
+        if (!root.is_object() || root.value("schema", 0) != 1) {
+            throw std::runtime_error("not a schema 1 weights file");
+        }
+        LaserWeightSet set{weightsOf(root, "plain"), weightsOf(root, "merged"), ""};
+        // The provenance's texts only (a flat object of strings): nothing here recurses.
+        if (root.contains("provenance") && root.at("provenance").is_object()) {
+            for (const auto& [key, value] : root.at("provenance").items()) {
+                if (!value.is_string()) continue;
+                set.provenance +=
+                    (set.provenance.empty() ? "" : "; ") + key + ": " + value.get<std::string>();
+            }
+        }
+        return set;
+    } catch (const nlohmann::json::exception& e) {
+        throw std::runtime_error(path + ": not valid JSON (" + e.what() + ")");
+    } catch (const std::runtime_error& e) {
+        throw std::runtime_error(path + ": " + e.what());
+    }
+}
+
+}  // namespace
+
+LaserWeightSet loadLaserWeights(const std::string& path) {
+    static std::mutex mutex;
+    static std::map<std::string, LaserWeightSet> cache;
+    std::lock_guard<std::mutex> lock(mutex);
+    if (const auto it = cache.find(path); it != cache.end()) return it->second;
+    LaserWeightSet set = parse(path);
+    cache.emplace(path, set);
+    return set;
+}
+
+}  // namespace lasergrasp::core

@@ -1,0 +1,81 @@
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "common/Paths.h"
+#include "params/ParameterTable.h"
+#include "vision/LaserDetector.h"
+#include "vision/LaserWeights.h"
+
+using namespace lasergrasp::core;
+
+namespace {
+
+/// A weights file written for one test into the build's temporary folder.
+std::string writeWeights(const std::string& name, const std::string& text) {
+    const auto path = std::filesystem::temp_directory_path() / ("lasergrasp-weights-" + name);
+    std::ofstream(path) << text;
+    return path.string();
+}
+
+/// What loading `text` says, or "" when it loads.
+std::string loadError(const std::string& name, const std::string& text) {
+    try {
+        loadLaserWeights(writeWeights(name, text));
+    } catch (const std::runtime_error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+const char* const kSet =
+    R"({"halo_median": 1, "halo_upper": 2, "roundness": 3, "saturated_near": 4,
+        "saturated_far": 5, "bias": -6})";
+
+}  // namespace
+
+TEST(LaserWeights, TheShippedWeightsLoadWithTheirProvenance) {
+    const std::string path = resolveResourcePath(ParameterSet().getText("vision.laser.weights"));
+    const LaserWeightSet set = loadLaserWeights(path);
+    // A dot needs evidence: with every feature at zero the score is well below 0.
+    EXPECT_LT(set.plain.bias, -5.0);
+    EXPECT_LT(set.merged.bias, -5.0);
+    EXPECT_NE(set.provenance.find("sim.seed"), std::string::npos) << set.provenance;
+    EXPECT_NE(set.provenance.find("real footage"), std::string::npos) << set.provenance;
+}
+
+TEST(LaserWeights, AFileIsReadAsWritten) {
+    const std::string text = std::string(R"({"schema": 1, "plain": )") + kSet + R"(, "merged": )" +
+                             kSet + R"(, "provenance": {"fitted_on": "x"}})";
+    const LaserWeightSet set = loadLaserWeights(writeWeights("good.json", text));
+    EXPECT_DOUBLE_EQ(set.plain.haloUpper, 2.0);
+    EXPECT_DOUBLE_EQ(set.merged.saturatedFar, 5.0);
+    EXPECT_DOUBLE_EQ(set.merged.bias, -6.0);
+    EXPECT_EQ(set.provenance, "fitted_on: x");
+}
+
+TEST(LaserWeights, BadFilesSayWhatIsWrong) {
+    EXPECT_NE(loadError("none.json", "").find("not valid JSON"), std::string::npos);
+    EXPECT_NE(loadError("schema.json", R"({"schema": 2})").find("not a schema 1"),
+              std::string::npos);
+    const std::string noMerged = std::string(R"({"schema": 1, "plain": )") + kSet + "}";
+    EXPECT_NE(loadError("merged.json", noMerged).find("no \"merged\" weights"), std::string::npos);
+    const std::string text = R"({"schema": 1, "plain": {"halo_median": "high"}, "merged": {}})";
+    EXPECT_NE(loadError("text.json", text).find("plain.halo_median is missing or not a number"),
+              std::string::npos);
+    try {
+        loadLaserWeights("/nonexistent/weights.json");
+        FAIL() << "a missing file loaded";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("/nonexistent/weights.json: cannot open"),
+                  std::string::npos);
+    }
+}
+
+TEST(LaserWeights, ADetectorWithoutItsWeightsSaysSo) {
+    ParameterSet params;
+    params.set("vision.laser.weights", std::string("/nonexistent/laser.json"));
+    EXPECT_THROW(LaserDetector detector(params), std::runtime_error);
+}
