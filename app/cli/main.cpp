@@ -308,12 +308,9 @@ bool updateReadmeHeadline(const std::string& readmePath, const std::string& tabl
     if (!in) return false;
     std::stringstream text;
     text << in.rdbuf();
-    std::string readme = text.str();
-    const std::string begin = "<!-- headline:begin -->", end = "<!-- headline:end -->";
-    const auto from = readme.find(begin), to = readme.find(end);
-    if (from == std::string::npos || to == std::string::npos || to < from) return false;
-    readme.replace(from + begin.size(), to - from - begin.size(), "\n" + table);
-    core::writeFileAtomically(readmePath, readme);
+    const std::optional<std::string> readme = core::withHeadline(text.str(), table);
+    if (!readme) return false;
+    core::writeFileAtomically(readmePath, *readme);
     return true;
 }
 
@@ -326,7 +323,10 @@ int reportCommand(const WorldOptions& world, bool quick, const std::string& outP
     core::ResultsReportOptions options;
     options.quick = quick;
     const std::string mosd = core::sharedDataRoot(root) + "/mosd/learn";
-    if (std::filesystem::is_directory(mosd)) options.mosdDir = mosd;
+    if (std::filesystem::is_directory(mosd)) {
+        options.mosdDir = mosd;
+        options.mosdLabel = std::filesystem::relative(mosd, root).string();
+    }
     std::ostringstream stamp;
     const std::string commit = firstLineOf("git -C '" + root + "' rev-parse --short HEAD");
     const bool dirty = !firstLineOf("git -C '" + root + "' status --porcelain").empty();

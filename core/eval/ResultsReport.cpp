@@ -96,6 +96,16 @@ HeadlessRunReport liveLoop(int frames, const ParameterSet& params) {
 
 }  // namespace
 
+std::optional<std::string> withHeadline(const std::string& document, const std::string& table) {
+    const std::string begin = "<!-- headline:begin -->", end = "<!-- headline:end -->";
+    const auto from = document.find(begin);
+    const auto to = document.find(end);
+    if (from == std::string::npos || to == std::string::npos || to < from) return std::nullopt;
+    std::string out = document;
+    out.replace(from + begin.size(), to - from - begin.size(), "\n" + table);
+    return out;
+}
+
 ResultsReport runResultsReport(const ResultsReportOptions& options, const ParameterSet& params,
                                const std::function<void(const std::string&)>& progress) {
     const Sizes sizes = sizesFor(options.quick);
@@ -104,6 +114,9 @@ ResultsReport runResultsReport(const ResultsReportOptions& options, const Parame
     };
     step("detection");
     const nlohmann::json det = detection(sizes, params)["detectors"]["classic+depth"];
+    // The timed benchmarks first, while the machine is as quiet as at the start.
+    step("live loop");
+    const HeadlessRunReport run = liveLoop(sizes.runFrames, params);
     step("segmentation");
     std::optional<nlohmann::json> mosd;
     if (!options.mosdDir.empty()) {
@@ -121,8 +134,6 @@ ResultsReport runResultsReport(const ResultsReportOptions& options, const Parame
     const nlohmann::json random = poseBench(sizes.randomRepeats, true, params)["methods"][method];
     step("grasp trials");
     const nlohmann::json grasp = graspTrials(sizes.graspTrials, params);
-    step("live loop");
-    const HeadlessRunReport run = liveLoop(sizes.runFrames, params);
 
     const std::string simDet = "simulation, seed " + std::to_string(kDetectionSeed) + ", " +
                                std::to_string(sizes.detectionFrames) + " frames";
@@ -148,7 +159,7 @@ ResultsReport runResultsReport(const ResultsReportOptions& options, const Parame
     if (mosd) {
         headline.push_back(
             {"segmentation mean IoU", number((*mosd)["overall"]["mean_iou"], 3),
-             "real mOSD scenes of `" + options.mosdDir + "` (development data: tuned on)"});
+             "real mOSD scenes of `" + options.mosdLabel + "` (development data: tuned on)"});
     }
     headline.push_back({"segmentation mean IoU", number(seg["overall"]["mean_iou"], 3),
                         "simulation, " + std::to_string(sizes.segmentationScenes) +

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "params/ParameterTable.h"
@@ -12,7 +13,8 @@ struct ResultsReportOptions {
     bool quick = false;  ///< a few minutes in all; false: the full size (about an hour)
     /// Lines stamped at the top (commit, machine, load, date): the caller knows them.
     std::string stamp;
-    std::string mosdDir;  ///< mOSD scenes for the segmentation; empty: left out, and said so
+    std::string mosdDir;    ///< mOSD scenes for the segmentation; empty: left out, and said so
+    std::string mosdLabel;  ///< how the page names that folder ("../shared/data/mosd/learn")
 };
 
 /// docs/results.md and its headline table (the strict figures, one row each).
@@ -20,6 +22,10 @@ struct ResultsReport {
     std::string markdown;  ///< the whole page, headline table included
     std::string headline;  ///< the headline table alone, for the README
 };
+
+/// `document` with what stands between its "<!-- headline:begin -->" and
+/// "<!-- headline:end -->" lines replaced by `table`; nullopt when it has no such markers.
+std::optional<std::string> withHeadline(const std::string& document, const std::string& table);
 
 /// Runs detection, segmentation, pose, grasp and live-loop benchmarks at the chosen size and
 /// writes their figures as markdown, strict figures first and forgiving ones named as such.
