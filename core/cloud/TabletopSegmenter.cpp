@@ -190,12 +190,12 @@ TabletopSegmentation TabletopSegmenter::segment(const Frame& frame,
         }
     });
     timeStage(out.timings, "low parts", [&] {
-        const auto parts = findLowParts(frame, out.plane, params_, out.clusters);
-        for (std::size_t i = 0; i < parts.size(); ++i) {
-            if (!parts[i].points || parts[i].points->empty()) continue;
+        const auto lowParts = findLowParts(frame, out.plane, params_, out.clusters);
+        for (std::size_t i = 0; i < lowParts.size(); ++i) {
+            if (!lowParts[i].points || lowParts[i].points->empty()) continue;
             auto merged = std::make_shared<Cloud>(*out.clusters[i].cloud);
-            *merged += *parts[i].points;
-            const cv::Rect box = out.clusters[i].box | parts[i].box;
+            *merged += *lowParts[i].points;
+            const cv::Rect box = out.clusters[i].box | lowParts[i].box;
             out.clusters[i] = describeCluster(
                 voxelize(merged, params_.getDouble("cloud.voxel_leaf_m")), frame.intrinsics);
             out.clusters[i].box |= box;
