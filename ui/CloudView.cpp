@@ -296,7 +296,7 @@ void CloudView::setShowFiltered(bool filtered) {
 
 void CloudView::setParameters(const core::ParameterSet& params) {
     params_ = params;
-    meshDir_ = params.getText("arm.mesh_dir");
+    meshDir_ = params.get(core::param::arm_mesh_dir);
 }
 
 void CloudView::setShowArm(bool shown) {
@@ -394,7 +394,7 @@ void CloudView::redraw() {
     if (shown && segmentation && result_->frame) {
         const cv::Mat labels = core::clusterLabelImage(*result_->frame, *segmentation, params_);
         roles_ = classifyPoints(*shown, *segmentation, labels, selected, result_->frame->intrinsics,
-                                params_.getDouble("cloud.plane.distance_m"), &clusterOf);
+                                params_.get(core::param::cloud_plane_distance_m), &clusterOf);
     } else if (shown) {
         roles_.assign(shown->size(), PointRole::Other);
     }

@@ -133,8 +133,8 @@ TemplatePanel::TemplatePanel(WorkerBridge* bridge, TurntableFactory turntables, 
 }
 
 void TemplatePanel::setParameters(const core::ParameterSet& params) {
-    const bool reloaded =
-        !haveParams_ || params.getText("pose.library_dir") != params_.getText("pose.library_dir");
+    const bool reloaded = !haveParams_ || params.get(core::param::pose_library_dir) !=
+                                              params_.get(core::param::pose_library_dir);
     params_ = params;
     haveParams_ = true;
     if (reloaded) refreshLibraries();
@@ -170,7 +170,7 @@ void TemplatePanel::startCapture() {
     if (!available_.turntable || pending_ || saving_) return;
     setup_ = available_;
     captureParams_ = params_;
-    const int k = captureParams_.getInt("pose.capture.k");
+    const int k = captureParams_.get(core::param::pose_capture_k);
     views_.assign(std::size_t(k), std::nullopt);
     ++generation_;
     advancing_ = true;
@@ -285,7 +285,7 @@ void TemplatePanel::saveLibrary() {
     auto library = std::make_shared<core::TemplateLibrary>(
         core::assembleLibrary(setup_.name, setup_.kind, sourceName_, cameraFromTurntable_,
                               std::move(views), captureParams_));
-    const std::string root = params_.getText("pose.library_dir");
+    const std::string root = params_.get(core::param::pose_library_dir);
     const std::string dir =
         (std::filesystem::path(root.empty() ? core::defaultTemplateDir() : root) / setup_.name)
             .string();
@@ -346,7 +346,7 @@ void TemplatePanel::setThumbnail(int index, const QImage& image, const QString& 
 
 void TemplatePanel::updateControls() {
     const bool busy = pending_ || advancing_ || saving_;
-    const int k = haveParams_ ? params_.getInt("pose.capture.k") : 0;
+    const int k = haveParams_ ? params_.get(core::param::pose_capture_k) : 0;
     capture_->setEnabled(!busy && available_.turntable != nullptr);
     QString reason;
     if (busy) {

@@ -55,7 +55,7 @@ void addWorldOptions(CLI::App& cmd, WorldOptions& o) {
 core::ParameterSet loadParameters(const WorldOptions& o) {
     core::ParameterSet params =
         o.params.empty() ? core::ParameterSet() : core::ParameterSet::load(o.params);
-    if (o.seed >= 0) params.set("sim.seed", o.seed);
+    if (o.seed >= 0) params.set(core::param::sim_seed, o.seed);
     return params;
 }
 
@@ -121,16 +121,16 @@ std::vector<core::DetectorVariant> detectionVariants(const core::ParameterSet& b
     std::vector<core::DetectorVariant> variants;
     variants.push_back({"classic+depth", base});
     core::ParameterSet preprocessed = base;
-    preprocessed.set("vision.laser.input", std::string("preprocessed"));
+    preprocessed.set(core::param::vision_laser_input, std::string("preprocessed"));
     variants.push_back({"classic-on-preprocessed+depth", preprocessed});
     if (!model.empty()) {
         core::ParameterSet cnn = base;
-        cnn.set("vision.objects.source", std::string("cnn"));
-        cnn.set("vision.cnn.enabled", true);
-        cnn.set("vision.cnn.model_config", model);
+        cnn.set(core::param::vision_objects_source, std::string("cnn"));
+        cnn.set(core::param::vision_cnn_enabled, true);
+        cnn.set(core::param::vision_cnn_model_config, model);
         variants.push_back({"classic+cnn", cnn});
-        cnn.set("vision.preprocess.median_enabled", false);
-        cnn.set("vision.preprocess.saturation_enabled", false);
+        cnn.set(core::param::vision_preprocess_median_enabled, false);
+        cnn.set(core::param::vision_preprocess_saturation_enabled, false);
         variants.push_back({"classic+cnn-no-preprocess", cnn});
     }
     return variants;
@@ -141,7 +141,7 @@ int evalDetectionCommand(const WorldOptions& world, int frames, const std::strin
     const core::ParameterSet params = loadParameters(world);
     core::DetectionEvalOptions options;
     options.frames = frames;
-    options.seed = static_cast<std::uint64_t>(params.getInt("sim.seed"));
+    options.seed = static_cast<std::uint64_t>(params.get(core::param::sim_seed));
     options.variants = detectionVariants(params, model);
     options.defaultVariant = options.variants.front().name;
     options.missesDir = missesDir;
@@ -162,7 +162,7 @@ int evalSegmentationCommand(const WorldOptions& world, const std::string& mosdDi
     core::SimSegmentationOptions options;
     options.scenes = simScenes;
     options.imagesDir = imagesDir;
-    options.seed = static_cast<std::uint64_t>(params.getInt("sim.seed"));
+    options.seed = static_cast<std::uint64_t>(params.get(core::param::sim_seed));
     writeJson(core::runSimSegmentationEvaluation(options, params), jsonPath);
     return 0;
 }
@@ -235,7 +235,7 @@ int benchPoseCommand(const WorldOptions& world, const BenchPoseArgs& args,
     options.k = args.k;
     options.repeats = args.repeats;
     options.randomPoses = args.poses == "random";
-    options.seed = static_cast<std::uint64_t>(params.getInt("sim.seed"));
+    options.seed = static_cast<std::uint64_t>(params.get(core::param::sim_seed));
     if (!args.objects.empty())
         options.objects = parseList<core::ObjectKind>(args.objects, "object", core::kindFromName);
     if (!args.methods.empty())
@@ -274,7 +274,7 @@ int graspTrialsCommand(const WorldOptions& world, const GraspTrialArgs& args,
     core::GraspTrialOptions options;
     options.trials = args.trials;
     options.fps = args.fps;
-    options.seed = static_cast<std::uint64_t>(params.getInt("sim.seed"));
+    options.seed = static_cast<std::uint64_t>(params.get(core::param::sim_seed));
     if (!args.objects.empty())
         options.objects = parseList<core::ObjectKind>(args.objects, "object", core::kindFromName);
     options.teachings = parseList<core::GraspTeaching>(args.teaching, "teaching", teachingFromName);

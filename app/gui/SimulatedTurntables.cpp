@@ -47,7 +47,7 @@ ui::TurntableFactory simulatedTurntables(core::Scene scene) {
         }
         const auto& cluster =
             result.segmentation->clusters[std::size_t(result.determination.cluster)];
-        const double maxDistance = params.getDouble("pose.capture.max_axis_distance_m");
+        const double maxDistance = params.get(core::param::pose_capture_max_axis_distance_m);
         const core::SceneObject* object =
             objectOnAxisOf(scene, cluster.centroid.cast<double>(), maxDistance);
         if (object == nullptr) {

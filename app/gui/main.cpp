@@ -143,7 +143,7 @@ std::optional<lasergrasp::core::ParameterSet> startParameters(const Options& opt
         if (!options.paramsFile.isEmpty()) {
             params = lasergrasp::core::ParameterSet::load(options.paramsFile.toStdString());
         }
-        if (options.seed) params.set("sim.seed", *options.seed);
+        if (options.seed) params.set(lasergrasp::core::param::sim_seed, *options.seed);
     } catch (const lasergrasp::core::ParameterError& e) {
         std::fprintf(stderr, "lasergrasp: %s\n", e.what());
         return std::nullopt;

@@ -402,7 +402,7 @@ ArmGeometry ArmGeometry::load(const std::string& meshDir) {
 }
 
 ArmGeometry ArmGeometry::fromParameters(const ParameterSet& params) {
-    return load(params.getText("arm.mesh_dir"));
+    return load(params.get(param::arm_mesh_dir));
 }
 
 }  // namespace lasergrasp::core

@@ -72,8 +72,8 @@ double jointMotionSeconds(const std::array<double, 6>& delta, double speedFracti
 }
 
 LinearPathOptions linearPathOptionsFrom(const ParameterSet& params) {
-    return {params.getDouble("arm.linear.step_m"), params.getDouble("arm.linear.step_deg") * kDeg,
-            params.getDouble("arm.linear.max_joint_step_deg") * kDeg};
+    return {params.get(param::arm_linear_step_m), params.get(param::arm_linear_step_deg) * kDeg,
+            params.get(param::arm_linear_max_joint_step_deg) * kDeg};
 }
 
 LinearPath planLinearPath(const JacoKinematics& kinematics, const JacoJoints& start,

@@ -186,8 +186,8 @@ bool withinLimits(const JacoJoints& joints, std::string* why) {
 }
 
 IkTolerance ikToleranceFrom(const ParameterSet& params) {
-    return {params.getDouble("arm.ik.position_tolerance_m"),
-            params.getDouble("arm.ik.rotation_tolerance_rad")};
+    return {params.get(param::arm_ik_position_tolerance_m),
+            params.get(param::arm_ik_rotation_tolerance_rad)};
 }
 
 struct JacoKinematics::Solvers {

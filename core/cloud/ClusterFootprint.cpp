@@ -44,7 +44,7 @@ constexpr double kNoiseSigmas = 5.0;
 /// pixels, sampled on a grid: a real sensor's table is noisier and less flat than the simulated
 /// one, and growing into its noise would swallow the table around every object.
 double tableNoiseSigma(const cv::Mat& height, const ParameterSet& params) {
-    const float inlier = float(params.getDouble("cloud.plane.distance_m"));
+    const float inlier = float(params.get(param::cloud_plane_distance_m));
     std::vector<float> absolute;
     for (int v = 0; v < height.rows; v += 4) {
         const float* row = height.ptr<float>(v);
@@ -83,17 +83,17 @@ std::vector<LowPart> findLowParts(const Frame& frame, const Eigen::Vector4f& pla
                                   const ParameterSet& params,
                                   const std::vector<ObjectCluster>& clusters) {
     std::vector<LowPart> parts(clusters.size());
-    if (!params.getBool("cloud.object.grow_enabled") || clusters.empty()) return parts;
+    if (!params.get(param::cloud_object_grow_enabled) || clusters.empty()) return parts;
     const cv::Mat height = smoothedHeightAboveTable(frame, plane);
-    const double threshold = std::max(params.getDouble("cloud.object.grow_height_m"),
+    const double threshold = std::max(params.get(param::cloud_object_grow_height_m),
                                       kNoiseSigmas * tableNoiseSigma(height, params));
-    cv::Mat low = (height > threshold) & (height < params.getDouble("cloud.object.max_height_m"));
+    cv::Mat low = (height > threshold) & (height < params.get(param::cloud_object_max_height_m));
     cv::morphologyEx(low, low, cv::MORPH_OPEN, cv::Mat());  // drops single noisy pixels
     cv::Mat regions, stats, centroids;
     const int count = cv::connectedComponentsWithStats(low, regions, stats, centroids, 8, CV_32S);
     const std::vector<int> owner = regionOwners(regions, count, clusters, frame.intrinsics);
-    const int stride = std::max(1, params.getInt("cloud.stride"));
-    const float minHeight = float(params.getDouble("cloud.object.min_height_m"));
+    const int stride = std::max(1, params.get(param::cloud_stride));
+    const float minHeight = float(params.get(param::cloud_object_min_height_m));
     const auto& k = frame.intrinsics;
     for (int region = 1; region < count; ++region) {
         const int o = owner[static_cast<std::size_t>(region)];

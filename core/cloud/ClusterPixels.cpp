@@ -37,7 +37,7 @@ void labelPixels(const Frame& frame, const TabletopSegmentation& s,
     if (all->empty() || !s.planeFound) return;
     pcl::KdTreeFLANN<pcl::PointXYZ> tree;
     tree.setInputCloud(all);
-    const double leaf = params.getDouble("cloud.voxel_leaf_m");
+    const double leaf = params.get(param::cloud_voxel_leaf_m);
     const float reach2 = float(2.25 * leaf * leaf);
     std::vector<int> index(1);
     std::vector<float> distance2(1);
@@ -155,9 +155,9 @@ std::optional<cv::Point> outermostPixel(const cv::Mat& mask, cv::Point farEnd, c
 template <typename Allowed>
 void extendByColour(const cv::Mat& colour, cv::Mat& object, const cv::Rect& laserLit,
                     int laserChannel, const ParameterSet& params, Allowed allowed) {
-    const int steps = params.getInt("cloud.box.colour_px");
-    const float contrast = float(params.getDouble("cloud.box.colour_contrast"));
-    const float darkest = float(params.getDouble("cloud.box.shadow_brightness"));
+    const int steps = params.get(param::cloud_box_colour_px);
+    const float contrast = float(params.get(param::cloud_box_colour_contrast));
+    const float darkest = float(params.get(param::cloud_box_shadow_brightness));
     const cv::Rect image(cv::Point(), colour.size());
     const auto at = [&](cv::Point p) { return linearLight(colour.at<cv::Vec3b>(p)); };
     // Within `laserLit` the laser adds light of its own colour: colours are compared without
@@ -200,7 +200,7 @@ cv::Mat clusterLabelImage(const Frame& frame, const TabletopSegmentation& segmen
     std::vector<int> all;
     for (std::size_t i = 0; i < segmentation.clusters.size(); ++i) all.push_back(int(i));
     labelPixels(frame, segmentation, all, cv::Rect(cv::Point(), frame.depth.size()),
-                float(params.getDouble("cloud.object.grow_height_m")), params,
+                float(params.get(param::cloud_object_grow_height_m)), params,
                 [&](int u, int v, const Eigen::Vector3f&, int i) { labels.at<int>(v, u) = i + 1; });
     return labels;
 }
@@ -216,7 +216,7 @@ CloudXYZRGBConstPtr clusterPointsAtFullResolution(const Frame& frame,
     const cv::Rect area =
         grown(segmentation.clusters[std::size_t(cluster)].box, kMargin, frame.depth.size());
     labelPixels(frame, segmentation, {cluster}, area,
-                float(params.getDouble("pose.target.min_height_m")), params,
+                float(params.get(param::pose_target_min_height_m)), params,
                 [&](int u, int v, const Eigen::Vector3f& p, int) {
                     const cv::Vec3b bgr = frame.color.at<cv::Vec3b>(v, u);
                     pcl::PointXYZRGB q(bgr[2], bgr[1], bgr[0]);
@@ -231,14 +231,14 @@ cv::Rect fullResolutionBox(const Frame& frame, const TabletopSegmentation& segme
                            int cluster, const ParameterSet& params,
                            const std::optional<LaserLight>& laser) {
     const ObjectCluster& c = segmentation.clusters[std::size_t(cluster)];
-    const int band = params.getInt("cloud.box.band_px");
+    const int band = params.get(param::cloud_box_band_px);
     const cv::Rect inner = grown(c.box, -band, frame.depth.size());
     if (inner.width <= 0 || inner.height <= 0 || !c.cloud || c.cloud->empty()) return c.box;
     const cv::Rect outer = grown(c.box, band, frame.depth.size());
     // Near the cluster: within 1.5 voxel leaves of its points, as clusterLabelImage() says, here
     // taken as a square in the image (at the cluster's nearest depth) and a range of depth,
     // which costs a morphological filter instead of a nearest-neighbour search per pixel.
-    const float reach = float(1.5 * params.getDouble("cloud.voxel_leaf_m"));
+    const float reach = float(1.5 * params.get(param::cloud_voxel_leaf_m));
     float nearest = std::numeric_limits<float>::infinity();
     for (const auto& p : c.cloud->points) nearest = std::min(nearest, p.z);
     const int radius = int(std::ceil(reach * frame.intrinsics.fx / std::max(nearest, 0.1f)));
@@ -249,7 +249,7 @@ cv::Rect fullResolutionBox(const Frame& frame, const TabletopSegmentation& segme
         return std::isfinite(z) && z > 0.0f && z >= nearZ.at<float>(local) - reach &&
                z <= farZ.at<float>(local) + reach;
     };
-    const float minHeight = float(params.getDouble("cloud.box.min_height_m"));
+    const float minHeight = float(params.get(param::cloud_box_min_height_m));
     const Eigen::Vector4f& plane = segmentation.plane;
     cv::Mat object(outer.size(), CV_8UC1, cv::Scalar(0));
     object(cv::Rect(inner.tl() - outer.tl(), inner.size())) = 1;

@@ -12,13 +12,14 @@ namespace lasergrasp::core {
 
 std::vector<std::shared_ptr<CloudXYZRGB>> splitConvex(const std::shared_ptr<CloudXYZRGB>& cluster,
                                                       const ParameterSet& params) {
-    const int minPoints = params.getInt("cloud.cluster.min_points");
-    const int minCluster = std::max(2 * minPoints, params.getInt("cloud.split.min_cluster_points"));
-    if (!params.getBool("cloud.split.enabled") || int(cluster->size()) < minCluster) {
+    const int minPoints = params.get(param::cloud_cluster_min_points);
+    const int minCluster =
+        std::max(2 * minPoints, params.get(param::cloud_split_min_cluster_points));
+    if (!params.get(param::cloud_split_enabled) || int(cluster->size()) < minCluster) {
         return {cluster};
     }
-    const float voxel = float(params.getDouble("cloud.voxel_leaf_m"));
-    const float seed = float(params.getDouble("cloud.split.seed_m"));
+    const float voxel = float(params.get(param::cloud_voxel_leaf_m));
+    const float seed = float(params.get(param::cloud_split_seed_m));
     pcl::SupervoxelClustering<pcl::PointXYZRGB> supervoxels(voxel, seed);
     supervoxels.setUseSingleCameraTransform(false);  // the cluster is not an organized cloud
     supervoxels.setInputCloud(cluster);
@@ -32,11 +33,11 @@ std::vector<std::shared_ptr<CloudXYZRGB>> splitConvex(const std::shared_ptr<Clou
     supervoxels.getSupervoxelAdjacency(adjacency);
 
     pcl::LCCPSegmentation<pcl::PointXYZRGB> lccp;
-    lccp.setConcavityToleranceThreshold(float(params.getDouble("cloud.split.concavity_deg")));
+    lccp.setConcavityToleranceThreshold(float(params.get(param::cloud_split_concavity_deg)));
     lccp.setSanityCheck(true);
     lccp.setSmoothnessCheck(true, voxel, seed, 0.1f);
     lccp.setKFactor(0);
-    lccp.setMinSegmentSize(std::uint32_t(params.getInt("cloud.split.min_segment_supervoxels")));
+    lccp.setMinSegmentSize(std::uint32_t(params.get(param::cloud_split_min_segment_supervoxels)));
     lccp.setInputSupervoxels(parts, adjacency);
     lccp.segment();
     auto labelled = supervoxels.getLabeledCloud();

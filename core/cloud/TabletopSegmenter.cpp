@@ -27,16 +27,16 @@ namespace {
 using Cloud = pcl::PointCloud<pcl::PointXYZRGB>;
 Cloud::Ptr passThrough(const Cloud& in, const ParameterSet& p) {
     auto out = std::make_shared<Cloud>(in);
-    const std::pair<const char*, const char*> axes[] = {{"x", "cloud.pass.x_max_m"},
-                                                        {"y", "cloud.pass.y_max_m"}};
+    const std::pair<const char*, ParameterKey<double>> axes[] = {{"x", param::cloud_pass_x_max_m},
+                                                                 {"y", param::cloud_pass_y_max_m}};
     pcl::PassThrough<pcl::PointXYZRGB> pass;
     pass.setInputCloud(out);
     pass.setFilterFieldName("z");
-    pass.setFilterLimits(p.getDouble("cloud.pass.z_min_m"), p.getDouble("cloud.pass.z_max_m"));
+    pass.setFilterLimits(p.get(param::cloud_pass_z_min_m), p.get(param::cloud_pass_z_max_m));
     auto filtered = std::make_shared<Cloud>();
     pass.filter(*filtered);  // also drops NaN points
     for (const auto& [axis, key] : axes) {
-        const double limit = p.getDouble(key);
+        const double limit = p.get(key);
         pass.setInputCloud(filtered);
         pass.setFilterFieldName(axis);
         pass.setFilterLimits(-limit, limit);
@@ -61,13 +61,13 @@ bool fitPlane(const Cloud::Ptr& cloud, const ParameterSet& p, Eigen::Vector4f& p
     pcl::SACSegmentation<pcl::PointXYZRGB> sac;
     sac.setModelType(pcl::SACMODEL_PLANE);
     sac.setMethodType(pcl::SAC_RANSAC);
-    sac.setDistanceThreshold(p.getDouble("cloud.plane.distance_m"));
-    sac.setMaxIterations(p.getInt("cloud.plane.max_iterations"));
+    sac.setDistanceThreshold(p.get(param::cloud_plane_distance_m));
+    sac.setMaxIterations(p.get(param::cloud_plane_max_iterations));
     sac.setInputCloud(cloud);
     pcl::PointIndices inliers;
     pcl::ModelCoefficients coefficients;
     sac.segment(inliers, coefficients);
-    const double minShare = p.getDouble("cloud.plane.min_inlier_share");
+    const double minShare = p.get(param::cloud_plane_min_inlier_share);
     if (coefficients.values.size() != 4 || inliers.indices.size() < minShare * cloud->size()) {
         return false;
     }
@@ -78,8 +78,8 @@ bool fitPlane(const Cloud::Ptr& cloud, const ParameterSet& p, Eigen::Vector4f& p
 }
 
 Cloud::Ptr aboveTable(const Cloud& cloud, const Eigen::Vector4f& plane, const ParameterSet& p) {
-    const float minH = static_cast<float>(p.getDouble("cloud.object.min_height_m"));
-    const float maxH = static_cast<float>(p.getDouble("cloud.object.max_height_m"));
+    const float minH = static_cast<float>(p.get(param::cloud_object_min_height_m));
+    const float maxH = static_cast<float>(p.get(param::cloud_object_max_height_m));
     auto out = std::make_shared<Cloud>();
     for (const auto& pt : cloud.points) {
         const float h = plane.head<3>().dot(pt.getVector3fMap()) + plane[3];
@@ -89,11 +89,11 @@ Cloud::Ptr aboveTable(const Cloud& cloud, const Eigen::Vector4f& plane, const Pa
 }
 
 Cloud::Ptr removeOutliers(const Cloud::Ptr& cluster, const ParameterSet& p) {
-    if (!p.getBool("cloud.outlier.enabled")) return cluster;
+    if (!p.get(param::cloud_outlier_enabled)) return cluster;
     pcl::StatisticalOutlierRemoval<pcl::PointXYZRGB> sor;
     sor.setInputCloud(cluster);
-    sor.setMeanK(p.getInt("cloud.outlier.mean_k"));
-    sor.setStddevMulThresh(p.getDouble("cloud.outlier.stddev"));
+    sor.setMeanK(p.get(param::cloud_outlier_mean_k));
+    sor.setStddevMulThresh(p.get(param::cloud_outlier_stddev));
     auto out = std::make_shared<Cloud>();
     sor.filter(*out);
     return out->empty() ? cluster : out;
@@ -126,8 +126,8 @@ std::vector<pcl::PointIndices> euclideanClusters(const Cloud::Ptr& objects, cons
     if (objects->empty()) return clusters;
     auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZRGB>>();
     pcl::EuclideanClusterExtraction<pcl::PointXYZRGB> ec;
-    ec.setClusterTolerance(p.getDouble("cloud.cluster.tolerance_m"));
-    ec.setMinClusterSize(p.getInt("cloud.cluster.min_points"));
+    ec.setClusterTolerance(p.get(param::cloud_cluster_tolerance_m));
+    ec.setMinClusterSize(p.get(param::cloud_cluster_min_points));
     // No upper bound here: a region too large for an object is dropped below, and reported.
     ec.setMaxClusterSize(std::numeric_limits<int>::max());
     ec.setSearchMethod(tree);
@@ -148,7 +148,7 @@ TabletopSegmentation TabletopSegmenter::segment(const Frame& frame,
         return out;
     }
     Cloud::Ptr cloud = timeStage(out.timings, "pass-through", [&] {
-        return passThrough(*depthToCloud(frame, params_.getInt("cloud.stride")), params_);
+        return passThrough(*depthToCloud(frame, params_.get(param::cloud_stride)), params_);
     });
     if (cloud->size() < 100) {
         out.status = cloud->empty() ? "no valid depth in the working range"
@@ -156,7 +156,7 @@ TabletopSegmentation TabletopSegmenter::segment(const Frame& frame,
         return out;
     }
     cloud = timeStage(out.timings, "voxel",
-                      [&] { return voxelize(cloud, params_.getDouble("cloud.voxel_leaf_m")); });
+                      [&] { return voxelize(cloud, params_.get(param::cloud_voxel_leaf_m)); });
     out.filtered = cloud;
     out.planeFound =
         timeStage(out.timings, "plane", [&] { return fitPlane(cloud, params_, out.plane); });
@@ -169,7 +169,7 @@ TabletopSegmentation TabletopSegmenter::segment(const Frame& frame,
         objects = aboveTable(*cloud, out.plane, params_);
         return euclideanClusters(objects, params_);
     });
-    const int maxPoints = params_.getInt("cloud.cluster.max_points");
+    const int maxPoints = params_.get(param::cloud_cluster_max_points);
     int tooLarge = 0;
     std::vector<Cloud::Ptr> parts;
     timeStage(out.timings, "concave split", [&] {
@@ -197,7 +197,7 @@ TabletopSegmentation TabletopSegmenter::segment(const Frame& frame,
             *merged += *lowParts[i].points;
             const cv::Rect box = out.clusters[i].box | lowParts[i].box;
             out.clusters[i] = describeCluster(
-                voxelize(merged, params_.getDouble("cloud.voxel_leaf_m")), frame.intrinsics);
+                voxelize(merged, params_.get(param::cloud_voxel_leaf_m)), frame.intrinsics);
             out.clusters[i].box |= box;
         }
     });

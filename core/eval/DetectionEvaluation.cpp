@@ -79,7 +79,7 @@ const T& pick(const std::vector<T>& v, cv::RNG& rng) {
 void startEpisode(LaserCase c, const AimTargets& targets, const ParameterSet& simParams,
                   SimulatedSource& source, cv::RNG& rng) {
     ParameterSet params = simParams;
-    params.set("sim.laser.enabled", c != LaserCase::Absent);
+    params.set(param::sim_laser_enabled, c != LaserCase::Absent);
     source.setParameters(params);
     switch (c) {
         case LaserCase::ObjectInterior:
@@ -336,7 +336,7 @@ std::string laserCaseName(LaserCase c) {
 std::string runDetectionEvaluation(const Scene& scene, const ParameterSet& simParams,
                                    const DetectionEvalOptions& options) {
     ParameterSet params = simParams;
-    params.set("sim.seed", static_cast<int>(options.seed % 1000000000));
+    params.set(param::sim_seed, static_cast<int>(options.seed % 1000000000));
     SimulatedSource source(scene, params, false);
     source.setParameters(params);
     const auto reference = source.grabWithTruth();
@@ -389,7 +389,7 @@ std::string runDetectionEvaluation(const Scene& scene, const ParameterSet& simPa
     for (std::size_t v = 0; v < scores.size(); ++v) {
         detectors[options.variants[v].name] = toJson(scores[v]);
         if (!pipelines[v]->cnnError().empty() &&
-            options.variants[v].params.getChoice("vision.objects.source") == "cnn") {
+            options.variants[v].params.get(param::vision_objects_source) == "cnn") {
             detectors[options.variants[v].name]["cnn_error"] = pipelines[v]->cnnError();
         }
     }

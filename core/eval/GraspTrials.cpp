@@ -303,7 +303,7 @@ public:
         }
         const GraspResult& grasp = *result.grasp;
         const double risen = objectPose().translation().z() - placement->translation().z();
-        const double liftHeight = params_.getDouble("grasp.plan.lift_height_m");
+        const double liftHeight = params_.get(param::grasp_plan_lift_height_m);
         if (!ended()) {
             outcome.failure = "execution did not end";
         } else if (grasp.phase == GraspPhase::Aborted) {
@@ -474,13 +474,13 @@ Eigen::Isometry3d topDownHand(const Eigen::Vector3d& position, double yawRad) {
 
 GraspTrialReport runGraspTrials(const GraspTrialOptions& options, const ParameterSet& params) {
     ParameterSet trialParams = params;
-    trialParams.set("sim.seed", int(options.seed % 1000000000u));
-    trialParams.set("sim.fps", options.fps);
+    trialParams.set(param::sim_seed, int(options.seed % 1000000000u));
+    trialParams.set(param::sim_fps, options.fps);
     // Only the libraries captured here: none of the user's from the default folder.
     const std::filesystem::path libraryDir =
         std::filesystem::temp_directory_path() /
         ("lasergrasp-grasp-trials-" + std::to_string(std::random_device{}()));
-    trialParams.set("pose.library_dir", libraryDir.string());
+    trialParams.set(param::pose_library_dir, libraryDir.string());
     const Scene demo = demoScene();
 
     if (options.teachings.empty()) throw std::invalid_argument("no teaching mode to run");
@@ -544,11 +544,11 @@ GraspTrialReport runGraspTrials(const GraspTrialOptions& options, const Paramete
              "footprint, at the centroid's height or the lowest above it the planner finds "
              "feasible; no judgement"}}},
           {"fps", options.fps},
-          {"templates", trialParams.getInt("pose.capture.k")},
-          {"pose_method", trialParams.getChoice("pose.method")},
-          {"joint_speed_fraction", trialParams.getDouble("grasp.exec.joint_speed_fraction")},
-          {"linear_speed_mps", trialParams.getDouble("grasp.exec.linear_speed_mps")},
-          {"lift_height_m", trialParams.getDouble("grasp.plan.lift_height_m")},
+          {"templates", trialParams.get(param::pose_capture_k)},
+          {"pose_method", trialParams.get(param::pose_method)},
+          {"joint_speed_fraction", trialParams.get(param::grasp_exec_joint_speed_fraction)},
+          {"linear_speed_mps", trialParams.get(param::grasp_exec_linear_speed_mps)},
+          {"lift_height_m", trialParams.get(param::grasp_plan_lift_height_m)},
           {"lifted_share", kLiftedShare}}}};
 
     std::ostringstream md;

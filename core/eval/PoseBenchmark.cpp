@@ -361,7 +361,7 @@ PoseError poseError(const Eigen::Isometry3d& estimated, const Eigen::Isometry3d&
 
 PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const ParameterSet& params) {
     ParameterSet simParams = params;
-    simParams.set("sim.seed", int(options.seed % 1000000000u));
+    simParams.set(param::sim_seed, int(options.seed % 1000000000u));
     const Scene scene = demoScene();
     std::map<std::string, std::map<std::string, std::vector<Sample>>> samples;
     std::map<std::string, MeshSymmetry> symmetry;
@@ -421,7 +421,7 @@ PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const Paramete
                            {"success_rate_confident", m["success_rate_confident"]},
                            {"objects", objects}};
     }
-    const nlohmann::json report = {{"default", params.getChoice("pose.method")},
+    const nlohmann::json report = {{"default", params.get(param::pose_method)},
                                    {"k", options.k},
                                    {"repeats", options.repeats},
                                    {"poses", options.randomPoses ? "random" : "paper"},

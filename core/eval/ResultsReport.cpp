@@ -78,7 +78,7 @@ nlohmann::json poseBench(int repeats, bool random, const ParameterSet& params) {
     options.repeats = repeats;
     options.randomPoses = random;
     options.seed = random ? kPoseRandomSeed : kPosePaperSeed;
-    options.methods = {*poseMethodFromName(params.getChoice("pose.method"))};
+    options.methods = {*poseMethodFromName(params.get(param::pose_method))};
     return nlohmann::json::parse(runPoseBenchmark(options, params).json);
 }
 
@@ -128,7 +128,7 @@ ResultsReport runResultsReport(const ResultsReportOptions& options, const Parame
     simSeg.seed = kSegmentationSeed;
     const nlohmann::json seg = nlohmann::json::parse(runSimSegmentationEvaluation(simSeg, params));
     step("pose (paper protocol)");
-    const std::string method = params.getChoice("pose.method");
+    const std::string method = params.get(param::pose_method);
     const nlohmann::json paper = poseBench(sizes.paperRepeats, false, params)["methods"][method];
     step("pose (random poses)");
     const nlohmann::json random = poseBench(sizes.randomRepeats, true, params)["methods"][method];

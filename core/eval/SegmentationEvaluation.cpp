@@ -377,7 +377,8 @@ std::string runSimSegmentationEvaluation(const SimSegmentationOptions& options,
     cv::RNG rng(options.seed * 31 + 7);
     for (int i = 0; i < options.scenes; ++i) {
         ParameterSet sceneParams = params;
-        sceneParams.set("sim.seed", int((options.seed * 1000 + std::uint64_t(i)) % 1000000000));
+        sceneParams.set(param::sim_seed,
+                        int((options.seed * 1000 + std::uint64_t(i)) % 1000000000));
         SimulatedSource source(randomTabletopScene(options.seed * 1000 + std::uint64_t(i)),
                                sceneParams, false);
         const auto reference = source.grabWithTruth();

@@ -20,9 +20,9 @@ std::string metres(double m, const char* unit, double scale) {
 
 GraspExecutionOptions graspExecutionOptionsFrom(const ParameterSet& params) {
     GraspExecutionOptions options;
-    options.jointSpeedFraction = params.getDouble("grasp.exec.joint_speed_fraction");
-    options.linearSpeedMps = params.getDouble("grasp.exec.linear_speed_mps");
-    options.maxObjectMotionM = params.getDouble("grasp.exec.max_object_motion_m");
+    options.jointSpeedFraction = params.get(param::grasp_exec_joint_speed_fraction);
+    options.linearSpeedMps = params.get(param::grasp_exec_linear_speed_mps);
+    options.maxObjectMotionM = params.get(param::grasp_exec_max_object_motion_m);
     return options;
 }
 

@@ -75,12 +75,12 @@ double angleBetween(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 
 GraspSuccessParams graspSuccessParamsFrom(const ParameterSet& params) {
     GraspSuccessParams p;
-    p.contactToleranceM = params.getDouble("grasp.success.contact_tolerance_m");
-    p.closureStep = params.getDouble("grasp.success.closure_step");
-    p.minOpposingAngleRad = params.getDouble("grasp.success.opposing_angle_deg") * kDeg;
-    p.maxCentreOffsetM = params.getDouble("grasp.success.centre_offset_m");
-    p.maxPalmPenetrationM = params.getDouble("grasp.success.palm_penetration_m");
-    p.tableMarginM = params.getDouble("grasp.success.table_margin_m");
+    p.contactToleranceM = params.get(param::grasp_success_contact_tolerance_m);
+    p.closureStep = params.get(param::grasp_success_closure_step);
+    p.minOpposingAngleRad = params.get(param::grasp_success_opposing_angle_deg) * kDeg;
+    p.maxCentreOffsetM = params.get(param::grasp_success_centre_offset_m);
+    p.maxPalmPenetrationM = params.get(param::grasp_success_palm_penetration_m);
+    p.tableMarginM = params.get(param::grasp_success_table_margin_m);
     return p;
 }
 

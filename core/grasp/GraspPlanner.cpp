@@ -85,11 +85,11 @@ TableTop TableTop::transformed(const Eigen::Isometry3d& newFromOld) const {
 
 GraspPlannerOptions graspPlannerOptionsFrom(const ParameterSet& params) {
     GraspPlannerOptions options;
-    options.pregraspDistanceM = params.getDouble("grasp.plan.pregrasp_distance_m");
-    options.liftHeightM = params.getDouble("grasp.plan.lift_height_m");
-    options.tableMarginM = params.getDouble("grasp.plan.table_margin_m");
-    options.handClearanceM = params.getDouble("grasp.plan.hand_clearance_m");
-    options.pathSamples = params.getInt("grasp.plan.path_samples");
+    options.pregraspDistanceM = params.get(param::grasp_plan_pregrasp_distance_m);
+    options.liftHeightM = params.get(param::grasp_plan_lift_height_m);
+    options.tableMarginM = params.get(param::grasp_plan_table_margin_m);
+    options.handClearanceM = params.get(param::grasp_plan_hand_clearance_m);
+    options.pathSamples = params.get(param::grasp_plan_path_samples);
     options.linear = linearPathOptionsFrom(params);
     options.ik = ikToleranceFrom(params);
     return options;

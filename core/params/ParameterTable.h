@@ -5,6 +5,8 @@
 #include <variant>
 #include <vector>
 
+#include "params/ParameterKeys.h"
+
 namespace lasergrasp::core {
 
 /// The kind of value a parameter holds.
@@ -48,6 +50,17 @@ public:
     std::string getChoice(const std::string& key) const;
     std::string getText(const std::string& key) const { return getChoice(key); }
     const ParameterValue& get(const std::string& key) const;
+
+    /// The value of a typed key (param::...): its name and type are checked when compiling.
+    bool get(ParameterKey<bool> key) const { return getBool(key.name); }
+    int get(ParameterKey<int> key) const { return getInt(key.name); }
+    double get(ParameterKey<double> key) const { return getDouble(key.name); }
+    std::string get(ParameterKey<std::string> key) const { return getChoice(key.name); }
+    /// Sets the value of a typed key, checking its range (ParameterError otherwise).
+    template <typename T>
+    void set(ParameterKey<T> key, const typename ParameterKey<T>::Value& value) {
+        set(std::string(key.name), ParameterValue(value));
+    }
 
     /// Sets a value after checking its key, type and range; throws ParameterError otherwise.
     /// An int is accepted for a Double parameter.

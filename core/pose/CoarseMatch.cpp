@@ -67,9 +67,9 @@ double chiSquare(const std::array<double, 308>& a, const std::array<double, 308>
 
 VfhSettings VfhSettings::fromParameters(const ParameterSet& p) {
     VfhSettings s;
-    s.voxelLeafM = p.getDouble("pose.vfh.voxel_leaf_m");
-    s.normalRadiusM = p.getDouble("pose.vfh.normal_radius_m");
-    s.minPoints = p.getInt("pose.vfh.min_points");
+    s.voxelLeafM = p.get(param::pose_vfh_voxel_leaf_m);
+    s.normalRadiusM = p.get(param::pose_vfh_normal_radius_m);
+    s.minPoints = p.get(param::pose_vfh_min_points);
     return s;
 }
 

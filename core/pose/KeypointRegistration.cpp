@@ -287,24 +287,24 @@ RegistrationResult registerUnchecked(const CloudXYZRGB& source, const CloudXYZRG
 
 KeypointSettings KeypointSettings::fromParameters(const ParameterSet& p) {
     KeypointSettings s;
-    s.voxelLeafM = p.getDouble("pose.keypoints.voxel_leaf_m");
-    s.minPoints = p.getInt("pose.keypoints.min_points");
-    s.normalRadiusM = p.getDouble("pose.keypoints.normal_radius_m");
-    s.siftMinScaleM = p.getDouble("pose.keypoints.sift_min_scale_m");
-    s.siftOctaves = p.getInt("pose.keypoints.sift_octaves");
-    s.siftScalesPerOctave = p.getInt("pose.keypoints.sift_scales_per_octave");
-    s.siftMinContrast = p.getDouble("pose.keypoints.sift_min_contrast");
-    s.minKeypoints = p.getInt("pose.keypoints.min_keypoints");
-    s.fpfhRadiusM = p.getDouble("pose.keypoints.fpfh_radius_m");
-    s.maxDescriptorDistance = p.getDouble("pose.keypoints.max_descriptor_distance");
-    s.lrfRadiusM = p.getDouble("pose.keypoints.lrf_radius_m");
-    s.houghBinSizeM = p.getDouble("pose.keypoints.hough_bin_size_m");
-    s.houghThreshold = p.getDouble("pose.keypoints.hough_threshold");
-    s.sacIterations = p.getInt("pose.keypoints.sac_iterations");
-    s.sacMinSampleDistanceM = p.getDouble("pose.keypoints.sac_min_sample_distance_m");
-    s.sacMaxCorrespondenceM = p.getDouble("pose.keypoints.sac_max_correspondence_m");
-    s.sacRandomness = p.getInt("pose.keypoints.sac_randomness");
-    s.inlierDistanceM = p.getDouble("pose.keypoints.inlier_distance_m");
+    s.voxelLeafM = p.get(param::pose_keypoints_voxel_leaf_m);
+    s.minPoints = p.get(param::pose_keypoints_min_points);
+    s.normalRadiusM = p.get(param::pose_keypoints_normal_radius_m);
+    s.siftMinScaleM = p.get(param::pose_keypoints_sift_min_scale_m);
+    s.siftOctaves = p.get(param::pose_keypoints_sift_octaves);
+    s.siftScalesPerOctave = p.get(param::pose_keypoints_sift_scales_per_octave);
+    s.siftMinContrast = p.get(param::pose_keypoints_sift_min_contrast);
+    s.minKeypoints = p.get(param::pose_keypoints_min_keypoints);
+    s.fpfhRadiusM = p.get(param::pose_keypoints_fpfh_radius_m);
+    s.maxDescriptorDistance = p.get(param::pose_keypoints_max_descriptor_distance);
+    s.lrfRadiusM = p.get(param::pose_keypoints_lrf_radius_m);
+    s.houghBinSizeM = p.get(param::pose_keypoints_hough_bin_size_m);
+    s.houghThreshold = p.get(param::pose_keypoints_hough_threshold);
+    s.sacIterations = p.get(param::pose_keypoints_sac_iterations);
+    s.sacMinSampleDistanceM = p.get(param::pose_keypoints_sac_min_sample_distance_m);
+    s.sacMaxCorrespondenceM = p.get(param::pose_keypoints_sac_max_correspondence_m);
+    s.sacRandomness = p.get(param::pose_keypoints_sac_randomness);
+    s.inlierDistanceM = p.get(param::pose_keypoints_inlier_distance_m);
     return s;
 }
 

@@ -11,7 +11,7 @@ namespace lasergrasp::core {
 
 OverlapSettings OverlapSettings::fromParameters(const ParameterSet& p) {
     OverlapSettings s;
-    s.fraction = p.getDouble("pose.overlap.fraction");
+    s.fraction = p.get(param::pose_overlap_fraction);
     return s;
 }
 

@@ -116,38 +116,38 @@ struct ModelSettings {
           settle(rough) {
         rough.icpPlanar = fine.icpPlanar = true;
         rough.icpMinEigenvalue = fine.icpMinEigenvalue =
-            p.getDouble("pose.model.planar_min_eigenvalue");
-        rough.icpOutlineM = fine.icpOutlineM = p.getDouble("pose.model.voxel_leaf_m");
-        rough.icpMaxDistanceM = p.getDouble("pose.model.coarse_distance_m");
-        rough.icpIterations = p.getInt("pose.model.coarse_iterations");
+            p.get(param::pose_model_planar_min_eigenvalue);
+        rough.icpOutlineM = fine.icpOutlineM = p.get(param::pose_model_voxel_leaf_m);
+        rough.icpMaxDistanceM = p.get(param::pose_model_coarse_distance_m);
+        rough.icpIterations = p.get(param::pose_model_coarse_iterations);
         fine.icpStartDistanceM = rough.icpMaxDistanceM;
-        fine.voxelLeafM = p.getDouble("pose.model.fine_voxel_leaf_m");
+        fine.voxelLeafM = p.get(param::pose_model_fine_voxel_leaf_m);
         free.icpStartDistanceM = free.icpMaxDistanceM;  // it starts from a fine fit
-        free.voxelLeafM = p.getDouble("pose.model.free_voxel_leaf_m");
+        free.voxelLeafM = p.get(param::pose_model_free_voxel_leaf_m);
         tiltOnly = free;
         tiltOnly.icpTiltOnly = true;
-        tiltOnly.icpMinEigenvalue = p.getDouble("pose.model.tilt_min_eigenvalue");
+        tiltOnly.icpMinEigenvalue = p.get(param::pose_model_tilt_min_eigenvalue);
         settle = fine;
         settle.voxelLeafM = free.voxelLeafM;
         settle.icpStartDistanceM = settle.icpMaxDistanceM;
-        modelLeafM = p.getDouble("pose.model.voxel_leaf_m");
-        templates = p.getInt("pose.model.templates");
-        turns = p.getInt("pose.model.turns");
-        keep = p.getInt("pose.model.keep");
-        freeRefinement = p.getBool("pose.model.free_refinement");
-        minTiltRad = p.getDouble("pose.model.min_tilt_deg") * M_PI / 180.0;
-        maxTiltRad = p.getDouble("pose.model.max_tilt_deg") * M_PI / 180.0;
-        freeInlierLoss = p.getDouble("pose.model.free_inlier_loss");
-        smallTiltInlierGain = p.getDouble("pose.model.small_tilt_inlier_gain");
-        maxTiltErrorDeg = p.getDouble("pose.model.max_tilt_error_deg");
-        ambiguityMargin = p.getDouble("pose.model.ambiguity_margin");
-        visibilityStepRad = p.getDouble("pose.model.visibility_step_deg") * M_PI / 180.0;
-        visibilityRayRad = p.getDouble("pose.model.visibility_ray_rad");
-        visibilityExplainM = p.getDouble("pose.model.visibility_explain_m");
-        visibilityTolerance = p.getDouble("pose.model.visibility_tolerance");
-        retryInlierRatio = p.getDouble("pose.model.retry_inlier_ratio");
-        seedTiltRad = p.getDouble("pose.model.seed_tilt_deg") * M_PI / 180.0;
-        tiltRounds = p.getInt("pose.model.tilt_rounds");
+        modelLeafM = p.get(param::pose_model_voxel_leaf_m);
+        templates = p.get(param::pose_model_templates);
+        turns = p.get(param::pose_model_turns);
+        keep = p.get(param::pose_model_keep);
+        freeRefinement = p.get(param::pose_model_free_refinement);
+        minTiltRad = p.get(param::pose_model_min_tilt_deg) * M_PI / 180.0;
+        maxTiltRad = p.get(param::pose_model_max_tilt_deg) * M_PI / 180.0;
+        freeInlierLoss = p.get(param::pose_model_free_inlier_loss);
+        smallTiltInlierGain = p.get(param::pose_model_small_tilt_inlier_gain);
+        maxTiltErrorDeg = p.get(param::pose_model_max_tilt_error_deg);
+        ambiguityMargin = p.get(param::pose_model_ambiguity_margin);
+        visibilityStepRad = p.get(param::pose_model_visibility_step_deg) * M_PI / 180.0;
+        visibilityRayRad = p.get(param::pose_model_visibility_ray_rad);
+        visibilityExplainM = p.get(param::pose_model_visibility_explain_m);
+        visibilityTolerance = p.get(param::pose_model_visibility_tolerance);
+        retryInlierRatio = p.get(param::pose_model_retry_inlier_ratio);
+        seedTiltRad = p.get(param::pose_model_seed_tilt_deg) * M_PI / 180.0;
+        tiltRounds = p.get(param::pose_model_tilt_rounds);
     }
 };
 
@@ -562,8 +562,8 @@ PoseEstimate estimateUnchecked(const TemplateLibrary& library, const CloudXYZRGB
         e.precise.transform * library.viewFromInitial(e.templateIndex).matrix().cast<float>();
     e.found = true;
     e.confidence = e.precise.inlierRatio;
-    e.good = e.precise.inlierRatio >= params.getDouble("pose.estimate.min_inlier_ratio") &&
-             e.precise.inlierRmseM <= params.getDouble("pose.estimate.max_rmse_m");
+    e.good = e.precise.inlierRatio >= params.get(param::pose_estimate_min_inlier_ratio) &&
+             e.precise.inlierRmseM <= params.get(param::pose_estimate_max_rmse_m);
     e.status = (e.good ? "" : "poor fit: ") + fitStatus(library, e);
     return e;
 }
@@ -595,7 +595,7 @@ std::shared_ptr<const LibraryModel> buildLibraryModel(const TemplateLibrary& lib
     const Eigen::Matrix4f tableFromCamera =
         library.cameraFromTurntable.matrix().cast<float>().inverse();
     const ModelSettings s(params);
-    const double normalRadiusM = params.getDouble("pose.model.normal_radius_m");
+    const double normalRadiusM = params.get(param::pose_model_normal_radius_m);
     auto model = std::make_shared<LibraryModel>();
     model->fused = std::make_shared<const ModelTarget>(
         fusedModel(library, tableFromCamera, s.modelLeafM), normalRadiusM);

@@ -69,7 +69,7 @@ std::shared_ptr<const PoseResult> PoseStage::update(
     const Eigen::Vector3f& centroid, const std::function<CloudXYZRGBConstPtr()>& targetCloud) {
     if (libraries_.empty()) return nullptr;
     if (last_ &&
-        (centroid - lastCentroid_).norm() <= float(params_.getDouble("pose.stage.reestimate_m"))) {
+        (centroid - lastCentroid_).norm() <= float(params_.get(param::pose_stage_reestimate_m))) {
         return last_;
     }
     const CloudXYZRGBConstPtr cloud = targetCloud();
@@ -91,7 +91,7 @@ std::shared_ptr<const PoseResult> PoseStage::update(
     const TemplateLibrary& library = *libraries_[best];
     result->library = library.name;
     result->kind = library.kind;
-    const auto method = poseMethodFromName(params_.getChoice("pose.method"));
+    const auto method = poseMethodFromName(params_.get(param::pose_method));
     if (models_.size() != libraries_.size()) {
         models_.clear();
         for (const auto& l : libraries_) models_.push_back(buildLibraryModel(*l, params_));

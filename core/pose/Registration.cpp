@@ -196,20 +196,20 @@ RegistrationResult neverThrowing(F&& f) {
 
 RegistrationSettings RegistrationSettings::fromParameters(const ParameterSet& p) {
     RegistrationSettings s;
-    s.voxelLeafM = p.getDouble("pose.registration.voxel_leaf_m");
-    s.minPoints = p.getInt("pose.registration.min_points");
-    s.normalRadiusM = p.getDouble("pose.registration.normal_radius_m");
-    s.fpfhRadiusM = p.getDouble("pose.registration.fpfh_radius_m");
-    s.coarseIterations = p.getInt("pose.registration.coarse_iterations");
-    s.coarseRandomness = p.getInt("pose.registration.coarse_randomness");
-    s.coarseSimilarity = p.getDouble("pose.registration.coarse_similarity");
-    s.coarseInlierFraction = p.getDouble("pose.registration.coarse_inlier_fraction");
-    s.coarseMaxDistanceM = p.getDouble("pose.registration.coarse_max_distance_m");
-    s.icpEnabled = p.getBool("pose.registration.icp_enabled");
-    s.icpIterations = p.getInt("pose.registration.icp_iterations");
-    s.icpMaxDistanceM = p.getDouble("pose.registration.icp_max_distance_m");
-    s.icpStartDistanceM = p.getDouble("pose.registration.icp_start_distance_m");
-    s.inlierDistanceM = p.getDouble("pose.registration.inlier_distance_m");
+    s.voxelLeafM = p.get(param::pose_registration_voxel_leaf_m);
+    s.minPoints = p.get(param::pose_registration_min_points);
+    s.normalRadiusM = p.get(param::pose_registration_normal_radius_m);
+    s.fpfhRadiusM = p.get(param::pose_registration_fpfh_radius_m);
+    s.coarseIterations = p.get(param::pose_registration_coarse_iterations);
+    s.coarseRandomness = p.get(param::pose_registration_coarse_randomness);
+    s.coarseSimilarity = p.get(param::pose_registration_coarse_similarity);
+    s.coarseInlierFraction = p.get(param::pose_registration_coarse_inlier_fraction);
+    s.coarseMaxDistanceM = p.get(param::pose_registration_coarse_max_distance_m);
+    s.icpEnabled = p.get(param::pose_registration_icp_enabled);
+    s.icpIterations = p.get(param::pose_registration_icp_iterations);
+    s.icpMaxDistanceM = p.get(param::pose_registration_icp_max_distance_m);
+    s.icpStartDistanceM = p.get(param::pose_registration_icp_start_distance_m);
+    s.inlierDistanceM = p.get(param::pose_registration_inlier_distance_m);
     return s;
 }
 

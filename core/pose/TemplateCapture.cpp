@@ -50,7 +50,7 @@ int clusterOnAxis(const TabletopSegmentation& segmentation,
 CapturedView captureView(const Frame& frame, const Eigen::Isometry3d& cameraFromTurntable,
                          int index, int k, const ParameterSet& params) {
     const TabletopSegmentation segmentation = TabletopSegmenter(params).segment(frame);
-    const double maxDistance = params.getDouble("pose.capture.max_axis_distance_m");
+    const double maxDistance = params.get(param::pose_capture_max_axis_distance_m);
     const int cluster = clusterOnAxis(segmentation, cameraFromTurntable, maxDistance);
     if (cluster < 0) {
         return {std::nullopt, viewName(index, k) + ": no object within " +
@@ -87,7 +87,7 @@ TemplateLibrary assembleLibrary(const std::string& name, ObjectKind kind,
     library.name = name;
     library.kind = kind;
     library.k = int(views.size());
-    library.capture = {sourceName, nowUtc(), params.getDouble("cloud.voxel_leaf_m")};
+    library.capture = {sourceName, nowUtc(), params.get(param::cloud_voxel_leaf_m)};
     library.cameraFromTurntable = cameraFromTurntable;
     library.views = std::move(views);
     return library;
@@ -96,7 +96,7 @@ TemplateLibrary assembleLibrary(const std::string& name, ObjectKind kind,
 TemplateLibrary captureTemplates(TurntableSource& source, const std::string& name, ObjectKind kind,
                                  int k, const ParameterSet& params,
                                  const CaptureProgress& progress) {
-    const int views = k > 0 ? k : params.getInt("pose.capture.k");
+    const int views = k > 0 ? k : params.get(param::pose_capture_k);
     std::vector<TemplateView> captured;
     for (int i = 0; i < views; ++i) {
         CapturedView view = captureTurntableView(source, i, views, i, params);

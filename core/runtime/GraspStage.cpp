@@ -97,11 +97,11 @@ void GraspStage::replanIfNeeded(const TemplateLibrary* library) {
     }
     const JacoJoints joints = setup_.driver->state().joints;
     const std::array<double, 6> turned = jointDelta(plannedJoints_, joints);
-    const double jointLimit = params_.getDouble("grasp.replan.joint_deg") * kDeg;
+    const double jointLimit = params_.get(param::grasp_replan_joint_deg) * kDeg;
     const bool replan = !plan_ ||
                         movedApart(plannedObject_, object_->cameraFromObject,
-                                   params_.getDouble("grasp.replan.translation_m"),
-                                   params_.getDouble("grasp.replan.rotation_deg") * kDeg) ||
+                                   params_.get(param::grasp_replan_translation_m),
+                                   params_.get(param::grasp_replan_rotation_deg) * kDeg) ||
                         !plannedGrasp_.isApprox(*taughtGrasp_) ||
                         std::any_of(turned.begin(), turned.end(),
                                     [&](double d) { return std::abs(d) > jointLimit; });
@@ -164,7 +164,7 @@ std::shared_ptr<const GraspResult> GraspStage::update(
         const double now = frame.frame->timestampS;
         if (lastTimestampS_) {
             dt = std::clamp(now - *lastTimestampS_, 0.0,
-                            params_.getDouble("grasp.exec.max_frame_step_s"));
+                            params_.get(param::grasp_exec_max_frame_step_s));
         }
         lastTimestampS_ = now;
     }
@@ -212,7 +212,7 @@ void GraspStage::jog(const JogCommand& command) {
                              Eigen::AngleAxisd(command.rotationRad.x(), Eigen::Vector3d::UnitX()))
                                 .matrix();
         const ArmCommandResult r =
-            driver.moveLinear(target, params_.getDouble("grasp.jog.linear_speed_mps"));
+            driver.moveLinear(target, params_.get(param::grasp_jog_linear_speed_mps));
         if (!r.accepted) throw std::runtime_error("jog refused: " + r.reason);
         jogTarget_ = target;
     }

@@ -33,7 +33,7 @@ CnnModelConfig modelConfig(const std::string& path) {
         return loadCnnModelConfig(resolved, dataRoot);
     }
     const auto& shipped =
-        std::get<std::string>(parameterSpec("vision.cnn.model_config").defaultValue);
+        std::get<std::string>(parameterSpec(param::vision_cnn_model_config.name).defaultValue);
     return cnnModelConfigForFile(resolved, dataRoot,
                                  loadCnnModelConfig(resolveResourcePath(shipped), dataRoot));
 }
@@ -98,8 +98,9 @@ void Pipeline::stopArm() {
 void Pipeline::setParameters(const ParameterSet& params) {
     // Reloading the model is slow: only when a value the CNN is built from has changed.
     static const char* const kCnnKeys[] = {
-        "vision.objects.source", "vision.cnn.model_config",    "vision.cnn.enabled",
-        "vision.cnn.input_size", "vision.cnn.score_threshold", "vision.cnn.nms_threshold"};
+        param::vision_objects_source.name,      param::vision_cnn_model_config.name,
+        param::vision_cnn_enabled.name,         param::vision_cnn_input_size.name,
+        param::vision_cnn_score_threshold.name, param::vision_cnn_nms_threshold.name};
     bool reload = false;
     for (const char* key : kCnnKeys) reload = reload || params.get(key) != params_.get(key);
     // The laser's temporal prior and the lock are state: a change elsewhere (a cloud filter, the
@@ -123,7 +124,7 @@ void Pipeline::configure(const ParameterSet& params, bool reloadCnn) {
     segmenter_ = TabletopSegmenter(params);
     laserChannel_ = laserChannel(LaserDetectorSettings::fromParameters(params).color);
     pose_.setParameters(params);
-    const std::string dir = params.getText("pose.library_dir");
+    const std::string dir = params.get(param::pose_library_dir);
     if (const std::string resolved = dir.empty() ? defaultTemplateDir() : dir;
         resolved != libraryDir_) {
         libraryDir_ = resolved;
@@ -132,17 +133,17 @@ void Pipeline::configure(const ParameterSet& params, bool reloadCnn) {
     if (!reloadCnn) return;
     cnn_.reset();
     cnnError_.clear();
-    if (params.getChoice("vision.objects.source") == "depth") {
+    if (params.get(param::vision_objects_source) == "depth") {
         cnnError_ = "not used: object boxes come from depth proposals";
         return;
     }
-    if (!params.getBool("vision.cnn.enabled")) {
+    if (!params.get(param::vision_cnn_enabled)) {
         cnnError_ = "disabled (vision.cnn.enabled)";
         return;
     }
     try {
         cnn_ = std::make_unique<CnnDetector>(
-            applyCnnParameters(modelConfig(params.getText("vision.cnn.model_config")), params));
+            applyCnnParameters(modelConfig(params.get(param::vision_cnn_model_config)), params));
     } catch (const std::exception& e) {
         cnnError_ = e.what();
     }
@@ -152,7 +153,7 @@ Detections Pipeline::detectObjects(const cv::Mat& image, FrameResult& result) {
     if (cnn_)
         return timeStage(result.timings, "objects (cnn)", [&] { return cnn_->detect(image); });
     Detections proposals = proposalsFromClusters(*result.segmentation);
-    if (params_.getChoice("vision.objects.source") == "cnn") {
+    if (params_.get(param::vision_objects_source) == "cnn") {
         proposals.status =
             "CNN unavailable (" + cnnError_ + "); boxes from depth: " + proposals.status;
     }
@@ -190,7 +191,7 @@ ObjectDetermination Pipeline::determine(const FrameResult& result) const {
         return none;
     }
     return determineObject(result.lock.target->box, *result.segmentation, result.frame->intrinsics,
-                           params_.getDouble("cloud.determination.threshold"));
+                           params_.get(param::cloud_determination_threshold));
 }
 
 FrameResult Pipeline::process(const FramePtr& frame) {
@@ -202,7 +203,7 @@ FrameResult Pipeline::process(const FramePtr& frame) {
     }
     result.preprocessed =
         timeStage(result.timings, "preprocess", [&] { return preprocessor_.apply(frame->color); });
-    const bool laserOnRaw = params_.getChoice("vision.laser.input") == "raw";
+    const bool laserOnRaw = params_.get(param::vision_laser_input) == "raw";
     LaserResult laser = timeStage(result.timings, "laser", [&] {
         return laser_->detect(laserOnRaw ? frame->color : result.preprocessed);
     });
@@ -225,7 +226,7 @@ FrameResult Pipeline::process(const FramePtr& frame) {
                                  [&] { return grasp_->update(result, pose_.libraries()); });
     }
     result.cloud = timeStage(result.timings, "cloud", [&] {
-        return depthToCloud(*frame, params_.getInt("cloud.display_stride"));
+        return depthToCloud(*frame, params_.get(param::cloud_display_stride));
     });
     result.status =
         countValid(*result.cloud) == 0 ? "no valid depth in this frame" : result.lock.status;

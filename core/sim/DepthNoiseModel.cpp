@@ -8,17 +8,17 @@ namespace lasergrasp::core {
 
 SensorNoiseSettings SensorNoiseSettings::fromParameters(const ParameterSet& params) {
     SensorNoiseSettings s;
-    s.depthNoise = params.getBool("sim.noise.enabled");
-    s.sigmaZ0Mm = params.getDouble("sim.noise.sigma_z0_mm");
-    s.sigmaZ2Mm = params.getDouble("sim.noise.sigma_z2_mm");
-    s.quantizationMm = params.getDouble("sim.noise.quantization_mm");
-    s.edgeJumpM = params.getDouble("sim.noise.edge_jump_m");
-    s.edgeInvalidPx = params.getInt("sim.noise.edge_invalid_px");
-    s.minDepthM = params.getDouble("sim.depth.min_m");
-    s.maxDepthM = params.getDouble("sim.depth.max_m");
-    s.obliqueDeg = params.getDouble("sim.noise.oblique_deg");
-    s.obliqueDropout = params.getDouble("sim.noise.oblique_dropout");
-    s.colorSigma = params.getDouble("sim.color.noise_sigma");
+    s.depthNoise = params.get(param::sim_noise_enabled);
+    s.sigmaZ0Mm = params.get(param::sim_noise_sigma_z0_mm);
+    s.sigmaZ2Mm = params.get(param::sim_noise_sigma_z2_mm);
+    s.quantizationMm = params.get(param::sim_noise_quantization_mm);
+    s.edgeJumpM = params.get(param::sim_noise_edge_jump_m);
+    s.edgeInvalidPx = params.get(param::sim_noise_edge_invalid_px);
+    s.minDepthM = params.get(param::sim_depth_min_m);
+    s.maxDepthM = params.get(param::sim_depth_max_m);
+    s.obliqueDeg = params.get(param::sim_noise_oblique_deg);
+    s.obliqueDropout = params.get(param::sim_noise_oblique_dropout);
+    s.colorSigma = params.get(param::sim_color_noise_sigma);
     return s;
 }
 

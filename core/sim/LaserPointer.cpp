@@ -22,11 +22,11 @@ float depthNear(const cv::Mat& depth, double u, double v) {
 
 LaserSettings LaserSettings::fromParameters(const ParameterSet& params) {
     LaserSettings s;
-    s.enabled = params.getBool("sim.laser.enabled");
-    s.tremorDeg = params.getDouble("sim.laser.tremor_deg");
-    s.spotRadiusMm = params.getDouble("sim.laser.spot_radius_mm");
-    s.divergenceMrad = params.getDouble("sim.laser.divergence_mrad");
-    s.power = params.getDouble("sim.laser.power");
+    s.enabled = params.get(param::sim_laser_enabled);
+    s.tremorDeg = params.get(param::sim_laser_tremor_deg);
+    s.spotRadiusMm = params.get(param::sim_laser_spot_radius_mm);
+    s.divergenceMrad = params.get(param::sim_laser_divergence_mrad);
+    s.power = params.get(param::sim_laser_power);
     return s;
 }
 

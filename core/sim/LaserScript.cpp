@@ -29,9 +29,9 @@ std::vector<int> shuffledOrder(int n, std::optional<std::uint64_t> seed) {
 
 LaserScriptSettings LaserScriptSettings::fromParameters(const ParameterSet& params) {
     LaserScriptSettings s;
-    s.sweepFrames = params.getInt("sim.laser.script_sweep_frames");
-    s.dwellFrames = params.getInt("sim.laser.script_dwell_frames");
-    s.offFrames = params.getInt("sim.laser.script_off_frames");
+    s.sweepFrames = params.get(param::sim_laser_script_sweep_frames);
+    s.dwellFrames = params.get(param::sim_laser_script_dwell_frames);
+    s.offFrames = params.get(param::sim_laser_script_off_frames);
     return s;
 }
 

@@ -39,8 +39,8 @@ std::string stateProblem(const ArmState& state) {
 
 SimulatedArmOptions simulatedArmOptionsFrom(const ParameterSet& params) {
     SimulatedArmOptions options;
-    options.fingerSpeedPerS = params.getDouble("arm.sim.finger_speed");
-    options.controlStepS = params.getDouble("arm.sim.control_step_s");
+    options.fingerSpeedPerS = params.get(param::arm_sim_finger_speed);
+    options.controlStepS = params.get(param::arm_sim_control_step_s);
     options.linear = linearPathOptionsFrom(params);
     options.ik = ikToleranceFrom(params);
     return options;

@@ -89,8 +89,8 @@ std::string SimulatedSource::name() const {
 void SimulatedSource::applyParameters(const ParameterSet& params) {
     noise_ = noise_.withSettings(SensorNoiseSettings::fromParameters(params));
     laserSettings_ = LaserSettings::fromParameters(params);
-    seed_ = std::uint64_t(params.getInt("sim.seed"));
-    fps_ = params.getDouble("sim.fps");
+    seed_ = std::uint64_t(params.get(param::sim_seed));
+    fps_ = params.get(param::sim_fps);
     script_ =
         std::make_unique<LaserScript>(scene_, LaserScriptSettings::fromParameters(params), seed_);
     tremor_ = std::make_unique<HandTremor>(seed_, laserSettings_.tremorDeg);

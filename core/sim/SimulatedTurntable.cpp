@@ -17,7 +17,7 @@ SimulatedTurntable::SimulatedTurntable(const Scene& scene, int objectId, const P
     if (scene_.objects.empty()) {
         throw SceneError("scene '" + scene.name + "' has no object " + std::to_string(objectId));
     }
-    params_.set("sim.laser.enabled", false);
+    params_.set(param::sim_laser_enabled, false);
 }
 
 std::string SimulatedTurntable::name() const {
@@ -32,9 +32,9 @@ Frame SimulatedTurntable::frame(const Eigen::Isometry3d& motion, int take) {
     Scene moved = scene_;
     moved.objects.front().worldFromObject = object().worldFromObject * motion;
     ParameterSet params = params_;
-    params.set(
-        "sim.seed",
-        int(mixSeed(std::uint64_t(params_.getInt("sim.seed")), std::uint64_t(take)) % 1000000000u));
+    params.set(param::sim_seed,
+               int(mixSeed(std::uint64_t(params_.get(param::sim_seed)), std::uint64_t(take)) %
+                   1000000000u));
     SimulatedSource source(std::move(moved), params, false);
     const auto frame = source.grab();
     if (!frame) throw std::runtime_error("the simulated camera gave no frame");

@@ -23,14 +23,14 @@ cv::Rect windowAround(const cv::Point2f& p, int radius, const cv::Size& size) {
 
 AddedLightSettings AddedLightSettings::fromParameters(const ParameterSet& params) {
     AddedLightSettings s;
-    s.enabled = params.getBool("vision.laser.change.enabled");
-    s.riseRate = params.getDouble("vision.laser.change.rise_rate");
-    s.fallRate = params.getDouble("vision.laser.change.fall_rate");
-    s.guardPx = params.getInt("vision.laser.change.guard_px");
-    s.readyFrames = params.getInt("vision.laser.change.ready_frames");
-    s.changedLevel = params.getInt("vision.laser.change.changed_level");
-    s.maxChangedShare = params.getDouble("vision.laser.change.max_changed_share");
-    s.clippedLevel = params.getInt("vision.laser.change.clipped_level");
+    s.enabled = params.get(param::vision_laser_change_enabled);
+    s.riseRate = params.get(param::vision_laser_change_rise_rate);
+    s.fallRate = params.get(param::vision_laser_change_fall_rate);
+    s.guardPx = params.get(param::vision_laser_change_guard_px);
+    s.readyFrames = params.get(param::vision_laser_change_ready_frames);
+    s.changedLevel = params.get(param::vision_laser_change_changed_level);
+    s.maxChangedShare = params.get(param::vision_laser_change_max_changed_share);
+    s.clippedLevel = params.get(param::vision_laser_change_clipped_level);
     return s;
 }
 

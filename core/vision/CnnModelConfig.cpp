@@ -162,11 +162,12 @@ CnnModelConfig cnnModelConfigForFile(const std::string& path, const std::string&
 }
 
 CnnModelConfig applyCnnParameters(CnnModelConfig config, const ParameterSet& params) {
-    if (const int size = params.getInt("vision.cnn.input_size"); size != 0) config.inputSize = size;
-    if (const double s = params.getDouble("vision.cnn.score_threshold"); s != 0.0) {
+    if (const int size = params.get(param::vision_cnn_input_size); size != 0)
+        config.inputSize = size;
+    if (const double s = params.get(param::vision_cnn_score_threshold); s != 0.0) {
         config.scoreThreshold = static_cast<float>(s);
     }
-    if (const double n = params.getDouble("vision.cnn.nms_threshold"); n != 0.0) {
+    if (const double n = params.get(param::vision_cnn_nms_threshold); n != 0.0) {
         config.nmsThreshold = static_cast<float>(n);
     }
     return config;

@@ -137,30 +137,30 @@ std::string laserColorName(LaserColor color) {
 
 LaserDetectorSettings LaserDetectorSettings::fromParameters(const ParameterSet& params) {
     LaserDetectorSettings s;
-    const std::string color = params.getChoice("vision.laser.color");
+    const std::string color = params.get(param::vision_laser_color);
     s.color = color == "green"  ? LaserColor::Green
               : color == "blue" ? LaserColor::Blue
                                 : LaserColor::Red;
-    s.minCoreContrast = params.getInt("vision.laser.min_core_contrast");
-    s.minCoreLevel = params.getInt("vision.laser.min_core_level");
-    s.minCoreRadiusPx = params.getDouble("vision.laser.min_core_radius_px");
-    s.maxCoreRadiusPx = params.getDouble("vision.laser.max_core_radius_px");
-    s.brightSurroundLevel = params.getInt("vision.laser.bright_surround_level");
-    s.brightMaxCoreRadiusPx = params.getDouble("vision.laser.bright_max_core_radius_px");
-    s.windowScalePx = params.getDouble("vision.laser.window_scale_px");
-    s.minRoundness = params.getDouble("vision.laser.min_roundness");
-    s.minConfidence = params.getDouble("vision.laser.min_confidence");
-    s.maxCandidates = params.getInt("vision.laser.max_candidates");
-    s.boxHalfPx = params.getDouble("vision.laser.box_half_px");
-    s.priorEnabled = params.getBool("vision.laser.prior_enabled");
-    s.priorRadiusPx = params.getDouble("vision.laser.prior_radius_px");
-    s.priorBonus = params.getDouble("vision.laser.prior_bonus");
-    s.priorFrames = params.getInt("vision.laser.prior_frames");
+    s.minCoreContrast = params.get(param::vision_laser_min_core_contrast);
+    s.minCoreLevel = params.get(param::vision_laser_min_core_level);
+    s.minCoreRadiusPx = params.get(param::vision_laser_min_core_radius_px);
+    s.maxCoreRadiusPx = params.get(param::vision_laser_max_core_radius_px);
+    s.brightSurroundLevel = params.get(param::vision_laser_bright_surround_level);
+    s.brightMaxCoreRadiusPx = params.get(param::vision_laser_bright_max_core_radius_px);
+    s.windowScalePx = params.get(param::vision_laser_window_scale_px);
+    s.minRoundness = params.get(param::vision_laser_min_roundness);
+    s.minConfidence = params.get(param::vision_laser_min_confidence);
+    s.maxCandidates = params.get(param::vision_laser_max_candidates);
+    s.boxHalfPx = params.get(param::vision_laser_box_half_px);
+    s.priorEnabled = params.get(param::vision_laser_prior_enabled);
+    s.priorRadiusPx = params.get(param::vision_laser_prior_radius_px);
+    s.priorBonus = params.get(param::vision_laser_prior_bonus);
+    s.priorFrames = params.get(param::vision_laser_prior_frames);
     s.change = AddedLightSettings::fromParameters(params);
-    s.minAddedLight = params.getDouble("vision.laser.change.min_added");
-    s.changeDotLight = params.getDouble("vision.laser.change.dot_added");
-    s.changeMaxAreaPx = params.getDouble("vision.laser.change.max_area_px");
-    s.weights = loadLaserWeights(resolveResourcePath(params.getText("vision.laser.weights")));
+    s.minAddedLight = params.get(param::vision_laser_change_min_added);
+    s.changeDotLight = params.get(param::vision_laser_change_dot_added);
+    s.changeMaxAreaPx = params.get(param::vision_laser_change_max_area_px);
+    s.weights = loadLaserWeights(resolveResourcePath(params.get(param::vision_laser_weights)));
     return s;
 }
 

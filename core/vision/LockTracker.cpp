@@ -51,11 +51,11 @@ std::optional<Detection> objectUnderLaser(const Detections& detections, float ma
 }
 
 LockTracker::LockTracker(const ParameterSet& params)
-    : lockFrames_(params.getInt("vision.lock.dwell_frames")),
-      releaseFrames_(params.getInt("vision.lock.release_frames")),
-      marginPx_(static_cast<float>(params.getDouble("vision.lock.margin_px"))),
-      holdMarginPx_(static_cast<float>(params.getDouble("vision.lock.hold_margin_px"))),
-      minIou_(static_cast<float>(params.getDouble("vision.lock.same_object_iou"))) {
+    : lockFrames_(params.get(param::vision_lock_dwell_frames)),
+      releaseFrames_(params.get(param::vision_lock_release_frames)),
+      marginPx_(static_cast<float>(params.get(param::vision_lock_margin_px))),
+      holdMarginPx_(static_cast<float>(params.get(param::vision_lock_hold_margin_px))),
+      minIou_(static_cast<float>(params.get(param::vision_lock_same_object_iou))) {
     state_.dwellNeeded = lockFrames_;
 }
 

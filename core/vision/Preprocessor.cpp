@@ -8,12 +8,12 @@
 namespace lasergrasp::core {
 
 Preprocessor::Preprocessor(const ParameterSet& params)
-    : medianEnabled_(params.getBool("vision.preprocess.median_enabled")),
-      medianKernel_(params.getInt("vision.preprocess.median_kernel") | 1),  // odd sizes only
-      saturationEnabled_(params.getBool("vision.preprocess.saturation_enabled")),
+    : medianEnabled_(params.get(param::vision_preprocess_median_enabled)),
+      medianKernel_(params.get(param::vision_preprocess_median_kernel) | 1),  // odd sizes only
+      saturationEnabled_(params.get(param::vision_preprocess_saturation_enabled)),
       saturationLut_(1, 256, CV_8UC1) {
-    const int weakMax = params.getInt("vision.preprocess.weak_saturation_max");
-    const int boost = params.getInt("vision.preprocess.saturation_boost");
+    const int weakMax = params.get(param::vision_preprocess_weak_saturation_max);
+    const int boost = params.get(param::vision_preprocess_saturation_boost);
     for (int s = 0; s < 256; ++s) {
         const bool weak = s > 0 && s < weakMax;
         saturationLut_.at<uchar>(s) = static_cast<uchar>(weak ? std::min(255, s + boost) : s);

@@ -38,7 +38,7 @@ std::vector<int> truthAtPoints(const core::CloudXYZRGB& cloud, const core::Frame
 
 /// cloud.plane.distance_m, the table's reach, at its default.
 double planeDistance() {
-    return core::ParameterSet().getDouble("cloud.plane.distance_m");
+    return core::ParameterSet().get(core::param::cloud_plane_distance_m);
 }
 
 /// What core decided for the result's frame: its cluster label image.
@@ -53,9 +53,9 @@ cv::Mat labelsOf(const core::FrameResult& result, const core::TabletopSegmentati
 std::vector<int> referenceClusters(const core::CloudXYZRGB& cloud,
                                    const core::TabletopSegmentation& segmentation) {
     const core::ParameterSet params;
-    const double minHeightM = std::min(params.getDouble("cloud.object.min_height_m"),
-                                       params.getDouble("cloud.object.grow_height_m"));
-    const double voxelLeafM = params.getDouble("cloud.voxel_leaf_m");
+    const double minHeightM = std::min(params.get(core::param::cloud_object_min_height_m),
+                                       params.get(core::param::cloud_object_grow_height_m));
+    const double voxelLeafM = params.get(core::param::cloud_voxel_leaf_m);
     auto all = std::make_shared<core::CloudXYZRGB>();
     std::vector<int> owner;
     for (std::size_t k = 0; k < segmentation.clusters.size(); ++k) {

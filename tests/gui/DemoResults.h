@@ -24,7 +24,7 @@ inline const cv::Point2f kDemoTable(330, 290);
 /// The parameters of the demo results: defaults with seed 1.
 inline core::ParameterSet demoParameters() {
     core::ParameterSet params;
-    params.set("sim.seed", 1);
+    params.set(core::param::sim_seed, 1);
     return params;
 }
 

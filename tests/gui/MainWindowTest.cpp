@@ -186,7 +186,7 @@ TEST_F(MainWindowTest, ASourceWithoutFramesSaysSo) {
 
 TEST_F(MainWindowTest, EachLockEventIsLoggedOnceAndTheStatusFollowsTheLock) {
     core::ParameterSet params;
-    params.set("vision.lock.release_frames", 2);
+    params.set(core::param::vision_lock_release_frames, 2);
     // Laser on the cup, away for two frames (released), back on it until the end (locked again).
     auto processor = std::make_unique<ScriptedLockProcessor>(
         [](std::uint64_t frame) { return (frame >= 2 && frame <= 6) || frame >= 9; }, params);

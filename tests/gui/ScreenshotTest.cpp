@@ -8,9 +8,9 @@
 #include <QTest>
 #include <opencv2/core.hpp>
 
-#include "support/TestData.h"
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include "support/TestData.h"
 
 #include "DemoGrasps.h"
 #include "DemoResults.h"
@@ -243,7 +243,7 @@ TEST(ScreenshotTest, TheMatchedTemplateIsDrawnOverTheLockedObject) {
     fs::remove_all(root);
     core::saveTemplateLibrary(*test::demoCupLibrary(), (dir / "cup").string());
     core::ParameterSet params;
-    params.set("pose.library_dir", dir.string());
+    params.set(core::param::pose_library_dir, dir.string());
     const std::string paramsFile = (root / "params.json").string();
     params.save(paramsFile);
     const cv::Mat shot =

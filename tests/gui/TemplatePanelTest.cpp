@@ -32,8 +32,8 @@ protected:
                       ::testing::UnitTest::GetInstance()->current_test_info()->name();
         fs::remove_all(libraryDir_);
         params_ = test::demoParameters();
-        params_.set("pose.capture.k", 3);
-        params_.set("pose.library_dir", libraryDir_.string());
+        params_.set(core::param::pose_capture_k, 3);
+        params_.set(core::param::pose_library_dir, libraryDir_.string());
         bridge_ =
             std::make_unique<WorkerBridge>(nullptr, std::make_unique<core::Pipeline>(params_));
         bridge_->start();
@@ -163,7 +163,7 @@ TEST_F(TemplatePanelTest, CaptureReachesKRetakeReplacesOneViewAndSaveWritesALoad
     fs::create_directories(libraryDir_.parent_path());
     std::ofstream(blocker) << "x";
     core::ParameterSet bad = params_;
-    bad.set("pose.library_dir", blocker.string());
+    bad.set(core::param::pose_library_dir, blocker.string());
     panel_->setParameters(bad);
     QTest::mouseClick(panel_->saveButton(), Qt::LeftButton);
     ASSERT_TRUE(

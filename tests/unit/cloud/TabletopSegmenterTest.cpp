@@ -160,10 +160,10 @@ TEST(TabletopSegmenter, ObjectBoxesFollowTheOutlineAtFullResolution) {
     ParameterSet params;
     const auto [closeShare, meanPx] = boxSideAgreement(params);
     EXPECT_GT(closeShare, 0.97);
-    params.set("cloud.box.colour_px", 0);  // depth alone: the last rows at the table are lost
+    params.set(param::cloud_box_colour_px, 0);  // depth alone: the last rows at the table are lost
     const auto [depthCloseShare, depthMeanPx] = boxSideAgreement(params);
     EXPECT_LT(meanPx, 0.5 * depthMeanPx) << closeShare << " vs " << depthCloseShare;
-    params.set("cloud.box.band_px", 0);  // the voxel clusters' boxes: a pixel or two inside
+    params.set(param::cloud_box_band_px, 0);  // the voxel clusters' boxes: a pixel or two inside
     const auto [voxelCloseShare, voxelMeanPx] = boxSideAgreement(params);
     EXPECT_LT(depthMeanPx, 0.6 * voxelMeanPx) << depthCloseShare << " vs " << voxelCloseShare;
 }
@@ -202,11 +202,11 @@ TEST(TabletopSegmenter, OutlineBoxesTakeTheLowestRowsByColourAndNotTheShadow) {
     for (const cv::Scalar& bgr : {cv::Scalar(40, 40, 200), cv::Scalar(20, 20, 20)}) {
         EXPECT_EQ(outlineOverAShadow(bgr, params), kBlock) << "colour " << bgr;
     }
-    params.set("cloud.box.colour_px", 0);  // depth alone: the low rows are lost in the table
+    params.set(param::cloud_box_colour_px, 0);  // depth alone: the low rows are lost in the table
     EXPECT_EQ(outlineOverAShadow(cv::Scalar(40, 40, 200), params), cv::Rect(300, 250, 40, 30));
     // Without the shadow model the shadow is nearer in colour to the dark block than the table.
-    params.set("cloud.box.colour_px", 2);
-    params.set("cloud.box.shadow_brightness", 1.0);
+    params.set(param::cloud_box_colour_px, 2);
+    params.set(param::cloud_box_shadow_brightness, 1.0);
     EXPECT_GT(outlineOverAShadow(cv::Scalar(20, 20, 20), params).br().x, kBlock.br().x);
 }
 
@@ -239,7 +239,7 @@ TEST(TabletopSegmenter, ObjectBoxesGrowOverFlatPartsNearTheTable) {
     const cv::Rect object = head | handle;
     EXPECT_LT(grown.clusters[0].box.area(), 1.3 * object.area()) << grown.clusters[0].box;
 
-    params.set("cloud.object.grow_enabled", false);
+    params.set(param::cloud_object_grow_enabled, false);
     const auto plain = TabletopSegmenter(params).segment(f);
     ASSERT_EQ(plain.clusters.size(), 1u) << plain.status;
     EXPECT_LT(coveredShare(plain.clusters[0].box, handle), 0.5) << plain.clusters[0].box;
@@ -271,7 +271,7 @@ TEST(TabletopSegmenter, ARegionTooLargeForAnObjectIsIgnoredAndSaidSo) {
     addBlock(f, {100, 250, 200, 150}, 0.05);
     addBlock(f, {400, 220, 30, 30}, 0.04);
     ParameterSet params;
-    params.set("cloud.cluster.max_points", 500);  // the larger block exceeds it
+    params.set(param::cloud_cluster_max_points, 500);  // the larger block exceeds it
     const auto s = TabletopSegmenter(params).segment(f);
     EXPECT_EQ(s.clusters.size(), 1u) << s.status;
     EXPECT_NE(s.status.find("1 region above the table too large for an object ignored"),

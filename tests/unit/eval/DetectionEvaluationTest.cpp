@@ -11,7 +11,7 @@ TEST(DetectionEvaluation, ReportsEveryFigureForEveryVariantOnTheSameFrames) {
     options.frames = 100;
     options.seed = 5;
     ParameterSet slowLock;
-    slowLock.set("vision.lock.dwell_frames", 30);  // longer than an episode: never locks
+    slowLock.set(param::vision_lock_dwell_frames, 30);  // longer than an episode: never locks
     options.variants = {{"default", ParameterSet()}, {"never-locks", slowLock}};
     options.defaultVariant = "default";
     const auto report =

@@ -158,7 +158,7 @@ TEST(PoseBenchmark, ReportsEveryMethodAndTheTables) {
     // The library's own check of how well the free fit tells the mouse's tilt: under the
     // limit (pose.model.max_tilt_error_deg), so the mouse's tilt is refined by the free fit.
     EXPECT_LT(ours["objects"]["mouse"]["free_fit_tilt_error_deg"].get<double>(),
-              ParameterSet().getDouble("pose.model.max_tilt_error_deg"));
+              ParameterSet().get(param::pose_model_max_tilt_error_deg));
     const auto& estimates = ours["objects"]["mouse"]["estimates"];
     ASSERT_EQ(estimates.size(), 1u);
     EXPECT_NEAR(estimates[0]["truth_euler_deg"][2].get<double>(), 45.0, 1e-6);

@@ -83,7 +83,7 @@ TEST(SegmentationEvaluation, StackedBoxesOfMosdAreSplitAtTheirConcaveEdge) {
     EXPECT_GT(split["overall"]["mean_iou"].get<double>(), 0.85);
 
     ParameterSet euclideanOnly;
-    euclideanOnly.set("cloud.split.enabled", false);
+    euclideanOnly.set(param::cloud_split_enabled, false);
     const auto merged = nlohmann::json::parse(runMosdSegmentationEvaluation(scene, euclideanOnly));
     EXPECT_EQ(merged["overall"]["clusters"], 1);  // Euclidean clusters alone cannot part them
     EXPECT_LT(merged["overall"]["mean_iou"].get<double>(), 0.6);

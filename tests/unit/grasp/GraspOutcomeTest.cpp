@@ -159,8 +159,8 @@ TEST(GraspOutcome, ReasonsAreStable) {
 
 TEST(GraspOutcome, ParametersComeFromTheTable) {
     ParameterSet params;
-    params.set("grasp.success.opposing_angle_deg", 90.0);
-    params.set("grasp.success.table_margin_m", 0.01);
+    params.set(param::grasp_success_opposing_angle_deg, 90.0);
+    params.set(param::grasp_success_table_margin_m, 0.01);
     const GraspSuccessParams p = graspSuccessParamsFrom(params);
     EXPECT_NEAR(p.minOpposingAngleRad, 3.14159265358979 / 2, 1e-12);
     EXPECT_DOUBLE_EQ(p.tableMarginM, 0.01);

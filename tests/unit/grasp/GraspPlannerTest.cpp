@@ -194,10 +194,10 @@ TEST_F(GraspPlannerTest, AnApproachWithAJointJumpIsNotFeasible) {
 
 TEST_F(GraspPlannerTest, OptionsComeFromTheParameterTable) {
     ParameterSet params;
-    params.set("grasp.plan.pregrasp_distance_m", 0.15);
-    params.set("grasp.plan.lift_height_m", 0.05);
+    params.set(param::grasp_plan_pregrasp_distance_m, 0.15);
+    params.set(param::grasp_plan_lift_height_m, 0.05);
     // Wider than the 5 cm between the mount and the table's edge: the mount itself is not checked.
-    params.set("grasp.plan.table_margin_m", 0.06);
+    params.set(param::grasp_plan_table_margin_m, 0.06);
     const SceneObject& toy = object(ObjectKind::Toy);
     const GraspPlan plan =
         GraspPlanner(graspPlannerOptionsFrom(params)).plan(requestFor(scene_, toy, topDown(toy)));
@@ -213,7 +213,7 @@ TEST(ArmMount, TheParameterDefaultsAreTheDemoMount) {
     EXPECT_LT(Eigen::AngleAxisd(fromParams.linear().transpose() * fromScene.linear()).angle(),
               0.1 * kDeg);
     ParameterSet moved;
-    moved.set("arm.camera_to_base.x", 0.5);
+    moved.set(param::arm_camera_to_base_x, 0.5);
     EXPECT_NEAR(cameraFromArmBaseParams(moved).translation().x(), 0.5, 1e-12);
 }
 

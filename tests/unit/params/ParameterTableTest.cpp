@@ -33,36 +33,37 @@ TEST(ParameterTable, RowsAreWellFormed) {
 
 TEST(ParameterSet, StartsAtDefaultsAndSetsValidValues) {
     ParameterSet p;
-    EXPECT_DOUBLE_EQ(p.getDouble("sim.noise.sigma_z0_mm"), 0.93);
-    p.set("sim.noise.sigma_z0_mm", 1.5);
-    EXPECT_DOUBLE_EQ(p.getDouble("sim.noise.sigma_z0_mm"), 1.5);
-    p.set("sim.fps", 25);  // an int is accepted for a double
-    EXPECT_DOUBLE_EQ(p.getDouble("sim.fps"), 25.0);
-    p.set("sim.noise.enabled", false);
-    EXPECT_FALSE(p.getBool("sim.noise.enabled"));
+    EXPECT_DOUBLE_EQ(p.get(param::sim_noise_sigma_z0_mm), 0.93);
+    p.set(param::sim_noise_sigma_z0_mm, 1.5);
+    EXPECT_DOUBLE_EQ(p.get(param::sim_noise_sigma_z0_mm), 1.5);
+    p.set(param::sim_fps, 25);  // an int is accepted for a double
+    EXPECT_DOUBLE_EQ(p.get(param::sim_fps), 25.0);
+    p.set(param::sim_noise_enabled, false);
+    EXPECT_FALSE(p.get(param::sim_noise_enabled));
 }
 
 TEST(ParameterSet, RejectsOutOfRangeWrongTypeAndUnknownKeysWithMessages) {
     ParameterSet p;
     try {
-        p.set("sim.fps", 1000.0);
+        p.set(param::sim_fps, 1000.0);
         FAIL() << "out of range accepted";
     } catch (const ParameterError& e) {
         EXPECT_NE(std::string(e.what()).find("sim.fps"), std::string::npos) << e.what();
         EXPECT_NE(std::string(e.what()).find("outside"), std::string::npos) << e.what();
     }
-    EXPECT_THROW(p.set("sim.fps", std::string("fast")), ParameterError);
+    EXPECT_THROW(p.set("sim.fps", std::string("fast")),
+                 ParameterError);  // untyped: checked at run time
     EXPECT_THROW(p.set("sim.seed", 2.5), ParameterError);
     EXPECT_THROW(p.set("no.such.key", 1), ParameterError);
-    EXPECT_THROW(p.set("sim.fps", std::nan("")), ParameterError);
-    EXPECT_DOUBLE_EQ(p.getDouble("sim.fps"), 30.0) << "a rejected value must change nothing";
+    EXPECT_THROW(p.set(param::sim_fps, std::nan("")), ParameterError);
+    EXPECT_DOUBLE_EQ(p.get(param::sim_fps), 30.0) << "a rejected value must change nothing";
 }
 
 TEST(ParameterSet, JsonRoundTrip) {
     ParameterSet p;
-    p.set("sim.seed", 42);
-    p.set("sim.laser.tremor_deg", 0.5);
-    p.set("sim.noise.enabled", false);
+    p.set(param::sim_seed, 42);
+    p.set(param::sim_laser_tremor_deg, 0.5);
+    p.set(param::sim_noise_enabled, false);
     const ParameterSet back = ParameterSet::fromJson(p.toJson());
     EXPECT_TRUE(back == p);
     EXPECT_FALSE(back == ParameterSet());
@@ -70,8 +71,8 @@ TEST(ParameterSet, JsonRoundTrip) {
 
 TEST(ParameterSet, MissingKeysKeepDefaults) {
     const auto p = ParameterSet::fromJson(R"({"schema": 1, "parameters": {"sim.seed": 7}})");
-    EXPECT_EQ(p.getInt("sim.seed"), 7);
-    EXPECT_DOUBLE_EQ(p.getDouble("sim.fps"), 30.0);
+    EXPECT_EQ(p.get(param::sim_seed), 7);
+    EXPECT_DOUBLE_EQ(p.get(param::sim_fps), 30.0);
 }
 
 TEST(ParameterSet, BadJsonListsEveryProblem) {
@@ -93,7 +94,7 @@ TEST(ParameterSet, BadJsonListsEveryProblem) {
 TEST(ParameterSet, FileSaveLoadAndErrorsNameTheFile) {
     const std::string path = tempPath("lasergrasp_params_test.json");
     ParameterSet p;
-    p.set("cloud.display_stride", 3);
+    p.set(param::cloud_display_stride, 3);
     p.save(path);
     EXPECT_TRUE(ParameterSet::load(path) == p);
     EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));

@@ -43,7 +43,7 @@ struct Library {
     /// The library's model built with `params`, on first use for its normal radius (the one
     /// model parameter the tests vary).
     const LibraryModel& model(const ParameterSet& params = ParameterSet()) {
-        auto& model = models_[params.getDouble("pose.model.normal_radius_m")];
+        auto& model = models_[params.get(param::pose_model_normal_radius_m)];
         if (!model) model = buildLibraryModel(library, params);
         return *model;
     }
@@ -93,7 +93,7 @@ TEST(PoseEstimator, ATiltedCupIsFoundTiltedByTheTiltOnlyFit) {
     const ParameterSet params;
     // The free fit slides the cup along its axis, so the library does not trust it; the
     // tilt-only fit keeps the height and is trusted.
-    const double limit = params.getDouble("pose.model.max_tilt_error_deg");
+    const double limit = params.get(param::pose_model_max_tilt_error_deg);
     EXPECT_GT(cup.model().tiltErrorDeg, limit);
     EXPECT_LT(cup.model().tiltOnlyErrorDeg, limit);
     // Handle in view (turned back by 60 deg), tilted 6 deg and propped on the table.
@@ -155,7 +155,7 @@ TEST(PoseEstimator, ATiltedBananaIsFoundTiltedWhereTheUprightFitMissesIt) {
     EXPECT_LT(tilted.translationM, 0.003) << e.status;
 
     ParameterSet upright = params;
-    upright.set("pose.model.free_refinement", false);
+    upright.set(param::pose_model_free_refinement, false);
     const PoseEstimate u = banana.ours(*target, upright);
     ASSERT_TRUE(u.found) << u.status;
     EXPECT_FALSE(u.tiltRefined);
@@ -164,7 +164,7 @@ TEST(PoseEstimator, ATiltedBananaIsFoundTiltedWhereTheUprightFitMissesIt) {
 
 TEST(PoseEstimator, TheLibraryMeasuresHowWellTheFreeFitTellsItsObjectsTilt) {
     const ParameterSet params;
-    const double limit = params.getDouble("pose.model.max_tilt_error_deg");
+    const double limit = params.get(param::pose_model_max_tilt_error_deg);
     // The banana's long curved body holds a tilt; a ball has none to tell (any rotation fits).
     EXPECT_LT(buildLibraryModel(Library(ObjectKind::Banana).library, params)->tiltErrorDeg, limit);
     EXPECT_GT(buildLibraryModel(Library(ObjectKind::Ball).library, params)->tiltErrorDeg, limit);
@@ -205,14 +205,14 @@ TEST(PoseEstimator, ASpoonWithItsBowlRaisedIsFoundFromTiltedSeedsNotReversed) {
     // A random-protocol pose with the bowl end raised by 3 deg. On a model whose normals are
     // blurred over 15 mm, from upright seeds, the spoon fits best reversed (bowl where the handle
     // is), with half of its points.
-    params.set("pose.model.normal_radius_m", 0.015);
+    params.set(param::pose_model_normal_radius_m, 0.015);
     const Eigen::Isometry3d truth = randomMotion(2, 2, *spoon.turntable.object().mesh);
     const auto target = spoon.target(truth);
-    params.set("pose.model.retry_inlier_ratio", 0.0);  // upright seeds only
+    params.set(param::pose_model_retry_inlier_ratio, 0.0);  // upright seeds only
     const PoseEstimate upright = spoon.ours(*target, params);
     EXPECT_GT(poseError(spoon.inTurntableFrame(upright), truth).degrees, 90.0) << upright.status;
     EXPECT_FALSE(upright.good) << upright.status;
-    params.set("pose.model.retry_inlier_ratio", 0.8);
+    params.set(param::pose_model_retry_inlier_ratio, 0.8);
     const PoseEstimate e = spoon.ours(*target, params);
     EXPECT_TRUE(e.good) << e.status;
     EXPECT_TRUE(e.tiltRefined) << e.status;
@@ -227,13 +227,13 @@ TEST(PoseEstimator, TheSpoonsTiltAndShiftSettleInTurns) {
     // A random-protocol pose, the bowl raised and the spoon rolled. On a model whose normals are
     // blurred over 15 mm, one round of the tilt-only fit and the upright one leaves the roll
     // traded for a sideways shift of 2.6 mm.
-    params.set("pose.model.normal_radius_m", 0.015);
+    params.set(param::pose_model_normal_radius_m, 0.015);
     const Eigen::Isometry3d truth = randomMotion(2, 2, *spoon.turntable.object().mesh);
     const auto target = spoon.target(truth);
-    params.set("pose.model.tilt_rounds", 1);
+    params.set(param::pose_model_tilt_rounds, 1);
     const PoseError once = poseError(spoon.inTurntableFrame(spoon.ours(*target, params)), truth);
     EXPECT_GT(once.translationM, 0.002);
-    params.set("pose.model.tilt_rounds", 3);
+    params.set(param::pose_model_tilt_rounds, 3);
     const PoseEstimate e = spoon.ours(*target, params);
     const PoseError error = poseError(spoon.inTurntableFrame(e), truth);
     EXPECT_LT(error.degrees, once.degrees) << e.status;
@@ -248,7 +248,7 @@ TEST(PoseEstimator, TheSpoonsRollIsFoundOnAModelWithSharpNormals) {
         const Eigen::Isometry3d truth = randomMotion(seed, index, *spoon.turntable.object().mesh);
         const auto target = spoon.target(truth);
         ParameterSet params;
-        params.set("pose.model.normal_radius_m", 0.015);
+        params.set(param::pose_model_normal_radius_m, 0.015);
         const PoseEstimate blurred = spoon.ours(*target, params);
         EXPECT_GT(poseError(spoon.inTurntableFrame(blurred), truth).degrees, 7.0)
             << seed << "/" << index << ": " << blurred.status;
@@ -267,10 +267,10 @@ TEST(PoseEstimator, AForkTiltedUnderTheMinimumTiltIsKeptTiltedWhenItFitsMuchBett
     // the fork fits so poorly that the reversed fork, tilted, fits better.
     const Eigen::Isometry3d truth = randomMotion(1, 4, *fork.turntable.object().mesh);
     const auto target = fork.target(truth);
-    params.set("pose.model.small_tilt_inlier_gain", 1.0);  // tilts under 2.5 deg never kept
+    params.set(param::pose_model_small_tilt_inlier_gain, 1.0);  // tilts under 2.5 deg never kept
     const PoseEstimate upright = fork.ours(*target, params);
     EXPECT_GT(poseError(fork.inTurntableFrame(upright), truth).degrees, 90.0) << upright.status;
-    params.set("pose.model.small_tilt_inlier_gain", 0.02);
+    params.set(param::pose_model_small_tilt_inlier_gain, 0.02);
     const PoseEstimate e = fork.ours(*target, params);
     EXPECT_TRUE(e.tiltRefined) << e.status;
     const PoseError error = poseError(fork.inTurntableFrame(e), truth);

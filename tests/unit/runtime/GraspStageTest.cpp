@@ -209,7 +209,7 @@ TEST(PipelineGrasp, TheWholePipelineFillsTheGraspAndTeachesIntoTheLibraryFolder)
         std::filesystem::temp_directory_path() /
         ("lasergrasp-grasp-test-" + std::to_string(std::random_device{}()));
     ParameterSet params;
-    params.set("pose.library_dir", dir.string());
+    params.set(param::pose_library_dir, dir.string());
     SimulatedSource source(scene, params, false);
     Pipeline pipeline(params, simulatedArmSetup(source, params));
     SimulatedTurntable turntable(scene, cupOnly.front().id, params);

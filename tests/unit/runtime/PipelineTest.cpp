@@ -32,7 +32,7 @@ double stageMs(const FrameResult& r, const std::string& stage) {
 FrameResult runAimed(Pipeline& pipeline, std::optional<cv::Point2f> pixel, int frames,
                      std::optional<SimulatedFrame>* last = nullptr) {
     ParameterSet params;
-    params.set("sim.laser.enabled", pixel.has_value());
+    params.set(param::sim_laser_enabled, pixel.has_value());
     SimulatedSource source(demoScene(), params, false);
     if (pixel) source.aimLaserAt(*pixel);
     FrameResult result;
@@ -57,7 +57,7 @@ cv::Point2f boxCentreOf(ObjectKind kind) {
 
 TEST(Pipeline, BuildsTheDisplayCloudAtTheConfiguredStride) {
     ParameterSet params;
-    params.set("cloud.display_stride", 2);
+    params.set(param::cloud_display_stride, 2);
     Pipeline pipeline(params);
     const FrameResult r = pipeline.process(makeFrame(1.0f));
     ASSERT_TRUE(r.ok()) << r.error;
@@ -118,10 +118,10 @@ TEST(Pipeline, ALockSurvivesParameterChangesThatAreNotTheLocksOwn) {
     auto step = [&] { return pipeline.process(std::make_shared<const Frame>(*source.grab())); };
     for (int i = 0; i < 6; ++i) step();
     ASSERT_TRUE(step().lock.locked);
-    params.set("cloud.outlier.stddev", 2.0);
+    params.set(param::cloud_outlier_stddev, 2.0);
     pipeline.setParameters(params);
     EXPECT_TRUE(step().lock.locked) << "a cloud filter change dropped the lock";
-    params.set("vision.lock.dwell_frames", 5);
+    params.set(param::vision_lock_dwell_frames, 5);
     pipeline.setParameters(params);
     EXPECT_FALSE(step().lock.locked) << "the lock's own parameters start a new lock";
     for (int i = 0; i < 6; ++i) step();
@@ -144,8 +144,8 @@ TEST(Pipeline, SaysWhereTheLaserIsWhenNothingLocks) {
 
 TEST(Pipeline, AMissingModelIsReportedAndDepthProposalsTakeOver) {
     ParameterSet params;
-    params.set("vision.objects.source", std::string("cnn"));
-    params.set("vision.cnn.model_config", std::string("/nonexistent/model.json"));
+    params.set(param::vision_objects_source, std::string("cnn"));
+    params.set(param::vision_cnn_model_config, std::string("/nonexistent/model.json"));
     Pipeline pipeline(params);
     EXPECT_FALSE(pipeline.usesCnn());
     EXPECT_NE(pipeline.cnnError().find("/nonexistent/model.json"), std::string::npos)

@@ -245,9 +245,9 @@ TEST(SimulatedArm, MoveToPosePutsTheHandThere) {
 
 TEST(SimulatedArm, OptionsComeFromTheParameterTable) {
     ParameterSet params;
-    params.set("arm.sim.finger_speed", 0.5);
-    params.set("arm.sim.control_step_s", 0.02);
-    params.set("arm.linear.max_joint_step_deg", 5.0);
+    params.set(param::arm_sim_finger_speed, 0.5);
+    params.set(param::arm_sim_control_step_s, 0.02);
+    params.set(param::arm_linear_max_joint_step_deg, 5.0);
     const SimulatedArmOptions options = simulatedArmOptionsFrom(params);
     EXPECT_DOUBLE_EQ(options.fingerSpeedPerS, 0.5);
     EXPECT_DOUBLE_EQ(SimulatedArm(options).controlStepS(), 0.02);

@@ -37,7 +37,7 @@ bool sameBits(const cv::Mat& a, const cv::Mat& b) {
 
 ParameterSet withSeed(int seed) {
     ParameterSet params;
-    params.set("sim.seed", seed);
+    params.set(param::sim_seed, seed);
     return params;
 }
 
@@ -145,8 +145,8 @@ TEST(SimulatedSource, GroundTruthBoxesContainTheObjectCentresAndMatchTheLabels) 
 
 TEST(SimulatedSource, MouseAimPutsTheDotOnThePickedObjectUntilTheScriptResumes) {
     ParameterSet params;
-    params.set("sim.laser.tremor_deg", 0.0);
-    params.set("sim.color.noise_sigma", 0.0);
+    params.set(param::sim_laser_tremor_deg, 0.0);
+    params.set(param::sim_color_noise_sigma, 0.0);
     SimulatedSource source(threeObjects(), params, false);
     const auto first = source.grabWithTruth();
     ASSERT_TRUE(first);
@@ -178,9 +178,9 @@ TEST(SimulatedSource, ParametersTakeEffectOnTheNextFrame) {
     SimulatedSource source(threeObjects(), ParameterSet{}, false);
     EXPECT_TRUE(source.grabWithTruth()->truth.laser.on);
     ParameterSet off;
-    off.set("sim.laser.enabled", false);
-    off.set("sim.noise.enabled", false);
-    off.set("sim.color.noise_sigma", 0.0);
+    off.set(param::sim_laser_enabled, false);
+    off.set(param::sim_noise_enabled, false);
+    off.set(param::sim_color_noise_sigma, 0.0);
     source.setParameters(off);
     const auto simulated = source.grabWithTruth();
     ASSERT_TRUE(simulated);
@@ -208,7 +208,7 @@ TEST(SimulatedSource, ScenesItCannotRenderAreRejectedWithTheObjectNamed) {
 
 TEST(SimulatedSource, RealtimePacingFollowsSimFps) {
     ParameterSet params;
-    params.set("sim.fps", 20.0);
+    params.set(param::sim_fps, 20.0);
     const int frames = 6;
     auto timeGrabs = [&](SimulatedSource& source) {
         source.grab();  // the first frame is due at once

@@ -372,9 +372,9 @@ TEST(CnnModelConfig, TableValuesOverrideOnlyWhenNotZero) {
     const CnnModelConfig same = applyCnnParameters(base, params);
     EXPECT_EQ(same.inputSize, 320);
     EXPECT_FLOAT_EQ(same.scoreThreshold, 0.25f);
-    params.set("vision.cnn.input_size", 416);
-    params.set("vision.cnn.score_threshold", 0.5);
-    params.set("vision.cnn.nms_threshold", 0.3);
+    params.set(param::vision_cnn_input_size, 416);
+    params.set(param::vision_cnn_score_threshold, 0.5);
+    params.set(param::vision_cnn_nms_threshold, 0.3);
     const CnnModelConfig changed = applyCnnParameters(base, params);
     EXPECT_EQ(changed.inputSize, 416);
     EXPECT_FLOAT_EQ(changed.scoreThreshold, 0.5f);

@@ -331,10 +331,10 @@ TEST(LaserDetector, TemporalPriorNeverPreventsReacquisitionAfterAJump) {
 
 TEST(LaserDetector, ReadsItsParametersFromTheTable) {
     ParameterSet p;
-    p.set("vision.laser.color", std::string("green"));
-    p.set("vision.laser.max_core_radius_px", 5.0);
-    p.set("vision.laser.min_confidence", 0.9);
-    p.set("vision.laser.prior_enabled", false);
+    p.set(param::vision_laser_color, std::string("green"));
+    p.set(param::vision_laser_max_core_radius_px, 5.0);
+    p.set(param::vision_laser_min_confidence, 0.9);
+    p.set(param::vision_laser_prior_enabled, false);
     const LaserDetectorSettings s = LaserDetectorSettings::fromParameters(p);
     EXPECT_EQ(s.color, LaserColor::Green);
     EXPECT_DOUBLE_EQ(s.maxCoreRadiusPx, 5.0);
@@ -346,7 +346,7 @@ TEST(LaserDetector, ReadsItsParametersFromTheTable) {
     cv::Mat image = surface(cv::Scalar(128, 128, 128));
     LaserPointer::drawDot(image, {300.f, 200.f}, 1.6, 1.0);
     ParameterSet strict;
-    strict.set("vision.laser.min_confidence", 1.0);
+    strict.set(param::vision_laser_min_confidence, 1.0);
     EXPECT_TRUE(LaserDetector(ParameterSet()).detect(image).laser.has_value());
     EXPECT_FALSE(LaserDetector(strict).detect(image).laser.has_value());
 }
@@ -403,7 +403,7 @@ TEST(LaserDetectorOnSimulation, RecallAndPrecisionAlongTheScriptedPath) {
 
 TEST(LaserDetectorOnSimulation, NoDetectionsWithTheLaserSwitchedOff) {
     ParameterSet p;
-    p.set("sim.laser.enabled", false);
+    p.set(param::sim_laser_enabled, false);
     const SimScore s = runScript(p, 100);
     std::printf("laser off, 100 frames: %d detections\n", s.detections);
     EXPECT_EQ(s.visible, 0);
@@ -455,7 +455,7 @@ namespace {
 int hitsOnTheDemoScene(const cv::Point2f& pixel, int learnFrames, int frames,
                        const ParameterSet& params) {
     ParameterSet off = params;
-    off.set("sim.laser.enabled", false);
+    off.set(param::sim_laser_enabled, false);
     SimulatedSource source(demoScene(), off, false);
     LaserDetector detector(params);
     for (int i = 0; i < learnFrames; ++i) detector.detect(source.grab()->color);
@@ -476,7 +476,7 @@ TEST(LaserDetectorOnSimulation, FindsTheDotBesideTheOrangesHighlightOnceTheScene
     // The demo orange's highlight: a dot on its flank merges with it (eval-detection seed 6).
     const cv::Point2f flank(356.0f, 155.5f);
     ParameterSet singleFrame;
-    singleFrame.set("vision.laser.change.enabled", false);
+    singleFrame.set(param::vision_laser_change_enabled, false);
     const int alone = hitsOnTheDemoScene(flank, 8, 15, singleFrame);
     const int learnt = hitsOnTheDemoScene(flank, 8, 15, ParameterSet());
     std::printf("dot beside the orange's highlight: %d/15 from single frames, %d/15 learnt\n",

@@ -37,7 +37,7 @@ const char* const kSet =
 }  // namespace
 
 TEST(LaserWeights, TheShippedWeightsLoadWithTheirProvenance) {
-    const std::string path = resolveResourcePath(ParameterSet().getText("vision.laser.weights"));
+    const std::string path = resolveResourcePath(ParameterSet().get(param::vision_laser_weights));
     const LaserWeightSet set = loadLaserWeights(path);
     // A dot needs evidence: with every feature at zero the score is well below 0.
     EXPECT_LT(set.plain.bias, -5.0);
@@ -76,6 +76,6 @@ TEST(LaserWeights, BadFilesSayWhatIsWrong) {
 
 TEST(LaserWeights, ADetectorWithoutItsWeightsSaysSo) {
     ParameterSet params;
-    params.set("vision.laser.weights", std::string("/nonexistent/laser.json"));
+    params.set(param::vision_laser_weights, std::string("/nonexistent/laser.json"));
     EXPECT_THROW(LaserDetector detector(params), std::runtime_error);
 }

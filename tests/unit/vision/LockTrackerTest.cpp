@@ -40,8 +40,8 @@ bool has(const LockState& s, LockEvent e) {
 
 ParameterSet dwell(int lock, int release) {
     ParameterSet p;
-    p.set("vision.lock.dwell_frames", lock);
-    p.set("vision.lock.release_frames", release);
+    p.set(param::vision_lock_dwell_frames, lock);
+    p.set(param::vision_lock_release_frames, release);
     return p;
 }
 
@@ -106,7 +106,7 @@ TEST(LockTracker, ADotRestingOnTheLockedObjectsEdgeHoldsTheLockInTheWiderMargin)
     // Unlocked, the same jitter does not lock: the wider margin is only for holding.
     EXPECT_FALSE(t.update(scene(cv::Point2f(180.5f, 150))).locked);
 
-    params.set("vision.lock.hold_margin_px", 0.0);  // one margin: the jitter counts misses
+    params.set(param::vision_lock_hold_margin_px, 0.0);  // one margin: the jitter counts misses
     LockTracker single(params);
     single.update(scene(cv::Point2f(178, 150)));
     EXPECT_EQ(single.update(scene(cv::Point2f(180.5f, 150))).misses, 1);

@@ -14,7 +14,7 @@ cv::Vec3b hsvOf(const cv::Vec3b& bgr) {
 
 ParameterSet onlySaturation() {
     ParameterSet p;
-    p.set("vision.preprocess.median_enabled", false);
+    p.set(param::vision_preprocess_median_enabled, false);
     return p;
 }
 }  // namespace
@@ -47,12 +47,12 @@ TEST(Preprocessor, MedianRemovesSaltAndPepperAndStepsCanBeSwitchedOff) {
     img.at<cv::Vec3b>(4, 4) = {255, 255, 255};  // salt
     img.at<cv::Vec3b>(2, 6) = {0, 0, 0};        // pepper
     ParameterSet p;
-    p.set("vision.preprocess.saturation_enabled", false);
+    p.set(param::vision_preprocess_saturation_enabled, false);
     const cv::Mat filtered = Preprocessor(p).apply(img);
     EXPECT_EQ(filtered.at<cv::Vec3b>(4, 4), cv::Vec3b(50, 60, 70));
     EXPECT_EQ(filtered.at<cv::Vec3b>(2, 6), cv::Vec3b(50, 60, 70));
 
-    p.set("vision.preprocess.median_enabled", false);
+    p.set(param::vision_preprocess_median_enabled, false);
     const cv::Mat untouched = Preprocessor(p).apply(img);
     EXPECT_EQ(cv::norm(untouched, img, cv::NORM_INF), 0.0);
     EXPECT_NE(untouched.data, img.data) << "the input is never modified in place";
