@@ -285,6 +285,11 @@ CloudView::~CloudView() = default;
 
 void CloudView::setResult(core::FrameResultPtr result) {
     result_ = std::move(result);
+    // The cluster labels cost a nearest-neighbour search per object pixel: once per result, not
+    // at every redraw (the view toggles redraw the same result).
+    clusterLabels_ = result_ && result_->frame && result_->segmentation
+                         ? core::clusterLabelImage(*result_->frame, *result_->segmentation, params_)
+                         : cv::Mat();
     redraw();
 }
 
@@ -392,8 +397,8 @@ void CloudView::redraw() {
     const int selected = result_->determination.cluster;
     std::vector<int> clusterOf;
     if (shown && segmentation && result_->frame) {
-        const cv::Mat labels = core::clusterLabelImage(*result_->frame, *segmentation, params_);
-        roles_ = classifyPoints(*shown, *segmentation, labels, selected, result_->frame->intrinsics,
+        roles_ = classifyPoints(*shown, *segmentation, clusterLabels_, selected,
+                                result_->frame->intrinsics,
                                 params_.get(core::param::cloud_plane_distance_m), &clusterOf);
     } else if (shown) {
         roles_.assign(shown->size(), PointRole::Other);

@@ -139,6 +139,7 @@ private:
     vtkSmartPointer<vtkActor> templateActor_;
     vtkSmartPointer<vtkTextActor> text_;
     core::FrameResultPtr result_;
+    cv::Mat clusterLabels_;      ///< core's cluster label image of result_, made once per result
     core::ParameterSet params_;  ///< the segmentation's, for the cluster labels
     bool showFiltered_ = false;
     std::vector<PointRole> roles_;
