@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <QApplication>
 #include <QSurfaceFormat>
+#include <opencv2/core/utility.hpp>
 
 namespace {
 
@@ -32,6 +33,12 @@ int main(int argc, char** argv) {
     if (::testing::GTEST_FLAG(list_tests)) return RUN_ALL_TESTS();  // test discovery: no display
     if (std::getenv("DISPLAY") == nullptr) return reexecUnderXvfb(originalArgv);
 
+#if defined(__SANITIZE_THREAD__)
+    // ThreadSanitizer cannot see the synchronisation inside uninstrumented libraries: every
+    // parallel_for_ on OpenCV's TBB pool would be reported as a race. Serial OpenCV leaves the
+    // project's own threads (capture, processing, GUI) under its eye.
+    cv::setNumThreads(1);
+#endif
     QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
     QApplication app(argc, argv);
     QApplication::setStyle("Fusion");
