@@ -22,7 +22,7 @@ include(cmake/LaserGraspWarnings.cmake)
 include(cmake/LaserGraspLayers.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs dnn)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs dnn videoio)
 find_package(assimp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
@@ -30,6 +30,9 @@ find_package(CLI11 REQUIRED)
 find_package(orocos_kdl 1.4 REQUIRED)  # arm kinematics; no imported target, only variables
 find_package(PCL 1.12 REQUIRED COMPONENTS common io filters search kdtree segmentation features registration
              keypoints recognition visualization)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OpenNI2 REQUIRED IMPORTED_TARGET libopenni2)  # live cameras (Xtion, Kinect v1)
+include(cmake/LaserGraspRos.cmake)
 
 configure_file(cmake/Version.h.in ${CMAKE_BINARY_DIR}/generated/lasergrasp/Version.h @ONLY)
 
@@ -43,7 +46,7 @@ add_subdirectory(app)
 
 # The layers, on the link closure: no stage reaches the runtime, the simulation or the
 # evaluations; the runtime no simulation; the GUI neither simulation nor evaluation.
-foreach(stage common sensor cloud vision pose arm grasp)
+foreach(stage common sensor io cloud vision pose arm grasp)
     lasergrasp_forbid_links(lasergrasp_core_${stage}
         FORBIDDEN lasergrasp_core_runtime lasergrasp_core_sim lasergrasp_core_eval)
 endforeach()

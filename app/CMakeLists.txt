@@ -1,3 +1,4 @@
+add_subdirectory(common)
 add_subdirectory(cli)
 if(LASERGRASP_BUILD_GUI)
     add_subdirectory(gui)

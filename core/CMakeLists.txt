@@ -4,7 +4,7 @@
 #   eval      benchmarks, trials, headless runs: linked by lasergrasp-cli and the tests only
 #   sim       the simulated world and its adapters (turntable, arm set-up, grasp world): a leaf
 #   runtime   Pipeline, Worker, FrameProcessor, FrameResult, GraspStage: wires the stages
-#   stages    sensor, cloud, vision, pose, arm, grasp: know nothing of the simulation
+#   stages    sensor, io, cloud, vision, pose, arm, grasp: know nothing of the simulation
 #   common    common/ and params/: value types, paths, meshes, the parameter table
 #
 # A library links only the layers below it. tests/architecture/CheckLayers.cmake keeps the
@@ -36,6 +36,15 @@ target_compile_definitions(lasergrasp_core_common PUBLIC ${PCL_DEFINITIONS}
 # The stages.
 lasergrasp_core_library(sensor FOLDERS sensor
     PUBLIC lasergrasp_core_common opencv_imgproc)
+# Cameras and recordings behind FrameSource (video, images, TUM, PCD, ROS bags, OpenNI2).
+set(lasergrasp_io_folders io)
+if(LASERGRASP_WITH_ROS)
+    list(APPEND lasergrasp_io_folders io/ros)
+endif()
+lasergrasp_core_library(io FOLDERS ${lasergrasp_io_folders}
+    PUBLIC lasergrasp_core_sensor
+    PRIVATE opencv_imgcodecs opencv_videoio nlohmann_json::nlohmann_json PkgConfig::OpenNI2
+            lasergrasp_ros ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES})
 lasergrasp_core_library(cloud FOLDERS cloud
     PUBLIC lasergrasp_core_sensor
     PRIVATE ${PCL_COMMON_LIBRARIES} ${PCL_FILTERS_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES}
@@ -45,7 +54,7 @@ lasergrasp_core_library(vision FOLDERS vision
     PRIVATE opencv_dnn opencv_imgcodecs nlohmann_json::nlohmann_json)
 # Pose estimation (template matching, registration): the heaviest PCL templates.
 lasergrasp_core_library(pose FOLDERS pose
-    PUBLIC lasergrasp_core_cloud
+    PUBLIC lasergrasp_core_cloud lasergrasp_core_io
     PRIVATE nlohmann_json::nlohmann_json ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES}
             ${PCL_FILTERS_LIBRARIES} ${PCL_FEATURES_LIBRARIES} ${PCL_REGISTRATION_LIBRARIES}
             ${PCL_KDTREE_LIBRARIES} ${PCL_SEARCH_LIBRARIES} ${PCL_KEYPOINTS_LIBRARIES}
@@ -62,7 +71,7 @@ lasergrasp_core_library(grasp FOLDERS grasp
 lasergrasp_core_library(runtime FOLDERS runtime
     PUBLIC lasergrasp_core_sensor lasergrasp_core_cloud lasergrasp_core_vision
            lasergrasp_core_pose lasergrasp_core_arm lasergrasp_core_grasp
-    PRIVATE ${PCL_COMMON_LIBRARIES})
+    PRIVATE ${PCL_COMMON_LIBRARIES} nlohmann_json::nlohmann_json)
 
 # The simulation: a leaf over the stages' value types.
 lasergrasp_core_library(sim FOLDERS sim
@@ -72,7 +81,7 @@ lasergrasp_core_library(sim FOLDERS sim
 # The evaluations: every stage, the runtime and the simulation together.
 lasergrasp_core_library(eval FOLDERS eval
     PUBLIC lasergrasp_core_runtime lasergrasp_core_sim
-    PRIVATE nlohmann_json::nlohmann_json ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES}
+    PRIVATE nlohmann_json::nlohmann_json opencv_imgcodecs ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES}
             ${PCL_KDTREE_LIBRARIES})
 
 # What a product (the GUI) links: the runtime and the simulation, never the evaluations.

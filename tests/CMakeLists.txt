@@ -38,6 +38,7 @@ lasergrasp_warnings(lasergrasp_test_support)
 lasergrasp_unit_tests(common)
 lasergrasp_unit_tests(params)
 lasergrasp_unit_tests(sensor)
+lasergrasp_unit_tests(io lasergrasp_ros opencv_videoio)  # writes bags and videos of real frames
 lasergrasp_unit_tests(runtime)
 lasergrasp_unit_tests(eval ${PCL_IO_LIBRARIES})  # mOSD scenes are PCD files
 lasergrasp_unit_tests(sim)

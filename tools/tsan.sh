@@ -8,6 +8,6 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 export TSAN_OPTIONS="suppressions=$root/tests/support/tsan.supp halt_on_error=0 exitcode=66"
 "$root/tools/build.sh" tsan --target unit_runtime gui_tests
 cd "$root/build/tsan/tests"
-./unit_runtime --gtest_filter='Worker*'
-"$root/tools/with-display.sh" ./gui/gui_tests --gtest_filter='WorkerBridge*:LockstepGate*'
+./unit_runtime --gtest_filter='Worker*:LockstepGate*'
+"$root/tools/with-display.sh" ./gui/gui_tests --gtest_filter='WorkerBridge*'
 echo "tsan: worker and bridge tests clean"

@@ -14,6 +14,8 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "CliOutput.h"
+#include "SourceCommands.h"
 #include "common/AtomicFile.h"
 #include "common/Paths.h"
 #include "eval/ArmBenchmark.h"
@@ -35,6 +37,8 @@
 #include "vision/LaserDetector.h"
 
 namespace core = lasergrasp::core;
+namespace cli = lasergrasp::cli;
+using cli::writeJson;
 
 namespace {
 
@@ -63,30 +67,6 @@ core::Scene loadWorld(const WorldOptions& o) {
     core::SceneLoadResult loaded = core::loadSceneOrDemo(o.scene);
     if (!loaded.warning.empty()) std::cerr << "warning: " << loaded.warning << '\n';
     return std::move(loaded.scene);
-}
-
-void writeJson(const std::string& json, const std::string& path) {
-    if (path.empty() || path == "-") {
-        std::cout << json << '\n';
-        return;
-    }
-    std::ofstream out(path);
-    out << json << '\n';
-    if (!out) throw std::runtime_error(path + ": cannot write the file");
-    std::cerr << "wrote " << path << '\n';
-}
-
-int runCommand(const WorldOptions& world, std::uint64_t frames, bool realtime,
-               const std::string& jsonPath) {
-    const core::ParameterSet params = loadParameters(world);
-    auto source = std::make_unique<core::SimulatedSource>(loadWorld(world), params, realtime);
-    const auto report =
-        core::runHeadless(std::move(source), std::make_unique<core::Pipeline>(params), frames);
-    writeJson(report.toJson(), jsonPath);
-    std::cerr << report.frames << " frames processed at " << report.fps << " fps, "
-              << report.dropped << " dropped, pipeline p50 " << report.msPerFrameP50
-              << " ms, simulation p50 " << report.sourceMsP50 << " ms\n";
-    return report.errors == 0 ? 0 : 1;
 }
 
 /// Writes the colour image, the depth in millimetres (16-bit PNG, 0 = invalid) and the
@@ -413,17 +393,31 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
 
     WorldOptions world;
+    cli::SourceArgs sourceArgs;
     std::uint64_t frames = 300;
-    bool realtime = false;
     std::string jsonPath;
     CLI::App* run = app.add_subcommand(
         "run", "Run the source and the pipeline headless for N frames and report timings as JSON");
     addWorldOptions(*run, world);
+    cli::addSourceOptions(*run, sourceArgs);
     run->add_option("--frames", frames, "Number of frames")
         ->capture_default_str()
         ->check(CLI::PositiveNumber);
-    run->add_flag("--realtime", realtime, "Pace the simulated camera at sim.fps");
     run->add_option("--json", jsonPath, "Write the JSON report here ('-' or absent: stdout)");
+
+    std::string recordDir;
+    CLI::App* record = app.add_subcommand(
+        "record", "Record a source into a TUM RGB-D folder with session.json and events.jsonl");
+    addWorldOptions(*record, world);
+    cli::addSourceOptions(*record, sourceArgs);
+    record->add_option("--out", recordDir, "New or empty folder to record into")->required();
+    record->add_option("--frames", frames, "Number of frames")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+    record->add_option("--json", jsonPath, "Write the JSON report here ('-' or absent: stdout)");
+
+    CLI::App* devices = app.add_subcommand("devices", "List the OpenNI2 cameras connected");
+    devices->add_option("--json", jsonPath, "Write the list here ('-' or absent: stdout)");
 
     std::uint64_t snapshotIndex = 0;
     std::string prefix = "lasergrasp-";
@@ -451,6 +445,13 @@ int main(int argc, char** argv) {
         ->check(CLI::ExistingDirectory);
     evalDetection->add_option("--json", jsonPath,
                               "Write the JSON report here ('-' or absent: stdout)");
+    std::string labelsPath;
+    cli::addSourceOptions(*evalDetection, sourceArgs);
+    evalDetection
+        ->add_option("--labels", labelsPath,
+                     "labels.csv of the --source (frame,visible,x,y[,object]): score the laser "
+                     "on that footage instead of the simulation")
+        ->check(CLI::ExistingFile);
 
     std::string mosdDir;
     int simScenes = 0;
@@ -481,8 +482,12 @@ int main(int argc, char** argv) {
     CLI::App* detectLaser = app.add_subcommand(
         "detect-laser", "Run the laser detector on an image file and explain its decision");
     detectLaser->add_option("--image", imagePath, "Colour image (PNG, JPEG)")
-        ->required()
         ->check(CLI::ExistingFile);
+    cli::addSourceOptions(*detectLaser, sourceArgs);
+    detectLaser->callback([&] {
+        if (imagePath.empty() == sourceArgs.uri.empty())
+            throw CLI::ValidationError("give --image or --source (one of them)");
+    });
     detectLaser->add_option("--params", world.params, "Parameter JSON file (defaults when absent)");
     detectLaser->add_option("--top", top, "Candidates to list")->capture_default_str();
     detectLaser->add_option("--json", jsonPath,
@@ -575,7 +580,23 @@ int main(int argc, char** argv) {
         return app.exit(e);
     }
     try {
-        if (run->parsed()) return runCommand(world, frames, realtime, jsonPath);
+        const std::string simulated = "sim:" + world.scene;
+        if (run->parsed() || record->parsed()) {
+            if (sourceArgs.uri.empty()) sourceArgs.uri = simulated;
+        }
+        if (run->parsed())
+            return cli::runOnSource(sourceArgs, loadParameters(world), frames, jsonPath);
+        if (record->parsed()) {
+            return cli::recordCommand(sourceArgs, loadParameters(world), recordDir, frames,
+                                      jsonPath);
+        }
+        if (devices->parsed()) return cli::devicesCommand(jsonPath);
+        if (evalDetection->parsed() && !sourceArgs.uri.empty()) {
+            if (labelsPath.empty()) throw std::runtime_error("--source needs --labels");
+            return cli::evalFootageCommand(sourceArgs, loadParameters(world), labelsPath, jsonPath);
+        }
+        if (detectLaser->parsed() && !sourceArgs.uri.empty())
+            return cli::detectLaserOnSource(sourceArgs, loadParameters(world), jsonPath);
         if (snapshot->parsed()) return snapshotCommand(world, snapshotIndex, prefix);
         if (evalDetection->parsed())
             return evalDetectionCommand(world, evalFrames, model, missesDir, jsonPath);

@@ -1,4 +1,3 @@
-add_executable(lasergrasp main.cpp LockstepGate.cpp LockstepGate.h SimulatedTurntables.cpp
-               SimulatedTurntables.h)
-target_link_libraries(lasergrasp PRIVATE lasergrasp::ui lasergrasp::core)
+add_executable(lasergrasp main.cpp SimulatedTurntables.cpp SimulatedTurntables.h)
+target_link_libraries(lasergrasp PRIVATE lasergrasp::ui lasergrasp::core lasergrasp_app_common)
 lasergrasp_warnings(lasergrasp)

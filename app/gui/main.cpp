@@ -18,10 +18,10 @@
 #include <QSurfaceFormat>
 #include <QTimer>
 
-#include "LockstepGate.h"
 #include "SimulatedTurntables.h"
 #include "lasergrasp/Version.h"
 #include "params/ParameterTable.h"
+#include "runtime/LockstepGate.h"
 #include "runtime/Pipeline.h"
 #include "sensor/FrameLimitSource.h"
 #include "sim/SceneLoader.h"
@@ -271,11 +271,11 @@ int main(int argc, char** argv) {
         if (!screenshotMode) QMessageBox::critical(nullptr, QStringLiteral("LaserGrasp"), text);
         return kExitFailure;
     }
-    std::shared_ptr<lasergrasp::app::LockstepGate> gate;
+    std::shared_ptr<lasergrasp::core::LockstepGate> gate;
     if (screenshotMode) {
         // A screenshot shows the lock's history and the log: with dropped frames it would
         // depend on the machine's load.
-        gate = std::make_shared<lasergrasp::app::LockstepGate>();
+        gate = std::make_shared<lasergrasp::core::LockstepGate>();
         source = gate->wrap(std::move(source));
         pipeline = gate->wrap(std::move(pipeline));
     }

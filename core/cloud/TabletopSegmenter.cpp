@@ -143,7 +143,7 @@ TabletopSegmenter::TabletopSegmenter(const ParameterSet& params) : params_(param
 TabletopSegmentation TabletopSegmenter::segment(const Frame& frame,
                                                 const std::optional<LaserLight>& laser) const {
     TabletopSegmentation out;
-    if (!frame.isValid()) {
+    if (!frame.isValid() || !frame.hasDepth()) {
         out.status = "no depth image";
         return out;
     }

@@ -7,7 +7,9 @@
 #include <nlohmann/json.hpp>
 
 #include "common/Percentiles.h"
+#include "runtime/LockstepGate.h"
 #include "runtime/Worker.h"
+#include "sensor/ForwardingSource.h"
 #include "sensor/FrameLimitSource.h"
 
 namespace lasergrasp::core {
@@ -17,15 +19,13 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 /// Measures the time of every grab() of the source it wraps.
-class TimedSource : public FrameSource {
+class TimedSource : public ForwardingSource {
 public:
     TimedSource(std::unique_ptr<FrameSource> inner, std::vector<double>& grabMs)
-        : inner_(std::move(inner)), grabMs_(grabMs) {}
-    std::string name() const override { return inner_->name(); }
-    std::string lastError() const override { return inner_->lastError(); }
+        : ForwardingSource(std::move(inner)), grabMs_(grabMs) {}
     std::optional<Frame> grab() override {
         const auto start = Clock::now();
-        auto frame = inner_->grab();
+        auto frame = inner().grab();
         if (frame) {
             grabMs_.push_back(
                 std::chrono::duration<double, std::milli>(Clock::now() - start).count());
@@ -34,9 +34,14 @@ public:
     }
 
 private:
-    std::unique_ptr<FrameSource> inner_;
     std::vector<double>& grabMs_;  ///< written on the capture thread, read after it joined
 };
+
+nlohmann::json stagesJson(const std::map<std::string, std::pair<double, double>>& stages) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& [stage, ms] : stages) j[stage] = {{"p50", ms.first}, {"p95", ms.second}};
+    return j;
+}
 
 }  // namespace
 
@@ -55,21 +60,26 @@ std::string HeadlessRunReport::toJson() const {
                               {"source_ms_p95", sourceMsP95},
                               {"latency_ms_p50", latencyMsP50},
                               {"latency_ms_p95", latencyMsP95},
+                              {"stages_ms", stagesJson(stageMs)},
                               {"last_status", lastStatus},
                               {"last_error", lastError}};
     return j.dump(2);
 }
 
 HeadlessRunReport runHeadless(std::unique_ptr<FrameSource> source,
-                              std::unique_ptr<FrameProcessor> processor, std::uint64_t frames) {
+                              std::unique_ptr<FrameProcessor> processor, std::uint64_t frames,
+                              bool lockstep) {
     HeadlessRunReport report;
     report.source = source->name();
     std::vector<double> grabMs, pipelineMs, latencyMs;
+    std::map<std::string, std::vector<double>> stageMs;
     std::mutex mutex;
     Worker::Callbacks callbacks{[&](FrameResultPtr r) {
                                     std::lock_guard<std::mutex> lock(mutex);
                                     pipelineMs.push_back(r->pipelineMs);
                                     latencyMs.push_back(r->latencyMs);
+                                    for (const auto& t : r->timings)
+                                        stageMs[t.stage].push_back(t.ms);
                                     report.lastStatus = r->status;
                                     if (!r->ok()) report.lastError = r->error;
                                 },
@@ -77,7 +87,12 @@ HeadlessRunReport runHeadless(std::unique_ptr<FrameSource> source,
                                     std::lock_guard<std::mutex> lock(mutex);
                                     if (level != MessageLevel::Info) report.lastError = text;
                                 }};
-    auto timed = std::make_unique<TimedSource>(std::move(source), grabMs);
+    std::unique_ptr<FrameSource> timed = std::make_unique<TimedSource>(std::move(source), grabMs);
+    const auto gate = std::make_shared<LockstepGate>();  // outlives the worker
+    if (lockstep) {
+        timed = gate->wrap(std::move(timed));
+        processor = gate->wrap(std::move(processor));
+    }
     Worker worker(std::make_unique<FrameLimitSource>(std::move(timed), frames),
                   std::move(processor), std::move(callbacks));
     const auto start = Clock::now();
@@ -86,6 +101,7 @@ HeadlessRunReport runHeadless(std::unique_ptr<FrameSource> source,
     }
     report.wallS = std::chrono::duration<double>(Clock::now() - start).count();
     const WorkerStats stats = worker.stats();
+    gate->open();
     worker.stop();
 
     report.frames = stats.processed;
@@ -100,6 +116,8 @@ HeadlessRunReport runHeadless(std::unique_ptr<FrameSource> source,
     report.sourceMsP95 = percentile(grabMs, 95);
     report.latencyMsP50 = percentile(latencyMs, 50);
     report.latencyMsP95 = percentile(latencyMs, 95);
+    for (const auto& [stage, ms] : stageMs)
+        report.stageMs[stage] = {percentile(ms, 50), percentile(ms, 95)};
     return report;
 }
 

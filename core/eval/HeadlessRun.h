@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -25,6 +26,7 @@ struct HeadlessRunReport {
     double sourceMsP95 = 0.0;
     double latencyMsP50 = 0.0;  ///< from the end of grab() to the result
     double latencyMsP95 = 0.0;
+    std::map<std::string, std::pair<double, double>> stageMs;  ///< stage -> {p50, p95}
     std::string lastStatus;
     std::string lastError;
 
@@ -32,8 +34,11 @@ struct HeadlessRunReport {
     std::string toJson() const;
 };
 
-/// Runs `source` for `frames` frames through the Worker (as the GUI does) and reports.
+/// Runs `source` for `frames` frames through the Worker (as the GUI does) and reports. With
+/// `lockstep` every frame is processed (a recording played as fast as the pipeline takes it);
+/// without, frames the pipeline is too slow for are dropped, as from a live camera.
 HeadlessRunReport runHeadless(std::unique_ptr<FrameSource> source,
-                              std::unique_ptr<FrameProcessor> processor, std::uint64_t frames);
+                              std::unique_ptr<FrameProcessor> processor, std::uint64_t frames,
+                              bool lockstep = false);
 
 }  // namespace lasergrasp::core

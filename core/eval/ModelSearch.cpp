@@ -13,7 +13,7 @@
 
 #include "cloud/ClusterPixels.h"
 #include "cloud/TabletopSegmenter.h"
-#include "pose/CheckedPcd.h"
+#include "io/CheckedPcd.h"
 
 namespace lasergrasp::core {
 

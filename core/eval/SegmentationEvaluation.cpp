@@ -17,7 +17,7 @@
 #include "cloud/ClusterPixels.h"
 #include "cloud/TabletopSegmenter.h"
 #include "common/Percentiles.h"
-#include "pose/CheckedPcd.h"
+#include "io/CheckedPcd.h"
 #include "runtime/Pipeline.h"
 #include "sim/SceneLoader.h"
 #include "sim/SimulatedSource.h"

@@ -22,7 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/AtomicFile.h"
-#include "pose/CheckedPcd.h"
+#include "io/CheckedPcd.h"
 
 namespace lasergrasp::core {
 

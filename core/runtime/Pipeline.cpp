@@ -198,7 +198,7 @@ FrameResult Pipeline::process(const FramePtr& frame) {
     FrameResult result;
     result.frame = frame;
     if (!frame || !frame->isValid()) {
-        result.error = "the frame has no colour or depth image of the camera's size";
+        result.error = "the frame has no colour image, or an image not of the camera's size";
         return result;
     }
     result.preprocessed =
@@ -228,8 +228,12 @@ FrameResult Pipeline::process(const FramePtr& frame) {
     result.cloud = timeStage(result.timings, "cloud", [&] {
         return depthToCloud(*frame, params_.get(param::cloud_display_stride));
     });
-    result.status =
-        countValid(*result.cloud) == 0 ? "no valid depth in this frame" : result.lock.status;
+    if (!frame->hasDepth()) {
+        result.status = std::string(kNoDepthStatus) + "; " + result.lock.status;
+    } else {
+        result.status =
+            countValid(*result.cloud) == 0 ? "no valid depth in this frame" : result.lock.status;
+    }
     return result;
 }
 

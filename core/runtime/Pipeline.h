@@ -16,6 +16,9 @@ namespace lasergrasp::core {
 class CnnDetector;
 class LaserDetectorStage;
 
+/// The status of a frame from a colour-only source: the 2D stages ran, the 3D ones could not.
+inline constexpr const char* kNoDepthStatus = "no depth: 3D stages off";
+
 /// The per-frame pipeline of the app: pre-processing, laser detection, object boxes (from the
 /// CNN or from depth proposals), the lock, the object's cloud and pose, the grasp (with an arm)
 /// and the display cloud.

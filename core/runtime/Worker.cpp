@@ -39,6 +39,7 @@ void Worker::stop() {
         stopRequested_ = true;
     }
     wake_.notify_all();
+    if (source_) source_->interrupt();  // a paused recording or a silent camera must not hold us
     if (captureThread_.joinable()) captureThread_.join();
     if (processThread_.joinable()) processThread_.join();
     running_ = false;

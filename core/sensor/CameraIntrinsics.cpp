@@ -2,6 +2,18 @@
 
 namespace lasergrasp::core {
 
+CameraIntrinsics CameraIntrinsics::nominal(int width, int height) {
+    CameraIntrinsics c;
+    const double scale = double(width) / double(c.width);
+    c.fx *= scale;
+    c.fy *= scale;
+    c.width = width;
+    c.height = height;
+    c.cx = (width - 1) / 2.0;
+    c.cy = (height - 1) / 2.0;
+    return c;
+}
+
 Eigen::Vector2d CameraIntrinsics::project(const Eigen::Vector3d& p) const {
     return {fx * p.x() / p.z() + cx, fy * p.y() / p.z() + cy};
 }

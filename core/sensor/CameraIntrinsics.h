@@ -13,6 +13,10 @@ struct CameraIntrinsics {
     double cx = 319.5;
     double cy = 239.5;
 
+    /// A camera of unknown calibration: the default focal length scaled to the width, the
+    /// principal point at the image centre (colour-only sources; their 2D stages do not use it).
+    static CameraIntrinsics nominal(int width, int height);
+
     /// Pixel coordinates of a camera-frame point (z > 0).
     Eigen::Vector2d project(const Eigen::Vector3d& pointCamera) const;
     /// Camera-frame point at pixel (u, v) and depth z along the optical axis.

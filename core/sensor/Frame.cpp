@@ -4,8 +4,9 @@ namespace lasergrasp::core {
 
 bool Frame::isValid() const {
     const cv::Size size(intrinsics.width, intrinsics.height);
-    return !color.empty() && !depth.empty() && color.type() == CV_8UC3 &&
-           depth.type() == CV_32FC1 && color.size() == size && depth.size() == size;
+    const bool colorOk = !color.empty() && color.type() == CV_8UC3 && color.size() == size;
+    const bool depthOk = depth.empty() || (depth.type() == CV_32FC1 && depth.size() == size);
+    return colorOk && depthOk;
 }
 
 }  // namespace lasergrasp::core

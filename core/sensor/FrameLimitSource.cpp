@@ -3,16 +3,16 @@
 namespace lasergrasp::core {
 
 FrameLimitSource::FrameLimitSource(std::unique_ptr<FrameSource> inner, std::uint64_t frames)
-    : inner_(std::move(inner)), remaining_(frames) {}
+    : ForwardingSource(std::move(inner)), remaining_(frames) {}
 
 std::optional<Frame> FrameLimitSource::grab() {
     if (remaining_ == 0) return std::nullopt;
     --remaining_;
-    return inner_->grab();
+    return inner().grab();
 }
 
 std::string FrameLimitSource::lastError() const {
-    return remaining_ == 0 ? std::string() : inner_->lastError();
+    return remaining_ == 0 ? std::string() : inner().lastError();
 }
 
 }  // namespace lasergrasp::core

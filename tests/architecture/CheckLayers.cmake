@@ -7,21 +7,24 @@ cmake_minimum_required(VERSION 3.22)
 set(allowed_common "")
 set(allowed_params common)
 set(allowed_sensor common params)
+set(allowed_io common params sensor)
+set(allowed_io_ros common params sensor io)
 set(allowed_cloud common params sensor)
 set(allowed_vision common params sensor)
-set(allowed_pose common params sensor cloud)
+set(allowed_pose common params sensor io cloud)
 set(allowed_arm common params)
 set(allowed_grasp common params arm)
-set(allowed_runtime common params sensor cloud vision pose arm grasp lasergrasp)
+set(allowed_runtime common params sensor io cloud vision pose arm grasp lasergrasp)
 set(allowed_sim common params sensor cloud vision pose arm grasp)
-set(allowed_eval common params sensor cloud vision pose arm grasp runtime sim)
-set(allowed_ui common params sensor cloud vision pose arm grasp runtime lasergrasp)
-set(allowed_gui common params sensor cloud vision pose arm grasp runtime sim ui lasergrasp)
+set(allowed_eval common params sensor io cloud vision pose arm grasp runtime sim lasergrasp)
+set(allowed_ui common params sensor io cloud vision pose arm grasp runtime lasergrasp)
+set(allowed_appcommon common params sensor io cloud vision pose arm grasp runtime sim)
+set(allowed_gui common params sensor io cloud vision pose arm grasp runtime sim ui lasergrasp)
 
 # The folders checked, and the name of their rule.
-set(checked core/common:common core/params:params core/sensor:sensor core/cloud:cloud
+set(checked core/common:common core/params:params core/sensor:sensor core/io:io core/io/ros:io_ros core/cloud:cloud
     core/vision:vision core/pose:pose core/arm:arm core/grasp:grasp core/runtime:runtime
-    core/sim:sim core/eval:eval ui:ui app/gui:gui)
+    core/sim:sim core/eval:eval ui:ui app/common:appcommon app/gui:gui)
 
 if(NOT SOURCE_DIR)
     message(FATAL_ERROR "give -DSOURCE_DIR=<the source tree>")

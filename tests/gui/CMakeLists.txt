@@ -5,10 +5,8 @@
 find_package(Qt5 5.15 REQUIRED COMPONENTS Test)
 
 file(GLOB GUI_TEST_SOURCES CONFIGURE_DEPENDS *.cpp *.h)
-# The screenshot runs' lockstep gate and the simulated turntables live in the GUI app; their
-# tests build them in.
-add_executable(gui_tests ${GUI_TEST_SOURCES} ${CMAKE_SOURCE_DIR}/app/gui/LockstepGate.cpp
-               ${CMAKE_SOURCE_DIR}/app/gui/SimulatedTurntables.cpp)
+# The simulated turntables live in the GUI app; their tests build them in.
+add_executable(gui_tests ${GUI_TEST_SOURCES} ${CMAKE_SOURCE_DIR}/app/gui/SimulatedTurntables.cpp)
 target_include_directories(gui_tests PRIVATE ${CMAKE_SOURCE_DIR}/app/gui)
 set_target_properties(gui_tests PROPERTIES AUTOMOC ON)
 target_link_libraries(gui_tests PRIVATE lasergrasp::ui lasergrasp_test_support Qt5::Test

@@ -15,9 +15,9 @@
 #include <QTest>
 
 #include "DemoGrasps.h"
-#include "SyntheticSource.h"
 #include "lasergrasp/Version.h"
 #include "runtime/Pipeline.h"
+#include "support/SyntheticSource.h"
 #include "ui/CloudView.h"
 #include "ui/DetectionOverlay.h"
 #include "ui/GraspPanel.h"

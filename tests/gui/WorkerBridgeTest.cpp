@@ -5,8 +5,8 @@
 #include <QTest>
 #include <QTimer>
 
-#include "SyntheticSource.h"
 #include "runtime/Pipeline.h"
+#include "support/SyntheticSource.h"
 #include "ui/WorkerBridge.h"
 
 namespace lasergrasp::ui {

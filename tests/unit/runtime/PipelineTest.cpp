@@ -83,8 +83,25 @@ TEST(Pipeline, InvalidFrameIsAnErrorWithAMessage) {
     Pipeline pipeline;
     const FrameResult r = pipeline.process(std::make_shared<const Frame>(Frame{}));
     EXPECT_FALSE(r.ok());
-    EXPECT_NE(r.error.find("colour or depth"), std::string::npos);
+    EXPECT_NE(r.error.find("no colour image"), std::string::npos);
     EXPECT_FALSE(pipeline.process(nullptr).ok());
+}
+
+TEST(Pipeline, AColourOnlyFrameRunsThe2dStagesAndSaysTheRestIsOff) {
+    SimulatedSource source(demoScene(), ParameterSet(), false);
+    source.aimLaserAt(boxCentreOf(ObjectKind::Orange));
+    Frame colourOnly = source.grabWithTruth()->frame;
+    colourOnly.depth = cv::Mat();
+    Pipeline pipeline;
+    const FrameResult r = pipeline.process(std::make_shared<const Frame>(colourOnly));
+    ASSERT_TRUE(r.ok()) << r.error;
+    EXPECT_EQ(r.status.rfind(kNoDepthStatus, 0), 0u) << r.status;
+    EXPECT_TRUE(r.detections.laser.has_value()) << "the laser stage runs on colour alone";
+    EXPECT_TRUE(r.detections.objects.empty()) << "no depth proposals without depth";
+    EXPECT_FALSE(r.determination.found());
+    EXPECT_EQ(r.pose, nullptr);
+    ASSERT_TRUE(r.cloud);
+    EXPECT_TRUE(r.cloud->empty());
 }
 
 TEST(Pipeline, LocksTheObjectUnderTheLaserAfterTheDwell) {

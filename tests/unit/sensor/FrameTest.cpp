@@ -4,13 +4,18 @@
 
 using namespace lasergrasp::core;
 
-TEST(Frame, ValidOnlyWithBothImagesOfTheRightSizeAndType) {
+TEST(Frame, ValidWithAColourImageAndAnyDepthOfTheRightSizeAndType) {
     Frame f;
     EXPECT_FALSE(f.isValid());
     f.color = cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(0));
-    EXPECT_FALSE(f.isValid()) << "no depth";
+    EXPECT_TRUE(f.isValid()) << "colour only (a video)";
+    EXPECT_FALSE(f.hasDepth());
     f.depth = cv::Mat(480, 640, CV_32FC1, cv::Scalar(1.0f));
     EXPECT_TRUE(f.isValid());
+    EXPECT_TRUE(f.hasDepth());
+    f.color = cv::Mat(480, 640, CV_8UC1, cv::Scalar::all(0));
+    EXPECT_FALSE(f.isValid()) << "colour must be BGR";
+    f.color = cv::Mat(480, 640, CV_8UC3, cv::Scalar::all(0));
     f.depth = cv::Mat(480, 640, CV_16UC1, cv::Scalar(1000));
     EXPECT_FALSE(f.isValid()) << "depth must be metric float";
     f.depth = cv::Mat(240, 320, CV_32FC1, cv::Scalar(1.0f));

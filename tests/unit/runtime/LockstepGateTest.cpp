@@ -3,11 +3,11 @@
 
 #include <gtest/gtest.h>
 
-#include "LockstepGate.h"
-#include "SyntheticSource.h"
+#include "runtime/LockstepGate.h"
 #include "runtime/Worker.h"
+#include "support/SyntheticSource.h"
 
-namespace lasergrasp::app {
+namespace lasergrasp::core {
 namespace {
 
 /// A pipeline far slower than the unpaced source: without the gate the worker drops frames.
@@ -36,14 +36,15 @@ constexpr std::uint64_t kFrames = 20;
 
 TEST(LockstepGateTest, WithoutTheGateASlowPipelineMissesFrames) {
     const core::WorkerStats stats =
-        run(std::make_unique<test::SyntheticSource>(kFrames), std::make_unique<SlowProcessor>());
+        run(std::make_unique<lasergrasp::test::SyntheticSource>(kFrames),
+            std::make_unique<SlowProcessor>());
     EXPECT_GT(stats.dropped, 0u);  // else the test below would prove nothing
 }
 
 TEST(LockstepGateTest, ThroughTheGateEveryFrameIsProcessedEvenWhenAStageThrows) {
     auto gate = std::make_shared<LockstepGate>();
     const core::WorkerStats stats =
-        run(gate->wrap(std::make_unique<test::SyntheticSource>(kFrames)),
+        run(gate->wrap(std::make_unique<lasergrasp::test::SyntheticSource>(kFrames)),
             gate->wrap(std::make_unique<SlowProcessor>()));
     EXPECT_EQ(stats.grabbed, kFrames);
     EXPECT_EQ(stats.dropped, 0u);
@@ -54,7 +55,7 @@ TEST(LockstepGateTest, ThroughTheGateEveryFrameIsProcessedEvenWhenAStageThrows) 
 TEST(LockstepGateTest, OpeningTheGateReleasesASourceWaitingForAFrameNobodyWillProcess) {
     // As when the worker stops between handing a frame out and processing it.
     auto gate = std::make_shared<LockstepGate>();
-    auto source = gate->wrap(std::make_unique<test::SyntheticSource>(3));
+    auto source = gate->wrap(std::make_unique<lasergrasp::test::SyntheticSource>(3));
     ASSERT_TRUE(source->grab().has_value());
     std::thread opener([&] {
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -69,4 +70,4 @@ TEST(LockstepGateTest, OpeningTheGateReleasesASourceWaitingForAFrameNobodyWillPr
 }
 
 }  // namespace
-}  // namespace lasergrasp::app
+}  // namespace lasergrasp::core

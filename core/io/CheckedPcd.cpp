@@ -1,4 +1,4 @@
-#include "pose/CheckedPcd.h"
+#include "io/CheckedPcd.h"
 
 #include <algorithm>
 #include <cstdint>

@@ -8,7 +8,7 @@
 #include "runtime/FrameProcessor.h"
 #include "sensor/FrameSource.h"
 
-namespace lasergrasp::app {
+namespace lasergrasp::core {
 
 /// Makes a screenshot run reproducible on any machine: every frame is processed, in order.
 ///
@@ -24,9 +24,9 @@ public:
     static constexpr std::chrono::seconds kStallTimeout{10};
 
     /// The source, handing out a frame only when the pipeline has finished the previous one.
-    std::unique_ptr<core::FrameSource> wrap(std::unique_ptr<core::FrameSource> source);
+    std::unique_ptr<FrameSource> wrap(std::unique_ptr<FrameSource> source);
     /// The pipeline, telling the gate when it has finished a frame (also when it throws).
-    std::unique_ptr<core::FrameProcessor> wrap(std::unique_ptr<core::FrameProcessor> processor);
+    std::unique_ptr<FrameProcessor> wrap(std::unique_ptr<FrameProcessor> processor);
 
     /// Lets every frame through from now on: call before stopping the worker.
     void open();
@@ -45,4 +45,4 @@ private:
     bool open_ = false;
 };
 
-}  // namespace lasergrasp::app
+}  // namespace lasergrasp::core

@@ -1,0 +1,211 @@
+#include "io/ros/RosbagSequence.h"
+
+#include <limits>
+#include <set>
+
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <opencv2/imgproc.hpp>
+
+#include "io/SourceError.h"
+#include "io/TimePairing.h"
+
+namespace lasergrasp::core {
+
+namespace {
+
+constexpr double kMaxPairGapS = 0.02;
+const std::set<std::string> kColourEncodings = {"rgb8", "bgr8", "rgba8", "bgra8", "mono8"};
+const std::set<std::string> kDepthEncodings = {"16UC1", "32FC1"};
+
+/// The message's pixels as a Mat of `type` over its own buffer; SourceError if the sizes lie.
+cv::Mat pixels(const sensor_msgs::Image& image, int type, const std::string& where) {
+    const std::size_t rowBytes = std::size_t(image.width) * CV_ELEM_SIZE(type);
+    if (image.width == 0 || image.height == 0 || image.step < rowBytes ||
+        image.data.size() < std::size_t(image.step) * image.height) {
+        throw SourceError(where + ": an image whose size, step and data do not agree");
+    }
+    if (image.is_bigendian) throw SourceError(where + ": big-endian images are not supported");
+    return cv::Mat(int(image.height), int(image.width), type,
+                   const_cast<std::uint8_t*>(image.data.data()), image.step);
+}
+
+cv::Mat colourOf(const sensor_msgs::Image& image, const std::string& where) {
+    cv::Mat bgr;
+    const std::string& e = image.encoding;
+    if (e == "bgr8")
+        bgr = pixels(image, CV_8UC3, where).clone();
+    else if (e == "rgb8")
+        cv::cvtColor(pixels(image, CV_8UC3, where), bgr, cv::COLOR_RGB2BGR);
+    else if (e == "bgra8")
+        cv::cvtColor(pixels(image, CV_8UC4, where), bgr, cv::COLOR_BGRA2BGR);
+    else if (e == "rgba8")
+        cv::cvtColor(pixels(image, CV_8UC4, where), bgr, cv::COLOR_RGBA2BGR);
+    else if (e == "mono8")
+        cv::cvtColor(pixels(image, CV_8UC1, where), bgr, cv::COLOR_GRAY2BGR);
+    else
+        throw SourceError(where + ": colour encoding '" + e + "' is not one it reads");
+    return bgr;
+}
+
+cv::Mat depthOf(const sensor_msgs::Image& image, const std::string& where) {
+    cv::Mat metres;
+    if (image.encoding == "16UC1") {
+        const cv::Mat mm = pixels(image, CV_16UC1, where);
+        mm.convertTo(metres, CV_32FC1, 0.001);
+        metres.setTo(std::numeric_limits<float>::quiet_NaN(), mm == 0);
+    } else if (image.encoding == "32FC1") {
+        metres = pixels(image, CV_32FC1, where).clone();
+        metres.setTo(std::numeric_limits<float>::quiet_NaN(), metres <= 0);
+    } else {
+        throw SourceError(where + ": depth encoding '" + image.encoding +
+                          "' is not 16UC1 (mm) or 32FC1 (m)");
+    }
+    return metres;
+}
+
+}  // namespace
+
+struct RosbagSequence::Bag {
+    std::string file;
+    rosbag::Bag bag;
+    std::string rgbTopic, depthTopic, infoTopic;
+    std::vector<rosbag::MessageInstance> rgb, depth;         ///< valid while `bag` is open
+    std::vector<std::pair<std::size_t, std::size_t>> pairs;  ///< {rgb, depth} per frame
+    std::optional<CameraIntrinsics> intrinsics;
+
+    std::vector<rosbag::MessageInstance> messages(const std::string& topic) {
+        std::vector<rosbag::MessageInstance> out;
+        if (topic.empty()) return out;
+        rosbag::View view(bag, rosbag::TopicQuery(topic));
+        for (const rosbag::MessageInstance& m : view) out.push_back(m);
+        return out;
+    }
+    void findTopics(const SourceUri& uri);
+    void readIntrinsics(const SourceUri& uri);
+};
+
+void RosbagSequence::Bag::findTopics(const SourceUri& uri) {
+    rgbTopic = uri.option("rgb");
+    depthTopic = uri.option("depth");
+    infoTopic = uri.option("info");
+    rosbag::View all(bag);
+    std::string listed;
+    for (const rosbag::ConnectionInfo* c : all.getConnections()) {
+        listed += " " + c->topic + " (" + c->datatype + ")";
+        if (c->datatype == "sensor_msgs/CameraInfo" && infoTopic.empty()) infoTopic = c->topic;
+        if (c->datatype != "sensor_msgs/Image" || c->topic == rgbTopic || c->topic == depthTopic) {
+            continue;
+        }
+        rosbag::View first(bag, rosbag::TopicQuery(c->topic));
+        const auto image = first.begin()->instantiate<sensor_msgs::Image>();
+        if (!image) continue;
+        if (rgbTopic.empty() && kColourEncodings.count(image->encoding)) rgbTopic = c->topic;
+        if (depthTopic.empty() && kDepthEncodings.count(image->encoding)) depthTopic = c->topic;
+    }
+    if (rgbTopic.empty()) {
+        throw SourceError(file + ": no sensor_msgs/Image topic of colour (rgb8, bgr8, mono8...);" +
+                          " topics:" + (listed.empty() ? " none" : listed));
+    }
+    rgb = messages(rgbTopic);
+    depth = messages(depthTopic);
+    if (rgb.empty()) throw SourceError(file + ": no messages on " + rgbTopic);
+    if (!depthTopic.empty() && depth.empty()) {
+        throw SourceError(file + ": no messages on " + depthTopic);
+    }
+}
+
+void RosbagSequence::Bag::readIntrinsics(const SourceUri& uri) {
+    intrinsics = uri.intrinsics();
+    if (intrinsics || infoTopic.empty()) return;
+    const auto info = messages(infoTopic);
+    const auto message =
+        info.empty() ? nullptr : info.front().instantiate<sensor_msgs::CameraInfo>();
+    if (!message) throw SourceError(file + ": no CameraInfo message on " + infoTopic);
+    CameraIntrinsics c;
+    c.fx = message->K[0], c.fy = message->K[4], c.cx = message->K[2], c.cy = message->K[5];
+    if (!(c.fx > 0 && c.fy > 0))
+        throw SourceError(file + ": the CameraInfo on " + infoTopic +
+                          " has no focal length (K is zero)");
+    intrinsics = c;
+}
+
+RosbagSequence::RosbagSequence(const SourceUri& uri) : bag_(std::make_unique<Bag>()) {
+    bag_->file = uri.location;
+    try {
+        bag_->bag.open(uri.location, rosbag::bagmode::Read);
+        bag_->findTopics(uri);
+        bag_->readIntrinsics(uri);
+    } catch (const rosbag::BagException& e) {
+        throw SourceError(uri.location + ": not a readable ROS 1 bag (" + e.what() + ")");
+    }
+    if (!bag_->depth.empty() && !bag_->intrinsics) {
+        throw SourceError(uri.location + ": depth without a CameraInfo topic; give ?info=TOPIC " +
+                          "or ?fx=..&fy=..&cx=..&cy=..");
+    }
+    auto times = [](const std::vector<rosbag::MessageInstance>& ms) {
+        std::vector<double> t;
+        for (const auto& m : ms) t.push_back(m.getTime().toSec());
+        return t;
+    };
+    if (bag_->depth.empty()) {
+        for (std::size_t i = 0; i < bag_->rgb.size(); ++i) bag_->pairs.emplace_back(i, 0);
+    } else {
+        bag_->pairs = pairNearestInTime(times(bag_->rgb), times(bag_->depth), kMaxPairGapS);
+        if (bag_->pairs.empty()) {
+            throw SourceError(uri.location + ": no colour image has a depth image within 20 ms");
+        }
+    }
+}
+
+RosbagSequence::~RosbagSequence() = default;
+
+std::string RosbagSequence::name() const {
+    return "rosbag: " + bag_->file + " (" + bag_->rgbTopic +
+           (bag_->depthTopic.empty() ? ", no depth" : ", " + bag_->depthTopic) + ")";
+}
+
+std::size_t RosbagSequence::size() const {
+    return bag_->pairs.size();
+}
+
+double RosbagSequence::timestampS(std::size_t index) const {
+    const auto time = [&](std::size_t i) { return bag_->rgb[bag_->pairs[i].first].getTime(); };
+    return (time(index) - time(0)).toSec();
+}
+
+bool RosbagSequence::hasDepth() const {
+    return !bag_->depth.empty();
+}
+
+std::optional<Frame> RosbagSequence::read(std::size_t index) {
+    const auto [c, d] = bag_->pairs.at(index);
+    const std::string where = bag_->file + ", " + bag_->rgbTopic + " #" + std::to_string(c);
+    Frame frame;
+    try {
+        const auto colour = bag_->rgb[c].instantiate<sensor_msgs::Image>();
+        if (!colour) throw SourceError(where + ": not a sensor_msgs/Image");
+        frame.color = colourOf(*colour, where);
+        if (hasDepth()) {
+            const std::string at = bag_->file + ", " + bag_->depthTopic + " #" + std::to_string(d);
+            const auto depth = bag_->depth[d].instantiate<sensor_msgs::Image>();
+            if (!depth) throw SourceError(at + ": not a sensor_msgs/Image");
+            frame.depth = depthOf(*depth, at);
+            if (frame.depth.size() != frame.color.size()) {
+                throw SourceError(at + ": depth of another size than its colour image");
+            }
+        }
+    } catch (const rosbag::BagException& e) {
+        throw SourceError(where + ": " + e.what());
+    } catch (const ros::Exception& e) {
+        throw SourceError(where + ": a broken message (" + e.what() + ")");
+    }
+    frame.intrinsics =
+        bag_->intrinsics.value_or(CameraIntrinsics::nominal(frame.color.cols, frame.color.rows));
+    frame.intrinsics.width = frame.color.cols, frame.intrinsics.height = frame.color.rows;
+    return frame;
+}
+
+}  // namespace lasergrasp::core
