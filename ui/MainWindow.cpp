@@ -5,15 +5,21 @@
 #include <QAction>
 #include <QApplication>
 #include <QCloseEvent>
+#include <QComboBox>
+#include <QDateTime>
 #include <QDockWidget>
+#include <QFileDialog>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QPainter>
 #include <QScrollArea>
 #include <QSettings>
 #include <QSplitter>
+#include <QStandardPaths>
 #include <QStatusBar>
+#include <QVBoxLayout>
 
+#include "io/OpenSource.h"
 #include "lasergrasp/Version.h"
 #include "ui/CloudView.h"
 #include "ui/DetectionOverlay.h"
@@ -23,6 +29,7 @@
 #include "ui/ParameterPanel.h"
 #include "ui/PosePanel.h"
 #include "ui/TemplatePanel.h"
+#include "ui/TransportBar.h"
 
 namespace lasergrasp::ui {
 
@@ -64,7 +71,9 @@ MainWindow::MainWindow(WorkerBridge& bridge, const core::ParameterSet& params,
       sourceLabel_(new QLabel),
       fpsLabel_(new QLabel),
       droppedLabel_(new QLabel),
-      processedLabel_(new QLabel) {
+      processedLabel_(new QLabel),
+      transport_(new TransportBar(bridge)),
+      recordingLabel_(new QLabel) {
     setWindowTitle(QStringLiteral("LaserGrasp %1 \u2014 %2").arg(kVersion, bridge_.sourceName()));
     setDockOptions(AnimatedDocks | AllowTabbedDocks);
 
@@ -75,7 +84,15 @@ MainWindow::MainWindow(WorkerBridge& bridge, const core::ParameterSet& params,
     splitter_->addWidget(cloudView_);
     splitter_->setChildrenCollapsible(false);
     splitter_->setHandleWidth(6);
-    setCentralWidget(splitter_);
+    // The transport bar sits under the views and takes no room while hidden (live sources).
+    auto* central = new QWidget;
+    auto* centralLayout = new QVBoxLayout(central);
+    centralLayout->setContentsMargins(0, 0, 0, 0);
+    centralLayout->setSpacing(0);
+    centralLayout->addWidget(splitter_, 1);
+    centralLayout->addWidget(transport_);
+    setCentralWidget(central);
+    if (bridge_.lockstep()) transport_->setSpeed(TransportBar::Speed::EveryFrame);
 
     // The right column runs the full height; the log sits under the two views only.
     setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
@@ -101,7 +118,11 @@ MainWindow::MainWindow(WorkerBridge& bridge, const core::ParameterSet& params,
     logPanel_->setMinimumHeight(90);
     createMenus();
 
-    for (QLabel* label : {sourceLabel_, fpsLabel_, droppedLabel_, processedLabel_}) {
+    recordingLabel_->setObjectName("recordingLabel");
+    recordingLabel_->setStyleSheet("color: #c00000; font-weight: bold");
+    recordingLabel_->hide();
+    for (QLabel* label :
+         {recordingLabel_, sourceLabel_, fpsLabel_, droppedLabel_, processedLabel_}) {
         label->setContentsMargins(8, 0, 8, 0);
         statusBar()->addPermanentWidget(label);
     }
@@ -164,6 +185,19 @@ QDockWidget* MainWindow::addPanel(const QString& title, const QString& name, QWi
 
 void MainWindow::createMenus() {
     QMenu* file = menuBar()->addMenu(tr("&File"));
+    QAction* openFile =
+        file->addAction(tr("&Open recording file..."), this, [this] { chooseRecording(false); });
+    openFile->setShortcut(QKeySequence::Open);
+    openFile->setStatusTip(tr("Play a video, a ROS bag or an OpenNI .oni file"));
+    file->addAction(tr("Open recording &folder..."), this, [this] { chooseRecording(true); })
+        ->setStatusTip(tr("Play a TUM RGB-D folder, a folder of PCD files or of images"));
+    record_ = file->addAction(tr("&Record"));
+    record_->setObjectName("record");
+    record_->setCheckable(true);
+    record_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
+    record_->setStatusTip(tr("Record every frame of the source into a new TUM folder"));
+    connect(record_, &QAction::toggled, this, &MainWindow::setRecording);
+    file->addSeparator();
     QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
     quit->setShortcut(QKeySequence::Quit);
 
@@ -195,6 +229,57 @@ void MainWindow::createMenus() {
         QMessageBox::about(this, tr("About LaserGrasp"),
                            tr("<b>LaserGrasp %1</b><p>%2</p>").arg(kVersion, kDescription));
     });
+}
+
+void MainWindow::chooseRecording(bool folder) {
+    const QString path =
+        folder ? QFileDialog::getExistingDirectory(this, tr("Open recording folder"))
+               : QFileDialog::getOpenFileName(
+                     this, tr("Open recording file"), QString(),
+                     tr("Recordings (*.avi *.mp4 *.mkv *.webm *.mov *.bag *.oni);;All files (*)"));
+    if (path.isEmpty()) return;
+    emit openSourceRequested(QString::fromStdString(core::sourceUriForPath(path.toStdString())));
+}
+
+void MainWindow::setRecording(bool on) {
+    if (!on) {
+        if (const auto stats = bridge_.stopRecording()) {
+            log(stats->error.empty() ? core::MessageLevel::Info : core::MessageLevel::Warning,
+                tr("Recording stopped: %1 frames, %2 dropped%3")
+                    .arg(stats->frames)
+                    .arg(stats->dropped)
+                    .arg(stats->error.empty() ? QString()
+                                              : "; " + QString::fromStdString(stats->error)));
+        }
+        return;
+    }
+    const QString base = recordingsDir_.isEmpty()
+                             ? QStandardPaths::writableLocation(QStandardPaths::DocumentsLocation) +
+                                   "/LaserGrasp recordings"
+                             : recordingsDir_;
+    const QString folder =
+        base + "/recording-" + QDateTime::currentDateTime().toString("yyyyMMdd-HHmmss");
+    try {
+        bridge_.startRecording(folder.toStdString(), parameterPanel_->parameters().toJson());
+        log(core::MessageLevel::Info, tr("Recording into %1").arg(folder));
+    } catch (const std::exception& e) {
+        log(core::MessageLevel::Error, tr("Cannot record: %1").arg(e.what()));
+        const QSignalBlocker block(record_);
+        record_->setChecked(false);
+    }
+}
+
+void MainWindow::sourceReplaced(TurntableFactory turntables) {
+    {
+        const QSignalBlocker block(record_);
+        record_->setChecked(false);  // the bridge stopped the recording with the old source
+    }
+    setWindowTitle(QStringLiteral("LaserGrasp %1 \u2014 %2").arg(kVersion, bridge_.sourceName()));
+    templatePanel_->setTurntables(std::move(turntables));
+    transport_->setSpeed(TransportBar::Speed(transport_->speedBox()->currentIndex()));
+    sourceProblem_.clear();
+    log(core::MessageLevel::Info, tr("Source: %1").arg(bridge_.sourceName()));
+    updateStatus();
 }
 
 QImage MainWindow::grabWindow() {
@@ -311,6 +396,13 @@ void MainWindow::updateStatus() {
         fpsLabel_->setText(tr("FPS %1").arg(stats.fps, 0, 'f', 1));
         droppedLabel_->setText(tr("Dropped %1").arg(stats.worker.dropped));
         processedLabel_->setText(tr("Processed %1").arg(stats.worker.processed));
+    }
+    transport_->refresh();
+    const auto recording = bridge_.recordingStats();
+    recordingLabel_->setVisible(recording.has_value());
+    if (recording) {
+        recordingLabel_->setText(
+            tr("REC %1 frames, %2 dropped").arg(recording->frames).arg(recording->dropped));
     }
     updateImageMessage();  // the source may have ended since the last result
 }

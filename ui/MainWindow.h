@@ -22,6 +22,7 @@ class ImageView;
 class LogPanel;
 class ParameterPanel;
 class PosePanel;
+class TransportBar;
 
 /// How the main window behaves.
 struct MainWindowOptions {
@@ -62,6 +63,14 @@ public:
     /// View > "Show arm": the 3D view draws the arm (the planned gripper is drawn either way).
     /// On by default; persists like the ones above.
     QAction* showArmAction() const { return showArm_; }
+    /// File > Record: records every frame of the source into a new folder of the recordings
+    /// folder (Documents/LaserGrasp recordings unless set).
+    QAction* recordAction() const { return record_; }
+    void setRecordingsDir(const QString& folder) { recordingsDir_ = folder; }
+    /// The transport controls (shown while the source is a recording).
+    TransportBar* transportBar() const { return transport_; }
+    /// Says that the bridge now runs a new source: title, transport, template capture.
+    void sourceReplaced(TurntableFactory turntables);
     ImageView* imageView() const { return imageView_; }
     CloudView* cloudView() const { return cloudView_; }
     ParameterPanel* parameterPanel() const { return parameterPanel_; }
@@ -70,6 +79,11 @@ public:
     PosePanel* posePanel() const { return posePanel_; }
     LogPanel* logPanel() const { return logPanel_; }
 
+signals:
+    /// The user picked a recording (File > Open recording): the app opens it and calls
+    /// sourceReplaced(), or logs why it cannot and keeps the current source.
+    void openSourceRequested(const QString& uri);
+
 protected:
     void closeEvent(QCloseEvent* event) override;
 
@@ -77,6 +91,8 @@ private:
     QDockWidget* addPanel(const QString& title, const QString& name, QWidget* panel,
                           Qt::DockWidgetArea area);
     void createMenus();
+    void chooseRecording(bool folder);
+    void setRecording(bool on);
     void showResult(const DisplayResult& display);
     /// The image, detections and overlay text of `display` in the image view.
     void showImage(const DisplayResult& display);
@@ -99,11 +115,15 @@ private:
     QAction* showPreprocessed_ = nullptr;
     QAction* showFilteredCloud_ = nullptr;
     QAction* showArm_ = nullptr;
+    QAction* record_ = nullptr;
     QLabel* resultStatus_;
     QLabel* sourceLabel_;
     QLabel* fpsLabel_;
     QLabel* droppedLabel_;
     QLabel* processedLabel_;
+    TransportBar* transport_;
+    QLabel* recordingLabel_;
+    QString recordingsDir_;  ///< empty: Documents/LaserGrasp recordings
     QTimer statusTimer_;
     QString sourceProblem_;  ///< the worker's last warning or error, shown once the source ended
     QString lastResultError_;

@@ -155,6 +155,13 @@ void TemplatePanel::setResult(const core::FrameResultPtr& result) {
     updateControls();
 }
 
+void TemplatePanel::setTurntables(TurntableFactory turntables) {
+    cancelCapture();
+    turntables_ = std::move(turntables);
+    setResult(nullptr);
+    refreshLibraries();
+}
+
 void TemplatePanel::refreshLibraries() {
     if (!bridge_) return;
     bridge_->post(tr("list template libraries"),

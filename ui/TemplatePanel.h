@@ -66,6 +66,9 @@ public:
     void setResult(const core::FrameResultPtr& result);
     /// Asks the pipeline for its libraries; the list updates when the answer arrives.
     void refreshLibraries();
+    /// The turntables of a new source (none for a camera or recording): a capture in progress
+    /// is cancelled, since its turntable went with the old source.
+    void setTurntables(TurntableFactory turntables);
 
     QPushButton* captureButton() const { return capture_; }
     QPushButton* retakeButton() const { return retake_; }

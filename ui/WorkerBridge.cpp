@@ -1,5 +1,7 @@
 #include "ui/WorkerBridge.h"
 
+#include "io/SourceError.h"
+
 namespace lasergrasp::ui {
 
 namespace {
@@ -9,24 +11,39 @@ constexpr auto kRateWindow = std::chrono::seconds(1);
 
 WorkerBridge::WorkerBridge(std::unique_ptr<core::FrameSource> source,
                            std::unique_ptr<core::FrameProcessor> processor, QObject* parent)
-    : QObject(parent) {
+    : QObject(parent), gate_(std::make_shared<core::LockstepGate>()) {
     registerMetaTypes();
     coalesceTimer_.setSingleShot(true);
     coalesceTimer_.setInterval(kCoalesceMs);
     connect(&coalesceTimer_, &QTimer::timeout, this, [this] { emit resultReady(latest_); });
+    gate_->open();
+    makeWorker(std::move(source), std::move(processor));
+}
 
+void WorkerBridge::makeWorker(std::unique_ptr<core::FrameSource> source,
+                              std::unique_ptr<core::FrameProcessor> processor) {
     core::Worker::Callbacks callbacks;
     callbacks.onResult = [this](core::FrameResultPtr result) { onWorkerResult(std::move(result)); };
     // Emitted on the processing thread: receivers living on the GUI thread get it queued.
     callbacks.onMessage = [this](core::MessageLevel level, const std::string& text) {
         emit message(level, QString::fromStdString(text));
     };
-    worker_ = std::make_unique<core::Worker>(std::move(source), std::move(processor),
+    std::unique_ptr<core::FrameSource> wrapped;  // none: a worker for commands only
+    tee_ = nullptr;
+    playback_ = nullptr;
+    if (source) {
+        auto tee = std::make_unique<core::RecordingTee>(std::move(source));
+        tee_ = tee.get();
+        playback_ = tee->playback();
+        wrapped = gate_->wrap(std::move(tee));
+    }
+    worker_ = std::make_unique<core::Worker>(std::move(wrapped), gate_->wrap(std::move(processor)),
                                              std::move(callbacks));
 }
 
 WorkerBridge::~WorkerBridge() {
     stop();
+    stopRecording();
 }
 
 void WorkerBridge::start() {
@@ -34,7 +51,61 @@ void WorkerBridge::start() {
 }
 
 void WorkerBridge::stop() {
+    const bool wasLockstep = lockstep();
+    gate_->open();  // a source waiting for the pipeline must not hold up the stop
     worker_->stop();
+    if (wasLockstep) gate_->close();
+}
+
+void WorkerBridge::setLockstep(bool on) {
+    if (on) {
+        gate_->close();
+    } else {
+        gate_->open();
+    }
+}
+
+void WorkerBridge::replaceSession(std::unique_ptr<core::FrameSource> source,
+                                  std::unique_ptr<core::FrameProcessor> processor) {
+    stopRecording();
+    stop();
+    makeWorker(std::move(source), std::move(processor));
+    start();
+}
+
+core::SourceInfo WorkerBridge::sourceInfo() const {
+    return tee_ ? tee_->info() : core::SourceInfo{};
+}
+
+void WorkerBridge::startRecording(const std::string& folder, const std::string& parametersJson) {
+    stopRecording();
+    if (!tee_) throw core::SourceError("there is no source to record");
+    auto recorder = std::make_shared<core::TumRecorder>(folder);
+    core::writeSessionFile(folder, tee_->name(), parametersJson);
+    auto events = std::make_shared<core::EventLog>(std::filesystem::path(folder) / "events.jsonl");
+    {
+        std::lock_guard<std::mutex> lock(eventsMutex_);
+        events_ = std::move(events);
+    }
+    recorder_ = recorder;
+    tee_->setRecorder(std::move(recorder));
+}
+
+std::optional<core::RecordingStats> WorkerBridge::stopRecording() {
+    if (!recorder_) return std::nullopt;
+    tee_->setRecorder(nullptr);
+    {
+        std::lock_guard<std::mutex> lock(eventsMutex_);
+        events_.reset();
+    }
+    const core::RecordingStats stats = recorder_->finish();
+    recorder_.reset();
+    return stats;
+}
+
+std::optional<core::RecordingStats> WorkerBridge::recordingStats() const {
+    if (!recorder_) return std::nullopt;
+    return recorder_->stats();
 }
 
 QString WorkerBridge::sourceName() const {
@@ -118,6 +189,10 @@ void WorkerBridge::onWorkerResult(core::FrameResultPtr result) {
     // result of each redraw interval and could miss the frame an event happened in.
     for (const core::LockEvent event : result->lock.events) {
         emit message(core::MessageLevel::Info, describeLockEvent(event, *result));
+    }
+    {
+        std::lock_guard<std::mutex> lock(eventsMutex_);
+        if (events_) events_->frame(*result);
     }
     DisplayResult display;
     if (result->frame) display.image = toQImage(result->frame->color);

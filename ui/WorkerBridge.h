@@ -14,6 +14,9 @@
 #include <QString>
 #include <QTimer>
 
+#include "io/RecordingTee.h"
+#include "runtime/LockstepGate.h"
+#include "runtime/SessionEvents.h"
 #include "runtime/Worker.h"
 #include "ui/DisplayResult.h"
 #include "ui/MetaTypes.h"
@@ -30,11 +33,12 @@ struct BridgeStats {
 
 /// The one QObject that talks to the core Worker.
 ///
-/// Owns the Worker. Its callbacks run on the worker's processing thread; the bridge turns them
-/// into queued signals on the GUI thread. Results are coalesced: the worker thread only replaces
-/// a "newest result" slot and posts at most one wake-up at a time, and the GUI side waits a short
-/// single-shot timer before emitting resultReady, so however fast the worker runs, the GUI draws
-/// at most one result per interval and always the newest.
+/// Owns the Worker, and around its source a recording tee (Record) and a lockstep gate (a
+/// recording played frame by frame, screenshots). Its callbacks run on the worker's processing
+/// thread; the bridge turns them into queued signals on the GUI thread. Results are coalesced: the
+/// worker thread only replaces a "newest result" slot and posts at most one wake-up at a time, and
+/// the GUI side waits a short single-shot timer before emitting resultReady, so however fast the
+/// worker runs, the GUI draws at most one result per interval and always the newest.
 class WorkerBridge : public QObject {
     Q_OBJECT
 public:
@@ -53,6 +57,27 @@ public:
 
     /// Name of the source for the status bar.
     QString sourceName() const;
+    /// Name, length and position of the source. GUI thread.
+    core::SourceInfo sourceInfo() const;
+    /// The transport controls of a recording; null for a camera or the simulation.
+    core::PlaybackControl* playback() const { return playback_; }
+    /// Every frame processed, the source waiting for the pipeline (on), or frames dropped when
+    /// the pipeline is slower than the source (off, as for a live camera; the default).
+    void setLockstep(bool on);
+    bool lockstep() const { return !gate_->isOpen(); }
+    /// Stops the session and starts a new one on `source` and `processor` (File > Open
+    /// recording): queued commands of the old one are dropped, recording stops.
+    void replaceSession(std::unique_ptr<core::FrameSource> source,
+                        std::unique_ptr<core::FrameProcessor> processor);
+
+    /// Records every frame the source delivers into `folder` (a TUM folder that `tum:` plays,
+    /// with session.json and events.jsonl); `parametersJson` goes into session.json. Throws
+    /// core::SourceError when the folder cannot be made.
+    void startRecording(const std::string& folder, const std::string& parametersJson);
+    /// Stops recording and writes what is queued; the stats of the recording (none: empty).
+    std::optional<core::RecordingStats> stopRecording();
+    /// The recording in progress, if any.
+    std::optional<core::RecordingStats> recordingStats() const;
     /// Counters of the worker plus the GUI-side rate; call from the GUI thread.
     BridgeStats stats() const;
     /// Whether the source has ended, every frame has been processed and the newest result has
@@ -97,8 +122,17 @@ private:
                                 std::function<GuiContinuation(core::FrameProcessor&)> job);
     void onWorkerResult(core::FrameResultPtr result);  // processing thread
     void takePending();                                // GUI thread
+    /// Builds the worker around `source` (tee, gate) and `processor`.
+    void makeWorker(std::unique_ptr<core::FrameSource> source,
+                    std::unique_ptr<core::FrameProcessor> processor);
 
+    std::shared_ptr<core::LockstepGate> gate_;  ///< outlives every worker
     std::unique_ptr<core::Worker> worker_;
+    core::RecordingTee* tee_ = nullptr;          ///< inside worker_'s source
+    core::PlaybackControl* playback_ = nullptr;  ///< inside worker_'s source, or null
+    std::shared_ptr<core::TumRecorder> recorder_;
+    std::mutex eventsMutex_;
+    std::shared_ptr<core::EventLog> events_;  ///< the recording's events.jsonl, or null
 
     std::mutex pendingMutex_;
     DisplayResult pending_;                ///< newest result not yet taken by the GUI thread

@@ -1,6 +1,7 @@
-// lasergrasp: the GUI. Parses arguments, builds the simulated source and the pipeline, opens the
-// main window; with --screenshot it runs a fixed number of frames (every one processed, so the
-// picture does not depend on the machine's speed), saves the window and exits.
+// lasergrasp: the GUI. Parses arguments, opens the source (the simulation by default) and builds
+// the pipeline, opens the main window; with --screenshot it runs a fixed number of frames (every
+// one processed, so the picture does not depend on the machine's speed), saves the window and
+// exits.
 
 #include <cstdio>
 #include <cstdlib>
@@ -19,15 +20,16 @@
 #include <QTimer>
 
 #include "SimulatedTurntables.h"
+#include "SourceOpening.h"
 #include "lasergrasp/Version.h"
 #include "params/ParameterTable.h"
-#include "runtime/LockstepGate.h"
 #include "runtime/Pipeline.h"
 #include "sensor/FrameLimitSource.h"
 #include "sim/SceneLoader.h"
 #include "sim/SimulatedArmSetup.h"
 #include "sim/SimulatedSource.h"
 #include "ui/MainWindow.h"
+#include "ui/ParameterPanel.h"
 #include "ui/WorkerBridge.h"
 
 namespace {
@@ -42,6 +44,7 @@ constexpr int kScreenshotTimeoutMs = 120000;  ///< generous: llvmpipe on 2 busy 
 
 /// Everything the command line asks for, validated.
 struct Options {
+    QString source;  ///< --source URI; empty: the simulation of --scene
     QString scene = "demo";
     QString paramsFile;
     QString screenshot;
@@ -63,6 +66,11 @@ std::optional<int> parseArguments(const QStringList& arguments, Options& options
             .arg(lasergrasp::kDescription));
     const QCommandLineOption help({"h", "help"}, "Show this help and exit.");
     const QCommandLineOption version("version", "Show the version and exit.");
+    const QCommandLineOption source(
+        "source",
+        "Where frames come from (default sim:demo): sim:demo, sim:SCENE.json, video:FILE, "
+        "images:DIR, tum:DIR, pcd:DIR, rosbag:FILE, openni2:[DEVICE].",
+        "URI");
     const QCommandLineOption scene("scene", "Scene: 'demo' or a JSON scene file (default demo).",
                                    "demo|FILE", "demo");
     const QCommandLineOption params("params", "Load parameters from a JSON file.", "FILE");
@@ -77,7 +85,7 @@ std::optional<int> parseArguments(const QStringList& arguments, Options& options
         "Aim the simulated laser at image pixel X,Y from the first frame on, instead of its "
         "scripted path (until the mouse moves over the image).",
         "X,Y");
-    parser.addOptions({help, version, scene, params, screenshot, frames, size, seed, aim});
+    parser.addOptions({help, version, source, scene, params, screenshot, frames, size, seed, aim});
 
     auto bad = [](const QString& message) {
         std::fprintf(stderr, "lasergrasp: %s\nTry 'lasergrasp --help'.\n", qPrintable(message));
@@ -95,7 +103,9 @@ std::optional<int> parseArguments(const QStringList& arguments, Options& options
     if (!parser.positionalArguments().isEmpty()) {
         return bad("unexpected argument '" + parser.positionalArguments().first() + "'");
     }
+    options.source = parser.value(source);
     options.scene = parser.value(scene);
+    if (!options.source.isEmpty() && parser.isSet(scene)) return bad("give --source or --scene");
     options.paramsFile = parser.value(params);
     options.screenshot = parser.value(screenshot);
     if (parser.isSet(frames)) {
@@ -151,33 +161,76 @@ std::optional<lasergrasp::core::ParameterSet> startParameters(const Options& opt
     return params;
 }
 
-/// The simulated source of the requested scene, or of the demo scene when that one cannot be
-/// used (`warning` then says why), ending after `frames` frames when given. `scene` becomes the
-/// scene the source renders and `simulation` the simulated source inside any wrapper (the arm's
-/// simulated world reads and moves its objects).
+/// The source of --source, or the simulation of --scene. A camera or recording that cannot be
+/// opened falls back to the demo scene, as a scene that cannot be used does (`warning` then
+/// says why). `scene` becomes the scene the simulation renders and `simulation` the simulated
+/// source inside any wrapper (null for a camera or recording: no simulated arm or turntable).
 std::unique_ptr<lasergrasp::core::FrameSource> makeSource(
     const Options& options, const lasergrasp::core::ParameterSet& params,
     std::optional<std::uint64_t> frames, std::string& warning, lasergrasp::core::Scene& scene,
     lasergrasp::core::SimulatedSource*& simulation) {
     using lasergrasp::core::SimulatedSource;
-    auto loaded = lasergrasp::core::loadSceneOrDemo(options.scene.toStdString());
-    warning = loaded.warning;
     std::unique_ptr<lasergrasp::core::FrameSource> source;
-    try {
-        source = std::make_unique<SimulatedSource>(loaded.scene, params, /*realtime=*/true);
-        scene = loaded.scene;
-    } catch (const lasergrasp::core::SceneError& e) {
-        // A scene that loads but cannot be rendered is bad input like one that does not load.
-        warning = "could not use scene " + options.scene.toStdString() + ": " + e.what() +
-                  "; using the demo scene";
-        scene = lasergrasp::core::demoScene();
-        source = std::make_unique<SimulatedSource>(scene, params, /*realtime=*/true);
+    QString sceneName = options.scene;
+    if (!options.source.isEmpty() && !options.source.startsWith("sim:")) {
+        try {
+            // A screenshot processes every frame of a recording, as fast as it can.
+            const double speed = options.screenshot.isEmpty() ? 1.0 : 0.0;
+            source = lasergrasp::app::openNamedSource(options.source.toStdString(), params,
+                                                      {speed, false})
+                         .source;
+        } catch (const std::exception& e) {
+            warning = std::string("could not open ") + options.source.toStdString() + ": " +
+                      e.what() + "; using the demo scene";
+            sceneName = "demo";
+        }
+    } else if (options.source.startsWith("sim:")) {
+        sceneName = options.source.mid(4);
     }
-    simulation = static_cast<SimulatedSource*>(source.get());
+    if (!source) {
+        auto loaded = lasergrasp::core::loadSceneOrDemo(sceneName.toStdString());
+        if (warning.empty()) warning = loaded.warning;
+        try {
+            source = std::make_unique<SimulatedSource>(loaded.scene, params, /*realtime=*/true);
+            scene = loaded.scene;
+        } catch (const lasergrasp::core::SceneError& e) {
+            // A scene that loads but cannot be rendered is bad input like one that does not load.
+            warning = "could not use scene " + sceneName.toStdString() + ": " + e.what() +
+                      "; using the demo scene";
+            scene = lasergrasp::core::demoScene();
+            source = std::make_unique<SimulatedSource>(scene, params, /*realtime=*/true);
+        }
+        simulation = static_cast<SimulatedSource*>(source.get());
+    }
     if (frames) {
         source = std::make_unique<lasergrasp::core::FrameLimitSource>(std::move(source), *frames);
     }
     return source;
+}
+
+/// The pipeline of the session: with the simulated Jaco and its world when the source is the
+/// simulation, without an arm otherwise (the simulated arm acts only on the simulated table).
+std::unique_ptr<lasergrasp::core::FrameProcessor> makePipeline(
+    const lasergrasp::core::ParameterSet& params, lasergrasp::core::SimulatedSource* simulation) {
+    if (!simulation) return std::make_unique<lasergrasp::core::Pipeline>(params);
+    return std::make_unique<lasergrasp::core::Pipeline>(
+        params, lasergrasp::core::simulatedArmSetup(*simulation, params));
+}
+
+/// File > Open recording: the bridge's session moves to `uri` with a pipeline without arm, or,
+/// when the recording cannot be opened, stays on its source and the log says why.
+void openRecording(lasergrasp::ui::MainWindow& window, lasergrasp::ui::WorkerBridge& bridge,
+                   const std::string& uri) {
+    const lasergrasp::core::ParameterSet& params = window.parameterPanel()->parameters();
+    try {
+        auto opened = lasergrasp::app::openNamedSource(uri, params, {1.0, false});
+        bridge.replaceSession(std::move(opened.source), makePipeline(params, nullptr));
+        window.sourceReplaced({});
+    } catch (const std::exception& e) {
+        window.log(MessageLevel::Error,
+                   QStringLiteral("Cannot open %1: %2; keeping %3")
+                       .arg(QString::fromStdString(uri), e.what(), bridge.sourceName()));
+    }
 }
 
 /// Saves the window once the source has ended and its last result is drawn, then quits.
@@ -252,17 +305,21 @@ int main(int argc, char** argv) {
         options, *params,
         screenshotMode ? options.frames.value_or(kDefaultScreenshotFrames) : options.frames,
         sceneWarning, scene, simulation);
+    if (options.aim && !simulation) {
+        std::fprintf(stderr, "lasergrasp: --aim aims the simulated laser; %s has none\n",
+                     source->name().c_str());
+        return kExitBadArguments;
+    }
     if (options.aim &&
         !source->aimLaserAt(cv::Point2f(float(options.aim->x()), float(options.aim->y())))) {
         std::fprintf(stderr, "lasergrasp: --aim %g,%g is outside the camera image\n",
                      options.aim->x(), options.aim->y());
         return kExitBadArguments;
     }
-    // The simulated Jaco and its world: the worker destroys the pipeline before the source.
+    // The worker destroys the pipeline (and the simulated arm in it) before the source.
     std::unique_ptr<lasergrasp::core::FrameProcessor> pipeline;
     try {
-        pipeline = std::make_unique<lasergrasp::core::Pipeline>(
-            *params, lasergrasp::core::simulatedArmSetup(*simulation, *params));
+        pipeline = makePipeline(*params, simulation);
     } catch (const std::exception& e) {
         // A missing or broken resource the stages need (the laser detector's weights): say
         // which, in the terminal and in a dialog, rather than die.
@@ -271,18 +328,15 @@ int main(int argc, char** argv) {
         if (!screenshotMode) QMessageBox::critical(nullptr, QStringLiteral("LaserGrasp"), text);
         return kExitFailure;
     }
-    std::shared_ptr<lasergrasp::core::LockstepGate> gate;
-    if (screenshotMode) {
-        // A screenshot shows the lock's history and the log: with dropped frames it would
-        // depend on the machine's load.
-        gate = std::make_shared<lasergrasp::core::LockstepGate>();
-        source = gate->wrap(std::move(source));
-        pipeline = gate->wrap(std::move(pipeline));
-    }
     lasergrasp::ui::WorkerBridge bridge(std::move(source), std::move(pipeline));
+    // A screenshot shows the lock's history and the log: with dropped frames it would depend
+    // on the machine's load.
+    if (screenshotMode) bridge.setLockstep(true);
 
     lasergrasp::ui::MainWindow window(
-        bridge, *params, {screenshotMode, lasergrasp::app::simulatedTurntables(std::move(scene))});
+        bridge, *params,
+        {screenshotMode, simulation ? lasergrasp::app::simulatedTurntables(std::move(scene))
+                                    : lasergrasp::ui::TurntableFactory{}});
     if (options.size) {
         window.resize(*options.size);
     }
@@ -300,6 +354,10 @@ int main(int argc, char** argv) {
                                            .arg(options.aim->x())
                                            .arg(options.aim->y()));
     }
+    QObject::connect(&window, &lasergrasp::ui::MainWindow::openSourceRequested, &window,
+                     [&window, &bridge](const QString& uri) {
+                         openRecording(window, bridge, uri.toStdString());
+                     });
     if (screenshotMode) {
         scheduleScreenshot(window, bridge, options.screenshot);
     } else {
@@ -309,7 +367,6 @@ int main(int argc, char** argv) {
     window.show();
     bridge.start();
     const int code = app.exec();
-    if (gate) gate->open();  // a source waiting for the pipeline must not hold up the stop
     bridge.stop();
     return code;
 }

@@ -8,7 +8,6 @@
 
 #include "io/RecordingTee.h"
 #include "io/SourceError.h"
-#include "lasergrasp/Version.h"
 #include "runtime/SessionEvents.h"
 #include "runtime/Worker.h"
 #include "sensor/FrameLimitSource.h"
@@ -67,18 +66,6 @@ private:
     std::ofstream lines_;
 };
 
-void writeSessionFile(const fs::path& folder, const std::string& source,
-                      const ParameterSet& params) {
-    const nlohmann::json session = {
-        {"app", std::string("lasergrasp ") + kVersion},
-        {"source", source},
-        {"parameters", nlohmann::json::parse(params.toJson())},
-        {"layout", "TUM RGB-D (rgb.txt, depth.txt, associations.txt, intrinsics.json)"}};
-    std::ofstream out(folder / "session.json");
-    out << session.dump(2) << '\n';
-    if (!out) throw SourceError((folder / "session.json").string() + ": cannot write");
-}
-
 }  // namespace
 
 std::string RecordReport::toJson() const {
@@ -95,7 +82,7 @@ RecordReport recordSession(std::unique_ptr<FrameSource> source, SimulatedSource*
     report.source = source->name();
     report.folder = folder.string();
     auto recorder = std::make_shared<TumRecorder>(folder);
-    writeSessionFile(folder, report.source, params);
+    writeSessionFile(folder, report.source, params.toJson());
     EventLog events(folder / "events.jsonl");
     if (simulation) {
         source = std::make_unique<TruthWriter>(std::move(source), *simulation, folder / "truth");

@@ -1,5 +1,7 @@
 #include "io/OpenSource.h"
 
+#include <filesystem>
+
 #include "io/ImageFolderSequence.h"
 #include "io/OpenNI2Source.h"
 #include "io/PcdFolderSequence.h"
@@ -56,6 +58,22 @@ std::unique_ptr<FrameSource> openSource(const SourceUri& uri, const PlaybackOpti
     auto playback = std::make_unique<Playback>(openSequence(uri), options.speed);
     playback->setLoop(options.loop);
     return playback;
+}
+
+std::string sourceUriForPath(const std::string& path) {
+    namespace fs = std::filesystem;
+    std::error_code error;
+    if (fs::is_directory(path, error)) {
+        if (fs::exists(fs::path(path) / "rgb.txt", error)) return "tum:" + path;
+        for (const auto& entry : fs::directory_iterator(path, error)) {
+            if (entry.path().extension() == ".pcd") return "pcd:" + path;
+        }
+        return "images:" + path;
+    }
+    const std::string ext = fs::path(path).extension().string();
+    if (ext == ".bag") return "rosbag:" + path;
+    if (ext == ".oni") return "openni2:" + path;
+    return "video:" + path;
 }
 
 bool rosbagSupported() {

@@ -67,6 +67,16 @@ void LockstepGate::open() {
     done_.notify_all();
 }
 
+void LockstepGate::close() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    open_ = false;
+}
+
+bool LockstepGate::isOpen() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return open_;
+}
+
 void LockstepGate::waitForPipeline() {
     std::unique_lock<std::mutex> lock(mutex_);
     done_.wait_for(lock, kStallTimeout, [this] { return open_ || !pending_; });

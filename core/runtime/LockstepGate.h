@@ -10,7 +10,8 @@
 
 namespace lasergrasp::core {
 
-/// Makes a screenshot run reproducible on any machine: every frame is processed, in order.
+/// Every frame processed, in order: for reproducible screenshots and for recordings played as
+/// fast as the pipeline takes them.
 ///
 /// The worker drops a frame when the pipeline is still busy with the one before (right for a
 /// live camera), so which frames a run processes depends on the machine's load, and with them
@@ -30,6 +31,9 @@ public:
 
     /// Lets every frame through from now on: call before stopping the worker.
     void open();
+    /// Holds the source to the pipeline's pace again (a recording played frame by frame).
+    void close();
+    bool isOpen() const;
 
 private:
     class Source;
@@ -39,7 +43,7 @@ private:
     void frameHandedOut();
     void frameDone();
 
-    std::mutex mutex_;
+    mutable std::mutex mutex_;
     std::condition_variable done_;
     bool pending_ = false;  ///< a frame was handed out and the pipeline has not finished it
     bool open_ = false;

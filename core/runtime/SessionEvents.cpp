@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "lasergrasp/Version.h"
+
 namespace lasergrasp::core {
 
 namespace {
@@ -11,6 +13,18 @@ nlohmann::json boxJson(const cv::Rect2f& box) {
 }
 
 }  // namespace
+
+void writeSessionFile(const std::filesystem::path& folder, const std::string& source,
+                      const std::string& parametersJson) {
+    const nlohmann::json session = {
+        {"app", std::string("lasergrasp ") + kVersion},
+        {"source", source},
+        {"parameters", nlohmann::json::parse(parametersJson, nullptr, false)},
+        {"layout", "TUM RGB-D (rgb.txt, depth.txt, associations.txt, intrinsics.json)"}};
+    std::ofstream out(folder / "session.json");
+    out << session.dump(2) << '\n';
+    if (!out) throw std::runtime_error((folder / "session.json").string() + ": cannot write");
+}
 
 std::string frameEventLine(const FrameResult& result) {
     nlohmann::json j;

@@ -9,6 +9,12 @@
 
 namespace lasergrasp::core {
 
+/// Writes `folder`/session.json: the app's version, the source, the parameters (a parameter
+/// file's JSON, as ParameterSet::toJson gives) and the folder's layout. Throws
+/// std::runtime_error naming the file when it cannot.
+void writeSessionFile(const std::filesystem::path& folder, const std::string& source,
+                      const std::string& parametersJson);
+
 /// One frame of a session as a line of events.jsonl: the frame, the laser detection, the lock
 /// state and its events, the status. Two runs of the same frames give the same lines.
 std::string frameEventLine(const FrameResult& result);

@@ -420,6 +420,36 @@ TEST(ScreenshotTest, AMissingSceneFallsBackToTheDemoWithAWarning) {
     EXPECT_FALSE(cv::imread(path).empty());
 }
 
+TEST(ScreenshotTest, ASourceThatCannotBeOpenedFallsBackToTheDemoWithItsReason) {
+    const std::string path = outputPath("bad_source.png");
+    const GuiRun run = runGui({"--screenshot", QString::fromStdString(path), "--frames", "2",
+                               "--source", "video:/nonexistent/clip.avi"});
+    ASSERT_EQ(run.exitCode, 0) << run.err.toStdString();
+    EXPECT_TRUE(run.err.contains("/nonexistent/clip.avi: no such video file"))
+        << run.err.toStdString();
+    EXPECT_TRUE(run.err.contains("using the demo scene")) << run.err.toStdString();
+    EXPECT_FALSE(cv::imread(path).empty());
+}
+
+TEST(ScreenshotTest, TheExecutableReplaysARecordingGivenAsSource) {
+    // A recording the CLI's format describes: 4 real Kinect colour frames as images (colour
+    // only, so the window says the 3D stages are off).
+    LASERGRASP_REQUIRE_SHARED_DATA("kinect-frame/rgb.tiff");
+    const fs::path folder = fs::path(LASERGRASP_GUI_TEST_OUTPUT) / "kinect-images";
+    fs::remove_all(folder);
+    fs::create_directories(folder);
+    const cv::Mat kinect = cv::imread(sharedDataPath("kinect-frame/rgb.tiff"));
+    for (int i = 0; i < 4; ++i)
+        cv::imwrite((folder / (std::to_string(i) + ".png")).string(), kinect);
+    const std::string path = outputPath("replayed_images.png");
+    const GuiRun run = runGui({"--screenshot", QString::fromStdString(path), "--size", "1280x800",
+                               "--source", "images:" + QString::fromStdString(folder.string())});
+    ASSERT_EQ(run.exitCode, 0) << run.err.toStdString();
+    const cv::Mat shot = cv::imread(path);
+    ASSERT_FALSE(shot.empty());
+    EXPECT_FALSE(run.err.contains("warning")) << run.err.toStdString();
+}
+
 TEST(ArgumentsTest, HelpAndVersionWorkWithoutADisplay) {
     const GuiRun version = runGui({"--version"}, /*display=*/false);
     EXPECT_EQ(version.exitCode, 0) << version.err.toStdString();

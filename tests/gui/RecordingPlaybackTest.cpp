@@ -1,0 +1,144 @@
+// Recordings in the GUI: a real TUM frame replayed and drawn, the transport controls, and
+// File > Record writing a folder that plays back.
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QLabel>
+#include <QPushButton>
+#include <QSlider>
+#include <QTest>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "io/OpenSource.h"
+#include "runtime/Pipeline.h"
+#include "support/ImageCompare.h"
+#include "support/SyntheticSource.h"
+#include "support/TempFolder.h"
+#include "support/TestData.h"
+#include "ui/ImageView.h"
+#include "ui/MainWindow.h"
+#include "ui/TransportBar.h"
+
+namespace lasergrasp::ui {
+namespace {
+
+namespace fs = std::filesystem;
+
+class RecordingPlayback : public test::TempFolderTest {
+protected:
+    /// A TUM folder of `frames` copies of the real TUM frame at 30 Hz.
+    std::string tumFolder(int frames) {
+        std::string rgb, depth;
+        for (int i = 0; i < frames; ++i) {
+            const std::string name = std::to_string(i) + ".png";
+            fs::create_directories(path("tum/rgb"));
+            fs::create_directories(path("tum/depth"));
+            fs::copy_file(test::sharedDataPath("tum-frame/color.png"), path("tum/rgb/" + name));
+            fs::copy_file(test::sharedDataPath("tum-frame/depth.png"), path("tum/depth/" + name));
+            const std::string t = std::to_string(1.0 + i / 30.0);
+            rgb += t + " rgb/" + name + "\n";
+            depth += t + " depth/" + name + "\n";
+        }
+        write("tum/rgb.txt", rgb);
+        write("tum/depth.txt", depth);
+        write("tum/intrinsics.json", R"({"fx":525,"fy":525,"cx":319.5,"cy":239.5})");
+        return path("tum");
+    }
+
+    static cv::Mat toMat(const QImage& image) {
+        const QImage rgb = image.convertToFormat(QImage::Format_BGR888);
+        return cv::Mat(rgb.height(), rgb.width(), CV_8UC3, const_cast<uchar*>(rgb.bits()),
+                       std::size_t(rgb.bytesPerLine()))
+            .clone();
+    }
+};
+
+TEST_F(RecordingPlayback, AReplayedRealTumFrameIsDrawnWithTheTransportBar) {
+    LASERGRASP_REQUIRE_SHARED_DATA("tum-frame/depth.png");
+    const std::string folder = tumFolder(3);
+    WorkerBridge bridge(core::openSource(core::SourceUri::parse("tum:" + folder), {}),
+                        std::make_unique<core::Pipeline>());
+    bridge.setLockstep(true);
+    MainWindow window(bridge, core::ParameterSet(), {/*screenshotMode=*/true});
+    window.resize(1280, 800);
+    window.show();
+    bridge.start();
+    ASSERT_TRUE(QTest::qWaitFor([&] { return bridge.drained(); }, 60000));
+    QTest::qWait(50);
+    const QImage shot = window.grabWindow();
+    const std::string out = std::string(LASERGRASP_GUI_TEST_OUTPUT) + "/replayed_tum.png";
+    fs::create_directories(LASERGRASP_GUI_TEST_OUTPUT);
+    shot.save(QString::fromStdString(out));
+
+    // The image view shows the real frame: its drawn area against the frame itself.
+    const ImageView* view = window.imageView();
+    const QRectF drawn = view->imageToWidget().mapRect(QRectF(0, 0, 640, 480));
+    const QPoint origin = view->mapTo(&window, QPoint(0, 0));
+    const cv::Rect area(origin.x() + int(drawn.x()), origin.y() + int(drawn.y()),
+                        int(drawn.width()), int(drawn.height()));
+    ASSERT_GT(area.width, 200) << out;
+    const cv::Mat frame = cv::imread(test::sharedDataPath("tum-frame/color.png"));
+    cv::Mat expected;
+    cv::resize(frame, expected, area.size(), 0, 0, cv::INTER_AREA);
+    const double similarity = test::ssim(toMat(shot)(area), expected);
+    EXPECT_GT(similarity, 0.6) << "the image view does not show the TUM frame; see " << out;
+
+    TransportBar* transport = window.transportBar();
+    EXPECT_TRUE(transport->isVisible());
+    EXPECT_EQ(transport->positionLabel()->text(), "frame 3 / 3");
+    EXPECT_EQ(transport->speedBox()->currentIndex(), int(TransportBar::Speed::EveryFrame));
+}
+
+TEST_F(RecordingPlayback, PauseStepAndSeekDriveThePlayback) {
+    LASERGRASP_REQUIRE_SHARED_DATA("tum-frame/depth.png");
+    WorkerBridge bridge(core::openSource(core::SourceUri::parse("tum:" + tumFolder(5)), {}),
+                        std::make_unique<core::Pipeline>());
+    MainWindow window(bridge, core::ParameterSet(), {/*screenshotMode=*/true});
+    TransportBar* transport = window.transportBar();
+    transport->playPauseButton()->click();  // pause before the first frame
+    EXPECT_EQ(transport->playPauseButton()->text(), "Play");
+    EXPECT_TRUE(transport->stepButton()->isEnabled());
+    window.show();
+    bridge.start();
+    QTest::qWait(200);
+    EXPECT_EQ(bridge.stats().worker.grabbed, 0u) << "paused";
+    transport->stepButton()->click();
+    ASSERT_TRUE(QTest::qWaitFor([&] { return bridge.stats().worker.processed == 1; }, 30000));
+    transport->positionSlider()->setValue(3);
+    emit transport->positionSlider()->sliderReleased();
+    transport->stepButton()->click();
+    ASSERT_TRUE(QTest::qWaitFor([&] { return bridge.stats().worker.processed == 2; }, 30000));
+    ASSERT_TRUE(QTest::qWaitFor([&] { return bool(bridge.latest().result); }, 5000));
+    EXPECT_TRUE(QTest::qWaitFor([&] { return bridge.latest().result->frame->sequence == 3; }, 5000))
+        << "the step after the seek shows frame 3, not " << bridge.latest().result->frame->sequence;
+    transport->playPauseButton()->click();
+    ASSERT_TRUE(QTest::qWaitFor([&] { return bridge.drained(); }, 30000));
+    EXPECT_EQ(bridge.stats().worker.grabbed, 3u) << "frames 0, 3 and 4";
+}
+
+TEST_F(RecordingPlayback, RecordWritesAFolderThatPlaysBack) {
+    WorkerBridge bridge(std::make_unique<test::SyntheticSource>(20, std::chrono::milliseconds(5)),
+                        std::make_unique<core::Pipeline>());
+    MainWindow window(bridge, core::ParameterSet(), {/*screenshotMode=*/true});
+    window.setRecordingsDir(QString::fromStdString(path("recordings")));
+    EXPECT_FALSE(window.transportBar()->isVisible()) << "not for a live source";
+    window.recordAction()->setChecked(true);
+    window.show();
+    bridge.start();
+    ASSERT_TRUE(QTest::qWaitFor([&] { return bridge.drained(); }, 30000));
+    const QLabel* label = window.findChild<QLabel*>("recordingLabel");
+    ASSERT_NE(label, nullptr);
+    window.recordAction()->setChecked(false);
+    const auto folders = std::vector<fs::path>(fs::directory_iterator(path("recordings")), {});
+    ASSERT_EQ(folders.size(), 1u);
+    EXPECT_TRUE(fs::exists(folders[0] / "session.json"));
+    EXPECT_TRUE(fs::exists(folders[0] / "events.jsonl"));
+    const auto replay = core::openSource(core::SourceUri::parse("tum:" + folders[0].string()), {});
+    EXPECT_EQ(replay->info().frameCount, 20u) << "every frame the source delivered";
+}
+
+}  // namespace
+}  // namespace lasergrasp::ui
