@@ -132,5 +132,50 @@ add_test(NAME cli_grasp_trials_unknown_object
 set_tests_properties(cli_grasp_trials_unknown_object PROPERTIES
     PASS_REGULAR_EXPRESSION "object 'knife' is unknown" LABELS cli)
 
+# Sources: record a simulated session, replay it through tum:, real data through pcd:, and
+# the messages of bad sources.
+set(cli_recording ${CMAKE_CURRENT_BINARY_DIR}/cli-recording)
+add_test(NAME cli_record_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${cli_recording})
+set_tests_properties(cli_record_clean PROPERTIES FIXTURES_SETUP cli_record_clean LABELS cli)
+add_test(NAME cli_record_sim
+         COMMAND lasergrasp-cli record --frames 15 --out ${cli_recording} --json -)
+set_tests_properties(cli_record_sim PROPERTIES FIXTURES_REQUIRED cli_record_clean
+    FIXTURES_SETUP cli_recording LABELS cli
+    PASS_REGULAR_EXPRESSION "\"dropped\": 0,.*\"frames\": 15,")
+add_test(NAME cli_run_recorded_tum
+         COMMAND lasergrasp-cli run --source tum:${cli_recording} --frames 10 --json -)
+set_tests_properties(cli_run_recorded_tum PROPERTIES FIXTURES_REQUIRED cli_recording LABELS cli
+    PASS_REGULAR_EXPRESSION "\"dropped\": 0,.*\"frames\": 10,.*\"stages_ms\": {.*\"laser\"")
+add_test(NAME cli_eval_footage
+         COMMAND lasergrasp-cli eval-detection --source tum:${cli_recording}
+                 --labels ${CMAKE_CURRENT_SOURCE_DIR}/data/cli-footage-labels.csv)
+set_tests_properties(cli_eval_footage PROPERTIES FIXTURES_REQUIRED cli_recording LABELS cli
+    PASS_REGULAR_EXPRESSION "\"fp_rate\".*\"frames\": 15,.*\"labelled\": 3,.*\"laser_recall\".*\"px_error_p50\"")
+add_test(NAME cli_detect_laser_on_a_source
+         COMMAND lasergrasp-cli detect-laser --source tum:${cli_recording})
+set_tests_properties(cli_detect_laser_on_a_source PROPERTIES FIXTURES_REQUIRED cli_recording
+    LABELS cli PASS_REGULAR_EXPRESSION "{\"frame\":14,.*\"status\":")
+if(EXISTS ${LASERGRASP_SHARED_DATA}/mosd/learn)
+    add_test(NAME cli_run_real_mosd
+             COMMAND lasergrasp-cli run --source pcd:${LASERGRASP_SHARED_DATA}/mosd/learn
+                     --frames 10 --json -)
+    set_tests_properties(cli_run_real_mosd PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "\"errors\": 0,.*\"frames\": 10,.*\"segmentation\"")
+endif()
+add_test(NAME cli_devices COMMAND lasergrasp-cli devices)
+set_tests_properties(cli_devices PROPERTIES PASS_REGULAR_EXPRESSION "\"openni2\": \\[" LABELS cli)
+add_test(NAME cli_missing_video_is_an_error
+         COMMAND lasergrasp-cli run --source video:/nonexistent/clip.avi)
+set_tests_properties(cli_missing_video_is_an_error PROPERTIES LABELS cli
+    PASS_REGULAR_EXPRESSION "error: /nonexistent/clip.avi: no such video file")
+add_test(NAME cli_unknown_source_is_an_error COMMAND lasergrasp-cli run --source /data/clip.avi)
+set_tests_properties(cli_unknown_source_is_an_error PROPERTIES LABELS cli
+    PASS_REGULAR_EXPRESSION "not a source; give one of images: openni2: pcd: rosbag: sim:")
+add_test(NAME cli_eval_footage_needs_an_ending_source
+         COMMAND lasergrasp-cli eval-detection --source sim:demo
+                 --labels ${CMAKE_CURRENT_SOURCE_DIR}/data/cli-footage-labels.csv)
+set_tests_properties(cli_eval_footage_needs_an_ending_source PROPERTIES LABELS cli
+    PASS_REGULAR_EXPRESSION "never ends: give a recording")
+
 get_property(cli_tests DIRECTORY PROPERTY TESTS)
 set_property(TEST ${cli_tests} APPEND PROPERTY ENVIRONMENT "${LASERGRASP_TEST_ENVIRONMENT}")

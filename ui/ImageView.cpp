@@ -147,4 +147,11 @@ void ImageView::mouseMoveEvent(QMouseEvent* event) {
     QWidget::mouseMoveEvent(event);
 }
 
+void ImageView::mousePressEvent(QMouseEvent* event) {
+    if (event->button() == Qt::LeftButton) {
+        if (const auto pixel = widgetToImage(event->localPos())) emit imagePointClicked(*pixel);
+    }
+    QWidget::mousePressEvent(event);
+}
+
 }  // namespace lasergrasp::ui

@@ -50,10 +50,13 @@ public:
 signals:
     /// The mouse moved over image pixel `pixel` (OpenCV convention, see widgetToImage).
     void imagePointHovered(const QPointF& pixel);
+    /// The left button was pressed over image pixel `pixel` (the labelling aid marks the dot).
+    void imagePointClicked(const QPointF& pixel);
 
 protected:
     void paintEvent(QPaintEvent* event) override;
     void mouseMoveEvent(QMouseEvent* event) override;
+    void mousePressEvent(QMouseEvent* event) override;
 
 private:
     /// The image's rectangle in widget coordinates.

@@ -25,6 +25,7 @@
 #include "ui/DetectionOverlay.h"
 #include "ui/GraspPanel.h"
 #include "ui/ImageView.h"
+#include "ui/LaserLabelDialog.h"
 #include "ui/LogPanel.h"
 #include "ui/ParameterPanel.h"
 #include "ui/PosePanel.h"
@@ -224,6 +225,14 @@ void MainWindow::createMenus() {
         view->addAction(dock->toggleViewAction());
     }
 
+    QMenu* tools = menuBar()->addMenu(tr("&Tools"));
+    tools->addAction(tr("&Label laser in a recording file..."), this,
+                     [this] { labelRecording(false); });
+    tools
+        ->addAction(tr("Label laser in a recording f&older..."), this,
+                    [this] { labelRecording(true); })
+        ->setStatusTip(tr("Click the dot frame by frame and save labels.csv for eval-detection"));
+
     QMenu* help = menuBar()->addMenu(tr("&Help"));
     help->addAction(tr("&About LaserGrasp"), this, [this] {
         QMessageBox::about(this, tr("About LaserGrasp"),
@@ -231,14 +240,39 @@ void MainWindow::createMenus() {
     });
 }
 
+namespace {
+
+/// A recording the user picks: a folder or a file; empty when cancelled.
+QString askForRecording(QWidget* parent, bool folder) {
+    return folder ? QFileDialog::getExistingDirectory(parent, QObject::tr("Open recording folder"))
+                  : QFileDialog::getOpenFileName(
+                        parent, QObject::tr("Open recording file"), QString(),
+                        QObject::tr("Recordings (*.avi *.mp4 *.mkv *.webm *.mov *.bag *.oni);;"
+                                    "All files (*)"));
+}
+
+}  // namespace
+
 void MainWindow::chooseRecording(bool folder) {
-    const QString path =
-        folder ? QFileDialog::getExistingDirectory(this, tr("Open recording folder"))
-               : QFileDialog::getOpenFileName(
-                     this, tr("Open recording file"), QString(),
-                     tr("Recordings (*.avi *.mp4 *.mkv *.webm *.mov *.bag *.oni);;All files (*)"));
+    const QString path = askForRecording(this, folder);
     if (path.isEmpty()) return;
     emit openSourceRequested(QString::fromStdString(core::sourceUriForPath(path.toStdString())));
+}
+
+void MainWindow::labelRecording(bool folder) {
+    const QString path = askForRecording(this, folder);
+    if (path.isEmpty()) return;
+    const QString labels = folder ? path + "/labels.csv" : path + ".labels.csv";
+    try {
+        auto recording = core::openSource(
+            core::SourceUri::parse(core::sourceUriForPath(path.toStdString())), {});
+        auto* dialog =
+            new LaserLabelDialog(std::move(recording), parameterPanel_->parameters(), labels, this);
+        dialog->setAttribute(Qt::WA_DeleteOnClose);
+        dialog->show();
+    } catch (const std::exception& e) {
+        log(core::MessageLevel::Error, tr("Cannot label %1: %2").arg(path, e.what()));
+    }
 }
 
 void MainWindow::setRecording(bool on) {

@@ -92,6 +92,7 @@ private:
                           Qt::DockWidgetArea area);
     void createMenus();
     void chooseRecording(bool folder);
+    void labelRecording(bool folder);
     void setRecording(bool on);
     void showResult(const DisplayResult& display);
     /// The image, detections and overlay text of `display` in the image view.

@@ -14,11 +14,15 @@
 
 #include "io/OpenSource.h"
 #include "runtime/Pipeline.h"
+#include "sim/SceneLoader.h"
+#include "sim/SimulatedSource.h"
 #include "support/ImageCompare.h"
 #include "support/SyntheticSource.h"
 #include "support/TempFolder.h"
 #include "support/TestData.h"
+#include "ui/DetectionOverlay.h"
 #include "ui/ImageView.h"
+#include "ui/LaserLabelDialog.h"
 #include "ui/MainWindow.h"
 #include "ui/TransportBar.h"
 
@@ -138,6 +142,55 @@ TEST_F(RecordingPlayback, RecordWritesAFolderThatPlaysBack) {
     EXPECT_TRUE(fs::exists(folders[0] / "events.jsonl"));
     const auto replay = core::openSource(core::SourceUri::parse("tum:" + folders[0].string()), {});
     EXPECT_EQ(replay->info().frameCount, 20u) << "every frame the source delivered";
+}
+
+TEST_F(RecordingPlayback, TheLabellingAidPrefillsCorrectsAndSavesLabels) {
+    // Three simulated frames with the laser on, written as an image folder.
+    core::SimulatedSource simulation(core::demoScene(), core::ParameterSet(), false);
+    fs::create_directories(path("frames"));
+    std::vector<cv::Point2f> truth;
+    for (int i = 0; i < 3; ++i) {
+        const auto frame = simulation.grabWithTruth();
+        cv::imwrite(path("frames/" + std::to_string(i) + ".png"), frame->frame.color);
+        truth.push_back(frame->truth.laser.pixel);
+    }
+    const QString labels = QString::fromStdString(path("frames/labels.csv"));
+    LaserLabelDialog dialog(
+        core::openSource(core::SourceUri::parse("images:" + path("frames")), {}),
+        core::ParameterSet(), labels);
+    dialog.show();
+    const core::LaserLabel& prefilled = dialog.labels().at(0);
+    ASSERT_TRUE(prefilled.visible) << "prefilled from the detector";
+    EXPECT_LT(cv::norm(prefilled.pixel - truth[0]), 4.0);
+    EXPECT_TRUE(dialog.statusLabel()->text().contains("detector, not checked"));
+    dialog.showFrame(1);
+    dialog.markDot({100.0, 50.0});
+    EXPECT_TRUE(dialog.statusLabel()->text().contains("by you"));
+    dialog.showFrame(2);
+    dialog.markNoDot();
+    ASSERT_TRUE(dialog.save());
+    dialog.showFrame(0);
+    fs::create_directories(LASERGRASP_GUI_TEST_OUTPUT);
+    const QImage shot = dialog.grab().toImage();
+    shot.save(QString(LASERGRASP_GUI_TEST_OUTPUT) + "/label_dialog.png");
+    // The mark at the prefilled dot is drawn in the laser's colour.
+    const cv::Mat pixels = toMat(shot);
+    cv::Mat mask;
+    const QColor laser = DetectionOverlay::kLaser;
+    const cv::Scalar colour(laser.blue(), laser.green(), laser.red());
+    cv::inRange(pixels, colour, colour, mask);
+    EXPECT_GT(cv::countNonZero(mask), 10) << "no mark drawn; see label_dialog.png";
+    const auto saved = core::readLaserLabels(labels.toStdString());
+    ASSERT_EQ(saved.size(), 3u);
+    EXPECT_FLOAT_EQ(saved.at(1).pixel.x, 100.0f);
+    EXPECT_FALSE(saved.at(2).visible);
+    LaserLabelDialog again(core::openSource(core::SourceUri::parse("images:" + path("frames")), {}),
+                           core::ParameterSet(), labels);
+    EXPECT_FLOAT_EQ(again.labels().at(1).pixel.y, 50.0f) << "saved labels are loaded again";
+    EXPECT_THROW(
+        LaserLabelDialog(std::make_unique<test::SyntheticSource>(2), core::ParameterSet(), labels),
+        std::invalid_argument)
+        << "a live source cannot be labelled";
 }
 
 }  // namespace

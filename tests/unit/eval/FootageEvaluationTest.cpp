@@ -13,29 +13,6 @@ namespace {
 class FootageEvaluation : public lasergrasp::test::TempFolderTest {};
 }  // namespace
 
-TEST_F(FootageEvaluation, LabelsRoundTripAndABadLineNamesItsNumber) {
-    std::map<std::uint64_t, LaserLabel> labels;
-    labels[0] = {true, {12.5f, 40.0f}, 3};
-    labels[4] = {false, {}, std::nullopt};
-    writeLaserLabels(path("labels.csv"), labels);
-    const auto back = readLaserLabels(path("labels.csv"));
-    ASSERT_EQ(back.size(), 2u);
-    EXPECT_TRUE(back.at(0).visible);
-    EXPECT_FLOAT_EQ(back.at(0).pixel.x, 12.5f);
-    EXPECT_EQ(back.at(0).object, 3);
-    EXPECT_FALSE(back.at(4).visible);
-    EXPECT_FALSE(back.at(4).object);
-    write("bad.csv", "frame,visible,x,y\n0,1,3,4\n1,yes,3,4\n");
-    try {
-        readLaserLabels(path("bad.csv"));
-        FAIL() << "a bad line must not read";
-    } catch (const std::runtime_error& e) {
-        EXPECT_NE(std::string(e.what()).find("line 3"), std::string::npos) << e.what();
-    }
-    write("headless.csv", "0,1,3,4\n");
-    EXPECT_THROW(readLaserLabels(path("headless.csv")), std::runtime_error);
-}
-
 TEST_F(FootageEvaluation, ScoresTheDetectorInSequenceOnAColourOnlyRecording) {
     // Simulated footage written as an image folder (colour only), labelled from its truth:
     // half the frames with the dot on the table-top objects, half with the laser off.

@@ -1,0 +1,27 @@
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+
+#include <opencv2/core.hpp>
+
+namespace lasergrasp::core {
+
+/// A person's label of one frame of a recording: is the dot there, and where.
+struct LaserLabel {
+    bool visible = false;
+    cv::Point2f pixel;
+    std::optional<int> object;  ///< the object the user means (its id), when labelled
+};
+
+/// labels.csv: a header `frame,visible,x,y[,object]`, then one line per labelled frame (frame
+/// = the source's frame index from 0; visible 0/1; x, y in pixels, ignored when not visible).
+/// Throws std::runtime_error naming the file and line of the first bad line.
+std::map<std::uint64_t, LaserLabel> readLaserLabels(const std::filesystem::path& file);
+/// Writes labels in the same format (the labelling aid saves with it).
+void writeLaserLabels(const std::filesystem::path& file,
+                      const std::map<std::uint64_t, LaserLabel>& labels);
+
+}  // namespace lasergrasp::core
