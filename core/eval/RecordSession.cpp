@@ -3,6 +3,10 @@
 #include <chrono>
 #include <fstream>
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -18,6 +22,8 @@ namespace lasergrasp::core {
 namespace fs = std::filesystem;
 
 namespace {
+
+constexpr int kPipelineNice = 10;
 
 /// The simulation's frames, with each one's ground truth written under truth/ as it is made.
 class TruthWriter : public ForwardingSource {
@@ -66,6 +72,13 @@ private:
     std::ofstream lines_;
 };
 
+/// Makes the calling thread yield the CPU to the others (Linux applies nice per thread): the
+/// pipeline beside a recording is best effort (it drops frames by design), the recording is
+/// not, and on two cores the PNG writer and the pipeline compete for the same time.
+void yieldToTheRecording() {
+    setpriority(PRIO_PROCESS, pid_t(syscall(SYS_gettid)), kPipelineNice);
+}
+
 }  // namespace
 
 std::string RecordReport::toJson() const {
@@ -95,6 +108,7 @@ RecordReport recordSession(std::unique_ptr<FrameSource> source, SimulatedSource*
                                 }};
     Worker worker(std::make_unique<FrameLimitSource>(std::move(tee), frames), std::move(processor),
                   std::move(callbacks));
+    worker.post({"yield to the recording", [](FrameProcessor&) { yieldToTheRecording(); }});
     const auto start = std::chrono::steady_clock::now();
     worker.start();
     while (!worker.waitUntilDrained(std::chrono::milliseconds(200))) {
