@@ -18,6 +18,7 @@
 #include "cloud/TabletopSegmenter.h"
 #include "common/Percentiles.h"
 #include "io/CheckedPcd.h"
+#include "io/PcdFolderSequence.h"
 #include "runtime/Pipeline.h"
 #include "sim/SceneLoader.h"
 #include "sim/SimulatedSource.h"
@@ -31,33 +32,6 @@ constexpr int kMinObjectPixels = 50;
 /// A cluster counts as part of an object when at least this share of its pixels lie on it, and
 /// an object counts as covered by a cluster when this share of its pixels do.
 constexpr double kMajority = 0.5;
-
-/// Least-squares fit of u = fx * x / z + cx (and the same for v) over the valid points of an
-/// organized cloud: mOSD files carry no intrinsics.
-CameraIntrinsics fitIntrinsics(const pcl::PointCloud<pcl::PointXYZRGBL>& cloud,
-                               const std::string& path) {
-    double su = 0, sx = 0, sxx = 0, sux = 0, sv = 0, sy = 0, syy = 0, svy = 0;
-    long n = 0;
-    for (std::uint32_t v = 0; v < cloud.height; ++v) {
-        for (std::uint32_t u = 0; u < cloud.width; ++u) {
-            const auto& p = cloud.at(u, v);
-            if (!std::isfinite(p.z) || p.z <= 0.0f) continue;
-            const double x = p.x / p.z, y = p.y / p.z;
-            su += u, sx += x, sxx += x * x, sux += u * x;
-            sv += v, sy += y, syy += y * y, svy += v * y;
-            ++n;
-        }
-    }
-    if (n < 1000) throw std::runtime_error(path + ": fewer than 1000 valid points");
-    CameraIntrinsics k;
-    k.width = int(cloud.width);
-    k.height = int(cloud.height);
-    k.fx = (n * sux - sx * su) / (n * sxx - sx * sx);
-    k.cx = (su - k.fx * sx) / n;
-    k.fy = (n * svy - sy * sv) / (n * syy - sy * sy);
-    k.cy = (sv - k.fy * sy) / n;
-    return k;
-}
 
 /// The colour image with each cluster tinted in its own colour and the ground-truth objects
 /// outlined in white.
@@ -309,31 +283,23 @@ void countDeterminations(SimulatedSource& source, const GroundTruth& reference,
 }  // namespace
 
 LabelledScene loadMosdScene(const std::string& pcdPath) {
-    // The checked reader: PCL's own crashes on some broken files (pose/CheckedPcd.h).
+    // The checked reader: PCL's own crashes on some broken files (io/CheckedPcd.h).
     PcdRequirements need;
     need.rgb = true;
     need.allowCompressed = true;  // mOSD is binary_compressed
-    pcl::PointCloud<pcl::PointXYZRGBL> cloud;
-    pcl::fromPCLPointCloud2(readPcdChecked(pcdPath, need), cloud);
-    if (cloud.height <= 1 || cloud.width <= 1) {
-        throw std::runtime_error(pcdPath + ": the cloud is not organized (" +
-                                 std::to_string(cloud.width) + " x " +
-                                 std::to_string(cloud.height) + ")");
-    }
+    const pcl::PCLPointCloud2 blob = readPcdChecked(pcdPath, need);
     LabelledScene scene;
     scene.name = std::filesystem::path(pcdPath).stem().string();
-    Frame& f = scene.frame;
-    f.intrinsics = fitIntrinsics(cloud, pcdPath);
-    f.color.create(int(cloud.height), int(cloud.width), CV_8UC3);
-    f.depth.create(int(cloud.height), int(cloud.width), CV_32FC1);
-    scene.objectIds.create(int(cloud.height), int(cloud.width), CV_32SC1);
-    for (int v = 0; v < int(cloud.height); ++v) {
-        for (int u = 0; u < int(cloud.width); ++u) {
-            const auto& p = cloud.at(u, v);
-            f.color.at<cv::Vec3b>(v, u) = cv::Vec3b(p.b, p.g, p.r);
-            const bool valid = std::isfinite(p.z) && p.z > 0.0f;
-            f.depth.at<float>(v, u) = valid ? p.z : std::numeric_limits<float>::quiet_NaN();
-            scene.objectIds.at<int>(v, u) = valid && p.label >= 20 ? int(p.label / 10) : 0;
+    scene.frame = frameFromOrganizedCloud(blob, pcdPath);  // SourceError is a runtime_error
+    pcl::PointCloud<pcl::PointXYZL> labels;
+    pcl::fromPCLPointCloud2(blob, labels);
+    const cv::Mat& depth = scene.frame.depth;
+    scene.objectIds.create(depth.size(), CV_32SC1);
+    for (int v = 0; v < depth.rows; ++v) {
+        for (int u = 0; u < depth.cols; ++u) {
+            const std::uint32_t label = labels.at(u, v).label;
+            const bool valid = std::isfinite(depth.at<float>(v, u));
+            scene.objectIds.at<int>(v, u) = valid && label >= 20 ? int(label / 10) : 0;
         }
     }
     return scene;

@@ -23,7 +23,7 @@ bool isPcdFile(const fs::path& path) {
 }
 
 /// Fits u = f * x / z + c to the valid points of one image axis by least squares; returns
-/// {f, c, rms residual in pixels}.
+/// {f, c, rms residual in pixels}, or a negative residual when fewer than 1000 points are valid.
 Eigen::Vector3d fitAxis(const pcl::PointCloud<pcl::PointXYZRGBA>& cloud, bool vertical) {
     Eigen::Matrix2d normal = Eigen::Matrix2d::Zero();
     Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
@@ -47,28 +47,33 @@ Eigen::Vector3d fitAxis(const pcl::PointCloud<pcl::PointXYZRGBA>& cloud, bool ve
         squares += std::pow(fc[0] * ratio + fc[1] - pixel, 2);
         count += 1.0;
     });
-    return {fc[0], fc[1], count > 0 ? std::sqrt(squares / count) : 0.0};
+    constexpr double kMinPoints = 1000;
+    return {fc[0], fc[1], count >= kMinPoints ? std::sqrt(squares / count) : -1.0};
 }
 
 }  // namespace
 
 Frame frameFromOrganizedPcd(const fs::path& file) {
-    pcl::PointCloud<pcl::PointXYZRGBA> cloud;
     try {
-        pcl::fromPCLPointCloud2(readPcdChecked(file.string(), {true, true}), cloud);
+        return frameFromOrganizedCloud(readPcdChecked(file.string(), {true, true}), file.string());
     } catch (const PcdError& e) {
         throw SourceError(e.what());
     }
+}
+
+Frame frameFromOrganizedCloud(const pcl::PCLPointCloud2& blob, const std::string& name) {
+    pcl::PointCloud<pcl::PointXYZRGBA> cloud;
+    pcl::fromPCLPointCloud2(blob, cloud);
     if (cloud.height <= 1) {
-        throw SourceError(file.string() + ": an unorganized cloud (" +
-                          std::to_string(cloud.size()) +
+        throw SourceError(name + ": an unorganized cloud (" + std::to_string(cloud.size()) +
                           " points, no pixel grid) has no image; pcd: needs the organized clouds "
                           "of a depth camera");
     }
     const Eigen::Vector3d fu = fitAxis(cloud, false), fv = fitAxis(cloud, true);
     constexpr double kMaxResidualPx = 1.0;
+    if (fu[2] < 0) throw SourceError(name + ": fewer than 1000 valid points to fit a camera to");
     if (!(fu[0] > 0 && fv[0] > 0) || fu[2] > kMaxResidualPx || fv[2] > kMaxResidualPx) {
-        throw SourceError(file.string() +
+        throw SourceError(name +
                           ": the points are not a pinhole projection of their pixel grid "
                           "(residual " +
                           std::to_string(std::max(fu[2], fv[2])) + " px)");

@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <vector>
 
+#include <pcl/PCLPointCloud2.h>
+
 #include "io/FrameSequence.h"
 
 namespace lasergrasp::core {
@@ -31,5 +33,7 @@ private:
 /// The frame of an organized cloud file: colour, depth (z) and fitted intrinsics. Throws
 /// SourceError naming the file (unreadable, unorganized, or not a pinhole projection).
 Frame frameFromOrganizedPcd(const std::filesystem::path& file);
+/// The same for a cloud already read (readPcdChecked with rgb); `name` names it in errors.
+Frame frameFromOrganizedCloud(const pcl::PCLPointCloud2& cloud, const std::string& name);
 
 }  // namespace lasergrasp::core

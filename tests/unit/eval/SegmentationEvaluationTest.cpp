@@ -48,7 +48,7 @@ TEST(SegmentationEvaluation, BadMosdFilesAreClearErrors) {
             try {
                 loadMosdScene(flat);
             } catch (const std::runtime_error& e) {
-                EXPECT_NE(std::string(e.what()).find("not organized"), std::string::npos)
+                EXPECT_NE(std::string(e.what()).find("unorganized cloud"), std::string::npos)
                     << e.what();
                 throw;
             }
