@@ -78,7 +78,11 @@ void TransportBar::refresh() {
     // The frame shown is the one before the next; the slider follows unless dragged.
     const int shown = info.position > 0 ? int(info.position) - 1 : 0;
     if (!position_->isSliderDown()) position_->setValue(shown);
-    label_->setText(tr("frame %1 / %2").arg(shown + 1).arg(info.frameCount));
+    label_->setText(info.rateHz > 0 ? tr("frame %1 / %2 at %3 Hz")
+                                          .arg(shown + 1)
+                                          .arg(info.frameCount)
+                                          .arg(info.rateHz, 0, 'f', 1)
+                                    : tr("frame %1 / %2").arg(shown + 1).arg(info.frameCount));
 }
 
 }  // namespace lasergrasp::ui

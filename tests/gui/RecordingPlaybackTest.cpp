@@ -92,7 +92,7 @@ TEST_F(RecordingPlayback, AReplayedRealTumFrameIsDrawnWithTheTransportBar) {
 
     TransportBar* transport = window.transportBar();
     EXPECT_TRUE(transport->isVisible());
-    EXPECT_EQ(transport->positionLabel()->text(), "frame 3 / 3");
+    EXPECT_EQ(transport->positionLabel()->text(), "frame 3 / 3 at 30.0 Hz");
     EXPECT_EQ(transport->speedBox()->currentIndex(), int(TransportBar::Speed::EveryFrame));
 }
 
