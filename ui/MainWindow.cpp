@@ -256,7 +256,19 @@ QString askForRecording(QWidget* parent, bool folder) {
 void MainWindow::chooseRecording(bool folder) {
     const QString path = askForRecording(this, folder);
     if (path.isEmpty()) return;
-    emit openSourceRequested(QString::fromStdString(core::sourceUriForPath(path.toStdString())));
+    openRecording(QString::fromStdString(core::sourceUriForPath(path.toStdString())));
+}
+
+void MainWindow::openRecording(const QString& uri) {
+    if (!options_.openSession) return;  // the actions are disabled
+    try {
+        Session session = options_.openSession(uri.toStdString(), parameterPanel_->parameters());
+        bridge_.replaceSession(std::move(session.source), std::move(session.processor));
+        sourceReplaced(std::move(session.turntables));
+    } catch (const std::exception& e) {
+        log(core::MessageLevel::Error,
+            tr("Cannot open %1: %2; keeping %3").arg(uri, e.what(), bridge_.sourceName()));
+    }
 }
 
 void MainWindow::labelRecording(bool folder) {

@@ -6,6 +6,10 @@
 #include <QMainWindow>
 #include <QTimer>
 
+#include <functional>
+#include <memory>
+#include <string>
+
 #include "params/ParameterTable.h"
 #include "ui/DisplayResult.h"
 #include "ui/TemplatePanel.h"
@@ -24,6 +28,15 @@ class ParameterPanel;
 class PosePanel;
 class TransportBar;
 
+/// A session File > Open recording starts: the source, the pipeline for it, its turntables.
+struct Session {
+    std::unique_ptr<core::FrameSource> source;
+    std::unique_ptr<core::FrameProcessor> processor;
+    TurntableFactory turntables;
+};
+/// Opens the recording `uri` as a session with these parameters; throws with the reason.
+using SessionOpener = std::function<Session(const std::string& uri, const core::ParameterSet&)>;
+
 /// How the main window behaves.
 struct MainWindowOptions {
     /// Reproducible screenshots: QSettings are neither read nor written, run-dependent text
@@ -31,6 +44,8 @@ struct MainWindowOptions {
     bool screenshotMode = false;
     /// Turntables for template capture; without one capture stays disabled and says why.
     TurntableFactory turntables = {};
+    /// How File > Open recording opens one; without it those actions are disabled.
+    SessionOpener openSession = {};
 };
 
 /// The application window: live image with detections and lock (left) and 3D cloud (right) in a
@@ -69,8 +84,9 @@ public:
     void setRecordingsDir(const QString& folder) { recordingsDir_ = folder; }
     /// The transport controls (shown while the source is a recording).
     TransportBar* transportBar() const { return transport_; }
-    /// Says that the bridge now runs a new source: title, transport, template capture.
-    void sourceReplaced(TurntableFactory turntables);
+    /// Moves the session to the recording `uri` (File > Open recording); when it cannot be
+    /// opened, the log says why and the current source goes on.
+    void openRecording(const QString& uri);
     ImageView* imageView() const { return imageView_; }
     CloudView* cloudView() const { return cloudView_; }
     ParameterPanel* parameterPanel() const { return parameterPanel_; }
@@ -78,11 +94,6 @@ public:
     GraspPanel* graspPanel() const { return graspPanel_; }
     PosePanel* posePanel() const { return posePanel_; }
     LogPanel* logPanel() const { return logPanel_; }
-
-signals:
-    /// The user picked a recording (File > Open recording): the app opens it and calls
-    /// sourceReplaced(), or logs why it cannot and keeps the current source.
-    void openSourceRequested(const QString& uri);
 
 protected:
     void closeEvent(QCloseEvent* event) override;
@@ -93,6 +104,8 @@ private:
     void createMenus();
     void chooseRecording(bool folder);
     void labelRecording(bool folder);
+    /// Says that the bridge now runs a new source: title, transport, template capture.
+    void sourceReplaced(TurntableFactory turntables);
     void setRecording(bool on);
     void showResult(const DisplayResult& display);
     /// The image, detections and overlay text of `display` in the image view.

@@ -29,7 +29,6 @@
 #include "sim/SimulatedArmSetup.h"
 #include "sim/SimulatedSource.h"
 #include "ui/MainWindow.h"
-#include "ui/ParameterPanel.h"
 #include "ui/WorkerBridge.h"
 
 namespace {
@@ -217,20 +216,12 @@ std::unique_ptr<lasergrasp::core::FrameProcessor> makePipeline(
         params, lasergrasp::core::simulatedArmSetup(*simulation, params));
 }
 
-/// File > Open recording: the bridge's session moves to `uri` with a pipeline without arm, or,
-/// when the recording cannot be opened, stays on its source and the log says why.
-void openRecording(lasergrasp::ui::MainWindow& window, lasergrasp::ui::WorkerBridge& bridge,
-                   const std::string& uri) {
-    const lasergrasp::core::ParameterSet& params = window.parameterPanel()->parameters();
-    try {
-        auto opened = lasergrasp::app::openNamedSource(uri, params, {1.0, false});
-        bridge.replaceSession(std::move(opened.source), makePipeline(params, nullptr));
-        window.sourceReplaced({});
-    } catch (const std::exception& e) {
-        window.log(MessageLevel::Error,
-                   QStringLiteral("Cannot open %1: %2; keeping %3")
-                       .arg(QString::fromStdString(uri), e.what(), bridge.sourceName()));
-    }
+/// File > Open recording: a recording as a session with a pipeline without arm (the simulated
+/// arm acts only on the simulated table) and no turntable.
+lasergrasp::ui::Session openRecordingSession(const std::string& uri,
+                                             const lasergrasp::core::ParameterSet& params) {
+    auto opened = lasergrasp::app::openNamedSource(uri, params, {1.0, false});
+    return {std::move(opened.source), makePipeline(params, nullptr), {}};
 }
 
 /// Saves the window once the source has ended and its last result is drawn, then quits.
@@ -335,8 +326,10 @@ int main(int argc, char** argv) {
 
     lasergrasp::ui::MainWindow window(
         bridge, *params,
-        {screenshotMode, simulation ? lasergrasp::app::simulatedTurntables(std::move(scene))
-                                    : lasergrasp::ui::TurntableFactory{}});
+        {screenshotMode,
+         simulation ? lasergrasp::app::simulatedTurntables(std::move(scene))
+                    : lasergrasp::ui::TurntableFactory{},
+         openRecordingSession});
     if (options.size) {
         window.resize(*options.size);
     }
@@ -354,10 +347,6 @@ int main(int argc, char** argv) {
                                            .arg(options.aim->x())
                                            .arg(options.aim->y()));
     }
-    QObject::connect(&window, &lasergrasp::ui::MainWindow::openSourceRequested, &window,
-                     [&window, &bridge](const QString& uri) {
-                         openRecording(window, bridge, uri.toStdString());
-                     });
     if (screenshotMode) {
         scheduleScreenshot(window, bridge, options.screenshot);
     } else {

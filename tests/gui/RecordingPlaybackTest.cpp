@@ -23,6 +23,7 @@
 #include "ui/DetectionOverlay.h"
 #include "ui/ImageView.h"
 #include "ui/LaserLabelDialog.h"
+#include "ui/LogPanel.h"
 #include "ui/MainWindow.h"
 #include "ui/TransportBar.h"
 
@@ -191,6 +192,33 @@ TEST_F(RecordingPlayback, TheLabellingAidPrefillsCorrectsAndSavesLabels) {
         LaserLabelDialog(std::make_unique<test::SyntheticSource>(2), core::ParameterSet(), labels),
         std::invalid_argument)
         << "a live source cannot be labelled";
+}
+
+TEST_F(RecordingPlayback, OpenRecordingMovesTheSessionOrKeepsTheSourceAndSaysWhy) {
+    LASERGRASP_REQUIRE_SHARED_DATA("tum-frame/depth.png");
+    WorkerBridge bridge(std::make_unique<test::SyntheticSource>(1000, std::chrono::milliseconds(5)),
+                        std::make_unique<core::Pipeline>());
+    MainWindowOptions options{/*screenshotMode=*/true};
+    options.openSession = [](const std::string& uri, const core::ParameterSet& params) {
+        return Session{core::openSource(core::SourceUri::parse(uri), {}),
+                       std::make_unique<core::Pipeline>(params),
+                       {}};
+    };
+    MainWindow window(bridge, core::ParameterSet(), options);
+    window.show();
+    bridge.start();
+    window.openRecording("video:/nonexistent/clip.avi");
+    EXPECT_EQ(bridge.sourceName(), "synthetic") << "the source goes on";
+    EXPECT_TRUE(window.logPanel()->text().contains(
+        "Cannot open video:/nonexistent/clip.avi: /nonexistent/clip.avi: no such video file"))
+        << window.logPanel()->text().toStdString();
+    EXPECT_FALSE(window.transportBar()->isVisible());
+    window.openRecording(QString::fromStdString("tum:" + tumFolder(3)));
+    EXPECT_EQ(bridge.sourceName().left(4), "tum:");
+    ASSERT_TRUE(QTest::qWaitFor([&] { return bridge.drained(); }, 30000));
+    EXPECT_EQ(bridge.stats().worker.grabbed, 3u);
+    window.transportBar()->refresh();
+    EXPECT_TRUE(window.transportBar()->isVisible());
 }
 
 }  // namespace
