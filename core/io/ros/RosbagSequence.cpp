@@ -6,7 +6,9 @@
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "io/SourceError.h"
@@ -66,6 +68,61 @@ cv::Mat depthOf(const sensor_msgs::Image& image, const std::string& where) {
     return metres;
 }
 
+constexpr const char* kRawType = "sensor_msgs/Image";
+constexpr const char* kCompressedType = "sensor_msgs/CompressedImage";
+/// compressed_depth_image_transport puts a 12-byte header (format, two depth parameters)
+/// before the PNG of a "compressedDepth" message.
+constexpr std::size_t kCompressedDepthHeader = 12;
+
+/// What an image topic carries, read off its first message.
+enum class TopicKind { Other, Colour, Depth };
+
+TopicKind kindOf(rosbag::Bag& bag, const rosbag::ConnectionInfo& c) {
+    rosbag::View first(bag, rosbag::TopicQuery(c.topic));
+    if (first.begin() == first.end()) return TopicKind::Other;
+    if (c.datatype == kRawType) {
+        const auto image = first.begin()->instantiate<sensor_msgs::Image>();
+        if (image && kColourEncodings.count(image->encoding)) return TopicKind::Colour;
+        if (image && kDepthEncodings.count(image->encoding)) return TopicKind::Depth;
+    } else if (c.datatype == kCompressedType) {
+        const auto image = first.begin()->instantiate<sensor_msgs::CompressedImage>();
+        if (!image) return TopicKind::Other;
+        return image->format.find("compressedDepth") != std::string::npos ? TopicKind::Depth
+                                                                          : TopicKind::Colour;
+    }
+    return TopicKind::Other;
+}
+
+/// The colour image of a raw or compressed (JPEG, PNG) image message.
+cv::Mat colourOfMessage(const rosbag::MessageInstance& m, const std::string& where) {
+    if (const auto raw = m.instantiate<sensor_msgs::Image>()) return colourOf(*raw, where);
+    const auto compressed = m.instantiate<sensor_msgs::CompressedImage>();
+    if (!compressed) throw SourceError(where + ": not an image message");
+    cv::Mat bgr = cv::imdecode(compressed->data, cv::IMREAD_COLOR);
+    if (bgr.empty()) throw SourceError(where + ": compressed data OpenCV cannot decode");
+    return bgr;
+}
+
+/// The metric depth of a raw or compressedDepth (16-bit PNG, millimetres) message.
+cv::Mat depthOfMessage(const rosbag::MessageInstance& m, const std::string& where) {
+    if (const auto raw = m.instantiate<sensor_msgs::Image>()) return depthOf(*raw, where);
+    const auto compressed = m.instantiate<sensor_msgs::CompressedImage>();
+    if (!compressed) throw SourceError(where + ": not an image message");
+    if (compressed->format.rfind("16UC1", 0) != 0 ||
+        compressed->data.size() <= kCompressedDepthHeader) {
+        throw SourceError(where + ": compressed depth '" + compressed->format +
+                          "' is not 16UC1 compressedDepth png");
+    }
+    const std::vector<std::uint8_t> png(compressed->data.begin() + kCompressedDepthHeader,
+                                        compressed->data.end());
+    const cv::Mat mm = cv::imdecode(png, cv::IMREAD_UNCHANGED);
+    if (mm.type() != CV_16UC1) throw SourceError(where + ": compressed depth is not a 16-bit PNG");
+    cv::Mat metres;
+    mm.convertTo(metres, CV_32FC1, 0.001);
+    metres.setTo(std::numeric_limits<float>::quiet_NaN(), mm == 0);
+    return metres;
+}
+
 }  // namespace
 
 struct RosbagSequence::Bag {
@@ -93,21 +150,24 @@ void RosbagSequence::Bag::findTopics(const SourceUri& uri) {
     infoTopic = uri.option("info");
     rosbag::View all(bag);
     std::string listed;
-    for (const rosbag::ConnectionInfo* c : all.getConnections()) {
+    // Raw topics are taken before compressed ones of the same kind: connections are visited
+    // raw first.
+    auto connections = all.getConnections();
+    std::stable_sort(connections.begin(), connections.end(), [](auto* a, auto* b) {
+        return a->datatype == kRawType && b->datatype != kRawType;
+    });
+    for (const rosbag::ConnectionInfo* c : connections) {
         listed += " " + c->topic + " (" + c->datatype + ")";
         if (c->datatype == "sensor_msgs/CameraInfo" && infoTopic.empty()) infoTopic = c->topic;
-        if (c->datatype != "sensor_msgs/Image" || c->topic == rgbTopic || c->topic == depthTopic) {
-            continue;
-        }
-        rosbag::View first(bag, rosbag::TopicQuery(c->topic));
-        const auto image = first.begin()->instantiate<sensor_msgs::Image>();
-        if (!image) continue;
-        if (rgbTopic.empty() && kColourEncodings.count(image->encoding)) rgbTopic = c->topic;
-        if (depthTopic.empty() && kDepthEncodings.count(image->encoding)) depthTopic = c->topic;
+        if (c->topic == rgbTopic || c->topic == depthTopic) continue;
+        const TopicKind kind = kindOf(bag, *c);
+        if (rgbTopic.empty() && kind == TopicKind::Colour) rgbTopic = c->topic;
+        if (depthTopic.empty() && kind == TopicKind::Depth) depthTopic = c->topic;
     }
     if (rgbTopic.empty()) {
-        throw SourceError(file + ": no sensor_msgs/Image topic of colour (rgb8, bgr8, mono8...);" +
-                          " topics:" + (listed.empty() ? " none" : listed));
+        throw SourceError(
+            file + ": no image topic of colour (sensor_msgs/Image rgb8, bgr8, mono8, " +
+            "or CompressedImage);" + " topics:" + (listed.empty() ? " none" : listed));
     }
     rgb = messages(rgbTopic);
     depth = messages(depthTopic);
@@ -185,14 +245,10 @@ std::optional<Frame> RosbagSequence::read(std::size_t index) {
     const std::string where = bag_->file + ", " + bag_->rgbTopic + " #" + std::to_string(c);
     Frame frame;
     try {
-        const auto colour = bag_->rgb[c].instantiate<sensor_msgs::Image>();
-        if (!colour) throw SourceError(where + ": not a sensor_msgs/Image");
-        frame.color = colourOf(*colour, where);
+        frame.color = colourOfMessage(bag_->rgb[c], where);
         if (hasDepth()) {
             const std::string at = bag_->file + ", " + bag_->depthTopic + " #" + std::to_string(d);
-            const auto depth = bag_->depth[d].instantiate<sensor_msgs::Image>();
-            if (!depth) throw SourceError(at + ": not a sensor_msgs/Image");
-            frame.depth = depthOf(*depth, at);
+            frame.depth = depthOfMessage(bag_->depth[d], at);
             if (frame.depth.size() != frame.color.size()) {
                 throw SourceError(at + ": depth of another size than its colour image");
             }

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <rosbag/bag.h>
 #include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -107,6 +108,40 @@ TEST_F(RosbagSource, NamedTopicsAreUsedAndAColourTopicAloneIsColourOnly) {
     }
 }
 
+TEST_F(RosbagSource, CompressedColourAndCompressedDepthAreRead) {
+    LASERGRASP_REQUIRE_SHARED_DATA("tum-frame/depth.png");
+    tumBag(1);  // for the expected images
+    std::vector<std::uint8_t> jpeg, png;
+    cv::imencode(".jpg", expectedColour_, jpeg, {cv::IMWRITE_JPEG_QUALITY, 95});
+    cv::imencode(".png", expectedMm_, png);
+    {
+        rosbag::Bag bag;
+        bag.open(path("compressed.bag"), rosbag::bagmode::Write);
+        sensor_msgs::CompressedImage colour;
+        colour.format = "rgb8; jpeg compressed bgr8";
+        colour.data = jpeg;
+        sensor_msgs::CompressedImage depth;
+        depth.format = "16UC1; compressedDepth png";
+        depth.data.assign(12, 0);  // compressed_depth_image_transport's ConfigHeader
+        depth.data.insert(depth.data.end(), png.begin(), png.end());
+        sensor_msgs::CameraInfo info;
+        info.K = {525.0, 0.0, 319.5, 0.0, 525.0, 239.5, 0.0, 0.0, 1.0};
+        bag.write("/camera/rgb/image_raw/compressed", ros::Time(5.0), colour);
+        bag.write("/camera/depth/image_raw/compressedDepth", ros::Time(5.001), depth);
+        bag.write("/camera/rgb/camera_info", ros::Time(5.0), info);
+    }
+    const auto source = openSource(SourceUri::parse("rosbag:" + path("compressed.bag")), {});
+    const auto frame = source->grab();
+    ASSERT_TRUE(frame) << source->lastError();
+    ASSERT_TRUE(frame->isValid());
+    // JPEG at quality 95 differs by about 2 levels per channel (6.2 per pixel here); swapped
+    // channels or a wrong decode by tens.
+    EXPECT_LT(cv::norm(frame->color, expectedColour_, cv::NORM_L1) / double(frame->color.total()),
+              10.0);
+    const cv::Point p(320, 300);
+    EXPECT_FLOAT_EQ(frame->depth.at<float>(p), float(expectedMm_.at<std::uint16_t>(p) * 0.001));
+}
+
 TEST_F(RosbagSource, BadBagsAndEncodingsAreClearErrors) {
     LASERGRASP_REQUIRE_SHARED_DATA("tum-frame/depth.png");
     const auto error = [](const std::string& uri) {
@@ -126,7 +161,7 @@ TEST_F(RosbagSource, BadBagsAndEncodingsAreClearErrors) {
         bag.write("/camera/rgb/camera_info", ros::Time(1.0), sensor_msgs::CameraInfo());
     }
     const std::string noImages = error("rosbag:" + path("info-only.bag"));
-    EXPECT_NE(noImages.find("no sensor_msgs/Image topic"), std::string::npos) << noImages;
+    EXPECT_NE(noImages.find("no image topic of colour"), std::string::npos) << noImages;
     EXPECT_NE(noImages.find("/camera/rgb/camera_info"), std::string::npos) << "lists the topics";
     const auto odd = openSource(
         SourceUri::parse("rosbag:" + tumBag(1) +
