@@ -307,6 +307,7 @@ void MainWindow::setRecording(bool on) {
         base + "/recording-" + QDateTime::currentDateTime().toString("yyyyMMdd-HHmmss");
     try {
         bridge_.startRecording(folder.toStdString(), parameterPanel_->parameters().toJson());
+        recordingTime_.start();
         log(core::MessageLevel::Info, tr("Recording into %1").arg(folder));
     } catch (const std::exception& e) {
         log(core::MessageLevel::Error, tr("Cannot record: %1").arg(e.what()));
@@ -447,8 +448,12 @@ void MainWindow::updateStatus() {
     const auto recording = bridge_.recordingStats();
     recordingLabel_->setVisible(recording.has_value());
     if (recording) {
-        recordingLabel_->setText(
-            tr("REC %1 frames, %2 dropped").arg(recording->frames).arg(recording->dropped));
+        const qint64 seconds = recordingTime_.isValid() ? recordingTime_.elapsed() / 1000 : 0;
+        recordingLabel_->setText(tr("REC %1:%2, %3 frames, %4 dropped")
+                                     .arg(seconds / 60)
+                                     .arg(seconds % 60, 2, 10, QChar('0'))
+                                     .arg(recording->frames)
+                                     .arg(recording->dropped));
     }
     updateImageMessage();  // the source may have ended since the last result
 }

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <QAction>
+#include <QElapsedTimer>
 #include <QImage>
 #include <QLabel>
 #include <QMainWindow>
@@ -138,6 +139,7 @@ private:
     TransportBar* transport_;
     QLabel* recordingLabel_;
     QString recordingsDir_;  ///< empty: Documents/LaserGrasp recordings
+    QElapsedTimer recordingTime_;
     QTimer statusTimer_;
     QString sourceProblem_;  ///< the worker's last warning or error, shown once the source ended
     QString lastResultError_;

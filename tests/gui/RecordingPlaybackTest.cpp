@@ -136,6 +136,10 @@ TEST_F(RecordingPlayback, RecordWritesAFolderThatPlaysBack) {
     ASSERT_TRUE(QTest::qWaitFor([&] { return bridge.drained(); }, 30000));
     const QLabel* label = window.findChild<QLabel*>("recordingLabel");
     ASSERT_NE(label, nullptr);
+    EXPECT_TRUE(QTest::qWaitFor([&] { return label->text().contains("20 frames"); }, 5000))
+        << label->text().toStdString();
+    EXPECT_TRUE(label->text().startsWith("REC 0:0")) << "elapsed m:ss";
+    EXPECT_TRUE(label->isVisible());
     window.recordAction()->setChecked(false);
     const auto folders = std::vector<fs::path>(fs::directory_iterator(path("recordings")), {});
     ASSERT_EQ(folders.size(), 1u);
