@@ -1,16 +1,19 @@
 #include "eval/ResultsReport.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <sstream>
 #include <vector>
 
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include "eval/DetectionEvaluation.h"
 #include "eval/GraspTrials.h"
 #include "eval/HeadlessRun.h"
 #include "eval/PoseBenchmark.h"
+#include "eval/RecordSession.h"
 #include "eval/SegmentationEvaluation.h"
 #include "runtime/Pipeline.h"
 #include "sim/SceneLoader.h"
@@ -30,11 +33,12 @@ constexpr std::uint64_t kGraspSeed = 2;
 
 /// The sizes of one report.
 struct Sizes {
-    int detectionFrames, segmentationScenes, paperRepeats, randomRepeats, graspTrials, runFrames;
+    int detectionFrames, segmentationScenes, paperRepeats, randomRepeats, graspTrials, runFrames,
+        recordFrames;
 };
 
 Sizes sizesFor(bool quick) {
-    return quick ? Sizes{300, 3, 1, 2, 1, 100} : Sizes{2000, 20, 10, 10, 30, 300};
+    return quick ? Sizes{300, 3, 1, 2, 1, 100, 150} : Sizes{2000, 20, 10, 10, 30, 300, 300};
 }
 
 std::string number(double value, int decimals) {
@@ -96,6 +100,20 @@ HeadlessRunReport liveLoop(int frames, const ParameterSet& params) {
 
 }  // namespace
 
+/// The simulated camera recorded at its own 30 Hz into a scratch folder, the pipeline beside it.
+RecordReport recording(int frames, const ParameterSet& params) {
+    const auto folder = std::filesystem::temp_directory_path() /
+                        ("lasergrasp-report-recording-" + std::to_string(::getpid()));
+    std::filesystem::remove_all(folder);
+    auto source = std::make_unique<SimulatedSource>(demoScene(), params, /*realtime=*/true);
+    SimulatedSource* simulation = source.get();
+    RecordReport report =
+        recordSession(std::move(source), simulation, std::make_unique<Pipeline>(params), params,
+                      folder, std::uint64_t(frames));
+    std::filesystem::remove_all(folder);
+    return report;
+}
+
 std::optional<std::string> withHeadline(const std::string& document, const std::string& table) {
     const std::string begin = "<!-- headline:begin -->", end = "<!-- headline:end -->";
     const auto from = document.find(begin);
@@ -117,6 +135,8 @@ ResultsReport runResultsReport(const ResultsReportOptions& options, const Parame
     // The timed benchmarks first, while the machine is as quiet as at the start.
     step("live loop");
     const HeadlessRunReport run = liveLoop(sizes.runFrames, params);
+    step("recording");
+    const RecordReport recorded = recording(sizes.recordFrames, params);
     step("segmentation");
     std::optional<nlohmann::json> mosd;
     if (!options.mosdDir.empty()) {
@@ -181,6 +201,11 @@ ResultsReport runResultsReport(const ResultsReportOptions& options, const Parame
         {"live loop",
          number(run.fps, 1) + " frames/s, latency p50 " + number(run.latencyMsP50, 0) + " ms",
          "simulation demo, " + std::to_string(sizes.runFrames) + " frames as fast as they come"});
+    headline.push_back({"recording 640x480 at 30 Hz",
+                        std::to_string(recorded.dropped) + " of " +
+                            std::to_string(recorded.frames + recorded.dropped) + " dropped, " +
+                            number(recorded.fps, 1) + " frames/s",
+                        "simulation demo paced at sim.fps, the pipeline beside it"});
 
     std::ostringstream md;
     md << "# Results\n\n"
