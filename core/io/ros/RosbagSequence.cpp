@@ -123,6 +123,36 @@ cv::Mat depthOfMessage(const rosbag::MessageInstance& m, const std::string& wher
     return metres;
 }
 
+/// When an image was taken: its header stamp, or the time the bag received it when the driver
+/// left the stamp at zero. Receive times can differ by tens of milliseconds between the colour
+/// and the depth of one frame, so the stamps are what pairs them.
+double captureTimeS(const rosbag::MessageInstance& m) {
+    ros::Time stamp;
+    if (const auto raw = m.instantiate<sensor_msgs::Image>()) {
+        stamp = raw->header.stamp;
+    } else if (const auto compressed = m.instantiate<sensor_msgs::CompressedImage>()) {
+        stamp = compressed->header.stamp;
+    }
+    return stamp.isZero() ? m.getTime().toSec() : stamp.toSec();
+}
+
+/// The messages sorted by captureTimeS, with those times.
+std::vector<double> sortByCaptureTime(std::vector<rosbag::MessageInstance>& messages) {
+    std::vector<std::pair<double, std::size_t>> order;
+    for (std::size_t i = 0; i < messages.size(); ++i) {
+        order.emplace_back(captureTimeS(messages[i]), i);
+    }
+    std::stable_sort(order.begin(), order.end());
+    std::vector<rosbag::MessageInstance> sorted;
+    std::vector<double> times;
+    for (const auto& [time, i] : order) {
+        sorted.push_back(messages[i]);
+        times.push_back(time);
+    }
+    messages = std::move(sorted);
+    return times;
+}
+
 }  // namespace
 
 struct RosbagSequence::Bag {
@@ -130,6 +160,7 @@ struct RosbagSequence::Bag {
     rosbag::Bag bag;
     std::string rgbTopic, depthTopic, infoTopic;
     std::vector<rosbag::MessageInstance> rgb, depth;         ///< valid while `bag` is open
+    std::vector<double> rgbTimes, depthTimes;                ///< captureTimeS, ascending
     std::vector<std::pair<std::size_t, std::size_t>> pairs;  ///< {rgb, depth} per frame
     std::optional<CameraIntrinsics> intrinsics;
 
@@ -205,15 +236,12 @@ RosbagSequence::RosbagSequence(const SourceUri& uri) : bag_(std::make_unique<Bag
         throw SourceError(uri.location + ": depth without a CameraInfo topic; give ?info=TOPIC " +
                           "or ?fx=..&fy=..&cx=..&cy=..");
     }
-    auto times = [](const std::vector<rosbag::MessageInstance>& ms) {
-        std::vector<double> t;
-        for (const auto& m : ms) t.push_back(m.getTime().toSec());
-        return t;
-    };
+    bag_->rgbTimes = sortByCaptureTime(bag_->rgb);
+    bag_->depthTimes = sortByCaptureTime(bag_->depth);
     if (bag_->depth.empty()) {
         for (std::size_t i = 0; i < bag_->rgb.size(); ++i) bag_->pairs.emplace_back(i, 0);
     } else {
-        bag_->pairs = pairNearestInTime(times(bag_->rgb), times(bag_->depth), kMaxPairGapS);
+        bag_->pairs = pairNearestInTime(bag_->rgbTimes, bag_->depthTimes, kMaxPairGapS);
         if (bag_->pairs.empty()) {
             throw SourceError(uri.location + ": no colour image has a depth image within 20 ms");
         }
@@ -232,8 +260,8 @@ std::size_t RosbagSequence::size() const {
 }
 
 double RosbagSequence::timestampS(std::size_t index) const {
-    const auto time = [&](std::size_t i) { return bag_->rgb[bag_->pairs[i].first].getTime(); };
-    return (time(index) - time(0)).toSec();
+    const auto time = [&](std::size_t i) { return bag_->rgbTimes[bag_->pairs[i].first]; };
+    return time(index) - time(0);
 }
 
 bool RosbagSequence::hasDepth() const {

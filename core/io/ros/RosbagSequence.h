@@ -11,8 +11,9 @@ namespace lasergrasp::core {
 /// rgb8, bgr8, rgba8, bgra8, mono8; depth 16UC1 in mm or 32FC1 in m), CompressedImage (JPEG or
 /// PNG colour; image_transport's "16UC1; compressedDepth png") and CameraInfo. Topics not
 /// given are found by type and encoding, raw before compressed. Each colour image is paired with
-/// the depth image nearest in bag time within 20 ms; without a depth topic the frames are colour
-/// only. Needs a CameraInfo (or ?fx=..&fy=..&cx=..&cy=..) when there is depth.
+/// the depth image nearest in time (header stamps, else bag time) within 20 ms; without a depth
+/// topic the frames are colour only. Needs a CameraInfo (or ?fx=..&fy=..&cx=..&cy=..) when there
+/// is depth.
 class RosbagSequence : public FrameSequence {
 public:
     /// Throws SourceError naming the file: not a bag, no image topics, a topic it lacks.

@@ -35,7 +35,8 @@ sensor_msgs::Image imageMessage(const cv::Mat& pixels, const std::string& encodi
 class RosbagSource : public lasergrasp::test::TempFolderTest {
 protected:
     /// A bag of `frames` real TUM frames at 30 Hz: rgb8 colour, 16UC1 depth (mm), CameraInfo.
-    std::string tumBag(int frames, const std::string& depthEncoding = "16UC1") {
+    std::string tumBag(int frames, const std::string& depthEncoding = "16UC1",
+                       double depthReceivedLateS = 0.004) {
         const cv::Mat bgr = cv::imread(sharedDataPath("tum-frame/color.png"));
         const cv::Mat units =
             cv::imread(sharedDataPath("tum-frame/depth.png"), cv::IMREAD_UNCHANGED);
@@ -49,7 +50,7 @@ protected:
         for (int i = 0; i < frames; ++i) {
             const double t = 10.0 + i / 30.0;
             bag.write("/camera/rgb/image_rect_color", ros::Time(t), imageMessage(rgb, "rgb8", t));
-            bag.write("/camera/depth_registered/image_raw", ros::Time(t + 0.004),
+            bag.write("/camera/depth_registered/image_raw", ros::Time(t + depthReceivedLateS),
                       imageMessage(mm, depthEncoding, t));
             bag.write("/camera/rgb/camera_info", ros::Time(t), info);
         }
@@ -80,6 +81,17 @@ TEST_F(RosbagSource, FindsTheTopicsByTypeAndGivesTheRealFrameBack) {
     const auto mm = expectedMm_.at<std::uint16_t>(p);
     ASSERT_GT(mm, 0);
     EXPECT_FLOAT_EQ(frame->depth.at<float>(p), float(mm * 0.001));
+}
+
+TEST_F(RosbagSource, ColourAndDepthArePairedByTheirStampsNotByWhenTheBagGotThem) {
+    LASERGRASP_REQUIRE_SHARED_DATA("tum-frame/depth.png");
+    // Depth reaches the recorder 50 ms after its colour image (a busy driver): more than the
+    // 20 ms pairing window in bag time, the same instant in the messages' stamps.
+    const auto source = openSource(SourceUri::parse("rosbag:" + tumBag(4, "16UC1", 0.05)), {});
+    EXPECT_EQ(source->info().frameCount, 4u);
+    const auto frame = source->grab();
+    ASSERT_TRUE(frame) << source->lastError();
+    EXPECT_TRUE(frame->hasDepth());
 }
 
 TEST_F(RosbagSource, NamedTopicsAreUsedAndAColourTopicAloneIsColourOnly) {
