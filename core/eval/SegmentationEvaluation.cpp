@@ -18,6 +18,7 @@
 #include "cloud/TabletopSegmenter.h"
 #include "common/Percentiles.h"
 #include "io/CheckedPcd.h"
+#include "io/FolderFiles.h"
 #include "io/PcdFolderSequence.h"
 #include "runtime/Pipeline.h"
 #include "sim/SceneLoader.h"
@@ -306,15 +307,8 @@ LabelledScene loadMosdScene(const std::string& pcdPath) {
 }
 
 std::vector<std::string> mosdScenePaths(const std::string& folder) {
-    std::error_code ec;
-    if (!std::filesystem::is_directory(folder, ec)) {
-        throw std::runtime_error(folder + ": not a folder");
-    }
     std::vector<std::string> paths;
-    for (const auto& entry : std::filesystem::directory_iterator(folder)) {
-        if (entry.path().extension() == ".pcd") paths.push_back(entry.path().string());
-    }
-    std::sort(paths.begin(), paths.end());
+    for (const auto& file : sortedFiles(folder, isPcdFile)) paths.push_back(file.string());
     if (paths.empty()) throw std::runtime_error(folder + ": no .pcd scenes in the folder");
     return paths;
 }

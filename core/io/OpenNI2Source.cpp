@@ -3,11 +3,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <limits>
 
 #include <OpenNI.h>
 #include <opencv2/imgproc.hpp>
 
+#include "io/DepthImage.h"
 #include "io/SourceError.h"
 
 namespace lasergrasp::core {
@@ -125,8 +125,7 @@ std::optional<Frame> OpenNI2Source::grab() {
     cv::cvtColor(rgb, frame.color, cv::COLOR_RGB2BGR);
     const cv::Mat mm(depth.getHeight(), depth.getWidth(), CV_16UC1,
                      const_cast<void*>(depth.getData()), std::size_t(depth.getStrideInBytes()));
-    mm.convertTo(frame.depth, CV_32FC1, 0.001);
-    frame.depth.setTo(std::numeric_limits<float>::quiet_NaN(), mm == 0);
+    frame.depth = depthFromUnits(mm, 1000.0);
     if (frame.depth.size() != frame.color.size()) {
         cv::resize(frame.depth, frame.depth, frame.color.size(), 0, 0, cv::INTER_NEAREST);
     }

@@ -18,10 +18,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-bool isPcdFile(const fs::path& path) {
-    return path.extension() == ".pcd";
-}
-
 /// Fits u = f * x / z + c to the valid points of one image axis by least squares; returns
 /// {f, c, rms residual in pixels}, or a negative residual when fewer than 1000 points are valid.
 Eigen::Vector3d fitAxis(const pcl::PointCloud<pcl::PointXYZRGBA>& cloud, bool vertical) {
@@ -52,6 +48,10 @@ Eigen::Vector3d fitAxis(const pcl::PointCloud<pcl::PointXYZRGBA>& cloud, bool ve
 }
 
 }  // namespace
+
+bool isPcdFile(const fs::path& path) {
+    return path.extension() == ".pcd";
+}
 
 Frame frameFromOrganizedPcd(const fs::path& file) {
     try {

@@ -30,6 +30,9 @@ private:
     double rateHz_;
 };
 
+/// Whether `path` names a PCD file (".pcd").
+bool isPcdFile(const std::filesystem::path& path);
+
 /// The frame of an organized cloud file: colour, depth (z) and fitted intrinsics. Throws
 /// SourceError naming the file (unreadable, unorganized, or not a pinhole projection).
 Frame frameFromOrganizedPcd(const std::filesystem::path& file);

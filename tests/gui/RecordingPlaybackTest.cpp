@@ -17,6 +17,7 @@
 #include "sim/SceneLoader.h"
 #include "sim/SimulatedSource.h"
 #include "support/ImageCompare.h"
+#include "support/SourceFiles.h"
 #include "support/SyntheticSource.h"
 #include "support/TempFolder.h"
 #include "support/TestData.h"
@@ -34,23 +35,9 @@ namespace fs = std::filesystem;
 
 class RecordingPlayback : public test::TempFolderTest {
 protected:
-    /// A TUM folder of `frames` copies of the real TUM frame at 30 Hz.
     std::string tumFolder(int frames) {
-        std::string rgb, depth;
-        for (int i = 0; i < frames; ++i) {
-            const std::string name = std::to_string(i) + ".png";
-            fs::create_directories(path("tum/rgb"));
-            fs::create_directories(path("tum/depth"));
-            fs::copy_file(test::sharedDataPath("tum-frame/color.png"), path("tum/rgb/" + name));
-            fs::copy_file(test::sharedDataPath("tum-frame/depth.png"), path("tum/depth/" + name));
-            const std::string t = std::to_string(1.0 + i / 30.0);
-            rgb += t + " rgb/" + name + "\n";
-            depth += t + " depth/" + name + "\n";
-        }
-        write("tum/rgb.txt", rgb);
-        write("tum/depth.txt", depth);
-        write("tum/intrinsics.json", R"({"fx":525,"fy":525,"cx":319.5,"cy":239.5})");
-        return path("tum");
+        return test::writeRealTumFolder(path("tum"), frames,
+                                        R"({"fx":525,"fy":525,"cx":319.5,"cy":239.5})");
     }
 
     static cv::Mat toMat(const QImage& image) {

@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "io/DepthImage.h"
 #include "io/SourceError.h"
 #include "io/TimePairing.h"
 
@@ -55,9 +56,7 @@ cv::Mat colourOf(const sensor_msgs::Image& image, const std::string& where) {
 cv::Mat depthOf(const sensor_msgs::Image& image, const std::string& where) {
     cv::Mat metres;
     if (image.encoding == "16UC1") {
-        const cv::Mat mm = pixels(image, CV_16UC1, where);
-        mm.convertTo(metres, CV_32FC1, 0.001);
-        metres.setTo(std::numeric_limits<float>::quiet_NaN(), mm == 0);
+        metres = depthFromUnits(pixels(image, CV_16UC1, where), 1000.0);
     } else if (image.encoding == "32FC1") {
         metres = pixels(image, CV_32FC1, where).clone();
         metres.setTo(std::numeric_limits<float>::quiet_NaN(), metres <= 0);
@@ -117,10 +116,7 @@ cv::Mat depthOfMessage(const rosbag::MessageInstance& m, const std::string& wher
                                         compressed->data.end());
     const cv::Mat mm = cv::imdecode(png, cv::IMREAD_UNCHANGED);
     if (mm.type() != CV_16UC1) throw SourceError(where + ": compressed depth is not a 16-bit PNG");
-    cv::Mat metres;
-    mm.convertTo(metres, CV_32FC1, 0.001);
-    metres.setTo(std::numeric_limits<float>::quiet_NaN(), mm == 0);
-    return metres;
+    return depthFromUnits(mm, 1000.0);
 }
 
 /// When an image was taken: its header stamp, or the time the bag received it when the driver

@@ -12,6 +12,7 @@
 #include "io/OpenSource.h"
 #include "io/SourceError.h"
 #include "io/TumSequence.h"
+#include "support/SourceFiles.h"
 #include "support/TempFolder.h"
 #include "support/TestData.h"
 
@@ -23,35 +24,11 @@ namespace {
 
 class RecordedSources : public lasergrasp::test::TempFolderTest {
 protected:
-    /// A TUM folder of `frames` copies of the real TUM frame, 1/30 s apart, depth 5 ms after
-    /// its colour image; `intrinsics` written into it unless empty.
     std::string tumFolder(int frames, const std::string& intrinsics = "") {
-        const fs::path dir = path("tum");
-        fs::create_directories(dir / "rgb");
-        fs::create_directories(dir / "depth");
-        std::string rgb = "# color images\n", depth = "# depth maps\n";
-        for (int i = 0; i < frames; ++i) {
-            const std::string t = std::to_string(100.0 + i / 30.0);
-            const std::string td = std::to_string(100.005 + i / 30.0);
-            fs::copy_file(sharedDataPath("tum-frame/color.png"), dir / ("rgb/" + t + ".png"));
-            fs::copy_file(sharedDataPath("tum-frame/depth.png"), dir / ("depth/" + td + ".png"));
-            rgb += t + " rgb/" + t + ".png\n";
-            depth += td + " depth/" + td + ".png\n";
-        }
-        write("tum/rgb.txt", rgb);
-        write("tum/depth.txt", depth);
-        if (!intrinsics.empty()) write("tum/intrinsics.json", intrinsics);
-        return dir.string();
+        return lasergrasp::test::writeRealTumFolder(path("tum"), frames, intrinsics);
     }
 
-    static std::string errorOf(const std::string& uri) {
-        try {
-            openSource(SourceUri::parse(uri), {});
-        } catch (const SourceError& e) {
-            return e.what();
-        }
-        return "";
-    }
+    static std::string errorOf(const std::string& uri) { return lasergrasp::test::openError(uri); }
 };
 
 constexpr const char* kRosDefault = R"({"fx":525,"fy":525,"cx":319.5,"cy":239.5})";

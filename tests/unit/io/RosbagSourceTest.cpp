@@ -13,6 +13,7 @@
 
 #include "io/OpenSource.h"
 #include "io/SourceError.h"
+#include "support/SourceFiles.h"
 #include "support/TempFolder.h"
 #include "support/TestData.h"
 
@@ -156,14 +157,7 @@ TEST_F(RosbagSource, CompressedColourAndCompressedDepthAreRead) {
 
 TEST_F(RosbagSource, BadBagsAndEncodingsAreClearErrors) {
     LASERGRASP_REQUIRE_SHARED_DATA("tum-frame/depth.png");
-    const auto error = [](const std::string& uri) {
-        try {
-            openSource(SourceUri::parse(uri), {});
-        } catch (const SourceError& e) {
-            return std::string(e.what());
-        }
-        return std::string();
-    };
+    const auto error = lasergrasp::test::openError;
     write("garbage.bag", "not a bag at all");
     EXPECT_NE(error("rosbag:" + path("garbage.bag")).find("not a readable ROS 1 bag"),
               std::string::npos);
