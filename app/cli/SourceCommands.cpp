@@ -11,6 +11,7 @@
 #include "eval/HeadlessRun.h"
 #include "eval/RecordSession.h"
 #include "io/OpenNI2Source.h"
+#include "pose/GuidedCapture.h"
 #include "runtime/Pipeline.h"
 
 namespace lasergrasp::cli {
@@ -120,6 +121,50 @@ int detectLaserOnSource(const SourceArgs& args, const core::ParameterSet& params
     const std::string error = opened.source->lastError();
     if (!error.empty()) std::cerr << "the source stopped: " << error << '\n';
     return error.empty() ? 0 : 1;
+}
+
+int guidedCaptureCommand(const SourceArgs& args, const core::ParameterSet& params,
+                         const std::string& kind, int k, const std::vector<int>& at,
+                         const std::string& out, const std::string& jsonPath) {
+    const auto wanted = core::kindFromName(kind);
+    if (!wanted) throw std::runtime_error("'" + kind + "' is not an object kind");
+    if (!at.empty() && at.size() != 2) throw std::runtime_error("--at takes X,Y (pixels)");
+    app::OpenedSource opened = open(args, params);
+    std::optional<cv::Point> pixel;
+    if (at.size() == 2) pixel = cv::Point(at[0], at[1]);
+    core::GuidedCapture capture(kind, *wanted, k, params, pixel);
+    int frames = 0;
+    std::string shown;
+    while (!capture.state().done) {
+        const std::optional<core::Frame> frame = opened.source->grab();
+        if (!frame) break;
+        ++frames;
+        const core::GuidedCaptureState& state = capture.update(*frame);
+        if (state.hint != shown) std::cerr << "frame " << frames << ": " << state.hint << '\n';
+        shown = state.hint;
+    }
+    const core::GuidedCaptureState& state = capture.state();
+    if (!state.done) {
+        const std::string why = opened.source->lastError();
+        throw std::runtime_error(opened.source->name() + " ended after " + std::to_string(frames) +
+                                 " frames with " + std::to_string(state.capturedYawsRad.size()) +
+                                 " of " + std::to_string(state.k) + " views taken" +
+                                 (why.empty() ? "" : " (" + why + ")") + "; nothing saved");
+    }
+    const core::TemplateLibrary library = capture.library(opened.source->name());
+    core::saveTemplateLibrary(library, out);
+    nlohmann::json turns = nlohmann::json::array();
+    for (const auto& view : library.views) turns.push_back(view.yawRad * 180.0 / M_PI);
+    writeJson(nlohmann::json{{"library", out},
+                             {"object", kind},
+                             {"views", library.k},
+                             {"frames", frames},
+                             {"turns_deg", turns}}
+                  .dump(2),
+              jsonPath);
+    std::cout << out << ": " << library.k << " views of " << kind << " from " << frames
+              << " frames\n";
+    return 0;
 }
 
 }  // namespace lasergrasp::cli

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -35,5 +36,12 @@ int evalFootageCommand(const SourceArgs& source, const core::ParameterSet& param
 /// `detect-laser --source`: the laser detection of every frame, in sequence, as JSON lines.
 int detectLaserOnSource(const SourceArgs& source, const core::ParameterSet& params,
                         const std::string& jsonPath);
+
+/// `capture-templates --source`: a guided capture of the object of `kind` (the largest on the
+/// table, or the one whose box holds pixel `at`) while a caregiver turns it; writes the library
+/// to `out`. Fails, saving nothing, when the source ends before all views are taken.
+int guidedCaptureCommand(const SourceArgs& source, const core::ParameterSet& params,
+                         const std::string& kind, int k, const std::vector<int>& at,
+                         const std::string& out, const std::string& jsonPath);
 
 }  // namespace lasergrasp::cli

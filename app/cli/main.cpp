@@ -21,6 +21,7 @@
 #include "eval/ArmBenchmark.h"
 #include "eval/DetectionEvaluation.h"
 #include "eval/GraspTrials.h"
+#include "eval/HandTurnedRecording.h"
 #include "eval/HeadlessRun.h"
 #include "eval/ModelSearch.h"
 #include "eval/PoseBenchmark.h"
@@ -341,11 +342,8 @@ int captureTemplatesCommand(const WorldOptions& world, const std::string& kind, 
     const core::ParameterSet params = loadParameters(world);
     const core::Scene scene = loadWorld(world);
     const auto wanted = core::kindFromName(kind);
-    const auto object = std::find_if(scene.objects.begin(), scene.objects.end(),
-                                     [&](const core::SceneObject& o) { return o.kind == wanted; });
-    if (!wanted || object == scene.objects.end())
-        throw std::runtime_error("the scene '" + scene.name + "' has no " + kind);
-    core::SimulatedTurntable turntable(scene, object->id, params);
+    if (!wanted) throw std::runtime_error("'" + kind + "' is not an object kind");
+    core::SimulatedTurntable turntable(scene, core::objectOfKind(scene, *wanted).id, params);
     const core::TemplateLibrary library =
         core::captureTemplates(turntable, kind, *wanted, k, params, [](int done, int total) {
             std::cerr << "captured view " << done << " of " << total << '\n';
@@ -353,6 +351,19 @@ int captureTemplatesCommand(const WorldOptions& world, const std::string& kind, 
         });
     core::saveTemplateLibrary(library, outDir);
     std::cout << outDir << ": " << library.k << " views of " << kind << '\n';
+    return 0;
+}
+
+/// Renders a simulated hand-turned capture of one object of the demo scene into a TUM folder.
+int makeHandTurnedCommand(const WorldOptions& world, const std::string& kind, int k,
+                          const std::string& outDir, const std::string& jsonPath) {
+    const core::ParameterSet params = loadParameters(world);
+    const auto wanted = core::kindFromName(kind);
+    if (!wanted) throw std::runtime_error("'" + kind + "' is not an object kind");
+    const int views = k > 0 ? k : params.get(core::param::pose_capture_k);
+    const core::HandTurnedReport report = core::writeHandTurnedRecording(
+        *wanted, views, std::uint64_t(params.get(core::param::sim_seed)), outDir, params);
+    writeJson(report.toJson(), jsonPath);
     return 0;
 }
 
@@ -550,12 +561,33 @@ int main(int argc, char** argv) {
     std::string captureKind;
     int captureK = 0;
     std::string libraryDir;
+    std::vector<int> captureAt;
     CLI::App* captureTemplates = app.add_subcommand(
-        "capture-templates", "Capture a template library of one object on the simulated turntable");
+        "capture-templates",
+        "Capture a template library of one object: on the simulated turntable, or with --source "
+        "guided while a caregiver turns it by hand");
     addWorldOptions(*captureTemplates, world);
-    captureTemplates->add_option("--object", captureKind, "Kind of the scene's object")->required();
+    cli::addSourceOptions(*captureTemplates, sourceArgs);
+    captureTemplates->add_option("--object", captureKind, "Kind of the object")->required();
     captureTemplates->add_option("--templates", captureK, "Views (default: pose.capture.k)");
     captureTemplates->add_option("--out", libraryDir, "Library folder to write")->required();
+    captureTemplates
+        ->add_option("--at", captureAt,
+                     "With --source: a pixel X,Y on the object (default: the largest object)")
+        ->delimiter(',');
+    captureTemplates->add_option("--json", jsonPath, "With --source: write the turns taken here");
+
+    std::string handTurnedDir;
+    CLI::App* makeHandTurned = app.add_subcommand(
+        "make-hand-turned",
+        "Render a simulated recording of a caregiver turning an object by hand (TUM folder)");
+    addWorldOptions(*makeHandTurned, world);
+    makeHandTurned->add_option("--object", captureKind, "Kind of the demo scene's object")
+        ->required();
+    makeHandTurned->add_option("--templates", captureK,
+                               "Views turned through (default: pose.capture.k)");
+    makeHandTurned->add_option("--out", handTurnedDir, "New or empty folder")->required();
+    makeHandTurned->add_option("--json", jsonPath, "Write the report here ('-' or absent: stdout)");
 
     std::string modelPath, scenePath;
     CLI::App* findModel = app.add_subcommand(
@@ -612,8 +644,13 @@ int main(int argc, char** argv) {
         }
         if (findModel->parsed())
             return findModelCommand(modelPath, scenePath, world.params, jsonPath);
+        if (captureTemplates->parsed() && !sourceArgs.uri.empty())
+            return cli::guidedCaptureCommand(sourceArgs, loadParameters(world), captureKind,
+                                             captureK, captureAt, libraryDir, jsonPath);
         if (captureTemplates->parsed())
             return captureTemplatesCommand(world, captureKind, captureK, libraryDir);
+        if (makeHandTurned->parsed())
+            return makeHandTurnedCommand(world, captureKind, captureK, handTurnedDir, jsonPath);
         if (detectLaser->parsed())
             return detectLaserCommand(imagePath, world.params, top, jsonPath);
     } catch (const std::exception& e) {

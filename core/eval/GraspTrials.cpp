@@ -221,15 +221,6 @@ struct TrialOutcome {
     double seconds = 0.0;
 };
 
-/// The object of `kind` in the demo scene.
-const SceneObject& sceneObject(const Scene& scene, ObjectKind kind) {
-    const auto it = std::find_if(scene.objects.begin(), scene.objects.end(),
-                                 [&](const SceneObject& o) { return o.kind == kind; });
-    if (it == scene.objects.end())
-        throw std::runtime_error("the demo scene has no " + kindName(kind));
-    return *it;
-}
-
 /// Everything the trials of one object share: its scene (the object alone), source, arm and
 /// pipeline, built once.
 class ObjectTrials {
@@ -486,7 +477,7 @@ GraspTrialReport runGraspTrials(const GraspTrialOptions& options, const Paramete
     if (options.teachings.empty()) throw std::invalid_argument("no teaching mode to run");
     std::map<GraspTeaching, TeachingTally> tallies;
     for (const ObjectKind kind : options.objects) {
-        const SceneObject& object = sceneObject(demo, kind);
+        const SceneObject& object = objectOfKind(demo, kind);
         const std::string name = kindName(kind);
         SimulatedTurntable turntable(demo, object.id, trialParams);
         const TemplateLibrary library = captureTemplates(turntable, name, kind, 0, trialParams);

@@ -278,14 +278,6 @@ std::string summaryTable(const nlohmann::json& methods) {
     return out.str();
 }
 
-/// The object of `kind` in the demo scene.
-const SceneObject& demoObject(const Scene& scene, ObjectKind kind) {
-    for (const auto& object : scene.objects) {
-        if (object.kind == kind) return object;
-    }
-    throw std::runtime_error("the demo scene has no " + kindName(kind));
-}
-
 /// The segmented target: the largest cluster, as the object is alone on the table.
 CloudXYZRGBConstPtr segmentTarget(const Frame& frame, const ParameterSet& params,
                                   const std::string& what) {
@@ -367,7 +359,7 @@ PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const Paramete
     std::map<std::string, MeshSymmetry> symmetry;
     std::map<std::string, std::pair<double, double>> tiltErrorDeg;  // free, tilt-only
     for (const ObjectKind kind : options.objects) {
-        const SceneObject& object = demoObject(scene, kind);
+        const SceneObject& object = objectOfKind(scene, kind);
         const std::string name = kindName(kind);
         symmetry[name] = meshSymmetry(*object.mesh);
         SimulatedTurntable turntable(scene, object.id, simParams);

@@ -64,6 +64,14 @@ bool TumRecorder::add(FramePtr frame) {
     return true;
 }
 
+void TumRecorder::addWaiting(FramePtr frame) {
+    {
+        std::unique_lock<std::mutex> lock(mutex_);
+        written_.wait(lock, [&] { return finishing_ || queue_.size() < queueFrames_; });
+    }
+    add(std::move(frame));
+}
+
 RecordingStats TumRecorder::finish() {
     {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -98,8 +106,11 @@ void TumRecorder::writeLoop() {
             ++stats_.failed;
             if (stats_.error.empty()) stats_.error = e.what();
         }
-        std::lock_guard<std::mutex> lock(mutex_);
-        queue_.pop_front();  // only now: a full queue counts the frame being written
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            queue_.pop_front();  // only now: a full queue counts the frame being written
+        }
+        written_.notify_all();
     }
 }
 

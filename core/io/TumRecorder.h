@@ -36,6 +36,9 @@ public:
 
     /// Queues a frame; false when it was dropped. Any thread.
     bool add(FramePtr frame);
+    /// Queues a frame, waiting while the queue is full: for a writer that must keep every frame
+    /// (a rendered recording), not for a camera that cannot wait. Any thread.
+    void addWaiting(FramePtr frame);
     /// Writes every queued frame, closes the lists and stops the writer. Idempotent.
     RecordingStats finish();
     /// What has been written so far. Any thread.
@@ -51,6 +54,7 @@ private:
     std::ofstream rgbList_, depthList_, associations_;
     mutable std::mutex mutex_;
     std::condition_variable wake_;
+    std::condition_variable written_;  ///< a frame left the queue
     std::deque<FramePtr> queue_;
     bool finishing_ = false;
     bool intrinsicsWritten_ = false;

@@ -47,6 +47,16 @@ int clusterOnAxis(const TabletopSegmentation& segmentation,
     return best;
 }
 
+TemplateView makeView(const Frame& frame, const TabletopSegmentation& segmentation, int cluster,
+                      int index, double yawRad, const ParameterSet& params) {
+    TemplateView view;
+    view.index = index;
+    view.yawRad = yawRad;
+    view.cloud = clusterPointsAtFullResolution(frame, segmentation, cluster, params);
+    view.vfh = computeVfh(*view.cloud, VfhSettings::fromParameters(params));
+    return view;
+}
+
 CapturedView captureView(const Frame& frame, const Eigen::Isometry3d& cameraFromTurntable,
                          int index, int k, const ParameterSet& params) {
     const TabletopSegmentation segmentation = TabletopSegmenter(params).segment(frame);
@@ -57,11 +67,8 @@ CapturedView captureView(const Frame& frame, const Eigen::Isometry3d& cameraFrom
                                   std::to_string(int(std::lround(maxDistance * 1000))) +
                                   " mm of the turntable axis (" + segmentation.status + ")"};
     }
-    TemplateView view;
-    view.index = index;
-    view.yawRad = 2.0 * M_PI * index / k;
-    view.cloud = clusterPointsAtFullResolution(frame, segmentation, cluster, params);
-    view.vfh = computeVfh(*view.cloud, VfhSettings::fromParameters(params));
+    TemplateView view =
+        makeView(frame, segmentation, cluster, index, 2.0 * M_PI * index / k, params);
     return {view, viewName(index, k) + ": " + std::to_string(view.cloud->size()) + " points"};
 }
 

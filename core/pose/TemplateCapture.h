@@ -40,6 +40,11 @@ struct CapturedView {
 int clusterOnAxis(const TabletopSegmentation& segmentation,
                   const Eigen::Isometry3d& cameraFromTurntable, double maxDistanceM);
 
+/// Cluster `cluster` of `segmentation` of `frame` as view `index` turned by `yawRad`: its points
+/// at full resolution (clusterPointsAtFullResolution) and their VFH (pose.vfh.*).
+TemplateView makeView(const Frame& frame, const TabletopSegmentation& segmentation, int cluster,
+                      int index, double yawRad, const ParameterSet& params);
+
 /// Segments a turntable frame and keeps the object on the axis as view `index` of `k`, with its
 /// yaw 2*pi*index/k and its VFH (pose.vfh.*). Never throws for a bad frame.
 CapturedView captureView(const Frame& frame, const Eigen::Isometry3d& cameraFromTurntable,

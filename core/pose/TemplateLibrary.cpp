@@ -42,8 +42,21 @@ std::string number(double value) {
     return out.str();
 }
 
-double expectedYaw(int index, int k) {
-    return 2.0 * EIGEN_PI * index / k;
+/// Why view i's turn is not one a capture can give (a phrase following the field name), or "":
+/// view 0 is the initial template (no turn); the others are turned by increasing amounts below
+/// a full turn. A guided capture records the turns it measured, so they need not be equal.
+std::string yawProblem(const TemplateLibrary& library, int i) {
+    const double yaw = library.views[std::size_t(i)].yawRad;
+    if (i == 0)
+        return std::abs(yaw) <= kYawTolerance
+                   ? ""
+                   : "is " + number(yaw) + " but view 0 is the initial template (0)";
+    const double previous = library.views[std::size_t(i - 1)].yawRad;
+    if (!(yaw > previous + kYawTolerance) || !(yaw < 2.0 * EIGEN_PI)) {
+        return "is " + number(yaw) + "; turns must increase from view to view, from " +
+               number(previous) + " (view " + std::to_string(i - 1) + ") to below 2*pi";
+    }
+    return "";
 }
 
 /// Why `transform` is not a rigid motion (a phrase following the field name), or "".
@@ -92,13 +105,8 @@ std::string libraryProblem(const TemplateLibrary& library) {
             return field + ".index is " + std::to_string(view.index) +
                    "; views must be numbered 0 .. k-1 in order";
         }
-        const double expected = expectedYaw(i, k);
-        if (!(std::abs(view.yawRad - expected) <= kYawTolerance)) {
-            return field + ".yaw_rad is " + number(view.yawRad) + " but view " + std::to_string(i) +
-                   " of k = " + std::to_string(k) + " must be turned by 2*pi*" + std::to_string(i) +
-                   "/" + std::to_string(k) + " = " + number(expected) + " rad (tolerance " +
-                   number(kYawTolerance) + ")";
-        }
+        if (const std::string p = yawProblem(library, i); !p.empty())
+            return field + ".yaw_rad " + p;
         for (std::size_t j = 0; j < view.vfh.size(); ++j) {
             if (!std::isfinite(view.vfh[j])) {
                 return field + ".vfh[" + std::to_string(j) + "] is not a finite float";

@@ -19,7 +19,7 @@ using VfhDescriptor = std::array<float, 308>;
 /// One captured view of an object: the object turned by yawRad about the turntable axis.
 struct TemplateView {
     int index = 0;              ///< 0 .. k-1; view 0 is the initial template
-    double yawRad = 0.0;        ///< 2*pi*index/k: the turn from the initial template to this view
+    double yawRad = 0.0;        ///< the turn from the initial template (view 0: 0) to this view
     CloudXYZRGBConstPtr cloud;  ///< the segmented object, camera frame, metres
     VfhDescriptor vfh{};        ///< of `cloud`, as the coarse match computes it
 };
@@ -43,7 +43,7 @@ struct TemplateLibrary {
 
     std::string name;  ///< the folder name, e.g. "cup"
     ObjectKind kind = ObjectKind::Cup;
-    int k = 0;  ///< number of views, equiangular
+    int k = 0;  ///< number of views: equiangular on a turntable, as measured in a guided capture
     CaptureInfo capture;
     Eigen::Isometry3d cameraFromTurntable = Eigen::Isometry3d::Identity();
     std::vector<TemplateView> views;  ///< k views, index order
@@ -73,9 +73,9 @@ void saveTemplateLibrary(const TemplateLibrary& library, const std::string& dir)
 /// Reads and validates a library written by saveTemplateLibrary(). Throws TemplateLibraryError
 /// with the file and the precise problem: a missing or unreadable file, bad JSON, a schema other
 /// than kSchemaVersion, a missing or mistyped field, an unknown class, k not matching the views,
-/// views not numbered 0..k-1, a yaw not equal to 2*pi*i/k (within 1e-6), a VFH of the wrong
-/// length or not finite, a transform that is not rigid, a cloud named by a path outside `dir`,
-/// an empty or unreadable PCD or one without x, y, z and rgb.
+/// views not numbered 0..k-1, turns not increasing from 0 (view 0) to below 2*pi, a VFH of the
+/// wrong length or not finite, a transform that is not rigid, a cloud named by a path outside
+/// `dir`, an empty or unreadable PCD or one without x, y, z and rgb.
 TemplateLibrary loadTemplateLibrary(const std::string& dir);
 
 }  // namespace lasergrasp::core

@@ -484,6 +484,19 @@ Mesh makeObjectMesh(ObjectKind kind) {
     return mesh;
 }
 
+Mesh makeHandMesh() {
+    Mesh hand = ellipsoid(Vec3(0.02f, 0.045f, 0.05f), Vec3::Zero());
+    append(hand,
+           sweepTube({Vec3(0.01f, 0.0f, 0.03f), Vec3(0.12f, 0.0f, 0.14f), Vec3(0.26f, 0.0f, 0.26f)},
+                     {0.028f, 0.032f, 0.035f}, 16));
+    hand.computeNormals();
+    return hand;
+}
+
+Material handMaterial() {
+    return {{0.80f, 0.55f, 0.42f}, 0.15f, 20.0f};
+}
+
 Material defaultMaterial(ObjectKind kind) {
     // Linear RGB albedo; metal gets a strong sharp highlight (the paper's reflective regions).
     const Material steel{{0.60f, 0.60f, 0.62f}, 0.9f, 200.0f};

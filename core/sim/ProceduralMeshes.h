@@ -15,6 +15,13 @@ namespace lasergrasp::core {
 /// mouse 11 x 6 x 3.5; toy (a robot) 3.2 x 7.4 x 10.6.
 Mesh makeObjectMesh(ObjectKind kind);
 
+/// A caregiver's hand turning an object, as an occluder: a palm (9 x 4 x 10 cm) centred on the
+/// origin, the fingers' side towards -x, and the forearm rising from it along +x and +z.
+Mesh makeHandMesh();
+
+/// Skin: the hand's look.
+Material handMaterial();
+
 /// The typical look of an object of the given kind (colour, gloss).
 Material defaultMaterial(ObjectKind kind);
 

@@ -353,6 +353,13 @@ Eigen::Isometry3d cameraLookAt(const Eigen::Vector3d& position, const Eigen::Vec
     return pose;
 }
 
+const SceneObject& objectOfKind(const Scene& scene, ObjectKind kind) {
+    for (const auto& object : scene.objects) {
+        if (object.kind == kind) return object;
+    }
+    throw SceneError("the scene '" + scene.name + "' has no " + kindName(kind));
+}
+
 Scene demoScene() {
     struct Placement {
         ObjectKind kind;

@@ -54,6 +54,9 @@ struct SceneLoadResult {
 /// "could not load <file>: <reason>; using the demo scene". Never throws.
 SceneLoadResult loadSceneOrDemo(const std::string& pathOrDemo);
 
+/// The first object of `kind` in `scene`; throws SceneError ("the scene 'demo' has no fork").
+const SceneObject& objectOfKind(const Scene& scene, ObjectKind kind);
+
 /// The camera pose (OpenCV convention: x right, y down, z forward) at position looking at
 /// target, with image-down as close to world -z as possible (world +y is image-up when looking
 /// straight down). Throws SceneError when position and target coincide.

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "common/SceneError.h"
+#include "sim/ProceduralMeshes.h"
 #include "sim/SeedHash.h"
 #include "sim/SimulatedSource.h"
 
@@ -29,8 +30,25 @@ Eigen::Isometry3d SimulatedTurntable::cameraFromTurntable() const {
 }
 
 Frame SimulatedTurntable::frame(const Eigen::Isometry3d& motion, int take) {
+    return frameWithHand(motion, std::nullopt, take);
+}
+
+Frame SimulatedTurntable::frameWithHand(const Eigen::Isometry3d& motion,
+                                        const std::optional<Eigen::Isometry3d>& turntableFromHand,
+                                        int take) {
     Scene moved = scene_;
     moved.objects.front().worldFromObject = object().worldFromObject * motion;
+    if (turntableFromHand) {
+        static const auto handMesh = std::make_shared<const Mesh>(makeHandMesh());
+        SceneObject hand;
+        hand.id = object().id + 1;
+        hand.name = "hand";
+        hand.meshSource = "procedural";
+        hand.mesh = handMesh;
+        hand.worldFromObject = object().worldFromObject * *turntableFromHand;
+        hand.material = handMaterial();
+        moved.objects.push_back(std::move(hand));
+    }
     ParameterSet params = params_;
     params.set(param::sim_seed,
                int(mixSeed(std::uint64_t(params_.get(param::sim_seed)), std::uint64_t(take)) %

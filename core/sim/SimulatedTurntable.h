@@ -1,5 +1,7 @@
 #pragma once
 
+#include <optional>
+
 #include <Eigen/Geometry>
 
 #include "params/ParameterTable.h"
@@ -20,6 +22,9 @@ public:
     Eigen::Isometry3d cameraFromTurntable() const override;
     /// Renders the object at worldFromObject * motion with noise seeded by (sim.seed, take).
     Frame frame(const Eigen::Isometry3d& motion, int take) override;
+    /// frame(), with a caregiver's hand (makeHandMesh()) at `turntableFromHand` when given.
+    Frame frameWithHand(const Eigen::Isometry3d& motion,
+                        const std::optional<Eigen::Isometry3d>& turntableFromHand, int take);
 
     /// The object at worldFromObject * motion as the camera would see it without noise: its
     /// ideal depth and labels (the benchmark's ground truth).

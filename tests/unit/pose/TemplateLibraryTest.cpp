@@ -165,6 +165,14 @@ TEST_F(TemplateLibraryTest, RoundTripKeepsEveryFieldAndWritesTheDocumentedLayout
     for (const std::string& name : fileNames(dir_)) EXPECT_EQ(name.find(".tmp"), std::string::npos);
 }
 
+TEST_F(TemplateLibraryTest, MeasuredUnevenTurnsOfAGuidedCaptureRoundTrip) {
+    TemplateLibrary library = makeLibrary(4);
+    const double measured[] = {0.0, 1.49, 3.2, 4.61};
+    for (int i = 0; i < 4; ++i) library.views[std::size_t(i)].yawRad = measured[i];
+    saveTemplateLibrary(library, dir_);
+    expectSameLibrary(library, loadTemplateLibrary(dir_));
+}
+
 TEST_F(TemplateLibraryTest, UntaughtLibraryHasNoGraspOnDiskOrAfterLoading) {
     saveTemplateLibrary(makeLibrary(2, false), dir_);
     EXPECT_FALSE(readMetadata().contains("turntable_from_grasp"));
@@ -208,8 +216,13 @@ TEST_F(TemplateLibraryTest, BadMetadataIsRejectedNamingTheFileAndField) {
         {"k as text", [](Json& m) { m["k"] = "3"; }, "k must be an integer, not \"3\""},
         {"views out of order", [](Json& m) { std::swap(m["views"][0], m["views"][1]); },
          "views[0].index is 1; views must be numbered 0 .. k-1 in order"},
-        {"wrong yaw", [](Json& m) { m["views"][1]["yaw_rad"] = 2.1; },
-         "views[1].yaw_rad is 2.1 but view 1 of k = 3 must be turned by 2*pi*1/3 = 2.0943951 rad"},
+        {"turn not increasing", [](Json& m) { m["views"][2]["yaw_rad"] = 2.0; },
+         "views[2].yaw_rad is 2; turns must increase from view to view, from 2.0943951 (view 1) "
+         "to below 2*pi"},
+        {"a full turn", [](Json& m) { m["views"][2]["yaw_rad"] = 6.3; },
+         "views[2].yaw_rad is 6.3; turns must increase"},
+        {"initial template turned", [](Json& m) { m["views"][0]["yaw_rad"] = 0.1; },
+         "views[0].yaw_rad is 0.1 but view 0 is the initial template (0)"},
         {"short VFH", [](Json& m) { m["views"][2]["vfh"].erase(5); },
          "views[2].vfh has 307 values; a VFH has 308"},
         {"VFH entry not a number", [](Json& m) { m["views"][0]["vfh"][7] = nullptr; },

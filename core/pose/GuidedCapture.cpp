@@ -1,0 +1,473 @@
+#include "pose/GuidedCapture.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <pcl/common/transforms.h>
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/registration/icp.h>
+#include <pcl/registration/transformation_estimation_2D.h>
+
+#include "pose/TemplateCapture.h"
+
+namespace lasergrasp::core {
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+/// The refinement scores at most this many of a view's points: enough for a turn to the degree.
+constexpr std::size_t kMaxScoredPoints = 1500;
+/// The search scores this many: enough to tell turns a search step apart, few enough for
+/// thousands of hypotheses per frame.
+constexpr std::size_t kSearchPoints = 300;
+/// How far from the first view's visible centroid the turn's centre is looked for: half the
+/// width of a large household object.
+constexpr double kUnknownCentreSpanM = 0.03;
+
+double wrapAngle(double a) {
+    return std::remainder(a, 2.0 * M_PI);
+}
+
+Eigen::Matrix4f turnAboutZ(double yawRad) {
+    Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
+    m.block<3, 3>(0, 0) = Eigen::AngleAxisf(float(yawRad), Eigen::Vector3f::UnitZ()).matrix();
+    return m;
+}
+
+CloudXYZRGB inFrame(const CloudXYZRGB& cloud, const Eigen::Matrix4f& transform) {
+    CloudXYZRGB out;
+    pcl::transformPointCloud(cloud, out, transform);
+    return out;
+}
+
+/// Every n-th point, so that at most `most` remain.
+CloudXYZRGB thinned(const CloudXYZRGB& cloud, std::size_t most = kMaxScoredPoints) {
+    const std::size_t stride = std::max<std::size_t>(1, (cloud.size() + most - 1) / most);
+    CloudXYZRGB out;
+    for (std::size_t i = 0; i < cloud.size(); i += stride) out.push_back(cloud[i]);
+    return out;
+}
+
+/// "60°": an angle for a hint, to the nearest 5 degrees (a hand turns no finer).
+std::string roundDegrees(double rad) {
+    const int degrees = int(std::lround(std::abs(rad) / kDeg / 5.0)) * 5;
+    return std::to_string(std::max(degrees, 5)) + "\u00b0";
+}
+
+/// The highest point above the table and the farthest from the axis (turntable frame).
+std::pair<double, double> extentOf(const CloudXYZRGB& cloud) {
+    double height = 0.0;
+    double radius = 0.0;
+    for (const auto& p : cloud) {
+        height = std::max(height, double(p.z));
+        radius = std::max(radius, std::hypot(double(p.x), double(p.y)));
+    }
+    return {height, radius};
+}
+
+/// The turn of `view` onto `reference` (turntable frame) by PCL's ICP with
+/// TransformationEstimation2D from undoing `yaw` about `centre`, scored on every point (within
+/// pose.guided.inlier_m); the seed itself when the ICP does not improve on it.
+MeasuredTurn refineTurn(const CloudXYZRGB& reference, const CloudXYZRGB& view, double yaw,
+                        const Eigen::Vector2d& centre, const GuidedCaptureSettings& s) {
+    const auto points = std::make_shared<CloudXYZRGB>(thinned(view));
+    const auto target = std::make_shared<CloudXYZRGB>(reference);
+    pcl::KdTreeFLANN<pcl::PointXYZRGB> tree;
+    tree.setInputCloud(target);
+    std::vector<int> index(1);
+    std::vector<float> distance(1);
+    auto explained = [&](const CloudXYZRGB& moved) {
+        std::size_t inliers = 0;
+        for (const auto& p : moved) {
+            if (tree.nearestKSearch(p, 1, index, distance) == 1 &&
+                distance[0] <= float(s.inlierM * s.inlierM))
+                ++inliers;
+        }
+        return double(inliers) / double(moved.size());
+    };
+    TableMotion seed;
+    seed.yawRad = yaw;
+    seed.shiftM = (Eigen::Matrix2d::Identity() - Eigen::Rotation2Dd(yaw).matrix()) * centre;
+    const Eigen::Matrix4f undo = seed.matrix().inverse().matrix().cast<float>();
+    MeasuredTurn turn;
+    turn.motion = seed;
+    turn.inlierRatio = explained(inFrame(*points, undo));
+    pcl::IterativeClosestPoint<pcl::PointXYZRGB, pcl::PointXYZRGB> icp;
+    icp.setTransformationEstimation(
+        std::make_shared<
+            pcl::registration::TransformationEstimation2D<pcl::PointXYZRGB, pcl::PointXYZRGB>>());
+    icp.setInputSource(points);
+    icp.setInputTarget(target);
+    icp.setMaxCorrespondenceDistance(2.0 * s.inlierM);
+    icp.setMaximumIterations(20);
+    CloudXYZRGB aligned;
+    icp.align(aligned, undo);
+    if (!icp.hasConverged()) return turn;
+    const double refined = explained(aligned);
+    if (refined < turn.inlierRatio) return turn;
+    const Eigen::Matrix4d motion = icp.getFinalTransformation().cast<double>().inverse();
+    turn.motion.yawRad = std::atan2(motion(1, 0), motion(0, 0));
+    turn.motion.shiftM = motion.block<2, 1>(0, 3);
+    turn.inlierRatio = refined;
+    return turn;
+}
+
+}  // namespace
+
+Eigen::Isometry3d turntableFrameOnPlane(const Eigen::Vector4f& plane,
+                                        const Eigen::Vector3f& centroid) {
+    Eigen::Vector3d normal = plane.head<3>().cast<double>().normalized();
+    double d = double(plane[3]) / plane.head<3>().cast<double>().norm();
+    // The camera (the origin) is above the table, so up is the side of the plane it is on.
+    if (d < 0.0) {
+        normal = -normal;
+        d = -d;
+    }
+    const Eigen::Vector3d c = centroid.cast<double>();
+    Eigen::Isometry3d frame = Eigen::Isometry3d::Identity();
+    frame.translation() = c - (normal.dot(c) + d) * normal;
+    Eigen::Vector3d x = Eigen::Vector3d::UnitX() - normal.x() * normal;
+    if (x.norm() < 1e-6) x = Eigen::Vector3d::UnitY() - normal.y() * normal;
+    x.normalize();
+    frame.linear().col(0) = x;
+    frame.linear().col(1) = normal.cross(x);
+    frame.linear().col(2) = normal;
+    return frame;
+}
+
+GuidedCaptureSettings GuidedCaptureSettings::fromParameters(const ParameterSet& p) {
+    GuidedCaptureSettings s;
+    s.toleranceRad = p.get(param::pose_guided_tolerance_deg) * kDeg;
+    s.stillFrames = p.get(param::pose_guided_still_frames);
+    s.stillRad = p.get(param::pose_guided_still_deg) * kDeg;
+    s.stillM = p.get(param::pose_guided_still_m);
+    s.inlierM = p.get(param::pose_guided_inlier_m);
+    s.searchStepRad = p.get(param::pose_guided_search_step_deg) * kDeg;
+    s.minInlierRatio = p.get(param::pose_guided_min_inlier_ratio);
+    s.ambiguityMargin = p.get(param::pose_guided_ambiguity_margin);
+    s.handMarginM = p.get(param::pose_guided_hand_margin_m);
+    return s;
+}
+
+Eigen::Isometry3d TableMotion::matrix() const {
+    return Eigen::Translation3d(shiftM.x(), shiftM.y(), 0.0) *
+           Eigen::AngleAxisd(yawRad, Eigen::Vector3d::UnitZ());
+}
+
+void TurnReference::add(const CloudXYZRGB& view, const TableMotion& motion, double inlierM) {
+    if (!merged_) merged_ = std::make_shared<CloudXYZRGB>();
+    const CloudXYZRGB back = inFrame(view, motion.matrix().inverse().matrix().cast<float>());
+    *merged_ += back;
+    voxelM_ = inlierM / 2.0;
+    dilate(back);
+}
+
+void TurnReference::clear() {
+    merged_.reset();
+    near_.clear();
+}
+
+namespace {
+
+/// A voxel's key: 21 bits per axis, enough for +-3 km at 3 mm.
+std::int64_t voxelKey(std::int64_t x, std::int64_t y, std::int64_t z) {
+    constexpr std::int64_t kMask = (1 << 21) - 1;
+    return ((x & kMask) << 42) | ((y & kMask) << 21) | (z & kMask);
+}
+
+}  // namespace
+
+// A set of voxels dilated by one, written by hand: PCL's octrees answer "is this voxel
+// occupied", not "is a point within a distance", and a k-d tree query per hypothesis is 20
+// times slower than a hash lookup, which the full-circle search needs thousands of.
+void TurnReference::dilate(const CloudXYZRGB& points) {
+    for (const auto& p : points) {
+        const auto x = std::int64_t(std::floor(p.x / voxelM_));
+        const auto y = std::int64_t(std::floor(p.y / voxelM_));
+        const auto z = std::int64_t(std::floor(p.z / voxelM_));
+        for (int dx = -1; dx <= 1; ++dx)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dz = -1; dz <= 1; ++dz) near_.insert(voxelKey(x + dx, y + dy, z + dz));
+    }
+}
+
+bool TurnReference::isNear(const pcl::PointXYZRGB& p) const {
+    return near_.count(voxelKey(std::int64_t(std::floor(p.x / voxelM_)),
+                                std::int64_t(std::floor(p.y / voxelM_)),
+                                std::int64_t(std::floor(p.z / voxelM_)))) > 0;
+}
+
+MeasuredTurn TurnReference::measure(const CloudXYZRGB& view, const GuidedCaptureSettings& s,
+                                    double centreSpanM,
+                                    std::optional<double> expectedYawRad) const {
+    MeasuredTurn best;
+    if (!merged_ || merged_->empty() || view.empty()) return best;
+    const CloudXYZRGB few = thinned(view, kSearchPoints);
+    // Undoing a turn by yaw about centre c: p = R(-yaw) (q - c) + c.
+    struct Hypothesis {
+        double yaw = 0.0;
+        Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+        double explained = -1.0;
+    };
+    std::vector<Hypothesis> bestPerTurn;
+    const int turns = std::max(1, int(std::lround(2.0 * M_PI / s.searchStepRad)));
+    const int span = int(std::ceil(centreSpanM / s.inlierM));
+    for (int t = 0; t < turns; ++t) {
+        Hypothesis top;
+        top.yaw = wrapAngle(2.0 * M_PI * t / turns);
+        const Eigen::Rotation2Dd back(-top.yaw);
+        for (int cx = -span; cx <= span; ++cx) {
+            for (int cy = -span; cy <= span; ++cy) {
+                const Eigen::Vector2d c(cx * s.inlierM, cy * s.inlierM);
+                int inliers = 0;
+                for (const auto& q : few) {
+                    const Eigen::Vector2d xy = back * (Eigen::Vector2d(q.x, q.y) - c) + c;
+                    pcl::PointXYZRGB p = q;
+                    p.x = float(xy.x());
+                    p.y = float(xy.y());
+                    inliers += isNear(p) ? 1 : 0;
+                }
+                const double explained = double(inliers) / double(few.size());
+                if (explained > top.explained) {
+                    top.explained = explained;
+                    top.centre = c;
+                }
+            }
+        }
+        bestPerTurn.push_back(top);
+    }
+    const double most =
+        std::max_element(bestPerTurn.begin(), bestPerTurn.end(), [](const auto& a, const auto& b) {
+            return a.explained < b.explained;
+        })->explained;
+    // Of the turns that explain nearly the most, the one nearest where the object was seen
+    // last: a banana turned by half a turn looks much like itself, but did not jump there.
+    const Hypothesis* chosen = nullptr;
+    for (const Hypothesis& h : bestPerTurn) {
+        if (h.explained < most - s.ambiguityMargin) continue;
+        const auto distance = [&](const Hypothesis& x) {
+            return std::abs(wrapAngle(x.yaw - expectedYawRad.value_or(0.0)));
+        };
+        const bool better = !chosen || (expectedYawRad ? distance(h) < distance(*chosen)
+                                                       : h.explained > chosen->explained);
+        if (better) chosen = &h;
+    }
+    best = refineTurn(*merged_, view, chosen->yaw, chosen->centre, s);
+    return best;
+}
+
+std::optional<Eigen::Vector2d> turnCentre(const std::vector<TableMotion>& motions) {
+    double turned = 0.0;
+    Eigen::Matrix2d normal = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d rhs = Eigen::Vector2d::Zero();
+    for (const TableMotion& m : motions) {
+        const Eigen::Matrix2d a =
+            Eigen::Matrix2d::Identity() - Eigen::Rotation2Dd(m.yawRad).matrix();
+        normal += a.transpose() * a;
+        rhs += a.transpose() * m.shiftM;
+        turned += std::abs(m.yawRad);
+    }
+    if (turned < 10.0 * kDeg) return std::nullopt;
+    return normal.ldlt().solve(rhs);
+}
+
+double GuidedCaptureState::targetYawRad(int i) const {
+    return (direction < 0 ? -1.0 : 1.0) * 2.0 * M_PI * i / std::max(k, 1);
+}
+
+GuidedCapture::GuidedCapture(std::string name, ObjectKind kind, int k, const ParameterSet& params,
+                             std::optional<cv::Point> objectPixel)
+    : name_(std::move(name)),
+      kind_(kind),
+      params_(params),
+      settings_(GuidedCaptureSettings::fromParameters(params)),
+      objectPixel_(objectPixel) {
+    state_.k = k > 0 ? k : params.get(param::pose_capture_k);
+    state_.hint = "put the object on the table in view";
+}
+
+const GuidedCaptureState& GuidedCapture::update(const Frame& frame) {
+    return update(frame, TabletopSegmenter(params_).segment(frame));
+}
+
+const GuidedCaptureState& GuidedCapture::update(const Frame& frame,
+                                                const TabletopSegmentation& segmentation) {
+    state_.capturedNow = false;
+    state_.objectBox = {};
+    if (state_.done) return state_;
+    if (!segmentation.planeFound) {
+        state_.hint = "no table in view (" + segmentation.status + ")";
+        stillCount_ = 0;
+        return state_;
+    }
+    const int cluster = findObject(segmentation);
+    if (cluster < 0) {
+        state_.hint = cameraFromTurntable_ ? "the object is not where it stood: put it back"
+                                           : "no object on the table";
+        stillCount_ = 0;
+        return state_;
+    }
+    state_.objectBox = segmentation.clusters[std::size_t(cluster)].box;
+    if (cameraFromTurntable_)
+        followObject(frame, segmentation, cluster);
+    else
+        beginOnObject(frame, segmentation, cluster);
+    return state_;
+}
+
+int GuidedCapture::findObject(const TabletopSegmentation& segmentation) const {
+    if (cameraFromTurntable_) {
+        return clusterOnAxis(segmentation, *cameraFromTurntable_,
+                             params_.get(param::pose_capture_max_axis_distance_m));
+    }
+    if (!objectPixel_) return segmentation.clusters.empty() ? -1 : 0;  // largest first
+    for (std::size_t i = 0; i < segmentation.clusters.size(); ++i) {
+        if (segmentation.clusters[i].box.contains(*objectPixel_)) return int(i);
+    }
+    return -1;
+}
+
+void GuidedCapture::beginOnObject(const Frame& frame, const TabletopSegmentation& segmentation,
+                                  int cluster) {
+    const ObjectCluster& object = segmentation.clusters[std::size_t(cluster)];
+    if (!stillSince(object.centroid, std::nullopt)) {
+        state_.hint = "hold the object still for the first view";
+        return;
+    }
+    cameraFromTurntable_ = turntableFrameOnPlane(segmentation.plane, object.centroid);
+    takeView(frame, segmentation, cluster, TableMotion{});
+}
+
+void GuidedCapture::followObject(const Frame& frame, const TabletopSegmentation& segmentation,
+                                 int cluster) {
+    const ObjectCluster& object = segmentation.clusters[std::size_t(cluster)];
+    const CloudXYZRGB points = inTurntableFrame(*object.cloud);
+    if (handInView(points)) {
+        state_.hint = "hand in view: waiting for it to leave";
+        stillCount_ = 0;
+        lastYaw_.reset();
+        return;
+    }
+    // Until a turn has placed the centre, the axis stands under the first view's visible
+    // points, which lie nearer the camera than the object's middle.
+    const MeasuredTurn turn = reference_.measure(
+        points, settings_, centreKnown_ ? 0.0 : kUnknownCentreSpanM, state_.currentYawRad);
+    if (turn.inlierRatio < settings_.minInlierRatio) {
+        state_.hint = "cannot follow the turn: turn the object back a little";
+        stillCount_ = 0;
+        return;
+    }
+    const double step = 2.0 * M_PI / state_.k;
+    const double last = state_.capturedYawsRad.back();
+    const bool still = stillSince(object.centroid, turn.motion.yawRad);
+    const bool steady = still && stillCount_ >= settings_.stillFrames;
+    const double delta = wrapAngle(turn.motion.yawRad - last);
+    state_.currentYawRad = last + delta;
+    if (state_.direction == 0 && std::abs(delta) > settings_.toleranceRad)
+        state_.direction = delta > 0.0 ? 1 : -1;
+    const double progress = state_.direction == 0 ? std::abs(delta) : delta * state_.direction;
+    const double remaining = step - progress;
+    if (remaining > settings_.toleranceRad) {
+        state_.hint = "turn about " + roundDegrees(remaining) + " more" +
+                      (state_.direction == 0 ? " (either way)" : "");
+    } else if (remaining < -settings_.toleranceRad) {
+        state_.hint = "too far: back " + roundDegrees(remaining);
+    } else if (!steady) {
+        state_.hint = "hold still";
+    } else {
+        TableMotion measured = turn.motion;
+        measured.yawRad = last + delta;
+        takeView(frame, segmentation, cluster, measured);
+    }
+}
+
+bool GuidedCapture::handInView(const CloudXYZRGB& cluster) const {
+    const auto [height, radius] = extentOf(cluster);
+    return height > heightM_ + settings_.handMarginM || radius > radiusM_ + settings_.handMarginM;
+}
+
+bool GuidedCapture::stillSince(const Eigen::Vector3f& centroid, std::optional<double> yaw) {
+    const bool still =
+        lastCentroid_ && (centroid - *lastCentroid_).norm() <= settings_.stillM &&
+        (!yaw || !lastYaw_ || std::abs(wrapAngle(*yaw - *lastYaw_)) <= settings_.stillRad);
+    stillCount_ = still ? stillCount_ + 1 : 0;
+    lastCentroid_ = centroid;
+    lastYaw_ = yaw;
+    return still;
+}
+
+CloudXYZRGB GuidedCapture::inTurntableFrame(const CloudXYZRGB& cloud) const {
+    return inFrame(cloud, cameraFromTurntable_->inverse().matrix().cast<float>());
+}
+
+void GuidedCapture::takeView(const Frame& frame, const TabletopSegmentation& segmentation,
+                             int cluster, const TableMotion& motion) {
+    const ObjectCluster& object = segmentation.clusters[std::size_t(cluster)];
+    views_.push_back(
+        makeView(frame, segmentation, cluster, int(views_.size()), motion.yawRad, params_));
+    tracked_.push_back(object.cloud);
+    motions_.push_back(motion);
+    state_.capturedYawsRad.push_back(motion.yawRad);
+    recentre();
+    state_.capturedNow = true;
+    state_.done = int(views_.size()) == state_.k;
+    stillCount_ = 0;
+    const std::string taken =
+        "took view " + std::to_string(views_.size()) + " of " + std::to_string(state_.k);
+    state_.hint = state_.done
+                      ? taken + "; all views taken"
+                      : taken + "; turn about " + roundDegrees(2.0 * M_PI / state_.k) + " more";
+}
+
+void GuidedCapture::recentre() {
+    centreKnown_ = false;
+    if (const auto centre = turnCentre(motions_)) {
+        centreKnown_ = true;
+        // The motions about the new centre keep their turns; their shifts are what is left.
+        *cameraFromTurntable_ =
+            *cameraFromTurntable_ * Eigen::Translation3d(centre->x(), centre->y(), 0.0);
+        for (TableMotion& m : motions_) {
+            m.shiftM -=
+                (Eigen::Matrix2d::Identity() - Eigen::Rotation2Dd(m.yawRad).matrix()) * *centre;
+        }
+    }
+    reference_.clear();
+    heightM_ = radiusM_ = 0.0;
+    for (std::size_t i = 0; i < tracked_.size(); ++i) {
+        const CloudXYZRGB points = inTurntableFrame(*tracked_[i]);
+        reference_.add(points, motions_[i], settings_.inlierM);
+        const auto [height, radius] = extentOf(points);
+        heightM_ = std::max(heightM_, height);
+        radiusM_ = std::max(radiusM_, radius);
+    }
+}
+
+void GuidedCapture::retakeFrom(int index) {
+    if (index < 1 || std::size_t(index) >= views_.size()) return;
+    views_.resize(std::size_t(index));
+    tracked_.resize(std::size_t(index));
+    motions_.resize(std::size_t(index));
+    state_.capturedYawsRad.resize(std::size_t(index));
+    recentre();
+    if (index == 1) state_.direction = 0;
+    state_.done = false;
+    stillCount_ = 0;
+    state_.hint = "turn the object back to view " + std::to_string(index) + " and on again";
+}
+
+TemplateLibrary GuidedCapture::library(const std::string& sourceName) const {
+    if (!state_.done) throw std::logic_error("the guided capture has not taken all its views");
+    std::vector<TemplateView> views = views_;
+    for (TemplateView& view : views) {
+        view.yawRad = std::fmod(view.yawRad, 2.0 * M_PI);
+        if (view.yawRad < 0.0) view.yawRad += 2.0 * M_PI;
+    }
+    std::sort(views.begin() + 1, views.end(),
+              [](const auto& a, const auto& b) { return a.yawRad < b.yawRad; });
+    for (std::size_t i = 0; i < views.size(); ++i) views[i].index = int(i);
+    return assembleLibrary(name_, kind_, sourceName, *cameraFromTurntable_, std::move(views),
+                           params_);
+}
+
+}  // namespace lasergrasp::core
