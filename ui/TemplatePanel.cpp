@@ -20,7 +20,8 @@ namespace lasergrasp::ui {
 
 const char* const TemplatePanel::kNeedsLock = "Lock an object with the laser first";
 const char* const TemplatePanel::kNeedsTurntable =
-    "Template capture needs the simulated turntable; a real camera capture is not built yet";
+    "Capture here needs the simulated turntable; with a camera or recording, use "
+    "lasergrasp-cli capture-templates --source (guided, turned by hand)";
 
 namespace {
 

@@ -207,6 +207,7 @@ struct BenchPoseArgs {
     std::string objects;  ///< comma-separated kinds; empty: all eight
     std::string methods;  ///< comma-separated method names; empty: all
     std::string markdownPath;
+    std::vector<std::string> libraries;
 };
 
 int benchPoseCommand(const WorldOptions& world, const BenchPoseArgs& args,
@@ -216,6 +217,7 @@ int benchPoseCommand(const WorldOptions& world, const BenchPoseArgs& args,
     options.k = args.k;
     options.repeats = args.repeats;
     options.randomPoses = args.poses == "random";
+    options.libraryDirs = args.libraries;
     options.seed = static_cast<std::uint64_t>(params.get(core::param::sim_seed));
     if (!args.objects.empty())
         options.objects = parseList<core::ObjectKind>(args.objects, "object", core::kindFromName);
@@ -521,6 +523,9 @@ int main(int argc, char** argv) {
         ->capture_default_str()
         ->check(CLI::IsMember({"paper", "random"}));
     benchPose->add_option("--objects", benchArgs.objects, "Comma-separated kinds (default: all)");
+    benchPose->add_option("--library", benchArgs.libraries,
+                          "A library to use for its kind instead of a turntable capture (e.g. a "
+                          "guided capture's; repeatable)");
     benchPose->add_option("--methods", benchArgs.methods, "Comma-separated methods (default: all)");
     benchPose->add_option("--json", jsonPath, "Write the JSON report here ('-' or absent: stdout)");
     benchPose->add_option("--markdown", benchArgs.markdownPath, "Write the tables here");

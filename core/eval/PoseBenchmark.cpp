@@ -351,6 +351,20 @@ PoseError poseError(const Eigen::Isometry3d& estimated, const Eigen::Isometry3d&
     return e;
 }
 
+namespace {
+
+/// The library of `kind`: loaded from options.libraryDirs when one holds it, else captured.
+TemplateLibrary libraryFor(const PoseBenchOptions& options, SimulatedTurntable& turntable,
+                           ObjectKind kind, const ParameterSet& simParams) {
+    for (const std::string& dir : options.libraryDirs) {
+        TemplateLibrary library = loadTemplateLibrary(dir);
+        if (library.kind == kind) return library;
+    }
+    return captureTemplates(turntable, kindName(kind), kind, options.k, simParams);
+}
+
+}  // namespace
+
 PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const ParameterSet& params) {
     ParameterSet simParams = params;
     simParams.set(param::sim_seed, int(options.seed % 1000000000u));
@@ -363,8 +377,7 @@ PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const Paramete
         const std::string name = kindName(kind);
         symmetry[name] = meshSymmetry(*object.mesh);
         SimulatedTurntable turntable(scene, object.id, simParams);
-        const TemplateLibrary library =
-            captureTemplates(turntable, name, kind, options.k, simParams);
+        const TemplateLibrary library = libraryFor(options, turntable, kind, simParams);
         const auto model = buildLibraryModel(library, params);
         tiltErrorDeg[name] = {model->tiltErrorDeg, model->tiltOnlyErrorDeg};
         for (int r = 0; r < options.repeats; ++r) {
@@ -377,10 +390,11 @@ PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const Paramete
             for (const PoseMethod method : options.methods) {
                 std::srand(unsigned(mixSeed(options.seed, std::uint64_t(r)) % 65536u));
                 const PoseEstimate e = estimatePose(library, *target, method, params, model.get());
+                // The truth's frame, not the library's: a guided capture estimates its own.
+                const Eigen::Isometry3d cameraFromTurntable = turntable.cameraFromTurntable();
                 const Eigen::Isometry3d estimated(
-                    library.cameraFromTurntable.inverse() *
-                    Eigen::Isometry3d(e.targetFromInitial.cast<double>()) *
-                    library.cameraFromTurntable);
+                    cameraFromTurntable.inverse() *
+                    Eigen::Isometry3d(e.targetFromInitial.cast<double>()) * cameraFromTurntable);
                 samples[poseMethodName(method)][name].push_back(scoreEstimate(
                     e, estimated, truth, unseenTurnOfTruth(turntable, truthView, truth, estimated),
                     symmetry[name]));

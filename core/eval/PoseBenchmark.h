@@ -24,6 +24,9 @@ struct PoseBenchOptions {
     std::uint64_t seed = 1;
     std::vector<ObjectKind> objects{kAllObjectKinds.begin(), kAllObjectKinds.end()};
     std::vector<PoseMethod> methods = allPoseMethods();
+    /// Libraries to use instead of capturing one on the turntable (a guided capture's), by the
+    /// kind they hold. Their view 0 must show the object at its initial placement.
+    std::vector<std::string> libraryDirs;
 };
 
 /// The paper's true transform: x = y = 0 deg, z = 45 deg, P = (10, 10, 0) mm (turntable frame).
@@ -67,8 +70,9 @@ struct PoseBenchReport {
     std::string markdown;
 };
 
-/// For each object of the demo scene: captures a k-view library on the simulated turntable, then
-/// estimates `repeats` target poses with every method. Throws std::runtime_error when a library
+/// For each object of the demo scene: captures a k-view library on the simulated turntable (or
+/// loads the one options.libraryDirs has for it), then estimates `repeats` target poses with
+/// every method, scored in the turntable's true frame. Throws std::runtime_error when a library
 /// or a target cannot be segmented (the message names the object and the view).
 PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const ParameterSet& params);
 

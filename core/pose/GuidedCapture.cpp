@@ -21,6 +21,8 @@ constexpr std::size_t kMaxScoredPoints = 1500;
 /// The search scores this many: enough to tell turns a search step apart, few enough for
 /// thousands of hypotheses per frame.
 constexpr std::size_t kSearchPoints = 300;
+/// Rounds of measuring every view against all the others once the capture is complete.
+constexpr int kClosingRounds = 6;
 /// How far from the first view's visible centroid the turn's centre is looked for: half the
 /// width of a large household object.
 constexpr double kUnknownCentreSpanM = 0.03;
@@ -456,9 +458,31 @@ void GuidedCapture::retakeFrom(int index) {
     state_.hint = "turn the object back to view " + std::to_string(index) + " and on again";
 }
 
+std::vector<TableMotion> GuidedCapture::closedLoopMotions() const {
+    std::vector<TableMotion> motions = motions_;
+    std::vector<CloudXYZRGB> points;
+    for (const auto& cloud : tracked_) points.push_back(inTurntableFrame(*cloud));
+    for (int round = 0; round < kClosingRounds; ++round) {
+        for (std::size_t i = 1; i < motions.size(); ++i) {
+            TurnReference others;
+            for (std::size_t j = 0; j < motions.size(); ++j) {
+                if (j != i) others.add(points[j], motions[j], settings_.inlierM);
+            }
+            MeasuredTurn turn = others.measure(points[i], settings_, 0.0, motions[i].yawRad);
+            if (turn.inlierRatio < settings_.minInlierRatio) continue;
+            turn.motion.yawRad =
+                motions[i].yawRad + wrapAngle(turn.motion.yawRad - motions[i].yawRad);
+            motions[i] = turn.motion;
+        }
+    }
+    return motions;
+}
+
 TemplateLibrary GuidedCapture::library(const std::string& sourceName) const {
     if (!state_.done) throw std::logic_error("the guided capture has not taken all its views");
     std::vector<TemplateView> views = views_;
+    const std::vector<TableMotion> motions = closedLoopMotions();
+    for (std::size_t i = 0; i < views.size(); ++i) views[i].yawRad = motions[i].yawRad;
     for (TemplateView& view : views) {
         view.yawRad = std::fmod(view.yawRad, 2.0 * M_PI);
         if (view.yawRad < 0.0) view.yawRad += 2.0 * M_PI;

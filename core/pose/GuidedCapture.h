@@ -126,7 +126,8 @@ public:
     /// the object back to view index-1 and on again.
     void retakeFrom(int index);
 
-    /// The library of a finished capture, views ordered by turn in [0, 2 pi). Throws
+    /// The library of a finished capture, views ordered by turn in [0, 2 pi), each view's turn
+    /// measured again against all the others (closedLoopMotions()). Throws
     /// std::logic_error before all k views are taken.
     TemplateLibrary library(const std::string& sourceName) const;
 
@@ -142,6 +143,10 @@ private:
     /// reference in it.
     void recentre();
     CloudXYZRGB inTurntableFrame(const CloudXYZRGB& cloud) const;
+    /// The views' motions, each measured again against all the other views: while capturing,
+    /// a view is measured against the ones before it only, which see less of the object and
+    /// pull its turn towards them.
+    std::vector<TableMotion> closedLoopMotions() const;
 
     std::string name_;
     ObjectKind kind_;

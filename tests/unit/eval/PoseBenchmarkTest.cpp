@@ -170,3 +170,18 @@ TEST(PoseBenchmark, ReportsEveryMethodAndTheTables) {
     EXPECT_NE(report.markdown.find("| mouse |"), std::string::npos) << report.markdown;
     EXPECT_NE(report.markdown.find("### vfh+model-icp"), std::string::npos);
 }
+
+TEST(PoseBenchmark, AGivenLibraryIsReadInsteadOfACapture) {
+    PoseBenchOptions options;
+    options.objects = {ObjectKind::Mouse};
+    options.repeats = 1;
+    options.methods = {PoseMethod::VfhModelIcp};
+    options.libraryDirs = {"/nonexistent/mouse-library"};
+    try {
+        runPoseBenchmark(options, ParameterSet());
+        FAIL() << "a missing library was not read";
+    } catch (const TemplateLibraryError& e) {
+        EXPECT_NE(std::string(e.what()).find("/nonexistent/mouse-library"), std::string::npos)
+            << e.what();
+    }
+}
