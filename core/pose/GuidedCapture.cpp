@@ -1,3 +1,7 @@
+// GCC 12 warns (-Warray-bounds, a false positive) inside Eigen's SSE loads in umeyama(), which
+// PCL's ICP instantiates here; the other registration sources say the same.
+#pragma GCC diagnostic ignored "-Warray-bounds"
+
 #include "pose/GuidedCapture.h"
 
 #include <algorithm>
@@ -29,12 +33,6 @@ constexpr double kUnknownCentreSpanM = 0.03;
 
 double wrapAngle(double a) {
     return std::remainder(a, 2.0 * M_PI);
-}
-
-Eigen::Matrix4f turnAboutZ(double yawRad) {
-    Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
-    m.block<3, 3>(0, 0) = Eigen::AngleAxisf(float(yawRad), Eigen::Vector3f::UnitZ()).matrix();
-    return m;
 }
 
 CloudXYZRGB inFrame(const CloudXYZRGB& cloud, const Eigen::Matrix4f& transform) {
