@@ -47,14 +47,13 @@ private:
     double yaw_ = 0.0;
 };
 
-/// The hand holding the object at `angleRad` about the axis from `baseAngleRad` (turntable
-/// frame): its palm against the object, half-way up.
-Eigen::Isometry3d handAt(double angleRad, double baseAngleRad, const Mesh& object) {
+/// Where a hand holds `object` (turntable frame, before its turn about the axis): its palm
+/// against the object, half-way up.
+Eigen::Translation3d handGrip(const Mesh& object) {
     double reach = 0.0;
     for (const auto& v : object.vertices) reach = std::max(reach, double(std::hypot(v.x(), v.y())));
-    const double height = object.maxCorner().z();
-    return Eigen::Isometry3d(Eigen::AngleAxisd(baseAngleRad + angleRad, Eigen::Vector3d::UnitZ())) *
-           Eigen::Translation3d(0.75 * reach + 0.02, 0.0, std::max(0.5 * height, 0.02));
+    return Eigen::Translation3d(0.75 * reach + 0.02, 0.0,
+                                std::max(0.5 * double(object.maxCorner().z()), 0.02));
 }
 
 }  // namespace
@@ -106,6 +105,7 @@ HandTurnedReport writeHandTurnedRecording(ObjectKind kind, int k, std::uint64_t 
         turntable.cameraFromTurntable().linear().transpose();
     const Eigen::Vector3d frontRight = turntableFromCamera * Eigen::Vector3d(1.0, 0.0, -1.0);
     const double baseAngle = std::atan2(frontRight.y(), frontRight.x());
+    const Eigen::Translation3d grip = handGrip(*object.mesh);
     const std::vector<HandTurnFrame> script = handTurnScript(k, seed);
     HandTurnedReport report;
     report.folder = out.string();
@@ -117,7 +117,8 @@ HandTurnedReport writeHandTurnedRecording(ObjectKind kind, int k, std::uint64_t 
     for (std::size_t i = 0; i < script.size(); ++i) {
         const HandTurnFrame& f = script[i];
         std::optional<Eigen::Isometry3d> hand;
-        if (f.handAngleRad) hand = handAt(*f.handAngleRad, baseAngle, *object.mesh);
+        if (f.handAngleRad)
+            hand = Eigen::AngleAxisd(baseAngle + *f.handAngleRad, Eigen::Vector3d::UnitZ()) * grip;
         auto frame = std::make_shared<Frame>(turntable.frameWithHand(
             Eigen::Isometry3d(Eigen::AngleAxisd(f.yawRad, Eigen::Vector3d::UnitZ())), hand,
             int(i)));

@@ -353,14 +353,14 @@ PoseError poseError(const Eigen::Isometry3d& estimated, const Eigen::Isometry3d&
 
 namespace {
 
-/// The library of `kind`: loaded from options.libraryDirs when one holds it, else captured.
-TemplateLibrary libraryFor(const PoseBenchOptions& options, SimulatedTurntable& turntable,
-                           ObjectKind kind, const ParameterSet& simParams) {
+/// options.libraryDirs, loaded, by the kind they hold.
+std::map<ObjectKind, TemplateLibrary> givenLibraries(const PoseBenchOptions& options) {
+    std::map<ObjectKind, TemplateLibrary> libraries;
     for (const std::string& dir : options.libraryDirs) {
         TemplateLibrary library = loadTemplateLibrary(dir);
-        if (library.kind == kind) return library;
+        libraries.emplace(library.kind, std::move(library));
     }
-    return captureTemplates(turntable, kindName(kind), kind, options.k, simParams);
+    return libraries;
 }
 
 }  // namespace
@@ -369,6 +369,7 @@ PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const Paramete
     ParameterSet simParams = params;
     simParams.set(param::sim_seed, int(options.seed % 1000000000u));
     const Scene scene = demoScene();
+    const std::map<ObjectKind, TemplateLibrary> libraries = givenLibraries(options);
     std::map<std::string, std::map<std::string, std::vector<Sample>>> samples;
     std::map<std::string, MeshSymmetry> symmetry;
     std::map<std::string, std::pair<double, double>> tiltErrorDeg;  // free, tilt-only
@@ -377,7 +378,11 @@ PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const Paramete
         const std::string name = kindName(kind);
         symmetry[name] = meshSymmetry(*object.mesh);
         SimulatedTurntable turntable(scene, object.id, simParams);
-        const TemplateLibrary library = libraryFor(options, turntable, kind, simParams);
+        const auto given = libraries.find(kind);
+        const TemplateLibrary library =
+            given != libraries.end()
+                ? given->second
+                : captureTemplates(turntable, name, kind, options.k, simParams);
         const auto model = buildLibraryModel(library, params);
         tiltErrorDeg[name] = {model->tiltErrorDeg, model->tiltOnlyErrorDeg};
         for (int r = 0; r < options.repeats; ++r) {

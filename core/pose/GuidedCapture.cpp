@@ -9,7 +9,6 @@
 #include <stdexcept>
 
 #include <pcl/common/transforms.h>
-#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/registration/icp.h>
 #include <pcl/registration/transformation_estimation_2D.h>
 
@@ -66,53 +65,6 @@ std::pair<double, double> extentOf(const CloudXYZRGB& cloud) {
     return {height, radius};
 }
 
-/// The turn of `view` onto `reference` (turntable frame) by PCL's ICP with
-/// TransformationEstimation2D from undoing `yaw` about `centre`, scored on every point (within
-/// pose.guided.inlier_m); the seed itself when the ICP does not improve on it.
-MeasuredTurn refineTurn(const CloudXYZRGB& reference, const CloudXYZRGB& view, double yaw,
-                        const Eigen::Vector2d& centre, const GuidedCaptureSettings& s) {
-    const auto points = std::make_shared<CloudXYZRGB>(thinned(view));
-    const auto target = std::make_shared<CloudXYZRGB>(reference);
-    pcl::KdTreeFLANN<pcl::PointXYZRGB> tree;
-    tree.setInputCloud(target);
-    std::vector<int> index(1);
-    std::vector<float> distance(1);
-    auto explained = [&](const CloudXYZRGB& moved) {
-        std::size_t inliers = 0;
-        for (const auto& p : moved) {
-            if (tree.nearestKSearch(p, 1, index, distance) == 1 &&
-                distance[0] <= float(s.inlierM * s.inlierM))
-                ++inliers;
-        }
-        return double(inliers) / double(moved.size());
-    };
-    TableMotion seed;
-    seed.yawRad = yaw;
-    seed.shiftM = (Eigen::Matrix2d::Identity() - Eigen::Rotation2Dd(yaw).matrix()) * centre;
-    const Eigen::Matrix4f undo = seed.matrix().inverse().matrix().cast<float>();
-    MeasuredTurn turn;
-    turn.motion = seed;
-    turn.inlierRatio = explained(inFrame(*points, undo));
-    pcl::IterativeClosestPoint<pcl::PointXYZRGB, pcl::PointXYZRGB> icp;
-    icp.setTransformationEstimation(
-        std::make_shared<
-            pcl::registration::TransformationEstimation2D<pcl::PointXYZRGB, pcl::PointXYZRGB>>());
-    icp.setInputSource(points);
-    icp.setInputTarget(target);
-    icp.setMaxCorrespondenceDistance(2.0 * s.inlierM);
-    icp.setMaximumIterations(20);
-    CloudXYZRGB aligned;
-    icp.align(aligned, undo);
-    if (!icp.hasConverged()) return turn;
-    const double refined = explained(aligned);
-    if (refined < turn.inlierRatio) return turn;
-    const Eigen::Matrix4d motion = icp.getFinalTransformation().cast<double>().inverse();
-    turn.motion.yawRad = std::atan2(motion(1, 0), motion(0, 0));
-    turn.motion.shiftM = motion.block<2, 1>(0, 3);
-    turn.inlierRatio = refined;
-    return turn;
-}
-
 }  // namespace
 
 Eigen::Isometry3d turntableFrameOnPlane(const Eigen::Vector4f& plane,
@@ -161,10 +113,13 @@ void TurnReference::add(const CloudXYZRGB& view, const TableMotion& motion, doub
     *merged_ += back;
     voxelM_ = inlierM / 2.0;
     dilate(back);
+    tree_ = std::make_shared<pcl::search::KdTree<pcl::PointXYZRGB>>();
+    tree_->setInputCloud(merged_);
 }
 
 void TurnReference::clear() {
     merged_.reset();
+    tree_.reset();
     near_.clear();
 }
 
@@ -198,13 +153,25 @@ bool TurnReference::isNear(const pcl::PointXYZRGB& p) const {
                                 std::int64_t(std::floor(p.z / voxelM_)))) > 0;
 }
 
+double TurnReference::explainedAfterUndoing(const CloudXYZRGB& view, const Eigen::Rotation2Dd& back,
+                                            const Eigen::Vector2d& centre) const {
+    int inliers = 0;
+    for (const auto& q : view) {
+        // Undoing a turn about centre c: p = R(-yaw) (q - c) + c.
+        const Eigen::Vector2d xy = back * (Eigen::Vector2d(q.x, q.y) - centre) + centre;
+        pcl::PointXYZRGB p = q;
+        p.x = float(xy.x());
+        p.y = float(xy.y());
+        inliers += isNear(p) ? 1 : 0;
+    }
+    return double(inliers) / double(view.size());
+}
+
 MeasuredTurn TurnReference::measure(const CloudXYZRGB& view, const GuidedCaptureSettings& s,
                                     double centreSpanM,
                                     std::optional<double> expectedYawRad) const {
-    MeasuredTurn best;
-    if (!merged_ || merged_->empty() || view.empty()) return best;
+    if (!merged_ || merged_->empty() || view.empty()) return {};
     const CloudXYZRGB few = thinned(view, kSearchPoints);
-    // Undoing a turn by yaw about centre c: p = R(-yaw) (q - c) + c.
     struct Hypothesis {
         double yaw = 0.0;
         Eigen::Vector2d centre = Eigen::Vector2d::Zero();
@@ -216,19 +183,11 @@ MeasuredTurn TurnReference::measure(const CloudXYZRGB& view, const GuidedCapture
     for (int t = 0; t < turns; ++t) {
         Hypothesis top;
         top.yaw = wrapAngle(2.0 * M_PI * t / turns);
-        const Eigen::Rotation2Dd back(-top.yaw);
+        const Eigen::Rotation2Dd back(-top.yaw);  // undoes the turn about c
         for (int cx = -span; cx <= span; ++cx) {
             for (int cy = -span; cy <= span; ++cy) {
                 const Eigen::Vector2d c(cx * s.inlierM, cy * s.inlierM);
-                int inliers = 0;
-                for (const auto& q : few) {
-                    const Eigen::Vector2d xy = back * (Eigen::Vector2d(q.x, q.y) - c) + c;
-                    pcl::PointXYZRGB p = q;
-                    p.x = float(xy.x());
-                    p.y = float(xy.y());
-                    inliers += isNear(p) ? 1 : 0;
-                }
-                const double explained = double(inliers) / double(few.size());
+                const double explained = explainedAfterUndoing(few, back, c);
                 if (explained > top.explained) {
                     top.explained = explained;
                     top.centre = c;
@@ -253,8 +212,50 @@ MeasuredTurn TurnReference::measure(const CloudXYZRGB& view, const GuidedCapture
                                                        : h.explained > chosen->explained);
         if (better) chosen = &h;
     }
-    best = refineTurn(*merged_, view, chosen->yaw, chosen->centre, s);
-    return best;
+    return refine(view, chosen->yaw, chosen->centre, s);
+}
+
+MeasuredTurn TurnReference::refine(const CloudXYZRGB& view, double yaw,
+                                   const Eigen::Vector2d& centre,
+                                   const GuidedCaptureSettings& s) const {
+    const auto points = std::make_shared<CloudXYZRGB>(thinned(view));
+    std::vector<int> index(1);
+    std::vector<float> distance(1);
+    auto explained = [&](const CloudXYZRGB& moved) {
+        std::size_t inliers = 0;
+        for (const auto& p : moved) {
+            if (tree_->nearestKSearch(p, 1, index, distance) == 1 &&
+                distance[0] <= float(s.inlierM * s.inlierM))
+                ++inliers;
+        }
+        return double(inliers) / double(moved.size());
+    };
+    TableMotion seed;
+    seed.yawRad = yaw;
+    seed.shiftM = (Eigen::Matrix2d::Identity() - Eigen::Rotation2Dd(yaw).matrix()) * centre;
+    const Eigen::Matrix4f undo = seed.matrix().inverse().matrix().cast<float>();
+    MeasuredTurn turn;
+    turn.motion = seed;
+    turn.inlierRatio = explained(inFrame(*points, undo));
+    pcl::IterativeClosestPoint<pcl::PointXYZRGB, pcl::PointXYZRGB> icp;
+    icp.setTransformationEstimation(
+        std::make_shared<
+            pcl::registration::TransformationEstimation2D<pcl::PointXYZRGB, pcl::PointXYZRGB>>());
+    icp.setInputSource(points);
+    icp.setInputTarget(merged_);
+    icp.setSearchMethodTarget(tree_, true);  // built once per view added, not per frame
+    icp.setMaxCorrespondenceDistance(2.0 * s.inlierM);
+    icp.setMaximumIterations(20);
+    CloudXYZRGB aligned;
+    icp.align(aligned, undo);
+    if (!icp.hasConverged()) return turn;
+    const double refined = explained(aligned);
+    if (refined < turn.inlierRatio) return turn;
+    const Eigen::Matrix4d motion = icp.getFinalTransformation().cast<double>().inverse();
+    turn.motion.yawRad = std::atan2(motion(1, 0), motion(0, 0));
+    turn.motion.shiftM = motion.block<2, 1>(0, 3);
+    turn.inlierRatio = refined;
+    return turn;
 }
 
 std::optional<Eigen::Vector2d> turnCentre(const std::vector<TableMotion>& motions) {
@@ -408,7 +409,6 @@ void GuidedCapture::takeView(const Frame& frame, const TabletopSegmentation& seg
         makeView(frame, segmentation, cluster, int(views_.size()), motion.yawRad, params_));
     tracked_.push_back(object.cloud);
     motions_.push_back(motion);
-    state_.capturedYawsRad.push_back(motion.yawRad);
     recentre();
     state_.capturedNow = true;
     state_.done = int(views_.size()) == state_.k;
@@ -433,10 +433,12 @@ void GuidedCapture::recentre() {
         }
     }
     reference_.clear();
+    state_.capturedYawsRad.clear();
     heightM_ = radiusM_ = 0.0;
     for (std::size_t i = 0; i < tracked_.size(); ++i) {
         const CloudXYZRGB points = inTurntableFrame(*tracked_[i]);
         reference_.add(points, motions_[i], settings_.inlierM);
+        state_.capturedYawsRad.push_back(motions_[i].yawRad);
         const auto [height, radius] = extentOf(points);
         heightM_ = std::max(heightM_, height);
         radiusM_ = std::max(radiusM_, radius);
@@ -448,7 +450,6 @@ void GuidedCapture::retakeFrom(int index) {
     views_.resize(std::size_t(index));
     tracked_.resize(std::size_t(index));
     motions_.resize(std::size_t(index));
-    state_.capturedYawsRad.resize(std::size_t(index));
     recentre();
     if (index == 1) state_.direction = 0;
     state_.done = false;

@@ -6,6 +6,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include <pcl/search/kdtree.h>
 #include <Eigen/Geometry>
 #include <opencv2/core/types.hpp>
 
@@ -72,11 +73,20 @@ public:
                          std::optional<double> expectedYawRad = std::nullopt) const;
 
 private:
-    std::shared_ptr<CloudXYZRGB> merged_;    ///< every view added, moved back to the first
+    std::shared_ptr<CloudXYZRGB> merged_;  ///< every view added, moved back to the first
+    std::shared_ptr<pcl::search::KdTree<pcl::PointXYZRGB>> tree_;  ///< over merged_
     std::unordered_set<std::int64_t> near_;  ///< voxels within about inlier_m of merged_
     double voxelM_ = 0.0;
     void dilate(const CloudXYZRGB& points);
     bool isNear(const pcl::PointXYZRGB& p) const;
+    /// The share of `view`'s points near the views after undoing the turn `back` about `centre`.
+    double explainedAfterUndoing(const CloudXYZRGB& view, const Eigen::Rotation2Dd& back,
+                                 const Eigen::Vector2d& centre) const;
+    /// The turn of `view` by PCL's ICP with TransformationEstimation2D from undoing `yaw` about
+    /// `centre`, scored on every point (within pose.guided.inlier_m); the seed itself when the
+    /// ICP does not improve on it.
+    MeasuredTurn refine(const CloudXYZRGB& view, double yaw, const Eigen::Vector2d& centre,
+                        const GuidedCaptureSettings& s) const;
 };
 
 /// The centre on the table the views' motions turned about (turntable frame), in the least
@@ -122,6 +132,8 @@ public:
     /// Segments `frame` with cloud.* and takes it.
     const GuidedCaptureState& update(const Frame& frame);
     const GuidedCaptureState& state() const { return state_; }
+    /// The views taken so far, in the order taken.
+    const std::vector<TemplateView>& views() const { return views_; }
     /// Drops the views from `index` on (not view 0: that is a new capture): the caregiver turns
     /// the object back to view index-1 and on again.
     void retakeFrom(int index);
