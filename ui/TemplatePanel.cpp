@@ -13,15 +13,15 @@
 #include <QVBoxLayout>
 
 #include "common/Paths.h"
+#include "ui/CaptureRing.h"
 #include "ui/HintLabel.h"
 #include "ui/WorkerBridge.h"
 
 namespace lasergrasp::ui {
 
 const char* const TemplatePanel::kNeedsLock = "Lock an object with the laser first";
-const char* const TemplatePanel::kNeedsTurntable =
-    "Capture here needs the simulated turntable; with a camera or recording, use "
-    "lasergrasp-cli capture-templates --source (guided, turned by hand)";
+const char* const TemplatePanel::kNeedsDepth =
+    "Template capture needs depth, and this source gives colour only";
 
 namespace {
 
@@ -69,6 +69,8 @@ TemplatePanel::TemplatePanel(WorkerBridge* bridge, TurntableFactory turntables, 
       bridge_(bridge),
       turntables_(std::move(turntables)),
       capture_(new QPushButton(tr("Capture templates"), this)),
+      kind_(new QComboBox(this)),
+      ring_(new CaptureRing(this)),
       reason_(new HintLabel(QString(), this)),
       progress_(new QProgressBar(this)),
       thumbnails_(new QListWidget(this)),
@@ -78,6 +80,12 @@ TemplatePanel::TemplatePanel(WorkerBridge* bridge, TurntableFactory turntables, 
       status_(new QLabel(this)),
       libraries_(new QLabel(this)) {
     capture_->setObjectName("captureTemplates");
+    kind_->setObjectName("captureKind");
+    for (const core::ObjectKind kind : core::kAllObjectKinds)
+        kind_->addItem(QString::fromStdString(core::kindName(kind)), int(kind));
+    kind_->setToolTip(tr("The kind of object the guided capture's library is of"));
+    kind_->hide();
+    ring_->hide();
     reason_->setObjectName("captureReason");
     progress_->setObjectName("captureProgress");
     thumbnails_->setObjectName("captureThumbnails");
@@ -115,8 +123,10 @@ TemplatePanel::TemplatePanel(WorkerBridge* bridge, TurntableFactory turntables, 
     auto* layout = new QVBoxLayout(this);
     layout->addWidget(intro);
     layout->addWidget(capture_);
+    layout->addWidget(kind_);
     layout->addWidget(reason_);
     layout->addWidget(progress_);
+    layout->addWidget(ring_, 0, Qt::AlignHCenter);
     layout->addWidget(thumbnails_);
     layout->addLayout(buttons);
     layout->addWidget(status_);
@@ -143,16 +153,25 @@ void TemplatePanel::setParameters(const core::ParameterSet& params) {
 
 void TemplatePanel::setResult(const core::FrameResultPtr& result) {
     available_ = {};
-    if (!bridge_ || !turntables_) {
-        available_.unavailable = kNeedsTurntable;
-    } else if (!result || !result->lock.locked) {
+    guidedAt_.reset();
+    const bool locked = result && result->lock.locked && result->lock.target;
+    if (!bridge_) {
+        available_.unavailable = kNeedsDepth;
+    } else if (!locked) {
         available_.unavailable = kNeedsLock;
-    } else {
+    } else if (turntables_) {
         available_ = turntables_(*result, params_);
-        if (!available_.turntable && available_.unavailable.empty()) {
-            available_.unavailable = kNeedsTurntable;
-        }
+    } else if (!result->frame || !result->frame->hasDepth()) {
+        available_.unavailable = kNeedsDepth;
+    } else {
+        // No turntable, but depth: the caregiver turns the object by hand.
+        const cv::Rect2f box = result->lock.target->box;
+        guidedAt_ = cv::Point(int(box.x + box.width / 2), int(box.y + box.height / 2));
+        if (const auto kind = result->lock.target->kind; kind && !guided_)
+            kind_->setCurrentIndex(kind_->findData(int(*kind)));
     }
+    kind_->setVisible(guidedAt_.has_value() || guided_ != nullptr);
+    feedGuided(result);
     updateControls();
 }
 
@@ -175,6 +194,7 @@ void TemplatePanel::refreshLibraries() {
 }
 
 void TemplatePanel::startCapture() {
+    if (guidedAt_ && !pending_ && !saving_) return startGuided();
     if (!available_.turntable || pending_ || saving_) return;
     setup_ = available_;
     captureParams_ = params_;
@@ -196,12 +216,111 @@ void TemplatePanel::startCapture() {
     requestView(0, 0);
 }
 
+void TemplatePanel::startGuided() {
+    captureParams_ = params_;
+    const int k = captureParams_.get(core::param::pose_capture_k);
+    setup_ = {};
+    setup_.kind = core::ObjectKind(kind_->currentData().toInt());
+    setup_.name = core::kindName(setup_.kind);
+    guided_ = std::make_shared<core::GuidedCapture>(setup_.name, setup_.kind, k, captureParams_,
+                                                    guidedAt_);
+    guidedLibrary_.reset();
+    views_.assign(std::size_t(k), std::nullopt);
+    ++generation_;
+    saved_ = false;
+    thumbnails_->clear();
+    for (int i = 0; i < k; ++i) setThumbnail(i, placeholder(), QString::number(i + 1));
+    progress_->setRange(0, k);
+    progress_->setValue(0);
+    progress_->setFormat(tr("%v of %m views"));
+    ring_->setState(guided_->state());
+    ring_->show();
+    report(core::MessageLevel::Info,
+           tr("Guided capture of %1 views of the %2: turn it by hand as the ring shows")
+               .arg(k)
+               .arg(QString::fromStdString(setup_.name)));
+    updateControls();
+}
+
+void TemplatePanel::feedGuided(const core::FrameResultPtr& result) {
+    if (!guided_ || guidedLibrary_ || pending_ || !result || !result->frame) return;
+    pending_ = true;
+    auto guided = guided_;
+    const std::string sourceName = bridge_->sourceInfo().name;
+    bridge_->post(
+        tr("guided capture"), [self = QPointer<TemplatePanel>(this), guided, result, sourceName,
+                               generation = generation_](core::FrameProcessor&) {
+            const core::GuidedCaptureState state =
+                result->segmentation ? guided->update(*result->frame, *result->segmentation)
+                                     : guided->update(*result->frame);
+            std::optional<core::TemplateView> view;
+            QImage thumbnail;
+            if (state.capturedNow) {
+                view = guided->views().back();
+                thumbnail = thumbnailOf(*result->frame, *view->cloud);
+            }
+            std::shared_ptr<const core::TemplateLibrary> library;
+            if (state.done)
+                library = std::make_shared<core::TemplateLibrary>(guided->library(sourceName));
+            return [self, generation, state, view, thumbnail, library] {
+                if (self) self->guidedStep(generation, state, view, thumbnail, library);
+            };
+        });
+}
+
+void TemplatePanel::guidedStep(std::uint64_t generation, const core::GuidedCaptureState& state,
+                               const std::optional<core::TemplateView>& view,
+                               const QImage& thumbnail,
+                               const std::shared_ptr<const core::TemplateLibrary>& library) {
+    if (generation != generation_) return;  // cancelled meanwhile
+    pending_ = false;
+    ring_->setState(state);
+    status_->setText(QString::fromStdString(state.hint));
+    if (view) {
+        const int index = int(state.capturedYawsRad.size()) - 1;
+        views_[std::size_t(index)] = view;
+        setThumbnail(index, thumbnail.isNull() ? placeholder() : thumbnail,
+                     QString::number(index + 1));
+        progress_->setValue(capturedCount());
+    }
+    if (library) {
+        guidedLibrary_ = library;
+        report(core::MessageLevel::Info,
+               tr("All %1 views taken: Save writes the library").arg(library->k));
+    }
+    updateControls();
+}
+
 void TemplatePanel::retakeSelected() {
     const int index = thumbnails_->currentRow();
     if (index < 0 || std::size_t(index) >= views_.size() || pending_ || saving_) return;
     // A retake of a view that failed resumes the capture; of a captured one, replaces it only.
-    advancing_ = !views_[std::size_t(index)].has_value();
     saved_ = false;
+    if (guided_) {
+        // The caregiver turns the object back to the view before and on again.
+        if (index == 0) return;
+        ++generation_;  // a frame on the worker measured before the retake is dropped
+        pending_ = false;
+        guidedLibrary_.reset();
+        for (std::size_t i = std::size_t(index); i < views_.size(); ++i) {
+            views_[i].reset();
+            setThumbnail(int(i), placeholder(), QString::number(i + 1));
+        }
+        progress_->setValue(capturedCount());
+        bridge_->post(
+            tr("guided capture: retake from view %1").arg(index + 1),
+            [guided = guided_, index](core::FrameProcessor&) -> std::function<void()> {
+                guided->retakeFrom(index);
+                return [] {};
+            });
+        report(core::MessageLevel::Info,
+               tr("Retaking from view %1: turn the object back to view %2 and on again")
+                   .arg(index + 1)
+                   .arg(index));
+        updateControls();
+        return;
+    }
+    advancing_ = !views_[std::size_t(index)].has_value();
     report(core::MessageLevel::Info,
            tr("Retaking view %1 of %2").arg(index + 1).arg(views_.size()));
     requestView(index, nextTake_++);
@@ -213,6 +332,9 @@ void TemplatePanel::cancelCapture() {
     const int k = int(views_.size());
     ++generation_;  // a view still on the worker is dropped when it arrives
     views_.clear();
+    guided_.reset();
+    guidedLibrary_.reset();
+    ring_->hide();
     advancing_ = false;
     pending_ = false;
     saved_ = false;
@@ -288,11 +410,8 @@ void TemplatePanel::viewDone(std::uint64_t generation, int index, const ViewOutc
 
 void TemplatePanel::saveLibrary() {
     if (views_.empty() || nextMissing() >= 0 || pending_ || saving_) return;
-    std::vector<core::TemplateView> views;
-    for (const auto& view : views_) views.push_back(*view);
-    auto library = std::make_shared<core::TemplateLibrary>(
-        core::assembleLibrary(setup_.name, setup_.kind, sourceName_, cameraFromTurntable_,
-                              std::move(views), captureParams_));
+    auto library = guidedLibrary_ ? std::make_shared<core::TemplateLibrary>(*guidedLibrary_)
+                                  : std::make_shared<core::TemplateLibrary>(assembledLibrary());
     const std::string root = params_.get(core::param::pose_library_dir);
     const std::string dir =
         (std::filesystem::path(root.empty() ? core::defaultTemplateDir() : root) / setup_.name)
@@ -334,6 +453,13 @@ void TemplatePanel::saveLibrary() {
         });
 }
 
+core::TemplateLibrary TemplatePanel::assembledLibrary() const {
+    std::vector<core::TemplateView> views;
+    for (const auto& view : views_) views.push_back(*view);
+    return core::assembleLibrary(setup_.name, setup_.kind, sourceName_, cameraFromTurntable_,
+                                 std::move(views), captureParams_);
+}
+
 int TemplatePanel::nextMissing() const {
     const auto missing = std::find_if(views_.begin(), views_.end(),
                                       [](const auto& view) { return !view.has_value(); });
@@ -353,12 +479,19 @@ void TemplatePanel::setThumbnail(int index, const QImage& image, const QString& 
 }
 
 void TemplatePanel::updateControls() {
-    const bool busy = pending_ || advancing_ || saving_;
+    const bool guiding = guided_ && !guidedLibrary_;
+    const bool busy = pending_ || advancing_ || saving_ || guiding;
     const int k = haveParams_ ? params_.get(core::param::pose_capture_k) : 0;
-    capture_->setEnabled(!busy && available_.turntable != nullptr);
+    capture_->setEnabled(!busy && (available_.turntable != nullptr || guidedAt_));
     QString reason;
     if (busy) {
-        reason = saving_ ? tr("Saving the library...") : tr("Capturing views...");
+        reason = saving_   ? tr("Saving the library...")
+                 : guiding ? tr("Guided capture: turn the object as the ring shows")
+                           : tr("Capturing views...");
+    } else if (guidedAt_) {
+        reason = tr("Guided capture of %1 views of the locked object: turn it by hand on the "
+                    "table while the camera watches")
+                     .arg(k);
     } else if (!available_.turntable) {
         reason = QString::fromStdString(available_.unavailable);
     } else {
@@ -369,6 +502,7 @@ void TemplatePanel::updateControls() {
     }
     capture_->setToolTip(reason);
     reason_->setText(reason);
+    kind_->setEnabled(!guided_);
     const bool haveViews = !views_.empty();
     retake_->setEnabled(haveViews && !pending_ && !saving_ && thumbnails_->currentRow() >= 0);
     cancel_->setEnabled(haveViews && !saving_);

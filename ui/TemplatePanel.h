@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <QComboBox>
 #include <QImage>
 #include <QLabel>
 #include <QListWidget>
@@ -15,12 +16,14 @@
 #include <QWidget>
 
 #include "params/ParameterTable.h"
+#include "pose/GuidedCapture.h"
 #include "pose/TemplateCapture.h"
 #include "runtime/FrameProcessor.h"
 #include "runtime/Worker.h"
 
 namespace lasergrasp::ui {
 
+class CaptureRing;
 class WorkerBridge;
 
 /// What capturing templates of a locked object needs: a turntable carrying it and the library's
@@ -39,22 +42,24 @@ using TurntableFactory =
     std::function<CaptureSetup(const core::FrameResult&, const core::ParameterSet&)>;
 
 /// Template library controls: captures k views (pose.capture.k) of the locked object on a
-/// turntable, one worker command per view, with a progress bar and a thumbnail per view; retakes
-/// a selected view, cancels, and saves the library into the library folder and the running
-/// pipeline. Lists the pipeline's libraries and the ones that failed to load. A failed view or
-/// save is reported in the panel and the log and keeps every view captured so far.
+/// turntable, one worker command per view, or, on a source with depth and no turntable, guided
+/// while the caregiver turns the object by hand (core::GuidedCapture, one worker command per
+/// shown frame, its ring of target turns on show); a progress bar and a thumbnail per view;
+/// retakes a selected view, cancels, and saves the library into the library folder and the
+/// running pipeline. Lists the pipeline's libraries and the ones that failed to load. A failed view
+/// or save is reported in the panel and the log and keeps every view captured so far.
 class TemplatePanel : public QWidget {
     Q_OBJECT
 public:
     /// Why capture is disabled while nothing is locked.
     static const char* const kNeedsLock;
-    /// Why capture is disabled without a turntable (a real camera).
-    static const char* const kNeedsTurntable;
+    /// Why capture is disabled without a turntable on a source without depth.
+    static const char* const kNeedsDepth;
     /// Side of a view's thumbnail, pixels.
     static constexpr int kThumbnailSize = 64;
 
     /// Runs captures through `bridge` with the turntables of `turntables`; without either,
-    /// capture stays disabled (kNeedsTurntable). The bridge must outlive the panel.
+    /// capture is guided (kNeedsDepth without depth). The bridge must outlive the panel.
     explicit TemplatePanel(WorkerBridge* bridge = nullptr, TurntableFactory turntables = {},
                            QWidget* parent = nullptr);
 
@@ -85,6 +90,10 @@ public:
     const std::vector<std::optional<core::TemplateView>>& views() const { return views_; }
     /// Whether a view command is on the worker.
     bool viewPending() const { return pending_; }
+    /// The guided capture's ring; hidden unless a guided capture runs.
+    CaptureRing* ring() const { return ring_; }
+    /// The kind a guided capture's library is of (preset from the lock when it knows it).
+    QComboBox* kindBox() const { return kind_; }
 
 signals:
     /// A message for the log.
@@ -102,11 +111,19 @@ private:
     };
 
     void startCapture();
+    void startGuided();
+    /// Hands the newest frame to the guided capture on the worker, unless one is still there.
+    void feedGuided(const core::FrameResultPtr& result);
+    void guidedStep(std::uint64_t generation, const core::GuidedCaptureState& state,
+                    const std::optional<core::TemplateView>& view, const QImage& thumbnail,
+                    const std::shared_ptr<const core::TemplateLibrary>& library);
     void retakeSelected();
     void cancelCapture();
     void saveLibrary();
     void requestView(int index, int take);
     void viewDone(std::uint64_t generation, int index, const ViewOutcome& outcome);
+    /// The turntable capture's views as a library.
+    core::TemplateLibrary assembledLibrary() const;
     /// The lowest view index not captured yet, or -1.
     int nextMissing() const;
     int capturedCount() const;
@@ -120,7 +137,8 @@ private:
     TurntableFactory turntables_;
     core::ParameterSet params_;
     bool haveParams_ = false;
-    CaptureSetup available_;  ///< for the next capture, from the newest result
+    CaptureSetup available_;             ///< for the next capture, from the newest result
+    std::optional<cv::Point> guidedAt_;  ///< the locked object's pixel: a guided capture can start
 
     // The capture in progress or last finished; views_ is empty when there is none.
     CaptureSetup setup_;
@@ -134,8 +152,13 @@ private:
     bool saving_ = false;
     bool saved_ = false;  ///< the views on show are the saved library
     int nextTake_ = 0;    ///< sensor noise of the next retake, distinct from every take so far
+    /// The guided capture in progress (used on the worker thread only), and its library once done.
+    std::shared_ptr<core::GuidedCapture> guided_;
+    std::shared_ptr<const core::TemplateLibrary> guidedLibrary_;
 
     QPushButton* capture_;
+    QComboBox* kind_;
+    CaptureRing* ring_;
     QLabel* reason_;
     QProgressBar* progress_;
     QListWidget* thumbnails_;

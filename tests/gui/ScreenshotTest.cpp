@@ -17,6 +17,7 @@
 #include "lasergrasp/Version.h"
 #include "pose/TemplateLibrary.h"
 #include "support/ImageCompare.h"
+#include "ui/CaptureRing.h"
 #include "ui/CloudView.h"
 #include "ui/DetectionOverlay.h"
 #include "ui/GraspPanel.h"
@@ -274,6 +275,22 @@ TEST(ScreenshotTest, TheCloudViewShowsTheTemplateAtTheEstimatedPose) {
     view.setResult(test::demoResult(test::kDemoCup));  // no library, no overlay
     EXPECT_EQ(view.templatePointCount(), 0u);
     EXPECT_LT(countColour(grabView(view), ui::CloudView::kTemplateGood), kStrayPixels);
+}
+
+// The guided capture's ring, two views in, the object turned on past the second.
+TEST(ScreenshotTest, TheGuidedCaptureRingShowsTheTurnsCoveredAndTheHint) {
+    ui::CaptureRing ring;
+    ring.resize(220, 260);
+    ring.show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&ring));
+    core::GuidedCaptureState state;
+    state.k = 6;
+    state.direction = 1;
+    state.capturedYawsRad = {0.0, 57.0 * M_PI / 180.0, 118.0 * M_PI / 180.0};
+    state.currentYawRad = 150.0 * M_PI / 180.0;
+    state.hint = "turn about 30\u00b0 more";
+    ring.setState(state);
+    expectBaseline(toBgr(ring.grab().toImage()), "capture_ring");
 }
 
 // The inspector on the same pose (stage times hidden, as in screenshot mode).

@@ -11,6 +11,7 @@
 #include "ShownTooltip.h"
 #include "SimulatedTurntables.h"
 #include "pose/TemplateLibrary.h"
+#include "ui/CaptureRing.h"
 #include "ui/PosePanel.h"
 #include "ui/TemplatePanel.h"
 #include "ui/WorkerBridge.h"
@@ -125,12 +126,48 @@ TEST_F(TemplatePanelTest, CaptureIsEnabledByALockOnAKnownObjectAndOtherwiseSaysW
     panel_->setResult(locked);
     EXPECT_TRUE(capture->isEnabled()) << capture->toolTip().toStdString();
 
+    // Without a turntable (a camera, a recording) the capture is guided, given depth.
     TemplatePanel withoutTurntable(bridge_.get());
     withoutTurntable.show();
     withoutTurntable.setResult(locked);
+    EXPECT_TRUE(withoutTurntable.captureButton()->isEnabled());
+    EXPECT_TRUE(withoutTurntable.captureButton()->toolTip().startsWith("Guided capture"))
+        << withoutTurntable.captureButton()->toolTip().toStdString();
+    EXPECT_TRUE(withoutTurntable.kindBox()->isVisible());
+    auto colourOnly = std::make_shared<core::FrameResult>(*locked);
+    auto frame = std::make_shared<core::Frame>(*locked->frame);
+    frame->depth = cv::Mat();
+    colourOnly->frame = frame;
+    withoutTurntable.setResult(colourOnly);
     EXPECT_FALSE(withoutTurntable.captureButton()->isEnabled());
-    EXPECT_EQ(withoutTurntable.captureButton()->toolTip(), TemplatePanel::kNeedsTurntable);
-    EXPECT_EQ(shownTooltip(*withoutTurntable.captureButton()), TemplatePanel::kNeedsTurntable);
+    EXPECT_EQ(withoutTurntable.captureButton()->toolTip(), TemplatePanel::kNeedsDepth);
+    EXPECT_EQ(shownTooltip(*withoutTurntable.captureButton()), TemplatePanel::kNeedsDepth);
+}
+
+TEST_F(TemplatePanelTest, AGuidedCaptureTakesTheFirstViewOnceTheObjectIsStill) {
+    TemplatePanel guided(bridge_.get());
+    guided.setParameters(params_);
+    guided.show();
+    const auto locked = test::demoResult(test::kDemoCup);
+    guided.setResult(locked);
+    guided.kindBox()->setCurrentText("cup");
+    QTest::mouseClick(guided.captureButton(), Qt::LeftButton);
+    EXPECT_TRUE(guided.ring()->isVisible());
+    EXPECT_FALSE(guided.captureButton()->isEnabled());  // capturing
+    // The same still frame, shown again and again: after pose.guided.still_frames, view 1.
+    for (int i = 0; i < 20 && guided.ring()->state().capturedYawsRad.empty(); ++i) {
+        guided.setResult(locked);
+        ASSERT_TRUE(QTest::qWaitFor([&] { return !guided.viewPending(); }, kCaptureTimeoutMs));
+    }
+    ASSERT_EQ(guided.ring()->state().capturedYawsRad.size(), 1u) << guided.ring()->state().hint;
+    EXPECT_EQ(guided.progressBar()->value(), 1);
+    EXPECT_TRUE(guided.views()[0].has_value());
+    EXPECT_TRUE(guided.statusLabel()->text().startsWith("took view 1 of 3"))
+        << guided.statusLabel()->text().toStdString();
+    EXPECT_FALSE(guided.saveButton()->isEnabled());  // 2 views to go
+    QTest::mouseClick(guided.cancelButton(), Qt::LeftButton);
+    EXPECT_FALSE(guided.ring()->isVisible());
+    EXPECT_TRUE(guided.views().empty());
 }
 
 TEST_F(TemplatePanelTest, CaptureReachesKRetakeReplacesOneViewAndSaveWritesALoadableLibrary) {
