@@ -40,6 +40,16 @@ void requireEnding(const core::FrameSource& source) {
     }
 }
 
+/// "0°, 62°, 118°": the turns of the views a guided capture took.
+std::string turnsText(const std::vector<double>& turnsRad) {
+    std::string text;
+    for (const double turn : turnsRad) {
+        if (!text.empty()) text += ", ";
+        text += std::to_string(int(std::lround(turn * 180.0 / M_PI))) + "\u00b0";
+    }
+    return text;
+}
+
 }  // namespace
 
 void addSourceOptions(CLI::App& cmd, SourceArgs& args) {
@@ -148,7 +158,8 @@ int guidedCaptureCommand(const SourceArgs& args, const core::ParameterSet& param
         const std::string why = opened.source->lastError();
         throw std::runtime_error(opened.source->name() + " ended after " + std::to_string(frames) +
                                  " frames with " + std::to_string(state.capturedYawsRad.size()) +
-                                 " of " + std::to_string(state.k) + " views taken" +
+                                 " of " + std::to_string(state.k) + " views taken (at " +
+                                 turnsText(state.capturedYawsRad) + ")" +
                                  (why.empty() ? "" : " (" + why + ")") + "; nothing saved");
     }
     const core::TemplateLibrary library = capture.library(opened.source->name());

@@ -30,6 +30,12 @@ constexpr int kClosingRounds = 6;
 /// width of a large household object.
 constexpr double kUnknownCentreSpanM = 0.03;
 
+double median(std::vector<double> values) {
+    const auto middle = values.begin() + std::ptrdiff_t(values.size() / 2);
+    std::nth_element(values.begin(), middle, values.end());
+    return *middle;
+}
+
 double wrapAngle(double a) {
     return std::remainder(a, 2.0 * M_PI);
 }
@@ -92,7 +98,6 @@ GuidedCaptureSettings GuidedCaptureSettings::fromParameters(const ParameterSet& 
     GuidedCaptureSettings s;
     s.toleranceRad = p.get(param::pose_guided_tolerance_deg) * kDeg;
     s.stillFrames = p.get(param::pose_guided_still_frames);
-    s.stillRad = p.get(param::pose_guided_still_deg) * kDeg;
     s.stillM = p.get(param::pose_guided_still_m);
     s.inlierM = p.get(param::pose_guided_inlier_m);
     s.searchStepRad = p.get(param::pose_guided_search_step_deg) * kDeg;
@@ -332,7 +337,7 @@ int GuidedCapture::findObject(const TabletopSegmentation& segmentation) const {
 void GuidedCapture::beginOnObject(const Frame& frame, const TabletopSegmentation& segmentation,
                                   int cluster) {
     const ObjectCluster& object = segmentation.clusters[std::size_t(cluster)];
-    if (!stillSince(object.centroid, std::nullopt)) {
+    if (!stillSince(object.centroid) || stillCount_ < settings_.stillFrames) {
         state_.hint = "hold the object still for the first view";
         return;
     }
@@ -347,7 +352,6 @@ void GuidedCapture::followObject(const Frame& frame, const TabletopSegmentation&
     if (handInView(points)) {
         state_.hint = "hand in view: waiting for it to leave";
         stillCount_ = 0;
-        lastYaw_.reset();
         return;
     }
     // Until a turn has placed the centre, the axis stands under the first view's visible
@@ -361,9 +365,12 @@ void GuidedCapture::followObject(const Frame& frame, const TabletopSegmentation&
     }
     const double step = 2.0 * M_PI / state_.k;
     const double last = state_.capturedYawsRad.back();
-    const bool still = stillSince(object.centroid, turn.motion.yawRad);
-    const bool steady = still && stillCount_ >= settings_.stillFrames;
-    const double delta = wrapAngle(turn.motion.yawRad - last);
+    // While the object stands still, its turn is the median of the turns measured since: one
+    // frame's measurement jitters by a degree or two.
+    if (!stillSince(object.centroid)) stillTurns_.clear();
+    stillTurns_.push_back(last + wrapAngle(turn.motion.yawRad - last));
+    const bool steady = stillCount_ >= settings_.stillFrames;
+    const double delta = median(stillTurns_) - last;
     state_.currentYawRad = last + delta;
     if (state_.direction == 0 && std::abs(delta) > settings_.toleranceRad)
         state_.direction = delta > 0.0 ? 1 : -1;
@@ -388,13 +395,10 @@ bool GuidedCapture::handInView(const CloudXYZRGB& cluster) const {
     return height > heightM_ + settings_.handMarginM || radius > radiusM_ + settings_.handMarginM;
 }
 
-bool GuidedCapture::stillSince(const Eigen::Vector3f& centroid, std::optional<double> yaw) {
-    const bool still =
-        lastCentroid_ && (centroid - *lastCentroid_).norm() <= settings_.stillM &&
-        (!yaw || !lastYaw_ || std::abs(wrapAngle(*yaw - *lastYaw_)) <= settings_.stillRad);
+bool GuidedCapture::stillSince(const Eigen::Vector3f& centroid) {
+    const bool still = lastCentroid_ && (centroid - *lastCentroid_).norm() <= settings_.stillM;
     stillCount_ = still ? stillCount_ + 1 : 0;
     lastCentroid_ = centroid;
-    lastYaw_ = yaw;
     return still;
 }
 
@@ -489,7 +493,13 @@ TemplateLibrary GuidedCapture::library(const std::string& sourceName) const {
     std::sort(views.begin() + 1, views.end(),
               [](const auto& a, const auto& b) { return a.yawRad < b.yawRad; });
     for (std::size_t i = 0; i < views.size(); ++i) views[i].index = int(i);
-    return assembleLibrary(name_, kind_, sourceName, *cameraFromTurntable_, std::move(views),
+    // The library keeps turns about one axis only: the centre the re-measured motions turned
+    // about, so that the slides it cannot keep are the least.
+    Eigen::Isometry3d cameraFromTurntable = *cameraFromTurntable_;
+    if (const auto centre = turnCentre(motions))
+        cameraFromTurntable =
+            cameraFromTurntable * Eigen::Translation3d(centre->x(), centre->y(), 0.0);
+    return assembleLibrary(name_, kind_, sourceName, cameraFromTurntable, std::move(views),
                            params_);
 }
 

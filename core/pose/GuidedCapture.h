@@ -27,7 +27,6 @@ Eigen::Isometry3d turntableFrameOnPlane(const Eigen::Vector4f& plane,
 struct GuidedCaptureSettings {
     double toleranceRad = 0.0;
     int stillFrames = 0;
-    double stillRad = 0.0;
     double stillM = 0.0;
     double inlierM = 0.0;
     double searchStepRad = 0.0;
@@ -148,7 +147,8 @@ private:
     void beginOnObject(const Frame& frame, const TabletopSegmentation& segmentation, int cluster);
     void followObject(const Frame& frame, const TabletopSegmentation& segmentation, int cluster);
     bool handInView(const CloudXYZRGB& cluster) const;
-    bool stillSince(const Eigen::Vector3f& centroid, std::optional<double> yaw);
+    /// Whether the object's centroid stayed put since the last frame; counts stillCount_.
+    bool stillSince(const Eigen::Vector3f& centroid);
     void takeView(const Frame& frame, const TabletopSegmentation& segmentation, int cluster,
                   const TableMotion& motion);
     /// Moves the turntable frame onto the centre the views turned about and rebuilds the
@@ -175,7 +175,7 @@ private:
     int stillCount_ = 0;
     bool centreKnown_ = false;  ///< the frame stands on the centre the views turned about
     std::optional<Eigen::Vector3f> lastCentroid_;
-    std::optional<double> lastYaw_;
+    std::vector<double> stillTurns_;  ///< the turns measured while the object stands still
     GuidedCaptureState state_;
 };
 
