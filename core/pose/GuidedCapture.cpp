@@ -26,9 +26,10 @@ constexpr std::size_t kMaxScoredPoints = 1500;
 constexpr std::size_t kSearchPoints = 300;
 /// Rounds of measuring every view against all the others once the capture is complete.
 constexpr int kClosingRounds = 6;
-/// How far from the first view's visible centroid the turn's centre is looked for: half the
-/// width of a large household object.
-constexpr double kUnknownCentreSpanM = 0.03;
+/// How far from the shift that lays the centroids onto each other the search looks while the
+/// turn's centre is unknown: how far a turn moves the visible part's centroid on a large
+/// household object.
+constexpr double kUnknownShiftSpanM = 0.03;
 
 double median(std::vector<double> values) {
     const auto middle = values.begin() + std::ptrdiff_t(values.size() / 2);
@@ -116,6 +117,9 @@ void TurnReference::add(const CloudXYZRGB& view, const TableMotion& motion, doub
     if (!merged_) merged_ = std::make_shared<CloudXYZRGB>();
     const CloudXYZRGB back = inFrame(view, motion.matrix().inverse().matrix().cast<float>());
     *merged_ += back;
+    centroid_ = Eigen::Vector2d::Zero();
+    for (const auto& p : *merged_) centroid_ += Eigen::Vector2d(p.x, p.y);
+    centroid_ /= double(merged_->size());
     voxelM_ = inlierM / 2.0;
     dilate(back);
     tree_ = std::make_shared<pcl::search::KdTree<pcl::PointXYZRGB>>();
@@ -159,11 +163,11 @@ bool TurnReference::isNear(const pcl::PointXYZRGB& p) const {
 }
 
 double TurnReference::explainedAfterUndoing(const CloudXYZRGB& view, const Eigen::Rotation2Dd& back,
-                                            const Eigen::Vector2d& centre) const {
+                                            const Eigen::Vector2d& shift) const {
     int inliers = 0;
     for (const auto& q : view) {
-        // Undoing a turn about centre c: p = R(-yaw) (q - c) + c.
-        const Eigen::Vector2d xy = back * (Eigen::Vector2d(q.x, q.y) - centre) + centre;
+        // Undoing the motion q = R p + s: p = R(-yaw) (q - s).
+        const Eigen::Vector2d xy = back * (Eigen::Vector2d(q.x, q.y) - shift);
         pcl::PointXYZRGB p = q;
         p.x = float(xy.x());
         p.y = float(xy.y());
@@ -173,29 +177,37 @@ double TurnReference::explainedAfterUndoing(const CloudXYZRGB& view, const Eigen
 }
 
 MeasuredTurn TurnReference::measure(const CloudXYZRGB& view, const GuidedCaptureSettings& s,
-                                    double centreSpanM,
-                                    std::optional<double> expectedYawRad) const {
+                                    double shiftSpanM, std::optional<double> expectedYawRad) const {
     if (!merged_ || merged_->empty() || view.empty()) return {};
     const CloudXYZRGB few = thinned(view, kSearchPoints);
+    Eigen::Vector2d viewCentroid = Eigen::Vector2d::Zero();
+    for (const auto& q : few) viewCentroid += Eigen::Vector2d(q.x, q.y);
+    viewCentroid /= double(few.size());
     struct Hypothesis {
         double yaw = 0.0;
-        Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+        Eigen::Vector2d shift = Eigen::Vector2d::Zero();
         double explained = -1.0;
     };
     std::vector<Hypothesis> bestPerTurn;
     const int turns = std::max(1, int(std::lround(2.0 * M_PI / s.searchStepRad)));
-    const int span = int(std::ceil(centreSpanM / s.inlierM));
+    const int span = int(std::ceil(shiftSpanM / s.inlierM));
     for (int t = 0; t < turns; ++t) {
         Hypothesis top;
         top.yaw = wrapAngle(2.0 * M_PI * t / turns);
-        const Eigen::Rotation2Dd back(-top.yaw);  // undoes the turn about c
+        const Eigen::Rotation2Dd turn(top.yaw);
+        const Eigen::Rotation2Dd back(-top.yaw);
+        // A turn about the axis when the span is 0 (the axis is known); otherwise around the
+        // shift laying the centroids onto each other, only roughly the turn's, as the visible
+        // part of a turned object has its centroid elsewhere on the object.
+        const Eigen::Vector2d base =
+            span == 0 ? Eigen::Vector2d::Zero() : Eigen::Vector2d(viewCentroid - turn * centroid_);
         for (int cx = -span; cx <= span; ++cx) {
             for (int cy = -span; cy <= span; ++cy) {
-                const Eigen::Vector2d c(cx * s.inlierM, cy * s.inlierM);
-                const double explained = explainedAfterUndoing(few, back, c);
+                const Eigen::Vector2d shift = base + s.inlierM * Eigen::Vector2d(cx, cy);
+                const double explained = explainedAfterUndoing(few, back, shift);
                 if (explained > top.explained) {
                     top.explained = explained;
-                    top.centre = c;
+                    top.shift = shift;
                 }
             }
         }
@@ -205,11 +217,17 @@ MeasuredTurn TurnReference::measure(const CloudXYZRGB& view, const GuidedCapture
         std::max_element(bestPerTurn.begin(), bestPerTurn.end(), [](const auto& a, const auto& b) {
             return a.explained < b.explained;
         })->explained;
-    // Of the turns that explain nearly the most, the one nearest where the object was seen
+    // Of the peaks that explain nearly the most, the one nearest where the object was seen
     // last: a banana turned by half a turn looks much like itself, but did not jump there.
+    // Peaks, not turns: the turns beside a peak explain nearly as much, and the one of them
+    // nearest the last turn would hold the measurement back towards it.
     const Hypothesis* chosen = nullptr;
-    for (const Hypothesis& h : bestPerTurn) {
-        if (h.explained < most - s.ambiguityMargin) continue;
+    const std::size_t n = bestPerTurn.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        const Hypothesis& h = bestPerTurn[i];
+        const bool peak = h.explained >= bestPerTurn[(i + n - 1) % n].explained &&
+                          h.explained >= bestPerTurn[(i + 1) % n].explained;
+        if (!peak || h.explained < most - s.ambiguityMargin) continue;
         const auto distance = [&](const Hypothesis& x) {
             return std::abs(wrapAngle(x.yaw - expectedYawRad.value_or(0.0)));
         };
@@ -217,31 +235,14 @@ MeasuredTurn TurnReference::measure(const CloudXYZRGB& view, const GuidedCapture
                                                        : h.explained > chosen->explained);
         if (better) chosen = &h;
     }
-    return refine(view, chosen->yaw, chosen->centre, s);
+    return refine(view, TableMotion{chosen->yaw, chosen->shift}, s);
 }
 
-MeasuredTurn TurnReference::refine(const CloudXYZRGB& view, double yaw,
-                                   const Eigen::Vector2d& centre,
+MeasuredTurn TurnReference::refine(const CloudXYZRGB& view, const TableMotion& seed,
                                    const GuidedCaptureSettings& s) const {
     const auto points = std::make_shared<CloudXYZRGB>(thinned(view));
-    std::vector<int> index(1);
-    std::vector<float> distance(1);
-    auto explained = [&](const CloudXYZRGB& moved) {
-        std::size_t inliers = 0;
-        for (const auto& p : moved) {
-            if (tree_->nearestKSearch(p, 1, index, distance) == 1 &&
-                distance[0] <= float(s.inlierM * s.inlierM))
-                ++inliers;
-        }
-        return double(inliers) / double(moved.size());
-    };
-    TableMotion seed;
-    seed.yawRad = yaw;
-    seed.shiftM = (Eigen::Matrix2d::Identity() - Eigen::Rotation2Dd(yaw).matrix()) * centre;
     const Eigen::Matrix4f undo = seed.matrix().inverse().matrix().cast<float>();
-    MeasuredTurn turn;
-    turn.motion = seed;
-    turn.inlierRatio = explained(inFrame(*points, undo));
+    const Fit seedFit = fitOf(inFrame(*points, undo), s.inlierM);
     pcl::IterativeClosestPoint<pcl::PointXYZRGB, pcl::PointXYZRGB> icp;
     icp.setTransformationEstimation(
         std::make_shared<
@@ -253,14 +254,37 @@ MeasuredTurn TurnReference::refine(const CloudXYZRGB& view, double yaw,
     icp.setMaximumIterations(20);
     CloudXYZRGB aligned;
     icp.align(aligned, undo);
-    if (!icp.hasConverged()) return turn;
-    const double refined = explained(aligned);
-    if (refined < turn.inlierRatio) return turn;
+    if (!icp.hasConverged()) return {seed, seedFit.inlierRatio};
+    // Again with only the pairs nearer than half the inlier distance: the wide pass pulls the
+    // view towards surfaces the other views saw and it does not, by a degree or so.
+    const Eigen::Matrix4f wide = icp.getFinalTransformation();
+    icp.setMaxCorrespondenceDistance(0.5 * s.inlierM);
+    icp.align(aligned, wide);
+    const Fit refined = fitOf(aligned, s.inlierM);
+    if (!icp.hasConverged() || refined.closeness < seedFit.closeness)
+        return {seed, seedFit.inlierRatio};
     const Eigen::Matrix4d motion = icp.getFinalTransformation().cast<double>().inverse();
+    MeasuredTurn turn;
     turn.motion.yawRad = std::atan2(motion(1, 0), motion(0, 0));
     turn.motion.shiftM = motion.block<2, 1>(0, 3);
-    turn.inlierRatio = refined;
+    turn.inlierRatio = refined.inlierRatio;
     return turn;
+}
+
+TurnReference::Fit TurnReference::fitOf(const CloudXYZRGB& moved, double inlierM) const {
+    std::vector<int> index(1);
+    std::vector<float> squared(1);
+    Fit fit;
+    for (const auto& p : moved) {
+        if (tree_->nearestKSearch(p, 1, index, squared) != 1) continue;
+        const double share = double(squared[0]) / (inlierM * inlierM);
+        if (share > 1.0) continue;
+        fit.inlierRatio += 1.0;
+        fit.closeness += 1.0 - share;
+    }
+    fit.inlierRatio /= double(moved.size());
+    fit.closeness /= double(moved.size());
+    return fit;
 }
 
 std::optional<Eigen::Vector2d> turnCentre(const std::vector<TableMotion>& motions) {
@@ -304,14 +328,14 @@ const GuidedCaptureState& GuidedCapture::update(const Frame& frame,
     if (state_.done) return state_;
     if (!segmentation.planeFound) {
         state_.hint = "no table in view (" + segmentation.status + ")";
-        stillCount_ = 0;
+        restartStillness();
         return state_;
     }
     const int cluster = findObject(segmentation);
     if (cluster < 0) {
         state_.hint = cameraFromTurntable_ ? "the object is not where it stood: put it back"
                                            : "no object on the table";
-        stillCount_ = 0;
+        restartStillness();
         return state_;
     }
     state_.objectBox = segmentation.clusters[std::size_t(cluster)].box;
@@ -351,24 +375,31 @@ void GuidedCapture::followObject(const Frame& frame, const TabletopSegmentation&
     const CloudXYZRGB points = inTurntableFrame(*object.cloud);
     if (handInView(points)) {
         state_.hint = "hand in view: waiting for it to leave";
-        stillCount_ = 0;
+        restartStillness();
         return;
     }
     // Until a turn has placed the centre, the axis stands under the first view's visible
     // points, which lie nearer the camera than the object's middle.
     const MeasuredTurn turn = reference_.measure(
-        points, settings_, centreKnown_ ? 0.0 : kUnknownCentreSpanM, state_.currentYawRad);
+        points, settings_, centreKnown_ ? 0.0 : kUnknownShiftSpanM, state_.currentYawRad);
     if (turn.inlierRatio < settings_.minInlierRatio) {
         state_.hint = "cannot follow the turn: turn the object back a little";
-        stillCount_ = 0;
+        restartStillness();
         return;
     }
     const double step = 2.0 * M_PI / state_.k;
     const double last = state_.capturedYawsRad.back();
     // While the object stands still, its turn is the median of the turns measured since: one
-    // frame's measurement jitters by a degree or two.
-    if (!stillSince(object.centroid)) stillTurns_.clear();
-    stillTurns_.push_back(last + wrapAngle(turn.motion.yawRad - last));
+    // frame's measurement jitters by a degree or two. On a lazy Susan the centroid of an
+    // object on the axis hardly moves, so a turn away from that median starts again too.
+    const double measured = last + wrapAngle(turn.motion.yawRad - last);
+    const bool turned =
+        !stillTurns_.empty() && std::abs(measured - median(stillTurns_)) > settings_.toleranceRad;
+    if (!stillSince(object.centroid) || turned) {
+        stillTurns_.clear();
+        stillCount_ = 0;
+    }
+    stillTurns_.push_back(measured);
     const bool steady = stillCount_ >= settings_.stillFrames;
     const double delta = median(stillTurns_) - last;
     state_.currentYawRad = last + delta;
@@ -384,15 +415,21 @@ void GuidedCapture::followObject(const Frame& frame, const TabletopSegmentation&
     } else if (!steady) {
         state_.hint = "hold still";
     } else {
-        TableMotion measured = turn.motion;
-        measured.yawRad = last + delta;
-        takeView(frame, segmentation, cluster, measured);
+        TableMotion motion = turn.motion;
+        motion.yawRad = last + delta;
+        takeView(frame, segmentation, cluster, motion);
     }
 }
 
 bool GuidedCapture::handInView(const CloudXYZRGB& cluster) const {
     const auto [height, radius] = extentOf(cluster);
     return height > heightM_ + settings_.handMarginM || radius > radiusM_ + settings_.handMarginM;
+}
+
+void GuidedCapture::restartStillness() {
+    stillCount_ = 0;
+    stillTurns_.clear();
+    lastCentroid_.reset();
 }
 
 bool GuidedCapture::stillSince(const Eigen::Vector3f& centroid) {
@@ -416,7 +453,7 @@ void GuidedCapture::takeView(const Frame& frame, const TabletopSegmentation& seg
     recentre();
     state_.capturedNow = true;
     state_.done = int(views_.size()) == state_.k;
-    stillCount_ = 0;
+    restartStillness();
     const std::string taken =
         "took view " + std::to_string(views_.size()) + " of " + std::to_string(state_.k);
     state_.hint = state_.done
@@ -457,7 +494,7 @@ void GuidedCapture::retakeFrom(int index) {
     recentre();
     if (index == 1) state_.direction = 0;
     state_.done = false;
-    stillCount_ = 0;
+    restartStillness();
     state_.hint = "turn the object back to view " + std::to_string(index) + " and on again";
 }
 

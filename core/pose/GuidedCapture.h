@@ -61,30 +61,40 @@ public:
 
     /// How `view` (turntable frame) moved from the first view. First a search over turns
     /// (every pose.guided.search_step_deg of the full circle, as a hand may turn the object by
-    /// any amount between two still frames) about centres within `centreSpanM` of the axis (the
-    /// turn's centre is not known before the first turn), each scored on a few points against a
-    /// dilated voxel set of the views; of the turns explaining nearly the most (within
-    /// pose.guided.ambiguity_margin) the one nearest `expectedYawRad` (where the object was last
-    /// seen), else the best; then PCL's ICP with TransformationEstimation2D (x, y and yaw on the
-    /// table) from it, scored on every point.
-    MeasuredTurn measure(const CloudXYZRGB& view, const GuidedCaptureSettings& s,
-                         double centreSpanM,
+    /// any amount between two still frames), each scored on a few points against a dilated
+    /// voxel set of the views: with `shiftSpanM` 0 turns about the axis, otherwise with shifts
+    /// within that span of the one laying the centroids onto each other (the turn's centre is
+    /// not known before the first turn). Of the peaks over turns explaining nearly the most
+    /// (within pose.guided.ambiguity_margin) the one nearest `expectedYawRad` (where the object
+    /// was last seen), else the best; then PCL's ICP with TransformationEstimation2D (x, y and
+    /// yaw on the table) from it, scored on every point.
+    MeasuredTurn measure(const CloudXYZRGB& view, const GuidedCaptureSettings& s, double shiftSpanM,
                          std::optional<double> expectedYawRad = std::nullopt) const;
 
 private:
     std::shared_ptr<CloudXYZRGB> merged_;  ///< every view added, moved back to the first
     std::shared_ptr<pcl::search::KdTree<pcl::PointXYZRGB>> tree_;  ///< over merged_
     std::unordered_set<std::int64_t> near_;  ///< voxels within about inlier_m of merged_
+    Eigen::Vector2d centroid_ = Eigen::Vector2d::Zero();  ///< of merged_, on the table
     double voxelM_ = 0.0;
     void dilate(const CloudXYZRGB& points);
     bool isNear(const pcl::PointXYZRGB& p) const;
-    /// The share of `view`'s points near the views after undoing the turn `back` about `centre`.
+    /// The share of `view`'s points near the views after undoing the motion (turned by `back`
+    /// undone, then shifted by `shift`).
     double explainedAfterUndoing(const CloudXYZRGB& view, const Eigen::Rotation2Dd& back,
-                                 const Eigen::Vector2d& centre) const;
-    /// The turn of `view` by PCL's ICP with TransformationEstimation2D from undoing `yaw` about
-    /// `centre`, scored on every point (within pose.guided.inlier_m); the seed itself when the
-    /// ICP does not improve on it.
-    MeasuredTurn refine(const CloudXYZRGB& view, double yaw, const Eigen::Vector2d& centre,
+                                 const Eigen::Vector2d& shift) const;
+    /// How well points moved back onto the views fit them.
+    struct Fit {
+        double inlierRatio = 0.0;  ///< the share within pose.guided.inlier_m of a view's point
+        /// The mean of 1 - (d / inlier_m)^2 over the points (0 beyond): it still grows when a
+        /// turn brings points that were all inliers closer, which the ratio does not see.
+        double closeness = 0.0;
+    };
+    Fit fitOf(const CloudXYZRGB& moved, double inlierM) const;
+    /// The turn of `view` by PCL's ICP with TransformationEstimation2D from undoing `seed`,
+    /// scored on every point (within pose.guided.inlier_m); the seed itself when the ICP does
+    /// not bring the points closer to the views.
+    MeasuredTurn refine(const CloudXYZRGB& view, const TableMotion& seed,
                         const GuidedCaptureSettings& s) const;
 };
 
@@ -149,6 +159,8 @@ private:
     bool handInView(const CloudXYZRGB& cluster) const;
     /// Whether the object's centroid stayed put since the last frame; counts stillCount_.
     bool stillSince(const Eigen::Vector3f& centroid);
+    /// Forgets the stillness so far: a hand, a lost object or a new view comes between.
+    void restartStillness();
     void takeView(const Frame& frame, const TabletopSegmentation& segmentation, int cluster,
                   const TableMotion& motion);
     /// Moves the turntable frame onto the centre the views turned about and rebuilds the

@@ -55,3 +55,29 @@ TEST_F(HandTurnedRecording, AGuidedCaptureOfItTakesTheMeasuredTurnsOfTheRests) {
     EXPECT_NEAR(library.views[1].yawRad / kDeg, report.restYawsRad[2] / kDeg, 4.0);
     EXPECT_NEAR(library.views[2].yawRad / kDeg, report.restYawsRad[4] / kDeg, 4.0);
 }
+
+TEST_F(HandTurnedRecording, SixViewsFollowTurnsThatLeaveTheCentroidInPlace) {
+    const auto report =
+        writeHandTurnedRecording(ObjectKind::Banana, 6, 1, path("banana"), ParameterSet());
+    ASSERT_GT(report.frames, 300);
+    // Seed 1's rests (handTurnScript): the start; half-way and view 1; past view 2 and view 2;
+    // past view 3 and view 3; half-way and view 4; view 5. The turn from half-way to view 1
+    // leaves the banana's centroid nearly in place.
+    ASSERT_EQ(report.restYawsRad.size(), 10u);
+    const std::vector<std::size_t> viewRests{0, 2, 4, 6, 8, 9};
+    auto source = openSource(SourceUri::parse("tum:" + path("banana")), {});
+    GuidedCapture capture("banana", ObjectKind::Banana, 6, ParameterSet());
+    while (!capture.state().done) {
+        const auto frame = source->grab();
+        if (!frame) break;
+        capture.update(*frame);
+    }
+    ASSERT_TRUE(capture.state().done) << capture.state().hint;
+    const TemplateLibrary library = capture.library(source->name());
+    ASSERT_EQ(library.k, 6);
+    // The views are taken at the rests that end each turn, as measured: within 3 deg.
+    for (std::size_t i = 1; i < viewRests.size(); ++i) {
+        EXPECT_NEAR(library.views[i].yawRad / kDeg, report.restYawsRad[viewRests[i]] / kDeg, 3.0)
+            << "view " << i;
+    }
+}
