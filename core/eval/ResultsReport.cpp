@@ -11,10 +11,13 @@
 
 #include "eval/DetectionEvaluation.h"
 #include "eval/GraspTrials.h"
+#include "eval/HandTurnedRecording.h"
 #include "eval/HeadlessRun.h"
 #include "eval/PoseBenchmark.h"
 #include "eval/RecordSession.h"
 #include "eval/SegmentationEvaluation.h"
+#include "io/OpenSource.h"
+#include "pose/GuidedCapture.h"
 #include "runtime/Pipeline.h"
 #include "sim/SceneLoader.h"
 #include "sim/SimulatedSource.h"
@@ -30,15 +33,20 @@ constexpr std::uint64_t kSegmentationSeed = 9;
 constexpr std::uint64_t kPosePaperSeed = 10;  // the paper's fixed motion; the seed is the noise
 constexpr std::uint64_t kPoseRandomSeed = 7;
 constexpr std::uint64_t kGraspSeed = 2;
+/// Hand-turned recordings of the guided capture: 1-3 were used while tuning it.
+constexpr std::uint64_t kHandTurnedSeeds[] = {4, 5};
+constexpr ObjectKind kGuidedObject = ObjectKind::Banana;
 
 /// The sizes of one report.
 struct Sizes {
     int detectionFrames, segmentationScenes, paperRepeats, randomRepeats, graspTrials, runFrames,
         recordFrames;
+    int handTurnedRecordings, guidedRepeats;  ///< of the guided capture's figures
 };
 
 Sizes sizesFor(bool quick) {
-    return quick ? Sizes{300, 3, 1, 2, 1, 100, 150} : Sizes{2000, 20, 10, 10, 30, 300, 300};
+    return quick ? Sizes{300, 3, 1, 2, 1, 100, 150, 1, 2}
+                 : Sizes{2000, 20, 10, 10, 30, 300, 300, 2, 50};
 }
 
 std::string number(double value, int decimals) {
@@ -84,6 +92,74 @@ nlohmann::json poseBench(int repeats, bool random, const ParameterSet& params) {
     options.seed = random ? kPoseRandomSeed : kPosePaperSeed;
     options.methods = {*poseMethodFromName(params.get(param::pose_method))};
     return nlohmann::json::parse(runPoseBenchmark(options, params).json);
+}
+
+/// One guided capture from a simulated hand-turned recording, and the pose benchmark (random
+/// poses) of its library beside the turntable's.
+struct GuidedFigures {
+    std::uint64_t recordingSeed = 0;
+    bool complete = false;           ///< all k views were taken before the recording ended
+    double worstTurnErrorDeg = 0.0;  ///< of the views' measured turns against the rests'
+    double guidedSuccess = 0.0;      ///< 0 when the capture is incomplete: nothing to use
+    double turntableSuccess = 0.0;
+};
+
+/// The turn of the rest nearest `yawRad`: every view is taken at a rest.
+double nearestRest(const HandTurnedReport& recording, double yawRad) {
+    double best = recording.restYawsRad.front();
+    for (const double rest : recording.restYawsRad) {
+        if (std::abs(std::remainder(rest - yawRad, 2.0 * M_PI)) <
+            std::abs(std::remainder(best - yawRad, 2.0 * M_PI)))
+            best = rest;
+    }
+    return best;
+}
+
+double poseSuccess(int repeats, const std::vector<std::string>& libraryDirs,
+                   const ParameterSet& params) {
+    PoseBenchOptions options;
+    options.repeats = repeats;
+    options.randomPoses = true;
+    options.seed = kPoseRandomSeed;
+    options.objects = {kGuidedObject};
+    options.libraryDirs = libraryDirs;
+    options.methods = {*poseMethodFromName(params.get(param::pose_method))};
+    return nlohmann::json::parse(runPoseBenchmark(options, params).json)["methods"][params.get(
+        param::pose_method)]["success_rate"]
+        .get<double>();
+}
+
+GuidedFigures guidedCapture(std::uint64_t seed, int repeats, const ParameterSet& params) {
+    const auto folder = std::filesystem::temp_directory_path() /
+                        ("lasergrasp-report-guided-" + std::to_string(::getpid()));
+    std::filesystem::remove_all(folder);
+    const int k = params.get(param::pose_capture_k);
+    const HandTurnedReport recording =
+        writeHandTurnedRecording(kGuidedObject, k, seed, folder / "recording", params);
+    GuidedFigures figures;
+    figures.recordingSeed = seed;
+    figures.turntableSuccess = poseSuccess(repeats, {}, params);
+    const auto source = openSource(SourceUri::parse("tum:" + recording.folder), {});
+    GuidedCapture capture(kindName(kGuidedObject), kGuidedObject, k, params);
+    while (!capture.state().done) {
+        const std::optional<Frame> frame = source->grab();
+        if (!frame) break;
+        capture.update(*frame);
+    }
+    figures.complete = capture.state().done;
+    if (figures.complete) {
+        const TemplateLibrary library = capture.library(source->name());
+        for (const TemplateView& view : library.views) {
+            const double error =
+                std::remainder(view.yawRad - nearestRest(recording, view.yawRad), 2.0 * M_PI);
+            figures.worstTurnErrorDeg =
+                std::max(figures.worstTurnErrorDeg, std::abs(error) * 180.0 / M_PI);
+        }
+        saveTemplateLibrary(library, (folder / "library").string());
+        figures.guidedSuccess = poseSuccess(repeats, {(folder / "library").string()}, params);
+    }
+    std::filesystem::remove_all(folder);
+    return figures;
 }
 
 nlohmann::json graspTrials(int trials, const ParameterSet& params) {
@@ -154,6 +230,10 @@ ResultsReport runResultsReport(const ResultsReportOptions& options, const Parame
     const nlohmann::json random = poseBench(sizes.randomRepeats, true, params)["methods"][method];
     step("grasp trials");
     const nlohmann::json grasp = graspTrials(sizes.graspTrials, params);
+    step("guided capture");
+    std::vector<GuidedFigures> guided;
+    for (int i = 0; i < sizes.handTurnedRecordings; ++i)
+        guided.push_back(guidedCapture(kHandTurnedSeeds[i], sizes.guidedRepeats, params));
 
     const std::string simDet = "simulation, seed " + std::to_string(kDetectionSeed) + ", " +
                                std::to_string(sizes.detectionFrames) + " frames";
@@ -207,6 +287,27 @@ ResultsReport runResultsReport(const ResultsReportOptions& options, const Parame
                             number(recorded.fps, 1) + " frames/s",
                         "simulation demo paced at sim.fps, the pipeline beside it"});
 
+    std::string guidedSeeds;
+    double guidedMean = 0.0;
+    std::vector<Row> guidedRows;
+    const std::string guidedBench = "random poses seed " + std::to_string(kPoseRandomSeed) + ", " +
+                                    std::to_string(sizes.guidedRepeats) + " targets";
+    for (const GuidedFigures& g : guided) {
+        guidedSeeds += (guidedSeeds.empty() ? "" : ", ") + std::to_string(g.recordingSeed);
+        guidedMean += g.guidedSuccess / double(guided.size());
+        guidedRows.push_back(
+            {kindName(kGuidedObject) + ", recording seed " + std::to_string(g.recordingSeed),
+             g.complete ? "success " + percent(g.guidedSuccess) + " (turntable library " +
+                              percent(g.turntableSuccess) + "), worst turn error " +
+                              number(g.worstTurnErrorDeg, 1) + "\u00b0"
+                        : "capture incomplete: recording ended before all views",
+             "simulation, " + guidedBench});
+    }
+    headline.push_back(
+        {"pose success, guided capture's library (" + kindName(kGuidedObject) + ")",
+         percent(guidedMean) + " vs turntable library " + percent(guided.front().turntableSuccess),
+         "simulation, hand-turned recordings seed " + guidedSeeds + ", " + guidedBench});
+
     std::ostringstream md;
     md << "# Results\n\n"
        << "Written by `lasergrasp-cli report" << (options.quick ? " --quick" : "")
@@ -244,7 +345,13 @@ ResultsReport runResultsReport(const ResultsReportOptions& options, const Parame
     }
     md << table(graspRows) << "\n"
        << "A redraw is a placement drawn again because the plan on the true pose was not "
-          "feasible there (out of reach).\n";
+          "feasible there (out of reach).\n"
+       << "\n## Guided capture (simulated hand-turned recordings)\n\n"
+       << "A library captured by turning the object by hand in front of the camera "
+          "(`capture-templates --source`), against the turntable's library of the same object. "
+          "An incomplete capture counts as 0 %. The turn error is a view's measured turn "
+          "against the rest it was taken at.\n\n"
+       << table(guidedRows);
     if (mosd) {
         md << "\n## Segmentation by mOSD category (development data)\n\n";
         std::vector<Row> categories;
