@@ -33,8 +33,9 @@ constexpr std::uint64_t kSegmentationSeed = 9;
 constexpr std::uint64_t kPosePaperSeed = 10;  // the paper's fixed motion; the seed is the noise
 constexpr std::uint64_t kPoseRandomSeed = 7;
 constexpr std::uint64_t kGraspSeed = 2;
-/// Hand-turned recordings of the guided capture: 1-3 were used while tuning it.
-constexpr std::uint64_t kHandTurnedSeeds[] = {4, 5};
+/// Hand-turned recordings of the guided capture: 1-3 were used while tuning it, 4 and 5 looked
+/// at (both with the noise of sim.seed 1).
+constexpr std::uint64_t kHandTurnedSeeds[] = {6, 7};
 constexpr ObjectKind kGuidedObject = ObjectKind::Banana;
 
 /// The sizes of one report.
@@ -134,8 +135,11 @@ GuidedFigures guidedCapture(std::uint64_t seed, int repeats, const ParameterSet&
                         ("lasergrasp-report-guided-" + std::to_string(::getpid()));
     std::filesystem::remove_all(folder);
     const int k = params.get(param::pose_capture_k);
+    // The recording `make-hand-turned --seed` writes: the script and the sensor noise of `seed`.
+    ParameterSet recordingParams = params;
+    recordingParams.set(param::sim_seed, int(seed));
     const HandTurnedReport recording =
-        writeHandTurnedRecording(kGuidedObject, k, seed, folder / "recording", params);
+        writeHandTurnedRecording(kGuidedObject, k, seed, folder / "recording", recordingParams);
     GuidedFigures figures;
     figures.recordingSeed = seed;
     figures.turntableSuccess = poseSuccess(repeats, {}, params);
