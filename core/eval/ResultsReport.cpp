@@ -96,13 +96,12 @@ nlohmann::json poseBench(int repeats, bool random, const ParameterSet& params) {
 }
 
 /// One guided capture from a simulated hand-turned recording, and the pose benchmark (random
-/// poses) of its library beside the turntable's.
+/// poses) of its library.
 struct GuidedFigures {
     std::uint64_t recordingSeed = 0;
     bool complete = false;           ///< all k views were taken before the recording ended
     double worstTurnErrorDeg = 0.0;  ///< of the views' measured turns against the rests'
     double guidedSuccess = 0.0;      ///< 0 when the capture is incomplete: nothing to use
-    double turntableSuccess = 0.0;
 };
 
 /// The turn of the rest nearest `yawRad`: every view is taken at a rest.
@@ -142,7 +141,6 @@ GuidedFigures guidedCapture(std::uint64_t seed, int repeats, const ParameterSet&
         writeHandTurnedRecording(kGuidedObject, k, seed, folder / "recording", recordingParams);
     GuidedFigures figures;
     figures.recordingSeed = seed;
-    figures.turntableSuccess = poseSuccess(repeats, {}, params);
     const auto source = openSource(SourceUri::parse("tum:" + recording.folder), {});
     GuidedCapture capture(kindName(kGuidedObject), kGuidedObject, k, params);
     while (!capture.state().done) {
@@ -235,6 +233,7 @@ ResultsReport runResultsReport(const ResultsReportOptions& options, const Parame
     step("grasp trials");
     const nlohmann::json grasp = graspTrials(sizes.graspTrials, params);
     step("guided capture");
+    const double turntableSuccess = poseSuccess(sizes.guidedRepeats, {}, params);
     std::vector<GuidedFigures> guided;
     for (int i = 0; i < sizes.handTurnedRecordings; ++i)
         guided.push_back(guidedCapture(kHandTurnedSeeds[i], sizes.guidedRepeats, params));
@@ -302,14 +301,14 @@ ResultsReport runResultsReport(const ResultsReportOptions& options, const Parame
         guidedRows.push_back(
             {kindName(kGuidedObject) + ", recording seed " + std::to_string(g.recordingSeed),
              g.complete ? "success " + percent(g.guidedSuccess) + " (turntable library " +
-                              percent(g.turntableSuccess) + "), worst turn error " +
+                              percent(turntableSuccess) + "), worst turn error " +
                               number(g.worstTurnErrorDeg, 1) + "\u00b0"
                         : "capture incomplete: recording ended before all views",
              "simulation, " + guidedBench});
     }
     headline.push_back(
         {"pose success, guided capture's library (" + kindName(kGuidedObject) + ")",
-         percent(guidedMean) + " vs turntable library " + percent(guided.front().turntableSuccess),
+         percent(guidedMean) + " vs turntable library " + percent(turntableSuccess),
          "simulation, hand-turned recordings seed " + guidedSeeds + ", " + guidedBench});
 
     std::ostringstream md;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <pcl/common/centroid.h>
 #include <pcl/common/transforms.h>
 #include <pcl/registration/icp.h>
 #include <pcl/registration/transformation_estimation_2D.h>
@@ -53,6 +54,13 @@ CloudXYZRGB thinned(const CloudXYZRGB& cloud, std::size_t most = kMaxScoredPoint
     CloudXYZRGB out;
     for (std::size_t i = 0; i < cloud.size(); i += stride) out.push_back(cloud[i]);
     return out;
+}
+
+/// The centroid of `cloud` (turntable frame) on the table.
+Eigen::Vector2d tableCentroid(const CloudXYZRGB& cloud) {
+    Eigen::Vector4d centroid = Eigen::Vector4d::Zero();  // empty clouds leave it untouched
+    pcl::compute3DCentroid(cloud, centroid);
+    return centroid.head<2>();
 }
 
 /// "60°": an angle for a hint, to the nearest 5 degrees (a hand turns no finer).
@@ -117,9 +125,7 @@ void TurnReference::add(const CloudXYZRGB& view, const TableMotion& motion, doub
     if (!merged_) merged_ = std::make_shared<CloudXYZRGB>();
     const CloudXYZRGB back = inFrame(view, motion.matrix().inverse().matrix().cast<float>());
     *merged_ += back;
-    centroid_ = Eigen::Vector2d::Zero();
-    for (const auto& p : *merged_) centroid_ += Eigen::Vector2d(p.x, p.y);
-    centroid_ /= double(merged_->size());
+    centroid_ = tableCentroid(*merged_);
     voxelM_ = inlierM / 2.0;
     dilate(back);
     tree_ = std::make_shared<pcl::search::KdTree<pcl::PointXYZRGB>>();
@@ -180,9 +186,7 @@ MeasuredTurn TurnReference::measure(const CloudXYZRGB& view, const GuidedCapture
                                     double shiftSpanM, std::optional<double> expectedYawRad) const {
     if (!merged_ || merged_->empty() || view.empty()) return {};
     const CloudXYZRGB few = thinned(view, kSearchPoints);
-    Eigen::Vector2d viewCentroid = Eigen::Vector2d::Zero();
-    for (const auto& q : few) viewCentroid += Eigen::Vector2d(q.x, q.y);
-    viewCentroid /= double(few.size());
+    const Eigen::Vector2d viewCentroid = tableCentroid(few);
     struct Hypothesis {
         double yaw = 0.0;
         Eigen::Vector2d shift = Eigen::Vector2d::Zero();
@@ -378,8 +382,8 @@ void GuidedCapture::followObject(const Frame& frame, const TabletopSegmentation&
         restartStillness();
         return;
     }
-    // Until a turn has placed the centre, the axis stands under the first view's visible
-    // points, which lie nearer the camera than the object's middle.
+    // Until a turn has placed the centre, the frame's axis stands under the first view's
+    // visible centroid, not where the object turns: shifts are searched around the centroids.
     const MeasuredTurn turn = reference_.measure(
         points, settings_, centreKnown_ ? 0.0 : kUnknownShiftSpanM, state_.currentYawRad);
     if (turn.inlierRatio < settings_.minInlierRatio) {
