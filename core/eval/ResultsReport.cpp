@@ -33,9 +33,9 @@ constexpr std::uint64_t kSegmentationSeed = 9;
 constexpr std::uint64_t kPosePaperSeed = 10;  // the paper's fixed motion; the seed is the noise
 constexpr std::uint64_t kPoseRandomSeed = 7;
 constexpr std::uint64_t kGraspSeed = 2;
-/// Hand-turned recordings of the guided capture: 1-3 were used while tuning it, 4 and 5 looked
-/// at (both with the noise of sim.seed 1).
-constexpr std::uint64_t kHandTurnedSeeds[] = {6, 7};
+/// Hand-turned recordings of the guided capture: 1-3 were used while tuning it, 4-14 looked at
+/// while fixing its turn measurement.
+constexpr std::uint64_t kHandTurnedSeeds[] = {15, 16};
 constexpr ObjectKind kGuidedObject = ObjectKind::Banana;
 
 /// The sizes of one report.

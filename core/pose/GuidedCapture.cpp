@@ -13,6 +13,7 @@
 #include <pcl/registration/icp.h>
 #include <pcl/registration/transformation_estimation_2D.h>
 
+#include "cloud/ClusterPixels.h"
 #include "pose/TemplateCapture.h"
 
 namespace lasergrasp::core {
@@ -61,6 +62,14 @@ Eigen::Vector2d tableCentroid(const CloudXYZRGB& cloud) {
     Eigen::Vector4d centroid = Eigen::Vector4d::Zero();  // empty clouds leave it untouched
     pcl::compute3DCentroid(cloud, centroid);
     return centroid.head<2>();
+}
+
+/// The motions about `centre` instead of the origin: they keep their turns, and their shifts are
+/// what is left (a motion (R, s) about c is s = (I - R) c).
+void moveOntoCentre(std::vector<TableMotion>& motions, const Eigen::Vector2d& centre) {
+    for (TableMotion& m : motions) {
+        m.shiftM -= (Eigen::Matrix2d::Identity() - Eigen::Rotation2Dd(m.yawRad).matrix()) * centre;
+    }
 }
 
 /// "60°": an angle for a hint, to the nearest 5 degrees (a hand turns no finer).
@@ -376,12 +385,13 @@ void GuidedCapture::beginOnObject(const Frame& frame, const TabletopSegmentation
 void GuidedCapture::followObject(const Frame& frame, const TabletopSegmentation& segmentation,
                                  int cluster) {
     const ObjectCluster& object = segmentation.clusters[std::size_t(cluster)];
-    const CloudXYZRGB points = inTurntableFrame(*object.cloud);
-    if (handInView(points)) {
+    if (handInView(inTurntableFrame(*object.cloud))) {
         state_.hint = "hand in view: waiting for it to leave";
         restartStillness();
         return;
     }
+    const CloudXYZRGB points =
+        inTurntableFrame(*clusterPointsAtFullResolution(frame, segmentation, cluster, params_));
     // Until a turn has placed the centre, the frame's axis stands under the first view's
     // visible centroid, not where the object turns: shifts are searched around the centroids.
     const MeasuredTurn turn = reference_.measure(
@@ -409,8 +419,12 @@ void GuidedCapture::followObject(const Frame& frame, const TabletopSegmentation&
     state_.currentYawRad = last + delta;
     if (state_.direction == 0 && std::abs(delta) > settings_.toleranceRad)
         state_.direction = delta > 0.0 ? 1 : -1;
-    const double progress = state_.direction == 0 ? std::abs(delta) : delta * state_.direction;
-    const double remaining = step - progress;
+    // Towards the ring's next target, not one step past the last view: a view taken a few
+    // degrees early or late does not move the targets after it.
+    const double remaining =
+        state_.direction == 0
+            ? step - std::abs(delta)
+            : state_.direction * (state_.targetYawRad(int(views_.size())) - *state_.currentYawRad);
     if (remaining > settings_.toleranceRad) {
         state_.hint = "turn about " + roundDegrees(remaining) + " more" +
                       (state_.direction == 0 ? " (either way)" : "");
@@ -449,10 +463,8 @@ CloudXYZRGB GuidedCapture::inTurntableFrame(const CloudXYZRGB& cloud) const {
 
 void GuidedCapture::takeView(const Frame& frame, const TabletopSegmentation& segmentation,
                              int cluster, const TableMotion& motion) {
-    const ObjectCluster& object = segmentation.clusters[std::size_t(cluster)];
     views_.push_back(
         makeView(frame, segmentation, cluster, int(views_.size()), motion.yawRad, params_));
-    tracked_.push_back(object.cloud);
     motions_.push_back(motion);
     recentre();
     state_.capturedNow = true;
@@ -469,19 +481,15 @@ void GuidedCapture::recentre() {
     centreKnown_ = false;
     if (const auto centre = turnCentre(motions_)) {
         centreKnown_ = true;
-        // The motions about the new centre keep their turns; their shifts are what is left.
         *cameraFromTurntable_ =
             *cameraFromTurntable_ * Eigen::Translation3d(centre->x(), centre->y(), 0.0);
-        for (TableMotion& m : motions_) {
-            m.shiftM -=
-                (Eigen::Matrix2d::Identity() - Eigen::Rotation2Dd(m.yawRad).matrix()) * *centre;
-        }
+        moveOntoCentre(motions_, *centre);
     }
     reference_.clear();
     state_.capturedYawsRad.clear();
     heightM_ = radiusM_ = 0.0;
-    for (std::size_t i = 0; i < tracked_.size(); ++i) {
-        const CloudXYZRGB points = inTurntableFrame(*tracked_[i]);
+    for (std::size_t i = 0; i < views_.size(); ++i) {
+        const CloudXYZRGB points = inTurntableFrame(*views_[i].cloud);
         reference_.add(points, motions_[i], settings_.inlierM);
         state_.capturedYawsRad.push_back(motions_[i].yawRad);
         const auto [height, radius] = extentOf(points);
@@ -493,7 +501,6 @@ void GuidedCapture::recentre() {
 void GuidedCapture::retakeFrom(int index) {
     if (index < 1 || std::size_t(index) >= views_.size()) return;
     views_.resize(std::size_t(index));
-    tracked_.resize(std::size_t(index));
     motions_.resize(std::size_t(index));
     recentre();
     if (index == 1) state_.direction = 0;
@@ -502,30 +509,41 @@ void GuidedCapture::retakeFrom(int index) {
     state_.hint = "turn the object back to view " + std::to_string(index) + " and on again";
 }
 
-std::vector<TableMotion> GuidedCapture::closedLoopMotions() const {
-    std::vector<TableMotion> motions = motions_;
+GuidedCapture::ClosedLoop GuidedCapture::closedLoopMotions() const {
+    ClosedLoop loop{motions_, Eigen::Vector2d::Zero()};
     std::vector<CloudXYZRGB> points;
-    for (const auto& cloud : tracked_) points.push_back(inTurntableFrame(*cloud));
+    for (const TemplateView& view : views_) points.push_back(inTurntableFrame(*view.cloud));
     for (int round = 0; round < kClosingRounds; ++round) {
-        for (std::size_t i = 1; i < motions.size(); ++i) {
+        for (std::size_t i = 1; i < loop.motions.size(); ++i) {
             TurnReference others;
-            for (std::size_t j = 0; j < motions.size(); ++j) {
-                if (j != i) others.add(points[j], motions[j], settings_.inlierM);
+            for (std::size_t j = 0; j < loop.motions.size(); ++j) {
+                if (j != i) others.add(points[j], loop.motions[j], settings_.inlierM);
             }
-            MeasuredTurn turn = others.measure(points[i], settings_, 0.0, motions[i].yawRad);
+            MeasuredTurn turn = others.measure(points[i], settings_, 0.0, loop.motions[i].yawRad);
             if (turn.inlierRatio < settings_.minInlierRatio) continue;
             turn.motion.yawRad =
-                motions[i].yawRad + wrapAngle(turn.motion.yawRad - motions[i].yawRad);
-            motions[i] = turn.motion;
+                loop.motions[i].yawRad + wrapAngle(turn.motion.yawRad - loop.motions[i].yawRad);
+            loop.motions[i] = turn.motion;
+        }
+        const auto centre = turnCentre(loop.motions);
+        if (!centre) continue;
+        loop.centre += *centre;
+        moveOntoCentre(loop.motions, *centre);
+        for (CloudXYZRGB& view : points) {
+            for (auto& p : view) {
+                p.x -= float(centre->x());
+                p.y -= float(centre->y());
+            }
         }
     }
-    return motions;
+    return loop;
 }
 
 TemplateLibrary GuidedCapture::library(const std::string& sourceName) const {
     if (!state_.done) throw std::logic_error("the guided capture has not taken all its views");
     std::vector<TemplateView> views = views_;
-    const std::vector<TableMotion> motions = closedLoopMotions();
+    const ClosedLoop loop = closedLoopMotions();
+    const std::vector<TableMotion>& motions = loop.motions;
     for (std::size_t i = 0; i < views.size(); ++i) views[i].yawRad = motions[i].yawRad;
     for (TemplateView& view : views) {
         view.yawRad = std::fmod(view.yawRad, 2.0 * M_PI);
@@ -536,10 +554,8 @@ TemplateLibrary GuidedCapture::library(const std::string& sourceName) const {
     for (std::size_t i = 0; i < views.size(); ++i) views[i].index = int(i);
     // The library keeps turns about one axis only: the centre the re-measured motions turned
     // about, so that the slides it cannot keep are the least.
-    Eigen::Isometry3d cameraFromTurntable = *cameraFromTurntable_;
-    if (const auto centre = turnCentre(motions))
-        cameraFromTurntable =
-            cameraFromTurntable * Eigen::Translation3d(centre->x(), centre->y(), 0.0);
+    const Eigen::Isometry3d cameraFromTurntable =
+        *cameraFromTurntable_ * Eigen::Translation3d(loop.centre.x(), loop.centre.y(), 0.0);
     return assembleLibrary(name_, kind_, sourceName, cameraFromTurntable, std::move(views),
                            params_);
 }

@@ -123,9 +123,10 @@ struct GuidedCaptureState {
 
 /// Caregiver-assisted template capture with any camera: the caregiver turns the object on the
 /// table by hand (or on a lazy Susan) while frames arrive. The object is segmented on the live
-/// table plane; each frame's turn about the table normal is measured against the views already
-/// taken (TurnReference); a view is taken when the turn is within pose.guided.tolerance_deg of
-/// the next target and the object has been still for pose.guided.still_frames frames. Frames
+/// table plane; each frame's turn about the table normal is measured from every pixel's point of
+/// the object against the views already taken (TurnReference); a view is taken when the turn is
+/// within pose.guided.tolerance_deg of the ring's next target and the object has been still for
+/// pose.guided.still_frames frames. Frames
 /// with a hand in view (points above or beyond the object's extent) are waited out. The
 /// library records the measured turns. A body of revolution (a ball, an orange) looks the same
 /// however it is turned, so its turn reads as none: one view (k = 1) is its whole library.
@@ -167,10 +168,17 @@ private:
     /// reference in it.
     void recentre();
     CloudXYZRGB inTurntableFrame(const CloudXYZRGB& cloud) const;
-    /// The views' motions, each measured again against all the other views: while capturing,
-    /// a view is measured against the ones before it only, which see less of the object and
-    /// pull its turn towards them.
-    std::vector<TableMotion> closedLoopMotions() const;
+    /// The views' motions measured again against all the others, and the centre they turned
+    /// about (turntable frame).
+    struct ClosedLoop {
+        std::vector<TableMotion> motions;  ///< about `centre`
+        Eigen::Vector2d centre;
+    };
+    /// Rounds of measuring each view against all the other views, the centre placed again from
+    /// the turns after each: while capturing, a view is measured against the ones before it
+    /// only, which see less of the object and pull its turn towards them, and the centre comes
+    /// from those turns.
+    ClosedLoop closedLoopMotions() const;
 
     std::string name_;
     ObjectKind kind_;
@@ -180,8 +188,7 @@ private:
     std::optional<Eigen::Isometry3d> cameraFromTurntable_;
     TurnReference reference_;
     std::vector<TemplateView> views_;
-    std::vector<CloudXYZRGBConstPtr> tracked_;  ///< each view's cluster points (camera frame)
-    std::vector<TableMotion> motions_;          ///< each view's motion from view 0
+    std::vector<TableMotion> motions_;  ///< each view's motion from view 0
     double heightM_ = 0.0;  ///< the object's height and reach from the axis over the views taken
     double radiusM_ = 0.0;
     int stillCount_ = 0;

@@ -75,9 +75,9 @@ TEST_F(HandTurnedRecording, SixViewsFollowTurnsThatLeaveTheCentroidInPlace) {
     ASSERT_TRUE(capture.state().done) << capture.state().hint;
     const TemplateLibrary library = capture.library(source->name());
     ASSERT_EQ(library.k, 6);
-    // The views are taken at the rests that end each turn, as measured: within 3 deg.
+    // The views are taken at the rests that end each turn, as measured: within 1.5 deg.
     for (std::size_t i = 1; i < viewRests.size(); ++i) {
-        EXPECT_NEAR(library.views[i].yawRad / kDeg, report.restYawsRad[viewRests[i]] / kDeg, 3.0)
+        EXPECT_NEAR(library.views[i].yawRad / kDeg, report.restYawsRad[viewRests[i]] / kDeg, 1.5)
             << "view " << i;
     }
 }

@@ -4,6 +4,7 @@
 #include <pcl/common/centroid.h>
 #include <pcl/common/transforms.h>
 
+#include "cloud/ClusterPixels.h"
 #include "cloud/TabletopSegmenter.h"
 #include "pose/GuidedCapture.h"
 #include "sim/SceneLoader.h"
@@ -23,6 +24,14 @@ Eigen::Isometry3d turn(double deg) {
 struct Bench {
     explicit Bench(ObjectKind kind)
         : turntable(demoScene(), objectOfKind(demoScene(), kind).id, ParameterSet()) {}
+
+    /// The largest cluster's pixels at full resolution (camera frame), turned by `deg`.
+    CloudXYZRGBConstPtr pixels(double deg, int take) {
+        const Frame frame = turntable.frame(turn(deg), take);
+        const TabletopSegmentation s = TabletopSegmenter().segment(frame);
+        EXPECT_FALSE(s.clusters.empty()) << s.status;
+        return clusterPointsAtFullResolution(frame, s, 0, ParameterSet());
+    }
 
     /// The largest cluster of the frame turned by `deg` (camera frame) and the table plane.
     std::pair<CloudXYZRGBConstPtr, Eigen::Vector4f> cluster(double deg, int take) {
@@ -83,5 +92,20 @@ TEST(GuidedCapture, MeasuresTheTurnOfABananaAboutAnAxisOffItsVisibleCentroid) {
             reference.measure(inFrame(*bench.cluster(deg, 2).first, frame), settings, 0.03);
         EXPECT_NEAR(measured.motion.yawRad / kDeg, deg, 3.0) << "turned by " << deg;
         EXPECT_GT(measured.inlierRatio, 0.8) << "turned by " << deg;
+    }
+}
+
+TEST(GuidedCapture, MeasuresATurnAboutAKnownAxisToADegreeFromEveryPixel) {
+    // The segmentation's voxel centroids sit on a grid fixed to the camera, the same in every
+    // view, and hold ICP back towards no turn by 2 or 3 degrees; every pixel's point does not.
+    Bench bench(ObjectKind::Banana);
+    const Eigen::Isometry3d axis = bench.turntable.cameraFromTurntable();
+    const auto settings = GuidedCaptureSettings::fromParameters(ParameterSet());
+    TurnReference reference;
+    reference.add(inFrame(*bench.pixels(0.0, 1), axis), TableMotion{}, settings.inlierM);
+    for (const double deg : {5.0, 10.0, 33.0, 45.0, 60.0}) {
+        const MeasuredTurn measured =
+            reference.measure(inFrame(*bench.pixels(deg, 2), axis), settings, 0.0);
+        EXPECT_NEAR(measured.motion.yawRad / kDeg, deg, 1.0) << "turned by " << deg;
     }
 }
