@@ -117,11 +117,13 @@ std::vector<core::DetectorVariant> detectionVariants(const core::ParameterSet& b
     return variants;
 }
 
-int evalDetectionCommand(const WorldOptions& world, int frames, const std::string& model,
-                         const std::string& missesDir, const std::string& jsonPath) {
+int evalDetectionCommand(const WorldOptions& world, int frames, bool randomCamera,
+                         const std::string& model, const std::string& missesDir,
+                         const std::string& jsonPath) {
     const core::ParameterSet params = loadParameters(world);
     core::DetectionEvalOptions options;
     options.frames = frames;
+    options.randomCamera = randomCamera;
     options.seed = static_cast<std::uint64_t>(params.get(core::param::sim_seed));
     options.variants = detectionVariants(params, model);
     options.defaultVariant = options.variants.front().name;
@@ -451,6 +453,10 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     evalDetection->add_option(
         "--model", model, "Also evaluate CNN object boxes from this model (.json, .cfg, .onnx)");
+    bool randomCamera = false;
+    evalDetection->add_flag("--random-camera", randomCamera,
+                            "Draw the colour camera's effects (sim.camera.*) and the pointer's "
+                            "power per episode");
     std::string missesDir;
     evalDetection
         ->add_option("--misses", missesDir,
@@ -636,7 +642,8 @@ int main(int argc, char** argv) {
             return cli::detectLaserOnSource(sourceArgs, loadParameters(world), jsonPath);
         if (snapshot->parsed()) return snapshotCommand(world, snapshotIndex, prefix);
         if (evalDetection->parsed())
-            return evalDetectionCommand(world, evalFrames, model, missesDir, jsonPath);
+            return evalDetectionCommand(world, evalFrames, randomCamera, model, missesDir,
+                                        jsonPath);
         if (evalSegmentation->parsed())
             return evalSegmentationCommand(world, mosdDir, simScenes, imagesDir, jsonPath);
         if (benchPose->parsed()) return benchPoseCommand(world, benchArgs, jsonPath);

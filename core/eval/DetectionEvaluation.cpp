@@ -75,6 +75,21 @@ const T& pick(const std::vector<T>& v, cv::RNG& rng) {
     return v[static_cast<std::size_t>(rng.uniform(0, static_cast<int>(v.size())))];
 }
 
+/// A colour camera and pointer drawn for one episode (DetectionEvalOptions::randomCamera):
+/// each of the real camera's effects on in about half the episodes, at a strength drawn within
+/// what webcams and RGB-D cameras show, and the pointer's power from a weak to a strong one.
+void randomiseCamera(ParameterSet& params, cv::RNG& rng) {
+    params.set(param::sim_camera_bayer, rng.uniform(0.0, 1.0) < 0.5);
+    params.set(param::sim_camera_chroma_420, rng.uniform(0.0, 1.0) < 0.5);
+    params.set(param::sim_camera_jpeg_quality,
+               rng.uniform(0.0, 1.0) < 0.3 ? 0 : rng.uniform(60, 96));
+    params.set(param::sim_camera_auto_exposure, rng.uniform(0.0, 1.0) < 0.5);
+    params.set(param::sim_camera_flicker_amplitude,
+               rng.uniform(0.0, 1.0) < 0.5 ? 0.0 : rng.uniform(0.05, 0.25));
+    params.set(param::sim_camera_shot_noise, rng.uniform(0.0, 1.5));
+    params.set(param::sim_laser_power, rng.uniform(0.5, 3.0));
+}
+
 /// Points the simulated user's laser for one episode of the given case.
 void startEpisode(LaserCase c, const AimTargets& targets, const ParameterSet& simParams,
                   SimulatedSource& source, cv::RNG& rng) {
@@ -352,12 +367,16 @@ std::string runDetectionEvaluation(const Scene& scene, const ParameterSet& simPa
         pipelines.push_back(std::make_unique<Pipeline>(v.params));
     LockTracker ideal(params);
     cv::RNG rng(options.seed * 7919 + 17);
+    // Apart from the cases' draws, so that a random camera sees the same cases.
+    cv::RNG cameraRng(options.seed * 104729 + 5);
     std::map<std::string, int> caseFrames;
     LaserCase current = LaserCase::Sweep;
     for (int i = 0; i < options.frames; ++i) {
         if (i % options.episodeFrames == 0) {
             current = drawCase(rng);
-            startEpisode(current, targets, params, source, rng);
+            ParameterSet episode = params;
+            if (options.randomCamera) randomiseCamera(episode, cameraRng);
+            startEpisode(current, targets, episode, source, rng);
         }
         const auto simulated = source.grabWithTruth();
         if (!simulated) throw std::runtime_error("the simulation stopped");
@@ -397,6 +416,7 @@ std::string runDetectionEvaluation(const Scene& scene, const ParameterSet& simPa
                           {"frames", options.frames},
                           {"seed", options.seed},
                           {"episode_frames", options.episodeFrames},
+                          {"camera", options.randomCamera ? "random per episode" : "parameters"},
                           {"laser_hit_radius_px", options.laserHitRadiusPx},
                           {"laser_min_observable_levels", options.minObservableLevels},
                           {"cases", cases},

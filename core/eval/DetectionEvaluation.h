@@ -33,6 +33,9 @@ struct DetectionEvalOptions {
     /// LaserTruth::addedLevels) is drowned in a clipped highlight: no camera sees it, so it is
     /// left out of the recall and counted apart (laser_drowned_frames).
     double minObservableLevels = 30.0;
+    /// A colour camera and pointer drawn per episode (sim.camera.*, sim.laser.power) instead of
+    /// the parameters' ideal camera.
+    bool randomCamera = false;
     std::vector<DetectorVariant> variants;
     std::string defaultVariant;
     std::string missesDir;  ///< when set, the default variant's laser misses are saved here

@@ -9,6 +9,8 @@ namespace lasergrasp::core {
 namespace {
 
 constexpr double kMinCoreRadiusPx = 1.0;  ///< a real dot never shrinks below ~2 px across
+/// The halo's light at its centre, a share of the full scale of the laser's own channel.
+constexpr double kHaloGain = 0.85;
 
 /// The ideal depth at the pixel nearest to (u, v), NaN when there is none.
 float depthNear(const cv::Mat& depth, double u, double v) {
@@ -27,7 +29,21 @@ LaserSettings LaserSettings::fromParameters(const ParameterSet& params) {
     s.spotRadiusMm = params.get(param::sim_laser_spot_radius_mm);
     s.divergenceMrad = params.get(param::sim_laser_divergence_mrad);
     s.power = params.get(param::sim_laser_power);
+    s.wavelength = params.get(param::sim_laser_color) == "green" ? LaserWavelength::Green532
+                                                                 : LaserWavelength::Red650;
+    s.coreGain = params.get(param::sim_laser_core_gain);
     return s;
+}
+
+DotLight DotLight::of(const LaserSettings& settings) {
+    // Shares of a colour filter array's other channels, B G R: at 650 nm green passes a little
+    // more than blue; at 532 nm both pass little. Chosen so that a red dot of power 1 keeps a
+    // white core, and a green one at power 1 lifts blue and red to 180-240 without clipping
+    // them, as the real green footage of issue 20 showed.
+    const cv::Vec3d response = settings.wavelength == LaserWavelength::Green532
+                                   ? cv::Vec3d(0.06, 1.0, 0.05)
+                                   : cv::Vec3d(0.094, 0.13, 1.0);
+    return {settings.power, settings.coreGain, response};
 }
 
 LaserPointer::LaserPointer(const Scene& scene)
@@ -93,8 +109,15 @@ LaserShot LaserPointer::shine(const LaserAim& aim, const Eigen::Vector2d& tremor
 
 double LaserPointer::drawDot(cv::Mat& colorBgr, const cv::Point2f& centre, double coreRadiusPx,
                              double power) {
+    DotLight light = DotLight::of(LaserSettings::fromParameters(ParameterSet()));
+    light.power = power;
+    return drawDot(colorBgr, centre, coreRadiusPx, light);
+}
+
+double LaserPointer::drawDot(cv::Mat& colorBgr, const cv::Point2f& centre, double coreRadiusPx,
+                             const DotLight& light) {
     if (colorBgr.empty() || colorBgr.type() != CV_8UC3) return 0.0;
-    if (!(coreRadiusPx > 0.0) || !std::isfinite(coreRadiusPx) || !(power > 0.0)) return 0.0;
+    if (!(coreRadiusPx > 0.0) || !std::isfinite(coreRadiusPx) || !(light.power > 0.0)) return 0.0;
     if (!std::isfinite(centre.x) || !std::isfinite(centre.y)) return 0.0;
     const double r = coreRadiusPx;
     const double haloSigma = 1.5 * r + 0.8;
@@ -109,23 +132,19 @@ double LaserPointer::drawDot(cv::Mat& colorBgr, const cv::Point2f& centre, doubl
     int x0, x1, y0, y1;
     span(cx, colorBgr.cols, x0, x1);
     span(cy, colorBgr.rows, y0, y1);
-    const double gain = 255.0 * power;
+    const double gain = 255.0 * light.power;
     int mostAdded = 0;
     for (int y = y0; y <= y1; ++y) {
         auto* row = colorBgr.ptr<cv::Vec3b>(y);
         for (int x = x0; x <= x1; ++x) {
             const double d = std::hypot(x - cx, y - cy);
-            // The core saturates all three channels of the sensor (white); the halo is the
-            // scattered red light around it.
             const double core = std::clamp(r + 0.5 - d, 0.0, 1.0);
             const double halo = std::exp(-0.5 * (d / haloSigma) * (d / haloSigma));
-            const double red = gain * (1.0 * core + 0.85 * halo);
-            const double other = gain * (0.8 * core + 0.08 * halo);
+            const double added = gain * (light.coreGain * core + kHaloGain * halo);
             cv::Vec3b& px = row[x];
             const int before = px[0] + px[1] + px[2];
-            px[0] = cv::saturate_cast<uchar>(px[0] + other);
-            px[1] = cv::saturate_cast<uchar>(px[1] + other + 0.03 * gain * halo);
-            px[2] = cv::saturate_cast<uchar>(px[2] + red);
+            for (int c = 0; c < 3; ++c)
+                px[c] = cv::saturate_cast<uchar>(px[c] + light.response[c] * added);
             mostAdded = std::max(mostAdded, px[0] + px[1] + px[2] - before);
         }
     }

@@ -13,6 +13,9 @@
 
 namespace lasergrasp::core {
 
+/// The wavelength of the simulated pointer (sim.laser.color).
+enum class LaserWavelength { Red650, Green532 };
+
 /// The tunable values of the simulated laser pointer ("sim.laser.*" in the parameter table).
 struct LaserSettings {
     bool enabled{};
@@ -20,9 +23,23 @@ struct LaserSettings {
     double spotRadiusMm{};    ///< at the aperture
     double divergenceMrad{};  ///< radius growth per metre travelled
     double power{};           ///< brightness relative to a typical 5 mW red pointer
+    LaserWavelength wavelength{};
+    double coreGain{};  ///< the core's light at power 1, in full scales of its own channel
 
     /// The settings stored in a parameter set.
     static LaserSettings fromParameters(const ParameterSet& params);
+};
+
+/// The light a dot puts on the colour sensor: how strong, and how much of it each BGR channel
+/// sees. A colour filter passes some light of every wavelength to the other channels, so the
+/// core, many times the full scale of its own channel, clips that one and lifts the others by
+/// their share: white on a strong pointer, coloured on a weak one.
+struct DotLight {
+    double power = 0.0;     ///< sim.laser.power
+    double coreGain = 0.0;  ///< sim.laser.core_gain
+    cv::Vec3d response;     ///< B, G, R share of the light (the laser's own channel 1)
+
+    static DotLight of(const LaserSettings& settings);
 };
 
 /// Where the user points in one frame.
@@ -60,10 +77,14 @@ public:
                     const LaserSettings& settings, const CameraIntrinsics& intrinsics,
                     const cv::Mat& idealDepth) const;
 
-    /// Adds a dot to a CV_8UC3 BGR image: a saturated near-white core of the given radius with a
-    /// red halo falling off over a few pixels, added to the image so it reads right on both white
-    /// and red surfaces. Returns the most light it added to one pixel (B + G + R after the 8-bit
-    /// clipping): near 0 when the dot falls inside a clipped highlight, where no camera sees it.
+    /// Adds a dot to a CV_8UC3 BGR image: a core of the given radius, many times the sensor's
+    /// full scale, with a halo of scattered light falling off over a few pixels, each channel
+    /// lifted by its share of the light and clipped on its own. Returns the most light it added
+    /// to one pixel (B + G + R after the 8-bit clipping): near 0 when the dot falls inside a
+    /// clipped highlight, where no camera sees it.
+    static double drawDot(cv::Mat& colorBgr, const cv::Point2f& centre, double coreRadiusPx,
+                          const DotLight& light);
+    /// The same with the default pointer (sim.laser.*) at `power`.
     static double drawDot(cv::Mat& colorBgr, const cv::Point2f& centre, double coreRadiusPx,
                           double power);
 

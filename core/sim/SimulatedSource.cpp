@@ -90,6 +90,8 @@ void SimulatedSource::applyParameters(const ParameterSet& params) {
     noise_ = noise_.withSettings(SensorNoiseSettings::fromParameters(params));
     laserSettings_ = LaserSettings::fromParameters(params);
     seed_ = std::uint64_t(params.get(param::sim_seed));
+    camera_ = CameraPipeline(CameraPipelineSettings::fromParameters(params),
+                             cv::Size(intrinsics().width, intrinsics().height), seed_);
     fps_ = params.get(param::sim_fps);
     script_ =
         std::make_unique<LaserScript>(scene_, LaserScriptSettings::fromParameters(params), seed_);
@@ -172,6 +174,7 @@ std::optional<SimulatedFrame> SimulatedSource::grabWithTruth() {
     const CameraIntrinsics& k = intrinsics();
     RenderOutput render = rasterizer_.render(scene_);
     cv::RNG rng(mixSeed(seed_, index));
+    const double exposure = camera_.expose(render.color, sensorTimeS_);
 
     LaserAim aim = script_->aimAt(index);
     if (mouse) {
@@ -182,10 +185,13 @@ std::optional<SimulatedFrame> SimulatedSource::grabWithTruth() {
         laser_.shine(aim, tremor_->offsetRad(sensorTimeS_), laserSettings_, k, render.depth);
     double addedLevels = 0.0;
     if (shot.truth.visible) {
-        addedLevels = LaserPointer::drawDot(render.color, shot.truth.pixel, shot.spotRadiusPx,
-                                            laserSettings_.power);
+        DotLight light = DotLight::of(laserSettings_);
+        light.power *= exposure;
+        addedLevels =
+            LaserPointer::drawDot(render.color, shot.truth.pixel, shot.spotRadiusPx, light);
     }
     noise_.applyColor(render.color, rng);
+    camera_.develop(render.color, rng);
 
     SimulatedFrame out;
     Frame& frame = out.frame;

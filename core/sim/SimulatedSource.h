@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sensor/FrameSource.h"
+#include "sim/CameraPipeline.h"
 #include "sim/DepthNoiseModel.h"
 #include "sim/GroundTruth.h"
 #include "sim/HandTremor.h"
@@ -84,6 +85,7 @@ private:
     // Capture-thread state.
     DepthNoiseModel noise_;
     LaserSettings laserSettings_;
+    CameraPipeline camera_{CameraPipelineSettings{}, cv::Size(), 0};
     std::unique_ptr<LaserScript> script_;
     std::unique_ptr<HandTremor> tremor_;
     double fps_ = 30.0;

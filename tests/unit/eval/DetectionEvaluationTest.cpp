@@ -57,3 +57,21 @@ TEST(DetectionEvaluation, ReportsEveryFigureForEveryVariantOnTheSameFrames) {
     EXPECT_LT(never["lock_accuracy_forgiven"].get<double>(),
               good["lock_accuracy_forgiven"].get<double>());
 }
+
+TEST(DetectionEvaluation, ARandomCameraSeesTheSameCasesThroughOtherPixels) {
+    DetectionEvalOptions options;
+    options.frames = 60;
+    options.seed = 3;
+    options.variants = {{"default", ParameterSet()}};
+    options.defaultVariant = "default";
+    const auto ideal =
+        nlohmann::json::parse(runDetectionEvaluation(demoScene(), ParameterSet(), options));
+    options.randomCamera = true;
+    const auto random =
+        nlohmann::json::parse(runDetectionEvaluation(demoScene(), ParameterSet(), options));
+    EXPECT_EQ(ideal["camera"], "parameters");
+    EXPECT_EQ(random["camera"], "random per episode");
+    EXPECT_EQ(ideal["cases"], random["cases"]);
+    EXPECT_NE(ideal["detectors"]["default"]["laser_px_error_p50"],
+              random["detectors"]["default"]["laser_px_error_p50"]);
+}
