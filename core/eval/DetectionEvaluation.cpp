@@ -87,6 +87,8 @@ void randomiseCamera(ParameterSet& params, cv::RNG& rng) {
     params.set(param::sim_camera_flicker_amplitude,
                rng.uniform(0.0, 1.0) < 0.5 ? 0.0 : rng.uniform(0.05, 0.25));
     params.set(param::sim_camera_shot_noise, rng.uniform(0.0, 1.5));
+    params.set(param::sim_camera_exposure_ms,
+               rng.uniform(0.0, 1.0) < 0.5 ? 0.0 : rng.uniform(5.0, 33.0));
     params.set(param::sim_laser_power, rng.uniform(0.5, 3.0));
 }
 

@@ -73,6 +73,7 @@ CameraPipelineSettings CameraPipelineSettings::fromParameters(const ParameterSet
     s.flickerAmplitude = p.get(param::sim_camera_flicker_amplitude);
     s.flickerHz = p.get(param::sim_camera_flicker_hz);
     s.shotNoise = p.get(param::sim_camera_shot_noise);
+    s.exposureS = p.get(param::sim_camera_exposure_ms) / 1000.0;
     return s;
 }
 

@@ -20,6 +20,7 @@ struct CameraPipelineSettings {
     double flickerAmplitude{};  ///< relative swing of the light on a lamp-lit patch, 0 = none
     double flickerHz{};         ///< its beat with the frame rate
     double shotNoise{};         ///< photon noise: variance this times the level
+    double exposureS{};         ///< shutter time per frame, 0 = an instant
 
     /// The settings stored in a parameter set.
     static CameraPipelineSettings fromParameters(const ParameterSet& params);

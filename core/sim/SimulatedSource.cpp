@@ -150,6 +150,32 @@ std::optional<Frame> SimulatedSource::grab() {
     return std::move(simulated->frame);
 }
 
+double SimulatedSource::drawDotDuringExposure(cv::Mat& color, const LaserShot& shot,
+                                              const DotLight& light) const {
+    // The shutter closes at the frame's instant: while open, the dot came from where it was
+    // the frame before, along a straight line, spreading its light over the way.
+    const double open = std::min(1.0, camera_.settings().exposureS * fps_);
+    const cv::Point2f now = shot.truth.pixel;
+    if (open <= 0.0 || !lastDotPixel_)
+        return LaserPointer::drawDot(color, now, shot.spotRadiusPx, light);
+    const cv::Point2f way = (now - *lastDotPixel_) * float(open);
+    const int steps = std::clamp(int(std::ceil(2.0 * cv::norm(way))), 1, 32);
+    DotLight share = light;
+    share.power /= steps;
+    const cv::Mat before = color.clone();
+    for (int i = 0; i < steps; ++i) {
+        const float back = steps == 1 ? 0.0f : float(i) / float(steps - 1);
+        LaserPointer::drawDot(color, now - back * way, shot.spotRadiusPx, share);
+    }
+    cv::Mat added;
+    cv::subtract(color, before, added, cv::noArray(), CV_16SC3);
+    cv::Mat sum;
+    cv::transform(added, sum, cv::Matx13f(1.0f, 1.0f, 1.0f));
+    double most = 0.0;
+    cv::minMaxLoc(sum, nullptr, &most);
+    return most;
+}
+
 std::optional<SimulatedFrame> SimulatedSource::grabWithTruth() {
     std::optional<cv::Point2f> mouse;
     std::optional<ParameterSet> parameters;
@@ -187,9 +213,9 @@ std::optional<SimulatedFrame> SimulatedSource::grabWithTruth() {
     if (shot.truth.visible) {
         DotLight light = DotLight::of(laserSettings_);
         light.power *= exposure;
-        addedLevels =
-            LaserPointer::drawDot(render.color, shot.truth.pixel, shot.spotRadiusPx, light);
+        addedLevels = drawDotDuringExposure(render.color, shot, light);
     }
+    lastDotPixel_ = shot.truth.visible ? std::optional(shot.truth.pixel) : std::nullopt;
     noise_.applyColor(render.color, rng);
     camera_.develop(render.color, rng);
 

@@ -76,6 +76,10 @@ private:
     void applyParameters(const ParameterSet& params);
     /// Sleeps until the current frame is due when pacing in real time.
     void pace();
+    /// Draws the shot's dot as the shutter saw it (sim.camera.exposure_ms): a streak from the
+    /// last frame's dot when it moved; returns the most light added to a pixel (B + G + R).
+    double drawDotDuringExposure(cv::Mat& color, const LaserShot& shot,
+                                 const DotLight& light) const;
 
     Scene scene_;
     Rasterizer rasterizer_;
@@ -99,8 +103,9 @@ private:
     mutable std::mutex mutex_;
     std::optional<ParameterSet> pendingParameters_;
     std::optional<cv::Point2f> mouseAim_;
-    std::vector<PlacedObject> placed_;  ///< scene_.objects' latest poses, in the same order
-    bool posesChanged_ = false;         ///< placed_ has moves scene_ has not taken yet
+    std::optional<cv::Point2f> lastDotPixel_;  ///< where the dot was seen the frame before
+    std::vector<PlacedObject> placed_;         ///< scene_.objects' latest poses, in the same order
+    bool posesChanged_ = false;                ///< placed_ has moves scene_ has not taken yet
 };
 
 }  // namespace lasergrasp::core

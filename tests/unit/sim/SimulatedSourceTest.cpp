@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "common/SceneError.h"
 #include "sim/SceneLoader.h"
@@ -259,4 +260,31 @@ TEST(SimulatedSource, DemoSceneShowsAllEightObjectsAndALaserDot) {
     const std::string path = (folder / "sim_demo_frame.png").string();
     ASSERT_TRUE(cv::imwrite(path, frame->frame.color)) << path;
     std::cout << "[ artifact ] " << path << "\n";
+}
+
+TEST(SimulatedSource, AnOpenShutterStreaksAMovingDotAlongItsWay) {
+    // How wide the patch the dot lifts is: a still dot's, or the streak of a moving one.
+    const auto litPixels = [](double exposureMs) {
+        ParameterSet params;
+        params.set(param::sim_laser_tremor_deg, 0.0);
+        params.set(param::sim_color_noise_sigma, 0.0);
+        params.set(param::sim_camera_exposure_ms, exposureMs);
+        SimulatedSource source(flatScene(0.7), params, false);
+        source.aimLaserAt({300.0f, 240.0f});
+        source.grabWithTruth();
+        source.aimLaserAt({330.0f, 240.0f});
+        const auto moved = source.grabWithTruth();
+        params.set(param::sim_laser_enabled, false);
+        source.setParameters(params);
+        const auto dark = source.grabWithTruth();
+        cv::Mat lifted;
+        cv::absdiff(moved->frame.color, dark->frame.color, lifted);
+        cv::Mat red;
+        cv::extractChannel(lifted, red, 2);
+        return cv::boundingRect(red >= 40).width;
+    };
+    const int still = litPixels(0.0);
+    const int streak = litPixels(33.0);
+    EXPECT_GT(still, 0);
+    EXPECT_GT(streak, still + 20) << "30 px of way in one frame";
 }
