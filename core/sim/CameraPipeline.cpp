@@ -86,14 +86,15 @@ CameraPipeline::CameraPipeline(const CameraPipelineSettings& settings, cv::Size 
     const cv::Point2d centre(rng.uniform(0.2, 0.8) * size.width,
                              rng.uniform(0.2, 0.8) * size.height);
     const double sigma = size.width / 6.0;
-    lampPatch_.create(size, CV_32FC1);
+    cv::Mat patch(size, CV_32FC1);
     for (int y = 0; y < size.height; ++y) {
-        auto* row = lampPatch_.ptr<float>(y);
+        auto* row = patch.ptr<float>(y);
         for (int x = 0; x < size.width; ++x) {
             const double d2 = (x - centre.x) * (x - centre.x) + (y - centre.y) * (y - centre.y);
             row[x] = float(std::exp(-0.5 * d2 / (sigma * sigma)));
         }
     }
+    cv::merge(std::vector<cv::Mat>{patch, patch, patch}, lampPatch_);
 }
 
 double CameraPipeline::expose(cv::Mat& bgr, double timeS) {
@@ -106,12 +107,9 @@ double CameraPipeline::expose(cv::Mat& bgr, double timeS) {
     if (!lampPatch_.empty() && lampPatch_.size() == bgr.size()) {
         const double swing =
             settings_.flickerAmplitude * std::sin(2.0 * M_PI * settings_.flickerHz * timeS);
-        cv::Mat scale = 1.0f + float(swing) * lampPatch_;
         cv::Mat light;
         bgr.convertTo(light, CV_32FC3, gain_);
-        cv::Mat scale3;
-        cv::merge(std::vector<cv::Mat>{scale, scale, scale}, scale3);
-        light = light.mul(scale3);
+        light += light.mul(lampPatch_, swing);
         light.convertTo(bgr, CV_8UC3);
     } else if (gain_ != 1.0) {
         bgr.convertTo(bgr, CV_8UC3, gain_);

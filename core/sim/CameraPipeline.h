@@ -47,7 +47,7 @@ public:
 
 private:
     CameraPipelineSettings settings_;
-    cv::Mat lampPatch_;  ///< CV_32FC1: the share of each pixel's light that flickers
+    cv::Mat lampPatch_;  ///< CV_32FC3: the share of each pixel's light that flickers
     double gain_ = 1.0;
 };
 
