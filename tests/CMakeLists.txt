@@ -87,6 +87,13 @@ add_test(NAME cli_detect_laser_on_a_simulated_frame
          COMMAND lasergrasp-cli detect-laser --image ${CMAKE_CURRENT_BINARY_DIR}/cli-snap-color.png)
 set_tests_properties(cli_detect_laser_on_a_simulated_frame PROPERTIES FIXTURES_REQUIRED cli_snapshot
     PASS_REGULAR_EXPRESSION "\"status\": \"laser at \\(29[0-9]\\.[0-9], 22[0-9]\\.[0-9]\\)" LABELS cli)
+add_test(NAME cli_eval_laser_photos_bad_labels
+         COMMAND lasergrasp-cli eval-laser-photos --labels /nonexistent/labels.csv)
+set_tests_properties(cli_eval_laser_photos_bad_labels PROPERTIES
+    PASS_REGULAR_EXPRESSION "error: /nonexistent/labels.csv: cannot read the photo labels" LABELS cli)
+add_test(NAME cli_fit_laser_weights_needs_out COMMAND lasergrasp-cli fit-laser-weights --frames 5)
+set_tests_properties(cli_fit_laser_weights_needs_out PROPERTIES
+    PASS_REGULAR_EXPRESSION "--out is required" LABELS cli)
 add_test(NAME cli_eval_segmentation_sim COMMAND lasergrasp-cli eval-segmentation --sim 1 --seed 2)
 set_tests_properties(cli_eval_segmentation_sim PROPERTIES
     PASS_REGULAR_EXPRESSION "\"determination\".*\"mean_iou\"" LABELS cli)

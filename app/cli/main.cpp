@@ -23,6 +23,8 @@
 #include "eval/GraspTrials.h"
 #include "eval/HandTurnedRecording.h"
 #include "eval/HeadlessRun.h"
+#include "eval/LaserPhotoEvaluation.h"
+#include "eval/LaserWeightFit.h"
 #include "eval/ModelSearch.h"
 #include "eval/PoseBenchmark.h"
 #include "eval/ResultsReport.h"
@@ -132,6 +134,21 @@ int evalDetectionCommand(const WorldOptions& world, int frames, bool randomCamer
     return 0;
 }
 
+/// Fits the laser detector's score weights on simulated frames and writes the weights file.
+int fitLaserWeightsCommand(const WorldOptions& world, const std::vector<int>& seeds, int frames,
+                           bool idealCamera, const std::string& checkedOn, const std::string& out) {
+    core::LaserFitOptions options;
+    options.seeds.assign(seeds.begin(), seeds.end());
+    options.framesPerSeed = frames;
+    options.randomCamera = !idealCamera;
+    const core::LaserFitResult fit =
+        core::fitLaserWeights(loadWorld(world), loadParameters(world), options);
+    writeJson(fit.toJson(checkedOn), out);
+    std::cerr << "plain: " << fit.plain.dots << " dots, " << fit.plain.others << " others; "
+              << "merged: " << fit.merged.dots << " dots, " << fit.merged.others << " others\n";
+    return 0;
+}
+
 /// Segmentation figures on mOSD scenes or on random simulated table-tops.
 int evalSegmentationCommand(const WorldOptions& world, const std::string& mosdDir, int simScenes,
                             const std::string& imagesDir, const std::string& jsonPath) {
@@ -164,6 +181,7 @@ int detectLaserCommand(const std::string& imagePath, const std::string& paramsPa
     for (const auto& c : detector.lastCandidates()) {
         if (static_cast<int>(candidates.size()) >= top) break;
         candidates.push_back({{"centre", {c.centre.x, c.centre.y}},
+                              {"color", core::laserColorName(c.color)},
                               {"rejection", c.rejection},
                               {"confidence", c.confidence},
                               {"core_level", c.coreLevel},
@@ -185,6 +203,25 @@ int detectLaserCommand(const std::string& imagePath, const std::string& paramsPa
         report["laser"] = {{"centre", {centre.x, centre.y}}, {"confidence", result.laser->score}};
     }
     writeJson(report.dump(2), jsonPath);
+    return 0;
+}
+
+/// The laser detector, with the colour set and "auto", and the HSV baseline on the labelled
+/// real photos and on dot-less real frames.
+int evalLaserPhotosCommand(const std::string& labelsPath, const std::string& dataRoot,
+                           const std::vector<std::string>& dotless, const std::string& paramsPath,
+                           const std::string& jsonPath) {
+    const core::ParameterSet params =
+        paramsPath.empty() ? core::ParameterSet() : core::ParameterSet::load(paramsPath);
+    const std::string root =
+        dataRoot.empty() ? core::sharedDataRoot(core::repositoryRoot()) : dataRoot;
+    const auto photos = core::readLaserPhotos(core::resolveResourcePath(labelsPath), root);
+    core::LaserPhotoOptions options;
+    options.dotlessSources = dotless;
+    if (dotless.empty() && std::filesystem::is_directory(root + "/mosd/learn")) {
+        options.dotlessSources.push_back("pcd:" + root + "/mosd/learn");
+    }
+    writeJson(core::evaluateLaserPhotos(photos, params, options).toJson(), jsonPath);
     return 0;
 }
 
@@ -311,6 +348,14 @@ int reportCommand(const WorldOptions& world, bool quick, const std::string& outP
     if (std::filesystem::is_directory(mosd)) {
         options.mosdDir = mosd;
         options.mosdLabel = std::filesystem::relative(mosd, root).string();
+    }
+    const std::string photoLabels = root + "/resources/labels/laser-photos.csv";
+    if (std::filesystem::is_directory(core::sharedDataRoot(root) + "/laser")) {
+        options.laserPhotoLabels = photoLabels;
+        options.sharedDataDir = core::sharedDataRoot(root);
+    } else {
+        std::cerr << "report: " << core::sharedDataRoot(root)
+                  << "/laser not found: the real laser photos are left out\n";
     }
     std::ostringstream stamp;
     const std::string commit = firstLineOf("git -C '" + root + "' rev-parse --short HEAD");
@@ -496,6 +541,43 @@ int main(int argc, char** argv) {
         if (mosdDir.empty() && simScenes == 0) throw CLI::ValidationError("give --mosd or --sim");
     });
 
+    std::vector<int> fitSeeds{1, 2, 3, 4, 5, 6, 7, 8};
+    int fitFrames = 1000;
+    bool fitIdealCamera = false;
+    std::string fitCheckedOn = "not checked yet", fitOut;
+    CLI::App* fitWeights = app.add_subcommand(
+        "fit-laser-weights",
+        "Fit the laser detector's score weights on simulated frames (a weights JSON)");
+    fitWeights->add_option("--scene", world.scene, "Scene: 'demo' or a scene JSON file");
+    fitWeights->add_option("--params", world.params, "Parameter JSON file (the gates to fit for)");
+    fitWeights->add_option("--seeds", fitSeeds, "Seeds of the detection benchmark to fit on")
+        ->delimiter(',')
+        ->capture_default_str();
+    fitWeights->add_option("--frames", fitFrames, "Frames per seed")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+    fitWeights->add_flag("--ideal-camera", fitIdealCamera,
+                         "Fit on the parameters' camera instead of one drawn per episode");
+    fitWeights->add_option("--checked-on", fitCheckedOn, "Where the weights were checked (text)");
+    fitWeights->add_option("--out", fitOut, "The weights file to write")->required();
+
+    std::string photoLabels = "resources/labels/laser-photos.csv", photoData;
+    std::vector<std::string> dotlessSources;
+    CLI::App* evalPhotos = app.add_subcommand(
+        "eval-laser-photos",
+        "Laser detection on labelled real photos and dot-less real frames, beside an HSV "
+        "threshold baseline");
+    evalPhotos->add_option("--labels", photoLabels, "Photo labels (file,color,scale,kind,x,y)")
+        ->capture_default_str();
+    evalPhotos->add_option("--data", photoData,
+                           "Folder the labels' paths start from (default: ../shared/data)");
+    evalPhotos->add_option(
+        "--dotless", dotlessSources,
+        "Sources without a laser, e.g. pcd:DIR (default: the mOSD learn scenes)");
+    evalPhotos->add_option("--params", world.params, "Parameter JSON file (defaults when absent)");
+    evalPhotos->add_option("--json", jsonPath,
+                           "Write the JSON report here ('-' or absent: stdout)");
+
     std::string imagePath;
     int top = 5;
     CLI::App* detectLaser = app.add_subcommand(
@@ -665,6 +747,14 @@ int main(int argc, char** argv) {
             return makeHandTurnedCommand(world, captureKind, captureK, handTurnedDir, jsonPath);
         if (detectLaser->parsed())
             return detectLaserCommand(imagePath, world.params, top, jsonPath);
+        if (fitWeights->parsed()) {
+            return fitLaserWeightsCommand(world, fitSeeds, fitFrames, fitIdealCamera, fitCheckedOn,
+                                          fitOut);
+        }
+        if (evalPhotos->parsed()) {
+            return evalLaserPhotosCommand(photoLabels, photoData, dotlessSources, world.params,
+                                          jsonPath);
+        }
     } catch (const std::exception& e) {
         std::cerr << "error: " << e.what() << '\n';
         return 1;

@@ -1,6 +1,7 @@
 #include "eval/DetectionEvaluation.h"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <memory>
 
@@ -90,6 +91,10 @@ void randomiseCamera(ParameterSet& params, cv::RNG& rng) {
     params.set(param::sim_camera_exposure_ms,
                rng.uniform(0.0, 1.0) < 0.5 ? 0.0 : rng.uniform(5.0, 33.0));
     params.set(param::sim_laser_power, rng.uniform(0.5, 3.0));
+    // The halo and its tint as the real photos show them (docs/benchmarks.md): from the faint
+    // pink ring on a white surface to the simulation's bright red one, log-uniformly.
+    params.set(param::sim_laser_halo_gain, 0.85 * std::exp(rng.uniform(std::log(0.1), 0.0)));
+    params.set(param::sim_laser_cross_talk, std::exp(rng.uniform(0.0, std::log(5.0))));
 }
 
 /// Points the simulated user's laser for one episode of the given case.
@@ -133,10 +138,6 @@ int matchObject(const cv::Rect2f& box, const GroundTruth& truth) {
 
 /// Whether the camera can see the dot at all: in the image and not drowned in a clipped
 /// highlight (see DetectionEvalOptions::minObservableLevels).
-bool laserObservable(const LaserTruth& laser, double minObservableLevels) {
-    return laser.visible && laser.addedLevels >= minObservableLevels;
-}
-
 /// Detections as a perfect detector would report them, for the ideal lock: every object's true
 /// box, and the dot wherever the camera can see it.
 Detections truthDetections(const GroundTruth& truth, double minObservableLevels) {
@@ -350,8 +351,13 @@ std::string laserCaseName(LaserCase c) {
     return "?";
 }
 
-std::string runDetectionEvaluation(const Scene& scene, const ParameterSet& simParams,
-                                   const DetectionEvalOptions& options) {
+bool laserObservable(const LaserTruth& laser, double minObservableLevels) {
+    return laser.visible && laser.addedLevels >= minObservableLevels;
+}
+
+void forEachEvaluationFrame(const Scene& scene, const ParameterSet& simParams,
+                            const DetectionEvalOptions& options,
+                            const std::function<void(const EvaluationFrame&)>& visit) {
     ParameterSet params = simParams;
     params.set(param::sim_seed, static_cast<int>(options.seed % 1000000000));
     SimulatedSource source(scene, params, false);
@@ -362,16 +368,9 @@ std::string runDetectionEvaluation(const Scene& scene, const ParameterSet& simPa
     if (targets.objectIds.empty() || targets.table.empty()) {
         throw std::runtime_error("the scene shows no object or no free table to aim at");
     }
-
-    std::vector<std::unique_ptr<Pipeline>> pipelines;
-    std::vector<DetectorScore> scores(options.variants.size());
-    for (const auto& v : options.variants)
-        pipelines.push_back(std::make_unique<Pipeline>(v.params));
-    LockTracker ideal(params);
     cv::RNG rng(options.seed * 7919 + 17);
     // Apart from the cases' draws, so that a random camera sees the same cases.
     cv::RNG cameraRng(options.seed * 104729 + 5);
-    std::map<std::string, int> caseFrames;
     LaserCase current = LaserCase::Sweep;
     for (int i = 0; i < options.frames; ++i) {
         if (i % options.episodeFrames == 0) {
@@ -382,11 +381,25 @@ std::string runDetectionEvaluation(const Scene& scene, const ParameterSet& simPa
         }
         const auto simulated = source.grabWithTruth();
         if (!simulated) throw std::runtime_error("the simulation stopped");
-        const FramePtr shared = std::make_shared<const Frame>(simulated->frame);
-        const GroundTruth& truth = simulated->truth;
+        visit(EvaluationFrame{i, current, *simulated});
+    }
+}
+
+std::string runDetectionEvaluation(const Scene& scene, const ParameterSet& simParams,
+                                   const DetectionEvalOptions& options) {
+    std::vector<std::unique_ptr<Pipeline>> pipelines;
+    std::vector<DetectorScore> scores(options.variants.size());
+    for (const auto& v : options.variants)
+        pipelines.push_back(std::make_unique<Pipeline>(v.params));
+    LockTracker ideal(simParams);
+    std::map<std::string, int> caseFrames;
+    forEachEvaluationFrame(scene, simParams, options, [&](const EvaluationFrame& f) {
+        const int i = f.index;
+        const FramePtr shared = std::make_shared<const Frame>(f.simulated.frame);
+        const GroundTruth& truth = f.simulated.truth;
         const int idealId =
             lockedId(ideal.update(truthDetections(truth, options.minObservableLevels)), truth);
-        const std::string caseName = laserCaseName(current);
+        const std::string caseName = laserCaseName(f.laserCase);
         ++caseFrames[caseName];
         for (std::size_t v = 0; v < pipelines.size(); ++v) {
             const FrameResult r = pipelines[v]->process(shared);
@@ -398,7 +411,7 @@ std::string runDetectionEvaluation(const Scene& scene, const ParameterSet& simPa
                 saveMiss(options.missesDir, i, caseName, r, truth);
             }
         }
-    }
+    });
 
     nlohmann::json cases = nlohmann::json::object();
     for (const auto& c : kCaseShares) {

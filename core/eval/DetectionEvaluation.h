@@ -6,8 +6,11 @@
 #include <string>
 #include <vector>
 
+#include <functional>
+
 #include "params/ParameterTable.h"
 #include "sim/Scene.h"
+#include "sim/SimulatedSource.h"
 
 namespace lasergrasp::core {
 
@@ -85,6 +88,23 @@ struct DetectorScore {
     std::map<std::string, std::vector<double>> stageMs;
     std::map<std::string, std::pair<int, int>> laserRecallByCase;  ///< case -> (found, visible)
 };
+
+/// One frame of the benchmark's episodes.
+struct EvaluationFrame {
+    int index = 0;
+    LaserCase laserCase{};
+    const SimulatedFrame& simulated;
+};
+
+/// Generates the benchmark's frames: scripted laser episodes of options.episodeFrames frames,
+/// the hard cases in their stated shares, the camera drawn per episode when
+/// options.randomCamera, all from options.seed; hands each frame to `visit` in order.
+void forEachEvaluationFrame(const Scene& scene, const ParameterSet& simParams,
+                            const DetectionEvalOptions& options,
+                            const std::function<void(const EvaluationFrame&)>& visit);
+
+/// Whether a camera can see the dot: visible and adding at least `minObservableLevels`.
+bool laserObservable(const LaserTruth& laser, double minObservableLevels);
 
 /// Runs every variant on the same simulated frames along scripted laser episodes, with hard
 /// cases in fixed proportions, and returns the JSON report

@@ -13,6 +13,7 @@
 #include "eval/GraspTrials.h"
 #include "eval/HandTurnedRecording.h"
 #include "eval/HeadlessRun.h"
+#include "eval/LaserPhotoEvaluation.h"
 #include "eval/PoseBenchmark.h"
 #include "eval/RecordSession.h"
 #include "eval/SegmentationEvaluation.h"
@@ -77,10 +78,11 @@ std::string table(const std::vector<Row>& rows) {
     return out.str();
 }
 
-nlohmann::json detection(const Sizes& sizes, const ParameterSet& params) {
+nlohmann::json detection(const Sizes& sizes, const ParameterSet& params, bool randomCamera) {
     DetectionEvalOptions options;
     options.frames = sizes.detectionFrames;
     options.seed = kDetectionSeed;
+    options.randomCamera = randomCamera;
     options.variants = {{"classic+depth", params}};
     options.defaultVariant = "classic+depth";
     return nlohmann::json::parse(runDetectionEvaluation(demoScene(), params, options));
@@ -209,7 +211,7 @@ ResultsReport runResultsReport(const ResultsReportOptions& options, const Parame
         if (progress) progress(what);
     };
     step("detection");
-    const nlohmann::json det = detection(sizes, params)["detectors"]["classic+depth"];
+    const nlohmann::json det = detection(sizes, params, false)["detectors"]["classic+depth"];
     // The timed benchmarks first, while the machine is as quiet as at the start.
     step("live loop");
     const HeadlessRunReport run = liveLoop(sizes.runFrames, params);
@@ -225,6 +227,18 @@ ResultsReport runResultsReport(const ResultsReportOptions& options, const Parame
     simSeg.scenes = sizes.segmentationScenes;
     simSeg.seed = kSegmentationSeed;
     const nlohmann::json seg = nlohmann::json::parse(runSimSegmentationEvaluation(simSeg, params));
+    step("detection, random camera");
+    const nlohmann::json randomDet = detection(sizes, params, true)["detectors"]["classic+depth"];
+    std::optional<nlohmann::json> photos;
+    if (!options.laserPhotoLabels.empty()) {
+        step("real laser photos");
+        LaserPhotoOptions photoOptions;
+        if (!options.mosdDir.empty()) photoOptions.dotlessSources = {"pcd:" + options.mosdDir};
+        photos = nlohmann::json::parse(
+            evaluateLaserPhotos(readLaserPhotos(options.laserPhotoLabels, options.sharedDataDir),
+                                params, photoOptions)
+                .toJson())["laser_photos"];
+    }
     step("pose (paper protocol)");
     const std::string method = params.get(param::pose_method);
     const nlohmann::json paper = poseBench(sizes.paperRepeats, false, params)["methods"][method];
@@ -259,6 +273,31 @@ ResultsReport runResultsReport(const ResultsReportOptions& options, const Parame
         {"detection path p50 / p95",
          ms(det["ms_per_frame_p50"]) + " / " + ms(det["ms_per_frame_p95"]), simDet},
     };
+    const std::string randomCam = simDet + ", a camera and pointer drawn per episode";
+    headline.push_back(
+        {"laser recall / precision, random camera",
+         percent(randomDet["laser_recall"]) + " / " + percent(randomDet["laser_precision"]),
+         randomCam});
+    headline.push_back(
+        {"false locks / time to lock p50, random camera",
+         percent(randomDet["false_lock_rate"]) + " / " + ms(randomDet["time_to_lock_ms_p50"]),
+         randomCam});
+    if (photos) {
+        const auto photoRow = [&](const char* key, const std::string& name) {
+            const nlohmann::json& s = (*photos)[key];
+            headline.push_back(
+                {"laser on real photos, " + name,
+                 "recall " + percent(s["laser_recall"]) + ", precision " +
+                     percent(s["laser_precision"]) + ", detections on " + percent(s["fp_rate"]) +
+                     " of dot-less frames",
+                 std::to_string(s["visible"].get<int>()) + " photos with a dot, " +
+                     std::to_string(s["dotless"].get<int>()) +
+                     " dot-less real frames (development data: looked at, not fitted on)"});
+        };
+        photoRow("pointer_colour", "colour set");
+        photoRow("auto_colour", "colour auto");
+        photoRow("hsv_baseline", "HSV threshold baseline");
+    }
     if (mosd) {
         headline.push_back(
             {"segmentation mean IoU", number((*mosd)["overall"]["mean_iou"], 3),

@@ -15,6 +15,8 @@ struct ResultsReportOptions {
     std::string stamp;
     std::string mosdDir;    ///< mOSD scenes for the segmentation; empty: left out, and said so
     std::string mosdLabel;  ///< how the page names that folder ("../shared/data/mosd/learn")
+    std::string laserPhotoLabels;  ///< resources/labels/laser-photos.csv; empty: left out
+    std::string sharedDataDir;     ///< where those labels' photos are
 };
 
 /// docs/results.md and its headline table (the strict figures, one row each).
@@ -27,7 +29,8 @@ struct ResultsReport {
 /// "<!-- headline:end -->" lines replaced by `table`; nullopt when it has no such markers.
 std::optional<std::string> withHeadline(const std::string& document, const std::string& table);
 
-/// Runs detection, segmentation, pose, grasp and live-loop benchmarks at the chosen size and
+/// Runs detection (the parameters' camera and a random one), the real laser photos,
+/// segmentation, pose, grasp and live-loop benchmarks at the chosen size and
 /// writes their figures as markdown, strict figures first and forgiving ones named as such.
 /// `progress` is told which benchmark starts. Throws std::runtime_error when one fails.
 ResultsReport runResultsReport(const ResultsReportOptions& options, const ParameterSet& params,

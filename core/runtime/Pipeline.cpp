@@ -211,7 +211,10 @@ FrameResult Pipeline::process(const FramePtr& frame) {
     // points whichever detector drew its box.
     result.segmentation = timeStage(result.timings, "segmentation", [&] {
         std::optional<LaserLight> light;
-        if (laser.laser) light = LaserLight{laser.laser->box, laserChannel_};
+        if (laser.laser) {
+            light =
+                LaserLight{laser.laser->box, laser.channel >= 0 ? laser.channel : laserChannel_};
+        }
         return std::make_shared<const TabletopSegmentation>(segmenter_.segment(*frame, light));
     });
     result.detections = detectObjects(result.preprocessed, result);

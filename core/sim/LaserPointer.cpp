@@ -9,8 +9,6 @@ namespace lasergrasp::core {
 namespace {
 
 constexpr double kMinCoreRadiusPx = 1.0;  ///< a real dot never shrinks below ~2 px across
-/// The halo's light at its centre, a share of the full scale of the laser's own channel.
-constexpr double kHaloGain = 0.85;
 
 /// The ideal depth at the pixel nearest to (u, v), NaN when there is none.
 float depthNear(const cv::Mat& depth, double u, double v) {
@@ -32,6 +30,8 @@ LaserSettings LaserSettings::fromParameters(const ParameterSet& params) {
     s.wavelength = params.get(param::sim_laser_color) == "green" ? LaserWavelength::Green532
                                                                  : LaserWavelength::Red650;
     s.coreGain = params.get(param::sim_laser_core_gain);
+    s.haloGain = params.get(param::sim_laser_halo_gain);
+    s.crossTalk = params.get(param::sim_laser_cross_talk);
     return s;
 }
 
@@ -40,10 +40,12 @@ DotLight DotLight::of(const LaserSettings& settings) {
     // more than blue; at 532 nm both pass little. Chosen so that a red dot of power 1 keeps a
     // white core, and a green one at power 1 lifts blue and red to 180-240 without clipping
     // them, as the real green footage of issue 20 showed.
-    const cv::Vec3d response = settings.wavelength == LaserWavelength::Green532
-                                   ? cv::Vec3d(0.06, 1.0, 0.05)
-                                   : cv::Vec3d(0.094, 0.13, 1.0);
-    return {settings.power, settings.coreGain, response};
+    const bool green = settings.wavelength == LaserWavelength::Green532;
+    cv::Vec3d response = green ? cv::Vec3d(0.06, 1.0, 0.05) : cv::Vec3d(0.094, 0.13, 1.0);
+    for (int c = 0; c < 3; ++c) {
+        if (c != (green ? 1 : 2)) response[c] = std::min(1.0, response[c] * settings.crossTalk);
+    }
+    return {settings.power, settings.coreGain, settings.haloGain, response};
 }
 
 LaserPointer::LaserPointer(const Scene& scene)
@@ -140,7 +142,7 @@ double LaserPointer::drawDot(cv::Mat& colorBgr, const cv::Point2f& centre, doubl
             const double d = std::hypot(x - cx, y - cy);
             const double core = std::clamp(r + 0.5 - d, 0.0, 1.0);
             const double halo = std::exp(-0.5 * (d / haloSigma) * (d / haloSigma));
-            const double added = gain * (light.coreGain * core + kHaloGain * halo);
+            const double added = gain * (light.coreGain * core + light.haloGain * halo);
             cv::Vec3b& px = row[x];
             const int before = px[0] + px[1] + px[2];
             for (int c = 0; c < 3; ++c)

@@ -24,7 +24,9 @@ struct LaserSettings {
     double divergenceMrad{};  ///< radius growth per metre travelled
     double power{};           ///< brightness relative to a typical 5 mW red pointer
     LaserWavelength wavelength{};
-    double coreGain{};  ///< the core's light at power 1, in full scales of its own channel
+    double coreGain{};   ///< the core's light at power 1, in full scales of its own channel
+    double haloGain{};   ///< the halo's light at its centre at power 1, the same way
+    double crossTalk{};  ///< multiplies the other channels' share of the light
 
     /// The settings stored in a parameter set.
     static LaserSettings fromParameters(const ParameterSet& params);
@@ -37,6 +39,7 @@ struct LaserSettings {
 struct DotLight {
     double power = 0.0;     ///< sim.laser.power
     double coreGain = 0.0;  ///< sim.laser.core_gain
+    double haloGain = 0.0;  ///< sim.laser.halo_gain
     cv::Vec3d response;     ///< B, G, R share of the light (the laser's own channel 1)
 
     static DotLight of(const LaserSettings& settings);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -31,6 +32,7 @@ AddedLightSettings AddedLightSettings::fromParameters(const ParameterSet& params
     s.changedLevel = params.get(param::vision_laser_change_changed_level);
     s.maxChangedShare = params.get(param::vision_laser_change_max_changed_share);
     s.clippedLevel = params.get(param::vision_laser_change_clipped_level);
+    s.followGain = params.get(param::vision_laser_change_follow_gain);
     return s;
 }
 
@@ -58,6 +60,11 @@ void AddedLight::measure(const cv::Mat& bgr) {
         restart();
         added_ = cv::Mat::zeros(frame_.size(), CV_32FC1);
         return;
+    }
+    if (settings_.followGain) {
+        const float gain = globalGain();
+        constexpr float kGainTolerance = 0.01f;  // below this, noise: leave the background be
+        if (std::abs(gain - 1.0f) > kGainTolerance) background_ *= gain;
     }
     // One pass over the pixels instead of six whole-image OpenCV calls (subtract, max, channel
     // sum, compare, count): the model runs on every frame inside the detector's time budget.
@@ -87,6 +94,53 @@ void AddedLight::measure(const cv::Mat& bgr) {
         return;
     }
     ready_ = steadyFrames_ >= settings_.readyFrames;
+}
+
+cv::Vec3f AddedLight::addedColourNear(const cv::Point2f& p, int radius, int roomIn) const {
+    constexpr float kRoom = 60.0f;  // levels below clipping the channel must start from
+    cv::Vec3f sum(0.0f, 0.0f, 0.0f);
+    if (frame_.empty() || background_.size() != frame_.size()) return sum;
+    const cv::Point c(int(std::lround(p.x)), int(std::lround(p.y)));
+    const cv::Rect window = cv::Rect(c.x - radius, c.y - radius, 2 * radius + 1, 2 * radius + 1) &
+                            cv::Rect(0, 0, frame_.cols, frame_.rows);
+    const int clipped = settings_.clippedLevel;
+    for (int y = window.y; y < window.y + window.height; ++y) {
+        const uchar* in = frame_.ptr<uchar>(y);
+        const float* bg = background_.ptr<float>(y);
+        for (int x = window.x; x < window.x + window.width; ++x) {
+            const uchar* v = in + 3 * x;
+            if (v[0] >= clipped || v[1] >= clipped || v[2] >= clipped) continue;
+            if (bg[3 * x + roomIn] > float(clipped) - kRoom) continue;
+            for (int k = 0; k < 3; ++k) sum[k] += std::max(0.0f, float(v[k]) - bg[3 * x + k]);
+        }
+    }
+    return sum;
+}
+
+float AddedLight::globalGain() const {
+    // Every 8th pixel of every 8th row: a few thousand samples, enough for a median and far
+    // cheaper than the whole image. Dark pixels are mostly noise, clipped ones say nothing.
+    constexpr int kStride = 8;
+    constexpr float kDarkest = 16.0f;
+    // One gain for all channels: exposure and sensor gain scale them alike, and a channel
+    // clipped on a bright surface then takes the others' gain.
+    const float clipped = float(settings_.clippedLevel);
+    std::vector<float> ratios;
+    for (int y = kStride / 2; y < frame_.rows; y += kStride) {
+        const uchar* in = frame_.ptr<uchar>(y);
+        const float* bg = background_.ptr<float>(y);
+        for (int x = kStride / 2; x < frame_.cols; x += kStride) {
+            for (int k = 0; k < 3; ++k) {
+                const float b = bg[3 * x + k], f = float(in[3 * x + k]);
+                if (b >= kDarkest && b < clipped && f < clipped) ratios.push_back(f / b);
+            }
+        }
+    }
+    constexpr std::size_t kFewestSamples = 100;
+    if (ratios.size() < kFewestSamples) return 1.0f;
+    auto middle = ratios.begin() + std::ptrdiff_t(ratios.size() / 2);
+    std::nth_element(ratios.begin(), middle, ratios.end());
+    return *middle;
 }
 
 void AddedLight::restart() {

@@ -18,6 +18,7 @@ struct AddedLightSettings {
     int changedLevel{};        ///< added light (sum of 3 channels) that counts a pixel as changed
     double maxChangedShare{};  ///< more changed pixels than this: the scene itself moved
     int clippedLevel{};        ///< a channel this bright may have clipped under the camera's noise
+    bool followGain{};         ///< rescale the background when the whole image is scaled
 
     /// The settings stored in a parameter set.
     static AddedLightSettings fromParameters(const ParameterSet& params);
@@ -38,7 +39,10 @@ struct AddedLightSettings {
 /// pixels around the dot detected in that frame stay unknown until the dot leaves them, and no
 /// candidate there can be called static (knownNear()).
 ///
-/// When more than a small share of the image changed (the camera moved, a light went on, a new
+/// A change that scales the whole image (auto exposure, gain, a flickering or dimmed light) is
+/// followed: the background is scaled by the frame's median gain before the added
+/// light is measured, so that neither the step nor the dot present during it blinds the model.
+/// When more than a small share of the image changed after that (the camera moved, a new
 /// scene), the model says it is not ready and learns again; the detector then works on the
 /// single frame alone, as before the model existed. Written by hand: OpenCV's background
 /// subtractors (MOG2, KNN) model a foreground that may be darker or brighter and have no notion
@@ -76,10 +80,17 @@ public:
     /// spot on a 1 px, then 1/4 px grid, too small a problem for a general optimiser.
     cv::Point2f spotCentre(const cv::Point2f& start, double sigma, int searchPx,
                            const cv::Vec3f& colour) const;
+    /// The light the last frame adds within `radius` px of `p`, summed per B, G, R channel over
+    /// the pixels where no channel may have clipped and channel `roomIn` had room to rise in the
+    /// background (a clipped core, or a red dot on an orange, says nothing of its colour).
+    cv::Vec3f addedColourNear(const cv::Point2f& p, int radius, int roomIn) const;
     /// Share of the last frame's pixels that changed (added at least changedLevel).
     double changedShare() const { return changedShare_; }
 
 private:
+    /// The median ratio of the frame to the background over a sparse grid of lit, unclipped
+    /// pixels and channels: an exposure or gain step, or a flickering light, scales the image.
+    float globalGain() const;
     /// Starts the background again from the frame last measured.
     void restart();
     /// Marks the dot's surroundings unknown in a first background; elsewhere, the dot has left.

@@ -40,6 +40,13 @@ constexpr double kBrightMaxClippedFar = 0.35;
 /// headroom).
 constexpr int kBrightSeedContrast = 8;
 
+/// A laser adds its light mostly to its own channel (about 0.8 of the unclipped halo's in the
+/// simulation, less where chroma subsampling smears it); flicker, exposure and compression
+/// noise add to every channel alike (a third each). Below kAddedColourMinLevels of
+/// unclipped added light (a dot clipped all round) the colour is unknown and not tested.
+constexpr double kAddedLaserShare = 0.5;
+constexpr double kAddedColourMinLevels = 60.0;
+
 /// A candidate re-centred on a halo beside a highlight is only taken when the white around it is
 /// irregular (rays leave the white at different radii): an isolated round blob is a highlight.
 constexpr double kMergedMaxRoundness = 0.85;
@@ -105,8 +112,8 @@ std::string formatNumber(double value, const char* format) {
 
 /// The strongest reason a gated candidate failed, in words, or "no <colour> halo" for one that
 /// passed the gates but scored low.
-std::string reasonOf(const LaserCandidate& c, LaserColor color) {
-    return c.rejection.empty() ? "no " + laserColorName(color) + " halo" : c.rejection;
+std::string reasonOf(const LaserCandidate& c) {
+    return c.rejection.empty() ? "no " + laserColorName(c.color) + " halo" : c.rejection;
 }
 
 }  // namespace
@@ -121,6 +128,12 @@ int laserChannel(LaserColor color) {
             break;
     }
     return 2;
+}
+
+float coreLevelOf(const cv::Vec3f& bgr, LaserColor color, int tint) {
+    const int laser = laserChannel(color);
+    return std::min(
+        {bgr[laser], bgr[(laser + 1) % 3] + float(tint), bgr[(laser + 2) % 3] + float(tint)});
 }
 
 std::string laserColorName(LaserColor color) {
@@ -141,6 +154,8 @@ LaserDetectorSettings LaserDetectorSettings::fromParameters(const ParameterSet& 
     s.color = color == "green"  ? LaserColor::Green
               : color == "blue" ? LaserColor::Blue
                                 : LaserColor::Red;
+    s.autoColor = color == "auto";
+    s.coreTint = params.get(param::vision_laser_core_tint);
     s.minCoreContrast = params.get(param::vision_laser_min_core_contrast);
     s.minCoreLevel = params.get(param::vision_laser_min_core_level);
     s.minCoreRadiusPx = params.get(param::vision_laser_min_core_radius_px);
@@ -169,6 +184,8 @@ LaserDetector::LaserDetector(const ParameterSet& params)
 
 LaserDetector::LaserDetector(const LaserDetectorSettings& settings)
     : settings_(settings), change_(settings.change) {
+    colors_ = settings_.autoColor ? std::vector<LaserColor>{LaserColor::Red, LaserColor::Green}
+                                  : std::vector<LaserColor>{settings_.color};
     const double r = std::max(0.5, settings_.windowScalePx);
     topHatAperture_ = 2 * int(std::lround(1.6 * r)) + 1;
     rayLength_ = std::max(8, int(std::ceil(5.5 * r)) + 1);
@@ -240,7 +257,8 @@ cv::Point2f LaserDetector::centreOf(const cv::Mat& topHat, const cv::Point& seed
 }
 
 std::optional<cv::Point2f> LaserDetector::haloCentre(const cv::Mat& bgr, const cv::Mat& white,
-                                                     const cv::Point& seed) const {
+                                                     const cv::Point& seed,
+                                                     LaserColor color) const {
     // A core that touches a highlight merges with it into one white region; the halo around
     // the core still shows where the dot is. The white pixel whose surrounding annulus is the
     // most laser-coloured is taken as the core (the highlight's own pixels see white around
@@ -249,7 +267,7 @@ std::optional<cv::Point2f> LaserDetector::haloCentre(const cv::Mat& bgr, const c
     const int reach = rayLength_;
     const cv::Rect roi = cv::Rect(seed.x - reach, seed.y - reach, 2 * reach + 1, 2 * reach + 1) &
                          cv::Rect(0, 0, bgr.cols, bgr.rows);
-    const int laser = laserChannel(settings_.color);
+    const int laser = laserChannel(color);
     auto excessAt = [&](int x, int y) {
         const cv::Vec3b& v =
             bgr.at<cv::Vec3b>(std::clamp(y, 0, bgr.rows - 1), std::clamp(x, 0, bgr.cols - 1));
@@ -289,16 +307,18 @@ std::optional<cv::Point2f> LaserDetector::haloCentre(const cv::Mat& bgr, const c
     return cv::Point2f(float(sx / sum), float(sy / sum));
 }
 
-LaserCandidate LaserDetector::measureAt(const cv::Mat& bgr, const cv::Point2f& centre) const {
+LaserCandidate LaserDetector::measureAt(const cv::Mat& bgr, const cv::Point2f& centre,
+                                        LaserColor color) const {
     LaserCandidate c;
     c.centre = centre;
+    c.color = color;
     // Most seeds are off-white highlights: the core level settles them before the rays.
-    const cv::Vec3f v0 = sampleBgr(bgr, centre.x, centre.y);
-    c.coreLevel = std::min({v0[0], v0[1], v0[2]});
+    const int tint = settings_.coreTint;
+    c.coreLevel = coreLevelOf(sampleBgr(bgr, centre.x, centre.y), color, tint);
     if (c.coreLevel < settings_.minCoreLevel) return c;
 
     const int n = rayLength_;
-    const int laser = laserChannel(settings_.color);
+    const int laser = laserChannel(color);
     const int other1 = (laser + 1) % 3;
     const int other2 = (laser + 2) % 3;
     std::vector<double> m(std::size_t(kRays) * n), lasr(m.size()), other(m.size());
@@ -322,8 +342,9 @@ LaserCandidate LaserDetector::measureAt(const cv::Mat& bgr, const cv::Point2f& c
         median[d] = quantile(column, 0.5);
     }
     const double surround = median[std::min(surroundPx_, n - 1)];
-    c.coreContrast = c.coreLevel - surround;
-    const double half = 0.5 * (c.coreLevel + surround);
+    c.surroundLevel = surround;
+    c.coreContrast = median[0] - surround;
+    const double half = 0.5 * (median[0] + surround);
     c.coreRadiusPx = crossing(median.data(), n, half);
     int round = 0;
     for (int t = 0; t < kRays; ++t) {
@@ -387,7 +408,7 @@ std::string LaserDetector::gate(const LaserCandidate& c) const {
     // near white: the core cannot stand out by more than the headroom left, and the half-contrast
     // edge moves out into the halo. Only for a spot with a compact red halo: a highlight on a
     // red or orange surface has the laser channel clipped far out and no halo step.
-    const double surround = c.coreLevel - c.coreContrast;
+    const double surround = c.surroundLevel;
     const bool bright = surround >= settings_.brightSurroundLevel &&
                         c.haloMedian >= kBrightMinHalo && c.saturatedFar <= kBrightMaxClippedFar;
     const double minContrast =
@@ -409,18 +430,31 @@ std::string LaserDetector::gate(const LaserCandidate& c) const {
     return "";
 }
 
+void LaserDetector::coreLevelImage(LaserColor color, cv::Mat& out) {
+    const int laser = laserChannel(color);
+    cv::min(channels_[(laser + 1) % 3], channels_[(laser + 2) % 3], out);
+    if (settings_.coreTint > 0) cv::add(out, cv::Scalar(settings_.coreTint), out);  // saturates
+    cv::min(out, channels_[laser], out);
+}
+
 std::vector<cv::Point> LaserDetector::seeds(const cv::Mat& bgr) {
-    // White (all channels high) and narrower than the top-hat aperture. The buffers are
-    // members: reusing them avoids fresh pages (and their faults) every frame.
+    // A high core level (white, or white tinted towards the laser) narrower than the top-hat
+    // aperture. The buffers are members: reusing them avoids fresh pages (and their faults)
+    // every frame.
     cv::split(bgr, channels_);
     cv::min(channels_[0], channels_[1], white_);
     cv::min(white_, channels_[2], white_);
+    coreLevelImage(colors_.front(), tinted_);
+    for (std::size_t i = 1; i < colors_.size(); ++i) {
+        coreLevelImage(colors_[i], otherTinted_);
+        cv::max(tinted_, otherTinted_, tinted_);
+    }
     const cv::Mat aperture =
         cv::getStructuringElement(cv::MORPH_RECT, {topHatAperture_, topHatAperture_});
     cv::morphologyEx(white_, topHat_, cv::MORPH_TOPHAT, aperture);
     // Seeds are looser than the core gate (the seed pixel need not be the centre).
     constexpr int kSeedLevelSlack = 25;
-    cv::threshold(white_, bright_, settings_.minCoreLevel - kSeedLevelSlack - 1, 255,
+    cv::threshold(tinted_, bright_, settings_.minCoreLevel - kSeedLevelSlack - 1, 255,
                   cv::THRESH_BINARY);
     cv::threshold(topHat_, strong_, settings_.minCoreContrast - 1, 255, cv::THRESH_BINARY);
     // On a bright surround (the opening, white - top-hat) a dot stands out by less: see gate().
@@ -464,6 +498,21 @@ std::vector<cv::Point> LaserDetector::seeds(const cv::Mat& bgr) {
         if (!duplicate) kept.push_back(p);
     }
     return kept;
+}
+
+LaserCandidate LaserDetector::measureBest(const cv::Mat& bgr, const cv::Point2f& centre,
+                                          bool merged) const {
+    std::optional<LaserCandidate> best;
+    for (const LaserColor color : colors_) {
+        LaserCandidate c = measureAt(bgr, centre, color);
+        c.mergedCore = merged;
+        score(c);
+        const bool better =
+            !best || (c.rejection.empty() && !best->rejection.empty()) ||
+            (c.rejection.empty() == best->rejection.empty() && c.score > best->score);
+        if (better) best = std::move(c);
+    }
+    return *best;
 }
 
 void LaserDetector::applyPrior(LaserCandidate& c) const {
@@ -521,7 +570,21 @@ std::optional<LaserCandidate> LaserDetector::addedLightCandidate(const cv::Mat& 
     const cv::Moments m = cv::moments(strong);
     if (m.m00 <= 0.0) return std::nullopt;
     const cv::Point2f centre(float(window.x + m.m10 / m.m00), float(window.y + m.m01 / m.m00));
-    LaserCandidate c = measureAt(bgr, centre);
+    // The colour whose channel holds the largest share of the added light.
+    LaserColor color = colors_.front();
+    double share = 1.0, total = 0.0;
+    for (std::size_t i = 0; i < colors_.size(); ++i) {
+        const int channel = laserChannel(colors_[i]);
+        const cv::Vec3f added = change_.addedColourNear(centre, rayLength_, channel);
+        const double sum = double(added[0]) + added[1] + added[2];
+        const double s = sum > 0.0 ? added[channel] / sum : 1.0;
+        if (i == 0 || s > share) {
+            color = colors_[i];
+            share = s;
+            total = sum;
+        }
+    }
+    LaserCandidate c = measureAt(bgr, centre, color);
     c.addedLight = peak;
     c.addedAtCentre = blurredAddedAt(c.centre);
     c.addedAreaPx = double(cv::countNonZero(strong));
@@ -533,6 +596,10 @@ std::optional<LaserCandidate> LaserDetector::addedLightCandidate(const cv::Mat& 
     if (c.addedAreaPx > settings_.changeMaxAreaPx) {
         c.rejection =
             "added light too large for a dot (" + formatNumber(c.addedAreaPx, "%.0f") + " px)";
+    } else if (total >= kAddedColourMinLevels && share < kAddedLaserShare) {
+        c.rejection = "added light not " + laserColorName(color) + " (" +
+                      formatNumber(100.0 * share, "%.0f") +
+                      " % in its channel): flicker or exposure";
     }
     applyPrior(c);
     c.confidence = logistic(c.score);
@@ -551,26 +618,23 @@ LaserResult LaserDetector::detect(const cv::Mat& bgr) {
     if (change_.ready()) cv::GaussianBlur(change_.added(), addedBlur_, {5, 5}, 1.0);
     std::vector<cv::Point2f> mergedCentres;
     for (const cv::Point& p : seeds(bgr)) {
-        LaserCandidate c = measureAt(bgr, centreOf(topHat_, p));
+        LaserCandidate c = measureBest(bgr, centreOf(topHat_, p), false);
         // A white region too large or too irregular for a core may be a core merged with a
         // highlight; a round one is a highlight (or a dot too large) of its own.
         const bool mayBeMerged =
             c.coreLevel >= settings_.minCoreLevel && c.roundness < kMergedMaxRoundness &&
             (c.coreRadiusPx > settings_.maxCoreRadiusPx || c.roundness < settings_.minRoundness);
-        score(c);
+        const LaserColor color = c.color;
         candidates_.push_back(std::move(c));
         if (!mayBeMerged) continue;
-        const auto centre = haloCentre(bgr, white_, p);
+        const auto centre = haloCentre(bgr, tinted_, p, color);
         if (!centre) continue;
         const bool seen =
             std::any_of(mergedCentres.begin(), mergedCentres.end(),
                         [&](const cv::Point2f& q) { return cv::norm(q - *centre) < 2.0; });
         if (seen) continue;
         mergedCentres.push_back(*centre);
-        LaserCandidate merged = measureAt(bgr, *centre);
-        merged.mergedCore = true;
-        score(merged);
-        candidates_.push_back(std::move(merged));
+        candidates_.push_back(measureBest(bgr, *centre, true));
     }
     const auto accepted = [&](const LaserCandidate& c) {
         return c.rejection.empty() && c.confidence >= settings_.minConfidence;
@@ -606,7 +670,7 @@ void LaserDetector::centreOnAddedLight(LaserCandidate& c) const {
     // The halo: scattered laser light, spread over about one window scale (see the class
     // comment), mostly in the laser's own channel.
     cv::Vec3f colour = cv::Vec3f::all(kHaloOtherShare);
-    colour[laserChannel(settings_.color)] = 1.0f;
+    colour[laserChannel(c.color)] = 1.0f;
     c.centre = change_.spotCentre(c.centre, settings_.windowScalePx, centroidPx_, colour);
 }
 
@@ -627,6 +691,7 @@ LaserResult LaserDetector::decide() {
         d.box = cv::Rect2f(best->centre.x - halfSide, best->centre.y - halfSide, 2 * halfSide,
                            2 * halfSide);
         result.laser = d;
+        result.channel = laserChannel(best->color);
         result.status = laserFoundStatus(best->centre, best->confidence);
         prior_ = best->centre;
         framesSincePrior_ = 0;
@@ -638,7 +703,7 @@ LaserResult LaserDetector::decide() {
     } else {
         result.status = "no laser: " + std::to_string(result.candidates) + " bright spot" +
                         (result.candidates == 1 ? "" : "s") + ", best at " +
-                        formatPoint(best->centre) + ": " + reasonOf(*best, settings_.color);
+                        formatPoint(best->centre) + ": " + reasonOf(*best);
         if (best->rejection.empty()) {
             result.status += " (confidence " + formatNumber(best->confidence, "%.2f") + ")";
         }

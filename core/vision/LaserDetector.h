@@ -19,8 +19,10 @@ enum class LaserColor { Red, Green, Blue };
 /// The tunable values of the classical detector ("vision.laser.*" in the parameter table).
 struct LaserDetectorSettings {
     LaserColor color{};
+    bool autoColor{};           ///< try red and green, keep whichever explains a spot best
+    int coreTint{};             ///< core level = min(L, each other channel + this): see gate()
     int minCoreContrast{};      ///< core brighter than its surroundings by this (8-bit levels)
-    int minCoreLevel{};         ///< darkest channel at the core centre at least this (near white)
+    int minCoreLevel{};         ///< core level at the core centre at least this (near white)
     double minCoreRadiusPx{};   ///< half-contrast radius of the white core
     double maxCoreRadiusPx{};   ///< larger white spots are highlights (or need the merged path)
     int brightSurroundLevel{};  ///< surround this bright (steel, white): relaxed core gates
@@ -47,8 +49,10 @@ struct LaserDetectorSettings {
 /// What the detector measured on one bright spot (for tests, tuning and a debug overlay).
 struct LaserCandidate {
     cv::Point2f centre;           ///< sub-pixel centre of the core
-    double coreLevel = 0.0;       ///< darkest channel at the centre (8-bit levels)
-    double coreContrast = 0.0;    ///< coreLevel minus the median at the surround radius
+    LaserColor color{};           ///< the pointer colour it was measured for
+    double coreLevel = 0.0;       ///< core level at the centre (8-bit levels, see coreLevelOf)
+    double coreContrast = 0.0;    ///< darkest channel at the centre minus surroundLevel
+    double surroundLevel = 0.0;   ///< median of the darkest channel at the surround radius
     double coreRadiusPx = 0.0;    ///< median radius where the core falls to half its contrast
     double roundness = 0.0;       ///< share of rays whose half-contrast radius is near that
     double haloMedian = 0.0;      ///< median over rays of the halo evidence (levels)
@@ -72,7 +76,13 @@ struct LaserCandidate {
 ///
 /// 1. Whole image, vectorised: the darkest channel m = min(B, G, R) is high only where all
 ///    channels are, i.e. on white. A morphological top-hat of m keeps bright structures narrower
-///    than the aperture; its local maxima above the contrast and level thresholds are the seeds.
+///    than the aperture; its local maxima above the contrast threshold whose core level
+///    min(L, O1 + t, O2 + t) (laser channel L, the other two O, t = vision.laser.core_tint) is
+///    high are the seeds: the core may be white tinted towards the laser's colour, as a camera
+///    that clips only the laser's channel, chroma subsampling and shrinking all tint it. The
+///    core's size and contrast are measured on m, so that a bright halo of the laser's colour
+///    never counts as core. With the colour "auto" the core level is the larger of red's and
+///    green's, and every candidate is measured for both.
 /// 2. Per seed, on 16 rays of samples around the T-weighted centre: the median profile of m gives
 ///    the core's half-contrast radius, contrast and roundness (size and shape gates); the laser
 ///    channel L and the other two O give the halo evidence, per ray, between d1, where the median
@@ -128,9 +138,13 @@ private:
     /// For a core merged with a highlight: the white pixel near `seed` with the most
     /// laser-coloured surroundings, or nullopt when there is no white pixel.
     std::optional<cv::Point2f> haloCentre(const cv::Mat& bgr, const cv::Mat& white,
-                                          const cv::Point& seed) const;
-    /// The ray measurements (core, halo) of a candidate centred at `centre`.
-    LaserCandidate measureAt(const cv::Mat& bgr, const cv::Point2f& centre) const;
+                                          const cv::Point& seed, LaserColor color) const;
+    /// The core level image m of `color` (see the class comment) into `out`.
+    void coreLevelImage(LaserColor color, cv::Mat& out);
+    /// The ray measurements (core, halo) of a candidate centred at `centre`, for one colour.
+    LaserCandidate measureAt(const cv::Mat& bgr, const cv::Point2f& centre, LaserColor color) const;
+    /// measureAt() and score() for every colour tried; the one that explains the spot best.
+    LaserCandidate measureBest(const cv::Mat& bgr, const cv::Point2f& centre, bool merged) const;
     /// Why a measured candidate cannot be the dot, or "" when it may be.
     std::string gate(const LaserCandidate& c) const;
     /// Adds the temporal prior's bonus to a candidate near the last detection.
@@ -149,6 +163,7 @@ private:
     LaserResult decide();
 
     LaserDetectorSettings settings_;
+    std::vector<LaserColor> colors_;  ///< the colours tried: the set one, or red and green
     int topHatAperture_;
     int rayLength_;       ///< samples per ray, 0 .. rayLength_-1 px from the centre
     int surroundPx_;      ///< radius where the core's surroundings are measured
@@ -158,8 +173,8 @@ private:
     std::vector<cv::Point> annulus_;  ///< pixel offsets of the ring haloCentre() sums
     std::vector<LaserCandidate> candidates_;
     // Per-frame working images, kept between frames so that their memory is reused.
-    cv::Mat channels_[3], white_, topHat_, bright_, strong_, mask_, opening_, brightSurround_,
-        faint_;
+    cv::Mat channels_[3], white_, tinted_, otherTinted_, topHat_, bright_, strong_, mask_, opening_,
+        brightSurround_, faint_;
     std::vector<cv::Point> points_;
     AddedLight change_;
     cv::Mat addedBlur_;
@@ -171,5 +186,7 @@ private:
 int laserChannel(LaserColor color);
 /// "red", "green", "blue".
 std::string laserColorName(LaserColor color);
+/// The core level of one pixel for a pointer of this colour: min(L, O1 + tint, O2 + tint).
+float coreLevelOf(const cv::Vec3f& bgr, LaserColor color, int tint);
 
 }  // namespace lasergrasp::core

@@ -18,6 +18,7 @@ struct LaserResult {
     /// spot", "no laser: 3 bright spots, none laser-like (best 0.21: no red halo)".
     std::string status;
     int candidates = 0;  ///< bright spots examined (0 for a detector that does not count them)
+    int channel = -1;    ///< the BGR channel the dot's light lifts most; -1: not measured
 };
 
 /// The laser-dot stage of the pipeline: one BGR frame in, the dot (or the reason there is none)

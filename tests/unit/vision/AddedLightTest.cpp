@@ -78,20 +78,49 @@ TEST(AddedLight, TheGuardKeepsAStillDotOutOfTheBackground) {
 }
 
 TEST(AddedLight, ASceneThatChangesAsAWholeIsLearntAgain) {
+    // A textured table, then the camera bumped by 15 px: most pixels change, not by one gain.
+    cv::Mat blocks(24, 40, CV_8UC3), texture;
+    cv::randu(blocks, cv::Scalar::all(40), cv::Scalar::all(220));
+    cv::resize(blocks, texture, {400, 240}, 0, 0, cv::INTER_NEAREST);
     AddedLight model;
-    learnScene(model, 10);
-    cv::Mat brighter = tableWithHighlight(3) + cv::Scalar::all(30);  // a light went on
-    model.measure(brighter);
-    EXPECT_FALSE(model.ready());
-    EXPECT_GT(model.changedShare(), 0.5);
-    model.learn(std::nullopt);
-    for (int i = 0; i < 4; ++i) {
-        model.measure(brighter);
+    for (int i = 0; i < 10; ++i) {
+        model.measure(texture);
         model.learn(std::nullopt);
     }
-    model.measure(brighter);
+    cv::Mat bumped;
+    const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, 15, 0, 1, 0);
+    cv::warpAffine(texture, bumped, shift, texture.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
+    model.measure(bumped);
+    EXPECT_FALSE(model.ready());
+    EXPECT_GT(model.changedShare(), 0.05);
+    model.learn(std::nullopt);
+    for (int i = 0; i < 4; ++i) {
+        model.measure(bumped);
+        model.learn(std::nullopt);
+    }
+    model.measure(bumped);
     EXPECT_TRUE(model.ready()) << "the new scene is the background now";
     EXPECT_LT(model.peakNear({100.f, 100.f}, 5), 40.0);
+}
+
+TEST(AddedLight, FollowsAnExposureStepWithoutLosingTheDot) {
+    AddedLightSettings settings = AddedLightSettings::fromParameters(ParameterSet());
+    AddedLight following(settings);
+    settings.followGain = false;
+    AddedLight restarting(settings);
+    learnScene(following, 10);
+    learnScene(restarting, 10);
+    // Auto exposure opens by 15 % while the dot is on the table.
+    cv::Mat frame;
+    tableWithHighlight(60).convertTo(frame, CV_8UC3, 1.15);
+    LaserPointer::drawDot(frame, {100.f, 100.f}, 2.0, 1.0);
+    following.measure(frame);
+    restarting.measure(frame);
+    EXPECT_FALSE(restarting.ready()) << "the whole image brightened";
+    ASSERT_TRUE(following.ready()) << "changed share " << following.changedShare();
+    // At most 60 + 31 + 2 on the brighter table (195, 224, 253) before the sensor clips.
+    EXPECT_GT(following.peakNear({100.f, 100.f}, 2), 80.0) << "the dot still adds its light";
+    EXPECT_LT(following.peakNear({200.f, 50.f}, 10), 40.0) << "the brighter table adds none";
 }
 
 TEST(AddedLight, BadImagesThrowAndADisabledModelIsNeverReady) {

@@ -43,7 +43,7 @@ TEST(LaserWeights, TheShippedWeightsLoadWithTheirProvenance) {
     EXPECT_LT(set.plain.bias, -5.0);
     EXPECT_LT(set.merged.bias, -5.0);
     EXPECT_NE(set.provenance.find("sim.seed"), std::string::npos) << set.provenance;
-    EXPECT_NE(set.provenance.find("real footage"), std::string::npos) << set.provenance;
+    EXPECT_NE(set.provenance.find("real_data"), std::string::npos) << set.provenance;
 }
 
 TEST(LaserWeights, AFileIsReadAsWritten) {

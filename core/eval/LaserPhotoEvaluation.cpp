@@ -1,0 +1,272 @@
+#include "eval/LaserPhotoEvaluation.h"
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "io/ImageFolderSequence.h"
+#include "io/OpenSource.h"
+#include "vision/LaserDetector.h"
+
+namespace lasergrasp::core {
+
+namespace {
+
+/// Splits a CSV row at commas (the labels never quote).
+std::vector<std::string> cells(const std::string& line) {
+    std::vector<std::string> out;
+    std::stringstream stream(line);
+    std::string cell;
+    while (std::getline(stream, cell, ',')) out.push_back(cell);
+    if (!line.empty() && line.back() == ',') out.emplace_back();
+    return out;
+}
+
+double number(const std::string& text, const std::string& where) {
+    std::size_t used = 0;
+    double value = 0.0;
+    try {
+        value = std::stod(text, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    if (used != text.size() || !std::isfinite(value)) {
+        throw std::runtime_error(where + ": '" + text + "' is not a number");
+    }
+    return value;
+}
+
+/// One frame the benchmark shows a detector: a shrunk photo or a dot-less tile or frame.
+struct PhotoFrame {
+    std::string name;
+    cv::Mat bgr;
+    std::string color;              ///< the pointer's ("" on dot-less frames: red settings)
+    std::vector<cv::Point2f> dots;  ///< in bgr's pixels; empty: dot-less
+};
+
+cv::Mat shrink(const cv::Mat& image, double scale) {
+    if (scale == 1.0) return image;
+    cv::Mat out;
+    cv::resize(image, out, {}, scale, scale, cv::INTER_AREA);
+    return out;
+}
+
+/// The photo shrunk, and its tiles that lie at least a dot's reach away from every dot.
+void addPhotoFrames(const LaserPhoto& photo, double tilePx, std::vector<PhotoFrame>& frames) {
+    const cv::Mat bgr = shrink(readColourImage(photo.file), photo.scale);
+    std::vector<cv::Point2f> dots;
+    for (const cv::Point2f& d : photo.dots) dots.push_back(d * float(photo.scale));
+    const std::string name = photo.file.filename().string();
+    frames.push_back({name, bgr, photo.color, dots});
+    if (dots.empty()) return;
+    constexpr float kDotReachPx = 16.0f;
+    const int tile = int(tilePx);
+    for (int y = 0; y + tile <= bgr.rows; y += tile) {
+        for (int x = 0; x + tile <= bgr.cols; x += tile) {
+            const cv::Rect2f reach(float(x) - kDotReachPx, float(y) - kDotReachPx,
+                                   float(tile) + 2 * kDotReachPx, float(tile) + 2 * kDotReachPx);
+            const bool clear = std::none_of(
+                dots.begin(), dots.end(), [&](const cv::Point2f& d) { return reach.contains(d); });
+            if (!clear) continue;
+            frames.push_back({name + " tile " + std::to_string(x) + "," + std::to_string(y),
+                              bgr(cv::Rect(x, y, tile, tile)).clone(),
+                              photo.color,
+                              {}});
+        }
+    }
+}
+
+void addSourceFrames(const std::string& uri, std::vector<PhotoFrame>& frames) {
+    const auto source = openSource(SourceUri::parse(uri), PlaybackOptions{});
+    while (const auto frame = source->grab()) {
+        frames.push_back(
+            {uri + " #" + std::to_string(frame->sequence), frame->color.clone(), "", {}});
+    }
+    if (!source->lastError().empty()) {
+        throw std::runtime_error(uri + ": " + source->lastError());
+    }
+}
+
+using DotFinder = std::function<std::optional<cv::Point2f>(const PhotoFrame&)>;
+
+/// Adds one frame's outcome to a score, and returns the detection (for the per-photo table).
+std::optional<cv::Point2f> scoreFrame(const PhotoFrame& frame, const DotFinder& find,
+                                      FootageScore& score) {
+    const auto start = std::chrono::steady_clock::now();
+    const auto found = find(frame);
+    score.msPerFrame.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+            .count());
+    ++score.frames;
+    ++score.labelled;
+    score.detections += found ? 1 : 0;
+    if (frame.dots.empty()) {
+        ++score.dotless;
+        score.falseOnDotless += found ? 1 : 0;
+        return found;
+    }
+    ++score.visible;
+    if (!found) return found;
+    double error = 1e9;
+    for (const cv::Point2f& d : frame.dots) error = std::min(error, double(cv::norm(*found - d)));
+    score.pxErrors.push_back(error);
+    score.hits4 += error <= 4.0 ? 1 : 0;
+    score.hits8 += error <= 8.0 ? 1 : 0;
+    return found;
+}
+
+/// The classical detector with vision.laser.color from `colourOf(frame)`, fresh per frame.
+DotFinder classicFinder(const ParameterSet& params,
+                        std::function<std::string(const PhotoFrame&)> colourOf) {
+    auto detectors = std::make_shared<std::map<std::string, LaserDetector>>();
+    return [=](const PhotoFrame& frame) -> std::optional<cv::Point2f> {
+        const std::string colour = colourOf(frame);
+        auto it = detectors->find(colour);
+        if (it == detectors->end()) {
+            ParameterSet p = params;
+            p.set(param::vision_laser_color, colour);
+            it = detectors->emplace(colour, LaserDetector(p)).first;
+        }
+        it->second.reset();
+        const LaserResult r = it->second.detect(frame.bgr);
+        if (!r.laser) return std::nullopt;
+        return r.laser->centre();
+    };
+}
+
+nlohmann::json pointJson(const std::optional<cv::Point2f>& p) {
+    if (!p) return nullptr;
+    return {std::round(p->x * 10.0) / 10.0, std::round(p->y * 10.0) / 10.0};
+}
+
+}  // namespace
+
+std::vector<LaserPhoto> readLaserPhotos(const std::filesystem::path& csv,
+                                        const std::filesystem::path& dataRoot) {
+    std::ifstream in(csv);
+    if (!in) throw std::runtime_error(csv.string() + ": cannot read the photo labels");
+    std::vector<LaserPhoto> photos;
+    std::map<std::string, std::size_t> index;
+    std::string line;
+    bool header = true;
+    for (int lineNo = 1; std::getline(in, line); ++lineNo) {
+        if (line.empty() || line[0] == '#') continue;
+        const std::string where = csv.string() + ":" + std::to_string(lineNo);
+        const auto c = cells(line);
+        if (header) {
+            if (line != "file,color,scale,kind,x,y") {
+                throw std::runtime_error(where + ": the header must be file,color,scale,kind,x,y");
+            }
+            header = false;
+            continue;
+        }
+        if (c.size() != 6) throw std::runtime_error(where + ": expected 6 cells");
+        if (c[1] != "" && c[1] != "red" && c[1] != "green") {
+            throw std::runtime_error(where + ": colour '" + c[1] + "' is not red, green or empty");
+        }
+        const double scale = number(c[2], where);
+        if (!(scale > 0.0 && scale <= 1.0))
+            throw std::runtime_error(where + ": scale not in (0, 1]");
+        auto [it, added] = index.emplace(c[0], photos.size());
+        if (added) photos.push_back({dataRoot / c[0], c[1], scale, {}, {}});
+        LaserPhoto& photo = photos[it->second];
+        if (photo.color != c[1] || photo.scale != scale) {
+            throw std::runtime_error(where + ": colour or scale differ from the file's first row");
+        }
+        if (c[3] == "none") continue;
+        const cv::Point2f p(float(number(c[4], where)), float(number(c[5], where)));
+        if (c[3] == "laser") {
+            photo.dots.push_back(p);
+        } else if (c[3] == "distractor") {
+            photo.distractors.push_back(p);
+        } else {
+            throw std::runtime_error(where + ": kind '" + c[3] +
+                                     "' is not laser, distractor or none");
+        }
+    }
+    if (header) throw std::runtime_error(csv.string() + ": no header row");
+    return photos;
+}
+
+std::optional<cv::Point2f> hsvBaselineDot(const cv::Mat& bgr, const std::string& color) {
+    cv::Mat hsv, mask, lowHues;
+    cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
+    // OpenCV's hue runs 0..180: red sits at both ends, green at 60.
+    if (color == "green") {
+        cv::inRange(hsv, cv::Scalar(48, 80, 200), cv::Scalar(72, 255, 255), mask);
+    } else {
+        cv::inRange(hsv, cv::Scalar(0, 80, 200), cv::Scalar(12, 255, 255), lowHues);
+        cv::inRange(hsv, cv::Scalar(168, 80, 200), cv::Scalar(180, 255, 255), mask);
+        mask |= lowHues;
+    }
+    cv::Mat labels, stats, centroids;
+    const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8);
+    int best = 0, bestArea = 0;
+    for (int i = 1; i < n; ++i) {
+        const int area = stats.at<int>(i, cv::CC_STAT_AREA);
+        if (area >= 3 && area <= 400 && area > bestArea) {
+            best = i;
+            bestArea = area;
+        }
+    }
+    if (best == 0) return std::nullopt;
+    return cv::Point2f(float(centroids.at<double>(best, 0)), float(centroids.at<double>(best, 1)));
+}
+
+LaserPhotoReport evaluateLaserPhotos(const std::vector<LaserPhoto>& photos,
+                                     const ParameterSet& params, const LaserPhotoOptions& options) {
+    std::vector<PhotoFrame> frames;
+    for (const LaserPhoto& photo : photos) addPhotoFrames(photo, options.tilePx, frames);
+    for (const std::string& uri : options.dotlessSources) addSourceFrames(uri, frames);
+
+    const auto pointerColour = [](const PhotoFrame& f) {
+        return f.color.empty() ? "red" : f.color;
+    };
+    const DotFinder classic = classicFinder(params, pointerColour);
+    const DotFinder automatic = classicFinder(params, [](const PhotoFrame&) { return "auto"; });
+    const DotFinder hsv = [&](const PhotoFrame& f) {
+        return hsvBaselineDot(f.bgr, pointerColour(f));
+    };
+
+    LaserPhotoReport report;
+    report.pointerColour.source = "LaserGrasp, colour set to the pointer's";
+    report.autoColour.source = "LaserGrasp, colour auto";
+    report.hsvBaseline.source = "HSV threshold + blob size (baseline)";
+    for (const PhotoFrame& frame : frames) {
+        const auto a = scoreFrame(frame, classic, report.pointerColour);
+        const auto b = scoreFrame(frame, automatic, report.autoColour);
+        const auto c = scoreFrame(frame, hsv, report.hsvBaseline);
+        if (frame.dots.empty() && !(a || b || c)) continue;
+        nlohmann::json dots = nlohmann::json::array();
+        for (const cv::Point2f& d : frame.dots) dots.push_back(pointJson(d));
+        report.perPhotoJson.push_back(nlohmann::json{
+            {"frame", frame.name},
+            {"size", {frame.bgr.cols, frame.bgr.rows}},
+            {"dots", dots},
+            {"pointer_colour", pointJson(a)},
+            {"auto_colour", pointJson(b)},
+            {"hsv_baseline",
+             pointJson(c)}}.dump());
+    }
+    return report;
+}
+
+std::string LaserPhotoReport::toJson() const {
+    nlohmann::json frames = nlohmann::json::array();
+    for (const std::string& f : perPhotoJson) frames.push_back(nlohmann::json::parse(f));
+    const nlohmann::json j = {{"laser_photos",
+                               {{"pointer_colour", nlohmann::json::parse(pointerColour.toJson())},
+                                {"auto_colour", nlohmann::json::parse(autoColour.toJson())},
+                                {"hsv_baseline", nlohmann::json::parse(hsvBaseline.toJson())},
+                                {"frames_with_a_dot_or_a_detection", frames}}}};
+    return j.dump(2);
+}
+
+}  // namespace lasergrasp::core

@@ -1,0 +1,177 @@
+#include "eval/LaserWeightFit.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include "eval/DetectionEvaluation.h"
+#include "vision/LaserDetector.h"
+
+namespace lasergrasp::core {
+
+namespace {
+
+constexpr int kFeatures = 5;  ///< halo median, halo upper, roundness, saturated near, far
+
+std::array<float, kFeatures> featuresOf(const LaserCandidate& c) {
+    return {float(c.haloMedian), float(c.haloUpper), float(c.roundness), float(c.saturatedNear),
+            float(c.saturatedFar)};
+}
+
+/// The gated candidates of one kind: features (rows) and 1 at the dot, 0 elsewhere.
+struct Samples {
+    cv::Mat features = cv::Mat(0, kFeatures, CV_32F);
+    cv::Mat labels = cv::Mat(0, 1, CV_32F);
+    void add(const LaserCandidate& c, bool dot) {
+        const auto f = featuresOf(c);
+        features.push_back(cv::Mat(1, kFeatures, CV_32F, const_cast<float*>(f.data())).clone());
+        labels.push_back(dot ? 1.0f : 0.0f);
+    }
+    int count(float label) const { return cv::countNonZero(labels == label); }
+};
+
+/// Class-balanced logistic regression by Newton's method (IRLS) on standardised features, with
+/// a light ridge so that separable data keeps finite weights: each class weighs half. Written
+/// out (a few lines of Eigen) because OpenCV's ml::LogisticRegression, plain gradient descent,
+/// was still far from the optimum after 5000 iterations here. `fixedZero` features are left out.
+LaserWeights fitOne(const Samples& s, const std::vector<int>& fixedZero, LaserFitCounts& counts) {
+    counts.dots = s.count(1.0f);
+    counts.others = s.count(0.0f);
+    if (counts.dots == 0 || counts.others == 0) {
+        throw std::runtime_error("no " + std::string(counts.dots == 0 ? "dot" : "other") +
+                                 " candidate to fit on");
+    }
+    const int n = s.features.rows;
+    Eigen::MatrixXd x(n, kFeatures + 1);
+    Eigen::VectorXd y(n), weight(n);
+    for (int i = 0; i < n; ++i) {
+        x(i, 0) = 1.0;
+        for (int j = 0; j < kFeatures; ++j) x(i, j + 1) = s.features.at<float>(i, j);
+        y(i) = s.labels.at<float>(i);
+        weight(i) = 0.5 / (y(i) > 0.5 ? counts.dots : counts.others);
+    }
+    Eigen::VectorXd mean = Eigen::VectorXd::Zero(kFeatures + 1);
+    Eigen::VectorXd scale = Eigen::VectorXd::Ones(kFeatures + 1);
+    for (int j = 1; j <= kFeatures; ++j) {
+        mean(j) = x.col(j).mean();
+        const double sd = std::sqrt((x.col(j).array() - mean(j)).square().mean());
+        const bool unused = std::find(fixedZero.begin(), fixedZero.end(), j - 1) != fixedZero.end();
+        scale(j) = unused || sd < 1e-9 ? 0.0 : 1.0 / sd;
+        x.col(j) = (x.col(j).array() - mean(j)) * scale(j);
+    }
+    constexpr double kRidge = 1e-4;
+    Eigen::VectorXd theta = Eigen::VectorXd::Zero(kFeatures + 1);
+    for (int iteration = 0; iteration < 50; ++iteration) {
+        const Eigen::VectorXd prob = (1.0 / (1.0 + (-(x * theta)).array().exp())).matrix();
+        const Eigen::VectorXd gradient =
+            x.transpose() * (weight.array() * (prob - y).array()).matrix() + kRidge * theta;
+        const Eigen::VectorXd curvature = weight.array() * prob.array() * (1.0 - prob.array());
+        Eigen::MatrixXd hessian = x.transpose() * curvature.asDiagonal() * x;
+        hessian.diagonal().array() += kRidge;
+        const Eigen::VectorXd step = hessian.ldlt().solve(gradient);
+        theta -= step;
+        if (step.norm() < 1e-8) break;
+    }
+    std::array<double, kFeatures> w{};
+    double bias = theta(0);
+    for (int j = 0; j < kFeatures; ++j) {
+        w[j] = theta(j + 1) * scale(j + 1);
+        bias -= w[j] * mean(j + 1);
+    }
+    const LaserWeights out{w[0], w[1], w[2], w[3], w[4], bias};
+    int dotsAbove = 0, othersBelow = 0;
+    for (int i = 0; i < n; ++i) {
+        double score = out.bias;
+        for (int j = 0; j < kFeatures; ++j) score += w[j] * s.features.at<float>(i, j);
+        if (y(i) > 0.5) dotsAbove += score > 0.0 ? 1 : 0;
+        if (y(i) < 0.5) othersBelow += score <= 0.0 ? 1 : 0;
+    }
+    counts.dotsAboveHalf = double(dotsAbove) / counts.dots;
+    counts.othersBelowHalf = double(othersBelow) / counts.others;
+    return out;
+}
+
+nlohmann::json weightsJson(const LaserWeights& w) {
+    const auto round4 = [](double v) { return std::round(v * 1e4) / 1e4; };
+    return {{"halo_median", round4(w.haloMedian)},     {"halo_upper", round4(w.haloUpper)},
+            {"roundness", round4(w.roundness)},        {"saturated_near", round4(w.saturatedNear)},
+            {"saturated_far", round4(w.saturatedFar)}, {"bias", round4(w.bias)}};
+}
+
+std::string seedList(const std::vector<std::uint64_t>& seeds) {
+    std::ostringstream out;
+    for (std::size_t i = 0; i < seeds.size(); ++i) out << (i ? ", " : "") << seeds[i];
+    return out.str();
+}
+
+}  // namespace
+
+LaserFitResult fitLaserWeights(const Scene& scene, const ParameterSet& params,
+                               const LaserFitOptions& options) {
+    Samples plain, merged;
+    for (const std::uint64_t seed : options.seeds) {
+        DetectionEvalOptions frames;
+        frames.seed = seed;
+        frames.frames = options.framesPerSeed;
+        frames.randomCamera = options.randomCamera;
+        LaserDetector detector(params);
+        forEachEvaluationFrame(scene, params, frames, [&](const EvaluationFrame& f) {
+            detector.detect(f.simulated.frame.color);
+            const LaserTruth& truth = f.simulated.truth.laser;
+            const bool observable = laserObservable(truth, frames.minObservableLevels);
+            for (const LaserCandidate& c : detector.lastCandidates()) {
+                if (!c.rejection.empty() || c.fromAddedLight) continue;
+                const bool dot =
+                    observable && cv::norm(c.centre - truth.pixel) <= options.hitRadiusPx;
+                (c.mergedCore ? merged : plain).add(c, dot);
+            }
+        });
+    }
+    LaserFitResult result;
+    try {
+        result.weights.plain = fitOne(plain, {}, result.plain);
+        result.weights.merged = fitOne(merged, {2}, result.merged);
+    } catch (const std::runtime_error& e) {
+        throw std::runtime_error(std::string("fitting the laser weights: ") + e.what());
+    }
+    std::ostringstream provenance;
+    provenance << "class-balanced logistic regression (Newton's method) on the gated candidates of "
+               << options.framesPerSeed << " eval-detection frames of each of sim.seed "
+               << seedList(options.seeds)
+               << (options.randomCamera ? ", a colour camera and pointer drawn per episode"
+                                        : ", the parameters' camera");
+    result.weights.provenance = provenance.str();
+    return result;
+}
+
+std::string LaserFitResult::toJson(const std::string& checkedOn) const {
+    const auto countsJson = [](const LaserFitCounts& c) {
+        return nlohmann::json{{"dots", c.dots},
+                              {"others", c.others},
+                              {"dots_above_half", std::round(c.dotsAboveHalf * 1e4) / 1e4},
+                              {"others_below_half", std::round(c.othersBelowHalf * 1e4) / 1e4}};
+    };
+    const nlohmann::json j = {
+        {"schema", 1},
+        {"about",
+         "Logistic weights of the classical laser detector's candidate features "
+         "(core/vision/LaserDetector): score = sum(weight * feature) + bias, confidence = "
+         "logistic(score). Written by lasergrasp-cli fit-laser-weights."},
+        {"provenance",
+         {{"method", "lasergrasp-cli fit-laser-weights"},
+          {"fitted_on", weights.provenance},
+          {"checked_on", checkedOn},
+          {"real_data", "none fitted on; the real photos are a check (eval-laser-photos)"}}},
+        {"fit", {{"plain", countsJson(plain)}, {"merged", countsJson(merged)}}},
+        {"plain", weightsJson(weights.plain)},
+        {"merged", weightsJson(weights.merged)}};
+    return j.dump(2) + "\n";
+}
+
+}  // namespace lasergrasp::core

@@ -1,0 +1,129 @@
+// The laser detector on cameras that do not clip all channels of the dot, and with the colour
+// set to "auto".
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "vision/LaserDetector.h"
+
+using namespace lasergrasp::core;
+
+namespace {
+
+/// A grey surface with a dot whose core clips only the laser's channel: the other channels of
+/// the core reach `otherCore` levels (a camera with chroma subsampling, a shrunk image), and a
+/// halo of the laser's colour around it.
+cv::Mat tintedDot(int laserChannel, double otherCore, const cv::Point2f& centre) {
+    cv::Mat image(240, 320, CV_8UC3, cv::Scalar::all(110));
+    cv::RNG rng(4);
+    cv::Mat noise(image.size(), CV_8UC3);
+    rng.fill(noise, cv::RNG::UNIFORM, 0, 4);
+    image += noise;
+    for (int y = 0; y < image.rows; ++y) {
+        for (int x = 0; x < image.cols; ++x) {
+            const double d2 = (x - centre.x) * (x - centre.x) + (y - centre.y) * (y - centre.y);
+            const double core = std::exp(-0.5 * d2 / (1.4 * 1.4));
+            const double halo = std::exp(-0.5 * d2 / (4.0 * 4.0));
+            cv::Vec3b& p = image.at<cv::Vec3b>(y, x);
+            for (int k = 0; k < 3; ++k) {
+                const double lift = k == laserChannel ? 400.0 * core + 120.0 * halo
+                                                      : (otherCore - 110.0) * core + 10.0 * halo;
+                p[k] = cv::saturate_cast<uchar>(p[k] + lift);
+            }
+        }
+    }
+    return image;
+}
+
+LaserDetectorSettings settingsFor(const std::string& colour, int tint) {
+    ParameterSet params;
+    params.set(param::vision_laser_color, colour);
+    params.set(param::vision_laser_core_tint, tint);
+    return LaserDetectorSettings::fromParameters(params);
+}
+
+double errorOf(const LaserResult& r, const cv::Point2f& truth) {
+    return r.laser ? cv::norm(r.laser->centre() - truth) : 1e9;
+}
+
+}  // namespace
+
+TEST(LaserDetectorCamera, ACoreClippedInTheLaserChannelOnlyNeedsTheCoreTint) {
+    const cv::Point2f at(160.3f, 120.6f);
+    const cv::Mat image = tintedDot(2, 215.0, at);
+    const cv::Vec3b core = image.at<cv::Vec3b>(120, 160);
+    ASSERT_GE(core[2], 250);
+    ASSERT_LT(core[1], 235) << "the core's other channels must not clip";
+
+    LaserDetector whiteOnly(settingsFor("red", 0));
+    const LaserResult missed = whiteOnly.detect(image);
+    EXPECT_FALSE(missed.laser.has_value()) << missed.status;
+
+    LaserDetector tinted(settingsFor("red", 40));
+    const LaserResult found = tinted.detect(image);
+    EXPECT_LT(errorOf(found, at), 1.0) << found.status;
+    EXPECT_EQ(found.channel, 2);
+}
+
+TEST(LaserDetectorCamera, AutoColourFindsRedAndGreenDotsAndSaysWhichLightsThem) {
+    const cv::Point2f at(100.4f, 140.2f);
+    const cv::Mat red = tintedDot(2, 215.0, at);
+    const cv::Mat green = tintedDot(1, 215.0, at);
+
+    LaserDetector automatic(settingsFor("auto", 40));
+    const LaserResult r = automatic.detect(red);
+    EXPECT_LT(errorOf(r, at), 1.0) << r.status;
+    EXPECT_EQ(r.channel, 2);
+    automatic.reset();
+    const LaserResult g = automatic.detect(green);
+    EXPECT_LT(errorOf(g, at), 1.0) << g.status;
+    EXPECT_EQ(g.channel, 1);
+
+    LaserDetector redOnly(settingsFor("red", 40));
+    const LaserResult none = redOnly.detect(green);
+    EXPECT_FALSE(none.laser.has_value()) << "a green dot has no red halo: " << none.status;
+}
+
+namespace {
+
+/// A grey table with fresh sensor noise per `seed`.
+cv::Mat greyTable(int seed) {
+    cv::Mat image(240, 320, CV_8UC3, cv::Scalar::all(110));
+    cv::Mat noise(image.size(), CV_8UC3);
+    cv::RNG(seed).fill(noise, cv::RNG::UNIFORM, 0, 5);
+    return image + noise;
+}
+
+/// Adds a round Gaussian blob of light (sigma 2.5 px), `bgr` levels at its centre.
+void addBlob(cv::Mat& image, const cv::Point2f& centre, const cv::Vec3d& bgr) {
+    for (int y = 0; y < image.rows; ++y) {
+        for (int x = 0; x < image.cols; ++x) {
+            const double d2 = (x - centre.x) * (x - centre.x) + (y - centre.y) * (y - centre.y);
+            const double w = std::exp(-0.5 * d2 / (2.5 * 2.5));
+            cv::Vec3b& p = image.at<cv::Vec3b>(y, x);
+            for (int k = 0; k < 3; ++k) p[k] = cv::saturate_cast<uchar>(p[k] + w * bgr[k]);
+        }
+    }
+}
+
+/// The detection on a frame with `blob` added, after the grey table was learnt.
+LaserResult afterLearning(const cv::Vec3d& blob, const cv::Point2f& at) {
+    LaserDetector detector(settingsFor("red", 40));
+    for (int i = 0; i < 8; ++i) detector.detect(greyTable(10 + i));
+    cv::Mat frame = greyTable(99);
+    addBlob(frame, at, blob);
+    return detector.detect(frame);
+}
+
+}  // namespace
+
+TEST(LaserDetectorCamera, AddedLightInEveryChannelIsFlickerNotADot) {
+    const cv::Point2f at(200.2f, 120.7f);
+    // A small patch of a flickering lamp: the same light in every channel, no core.
+    const LaserResult grey = afterLearning({45.0, 45.0, 45.0}, at);
+    EXPECT_FALSE(grey.laser.has_value()) << grey.status;
+    EXPECT_NE(grey.status.find("not red"), std::string::npos) << grey.status;
+    // The same light, red: a dot without a core the single frame could see.
+    const LaserResult red = afterLearning({8.0, 8.0, 120.0}, at);
+    EXPECT_LT(errorOf(red, at), 2.0) << red.status;
+}
