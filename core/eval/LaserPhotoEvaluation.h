@@ -49,8 +49,9 @@ struct LaserPhotoReport {
     FootageScore pointerColour;  ///< LaserGrasp with vision.laser.color set to the pointer's
     FootageScore autoColour;     ///< LaserGrasp with vision.laser.color = auto
     FootageScore hsvBaseline;    ///< hsvBaselineDot() with the pointer's colour
-    /// {"laser_photos": {"pointer_colour": ..., "auto_colour": ..., "hsv_baseline": ...,
-    /// "photos": [per photo: file, dots, each detector's detection and error]}}.
+    /// {"laser_photos": {"pointer_colour": ..., "auto_colour": ..., "hsv_baseline": ... (each a
+    /// FootageScore), "frames_with_a_dot_or_a_detection": [frame, size, dots, each detector's
+    /// detection]}}.
     std::string toJson() const;
     std::vector<std::string> perPhotoJson;  ///< one JSON object per frame with a dot or a detection
 };
