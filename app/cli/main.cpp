@@ -642,13 +642,16 @@ int main(int argc, char** argv) {
 
     bool reportQuick = false;
     std::string reportOut = "docs/results.md";
-    std::string reportReadme = "README.md";
+    std::string reportReadme;
     CLI::App* report = app.add_subcommand(
         "report", "Run every benchmark and write docs/results.md and the README's headline table");
     report->add_option("--params", world.params, "Parameter JSON file");
     report->add_flag("--quick", reportQuick, "A few minutes instead of the full size");
     report->add_option("--out", reportOut, "The results page to write")->capture_default_str();
-    report->add_option("--readme", reportReadme, "README whose headline table to update ('': none)")
+    report
+        ->add_option(
+            "--readme", reportReadme,
+            "A page with headline:begin/end markers to receive the headline table (default: none)")
         ->capture_default_str();
 
     std::string captureKind;
