@@ -115,6 +115,10 @@ add_test(NAME cli_bench_pose_unknown_object
          COMMAND lasergrasp-cli bench-pose --objects banana,knife)
 set_tests_properties(cli_bench_pose_unknown_object PROPERTIES
     PASS_REGULAR_EXPRESSION "object 'knife' is unknown" LABELS cli)
+add_test(NAME cli_bench_pose_camera_jitter_needs_two_numbers
+         COMMAND lasergrasp-cli bench-pose --objects banana --camera-jitter 10)
+set_tests_properties(cli_bench_pose_camera_jitter_needs_two_numbers PROPERTIES
+    PASS_REGULAR_EXPRESSION "camera-jitter: At least 2 required" LABELS cli)
 add_test(NAME cli_capture_templates
          COMMAND lasergrasp-cli capture-templates --object spoon --templates 3
                  --out ${CMAKE_CURRENT_BINARY_DIR}/cli-library-spoon)

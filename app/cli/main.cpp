@@ -247,6 +247,7 @@ struct BenchPoseArgs {
     std::string methods;  ///< comma-separated method names; empty: all
     std::string markdownPath;
     std::vector<std::string> libraries;
+    std::vector<double> cameraJitter;  ///< DEG, MM; empty: the capture's camera
 };
 
 int benchPoseCommand(const WorldOptions& world, const BenchPoseArgs& args,
@@ -257,6 +258,10 @@ int benchPoseCommand(const WorldOptions& world, const BenchPoseArgs& args,
     options.repeats = args.repeats;
     options.randomPoses = args.poses == "random";
     options.libraryDirs = args.libraries;
+    if (!args.cameraJitter.empty()) {
+        options.cameraJitterDeg = args.cameraJitter[0];
+        options.cameraJitterM = args.cameraJitter[1] / 1000.0;
+    }
     options.seed = static_cast<std::uint64_t>(params.get(core::param::sim_seed));
     if (!args.objects.empty())
         options.objects = parseList<core::ObjectKind>(args.objects, "object", core::kindFromName);
@@ -615,6 +620,14 @@ int main(int argc, char** argv) {
                           "A library to use for its kind instead of a turntable capture (e.g. a "
                           "guided capture's; repeatable)");
     benchPose->add_option("--methods", benchArgs.methods, "Comma-separated methods (default: all)");
+    benchPose
+        ->add_option("--camera-jitter", benchArgs.cameraJitter,
+                     "DEG,MM: move each target's camera after the capture, turned by DEG about a "
+                     "random axis through the object and shifted by MM (a wheelchair's camera "
+                     "between sessions)")
+        ->delimiter(',')
+        ->expected(2)
+        ->check(CLI::Range(0.0, 500.0));
     benchPose->add_option("--json", jsonPath, "Write the JSON report here ('-' or absent: stdout)");
     benchPose->add_option("--markdown", benchArgs.markdownPath, "Write the tables here");
 

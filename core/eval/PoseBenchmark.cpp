@@ -278,13 +278,19 @@ std::string summaryTable(const nlohmann::json& methods) {
     return out.str();
 }
 
+/// A segmented target and the table plane it was found on (camera frame).
+struct SegmentedTarget {
+    CloudXYZRGBConstPtr cloud;
+    Eigen::Vector4f plane;
+};
+
 /// The segmented target: the largest cluster, as the object is alone on the table.
-CloudXYZRGBConstPtr segmentTarget(const Frame& frame, const ParameterSet& params,
-                                  const std::string& what) {
+SegmentedTarget segmentTarget(const Frame& frame, const ParameterSet& params,
+                              const std::string& what) {
     const TabletopSegmentation s = TabletopSegmenter(params).segment(frame);
     if (s.clusters.empty())
         throw std::runtime_error(what + ": no object segmented (" + s.status + ")");
-    return clusterPointsAtFullResolution(frame, s, 0, params);
+    return {clusterPointsAtFullResolution(frame, s, 0, params), s.plane};
 }
 
 }  // namespace
@@ -322,6 +328,22 @@ Eigen::Isometry3d randomMotion(std::uint64_t seed, int index, const Mesh& mesh) 
         lowest = std::min(lowest, (m * v.cast<double>()).z());
     if (std::isfinite(lowest)) m.pretranslate(Eigen::Vector3d(0.0, 0.0, -lowest));
     return m;
+}
+
+Eigen::Isometry3d cameraJitter(std::uint64_t seed, int index, double degrees, double metres,
+                               const Eigen::Vector3d& pivot,
+                               const Eigen::Isometry3d& worldFromCamera) {
+    std::mt19937_64 rng(mixSeed(seed ^ 0x6a177e5ull, std::uint64_t(index)));
+    std::normal_distribution<double> gauss;
+    const auto randomDirection = [&] {
+        const Eigen::Vector3d v(gauss(rng), gauss(rng), gauss(rng));
+        return v.norm() > 1e-9 ? Eigen::Vector3d(v.normalized()) : Eigen::Vector3d::UnitZ();
+    };
+    const Eigen::Vector3d axis = randomDirection();
+    const Eigen::Isometry3d turn = Eigen::Translation3d(pivot) *
+                                   Eigen::AngleAxisd(degrees * kDeg, axis) *
+                                   Eigen::Translation3d(-pivot);
+    return Eigen::Translation3d(metres * randomDirection()) * turn * worldFromCamera;
 }
 
 PoseError poseError(const Eigen::Isometry3d& estimated, const Eigen::Isometry3d& truth,
@@ -385,23 +407,31 @@ PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const Paramete
                 : captureTemplates(turntable, name, kind, options.k, simParams);
         const auto model = buildLibraryModel(library, params);
         tiltErrorDeg[name] = {model->tiltErrorDeg, model->tiltOnlyErrorDeg};
+        // The truth's frames, not the library's: a guided capture estimates its own.
+        const Eigen::Isometry3d captureFromTurntable = turntable.cameraFromTurntable();
         for (int r = 0; r < options.repeats; ++r) {
             const Eigen::Isometry3d truth = options.randomPoses
                                                 ? randomMotion(options.seed, r, *object.mesh)
                                                 : paperProtocolMotion();
-            const auto target = segmentTarget(turntable.frame(truth, 1000 + r), simParams,
-                                              name + " target " + std::to_string(r + 1));
-            const RenderOutput truthView = turntable.idealRender(truth);
+            Scene seenFrom = scene;
+            seenFrom.worldFromCamera =
+                cameraJitter(options.seed, r, options.cameraJitterDeg, options.cameraJitterM,
+                             object.worldFromObject.translation(), scene.worldFromCamera);
+            SimulatedTurntable live(seenFrom, object.id, simParams);
+            const SegmentedTarget target = segmentTarget(live.frame(truth, 1000 + r), simParams,
+                                                         name + " target " + std::to_string(r + 1));
+            const RenderOutput truthView = live.idealRender(truth);
+            const Eigen::Isometry3d liveFromTurntable = live.cameraFromTurntable();
             for (const PoseMethod method : options.methods) {
                 std::srand(unsigned(mixSeed(options.seed, std::uint64_t(r)) % 65536u));
-                const PoseEstimate e = estimatePose(library, *target, method, params, model.get());
-                // The truth's frame, not the library's: a guided capture estimates its own.
-                const Eigen::Isometry3d cameraFromTurntable = turntable.cameraFromTurntable();
+                const PoseEstimate e =
+                    estimatePose(library, *target.cloud, method, params, model.get(), target.plane);
+                // targetFromInitial takes the capture's camera frame to the live one.
                 const Eigen::Isometry3d estimated(
-                    cameraFromTurntable.inverse() *
-                    Eigen::Isometry3d(e.targetFromInitial.cast<double>()) * cameraFromTurntable);
+                    liveFromTurntable.inverse() *
+                    Eigen::Isometry3d(e.targetFromInitial.cast<double>()) * captureFromTurntable);
                 samples[poseMethodName(method)][name].push_back(scoreEstimate(
-                    e, estimated, truth, unseenTurnOfTruth(turntable, truthView, truth, estimated),
+                    e, estimated, truth, unseenTurnOfTruth(live, truthView, truth, estimated),
                     symmetry[name]));
             }
         }
@@ -432,16 +462,22 @@ PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const Paramete
                            {"success_rate_confident", m["success_rate_confident"]},
                            {"objects", objects}};
     }
-    const nlohmann::json report = {{"default", params.get(param::pose_method)},
-                                   {"k", options.k},
-                                   {"repeats", options.repeats},
-                                   {"poses", options.randomPoses ? "random" : "paper"},
-                                   {"seed", options.seed},
-                                   {"methods", methods}};
+    const nlohmann::json report = {
+        {"default", params.get(param::pose_method)},
+        {"k", options.k},
+        {"repeats", options.repeats},
+        {"poses", options.randomPoses ? "random" : "paper"},
+        {"seed", options.seed},
+        {"camera_jitter",
+         {{"deg", options.cameraJitterDeg}, {"mm", options.cameraJitterM * 1000.0}}},
+        {"methods", methods}};
     std::ostringstream md;
     md << "## bench-pose: k = " << options.k << ", " << options.repeats << " repeats, "
-       << (options.randomPoses ? "random" : "paper") << " poses\n\n"
-       << summaryTable(methods) << "\n";
+       << (options.randomPoses ? "random" : "paper") << " poses";
+    if (options.cameraJitterDeg != 0.0 || options.cameraJitterM != 0.0)
+        md << ", the camera moved by " << fixed(options.cameraJitterDeg, 1) << " deg and "
+           << fixed(options.cameraJitterM * 1000.0, 0) << " mm after the capture";
+    md << "\n\n" << summaryTable(methods) << "\n";
     for (const auto& [name, m] : methods.items()) md << methodTable(name, m);
     md << "(revolution), (half turn): the object looks the same turned about its axis by any "
           "angle or by half a turn, so its errors ignore that turn; (sphere): it looks the same "

@@ -27,7 +27,20 @@ struct PoseBenchOptions {
     /// Libraries to use instead of capturing one on the turntable (a guided capture's), by the
     /// kind they hold. Their view 0 must show the object at its initial placement.
     std::vector<std::string> libraryDirs;
+    /// The camera moved between the capture and the targets, as a wheelchair's camera moves
+    /// against the table between sessions: each target's camera cameraJitter() away from the
+    /// capture's. 0 and 0: the capture's camera.
+    double cameraJitterDeg = 0.0;
+    double cameraJitterM = 0.0;
 };
+
+/// The camera `worldFromCamera` moved for target `index`: turned by `degrees` about a random
+/// axis through `pivot` (world frame; the turntable's centre, so the object stays in view while
+/// the table's slant and the view direction change), then shifted by `metres` in a random
+/// direction; the same (seed, index) gives the same move.
+Eigen::Isometry3d cameraJitter(std::uint64_t seed, int index, double degrees, double metres,
+                               const Eigen::Vector3d& pivot,
+                               const Eigen::Isometry3d& worldFromCamera);
 
 /// The paper's true transform: x = y = 0 deg, z = 45 deg, P = (10, 10, 0) mm (turntable frame).
 Eigen::Isometry3d paperProtocolMotion();
@@ -72,8 +85,10 @@ struct PoseBenchReport {
 
 /// For each object of the demo scene: captures a k-view library on the simulated turntable (or
 /// loads the one options.libraryDirs has for it), then estimates `repeats` target poses with
-/// every method, scored in the turntable's true frame. Throws std::runtime_error when a library
-/// or a target cannot be segmented (the message names the object and the view).
+/// every method, scored in the turntable's true frame; with camera jitter, each target is seen
+/// from a moved camera and the estimator is given the table plane segmented with it. Throws
+/// std::runtime_error when a library or a target cannot be segmented (the message names the object
+/// and the view).
 PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const ParameterSet& params);
 
 }  // namespace lasergrasp::core

@@ -88,10 +88,19 @@ nlohmann::json detection(const Sizes& sizes, const ParameterSet& params, bool ra
     return nlohmann::json::parse(runDetectionEvaluation(demoScene(), params, options));
 }
 
-nlohmann::json poseBench(int repeats, bool random, const ParameterSet& params) {
+/// The camera move of the report's jittered pose figures: a wheelchair's camera between sessions.
+constexpr double kCameraJitterDeg = 10.0;
+constexpr double kCameraJitterM = 0.05;
+
+nlohmann::json poseBench(int repeats, bool random, const ParameterSet& params,
+                         bool cameraJitter = false) {
     PoseBenchOptions options;
     options.repeats = repeats;
     options.randomPoses = random;
+    if (cameraJitter) {
+        options.cameraJitterDeg = kCameraJitterDeg;
+        options.cameraJitterM = kCameraJitterM;
+    }
     options.seed = random ? kPoseRandomSeed : kPosePaperSeed;
     options.methods = {*poseMethodFromName(params.get(param::pose_method))};
     return nlohmann::json::parse(runPoseBenchmark(options, params).json);
@@ -244,6 +253,9 @@ ResultsReport runResultsReport(const ResultsReportOptions& options, const Parame
     const nlohmann::json paper = poseBench(sizes.paperRepeats, false, params)["methods"][method];
     step("pose (random poses)");
     const nlohmann::json random = poseBench(sizes.randomRepeats, true, params)["methods"][method];
+    step("pose (random poses, the camera moved)");
+    const nlohmann::json jittered =
+        poseBench(sizes.randomRepeats, true, params, true)["methods"][method];
     step("grasp trials");
     const nlohmann::json grasp = graspTrials(sizes.graspTrials, params);
     step("guided capture");
@@ -315,6 +327,11 @@ ResultsReport runResultsReport(const ResultsReportOptions& options, const Parame
     headline.push_back({"pose E_r / success",
                         percent(random["E_r"], 2) + " / " + percent(random["success_rate"]),
                         randomPoses});
+    headline.push_back({"pose E_r / success, camera moved " + number(kCameraJitterDeg, 0) +
+                            " deg and " + number(kCameraJitterM * 1000.0, 0) +
+                            " mm after the capture",
+                        percent(jittered["E_r"], 2) + " / " + percent(jittered["success_rate"]),
+                        randomPoses + ", the live table plane"});
     headline.push_back({"grasp success, judged teaching",
                         percent(grasp["teaching"]["judged"]["total"]["success_rate"]), trials});
     headline.push_back({"grasp success, centroid teaching",

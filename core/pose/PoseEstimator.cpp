@@ -389,23 +389,26 @@ std::vector<Eigen::Matrix4f> tiltedSeeds(const std::vector<Eigen::Matrix4f>& see
 /// taken by turnFromVisibility.
 /// `templateIndex` becomes the template nearest to the estimated turn; the result takes that
 /// template onto the target (camera frame).
+/// The table is the live one (`cameraFromTable`, liveTableFrame()); the model and the templates
+/// stay in the library's.
 RegistrationResult modelIcp(const TemplateLibrary& library, const LibraryModel& model,
-                            const CloudXYZRGB& target, const ParameterSet& params,
-                            PoseEstimate& e) {
+                            const CloudXYZRGB& target, const Eigen::Matrix4f& cameraFromTable,
+                            const ParameterSet& params, PoseEstimate& e) {
     const ModelTarget& fused = *model.fused;
     const CoarseMatchResult& coarse = e.coarse;
     int& templateIndex = e.templateIndex;
     const ModelSettings s(params);
-    const Eigen::Matrix4f cameraFromTable = library.cameraFromTurntable.matrix().cast<float>();
-    const Eigen::Matrix4f tableFromCamera = cameraFromTable.inverse();
-    const CloudXYZRGB observed = inTableFrame(target, tableFromCamera);
+    const Eigen::Matrix4f libraryTableFromCamera =
+        library.cameraFromTurntable.matrix().cast<float>().inverse();
+    const CloudXYZRGB observed = inTableFrame(target, cameraFromTable.inverse());
     const std::vector<int> order = templatesByDistance(coarse);
     const double step = 2.0 * M_PI / library.k;
     const Eigen::Vector3f observedCentroid = centroidOf(observed);
     std::vector<Eigen::Matrix4f> seeds;
     for (int c = 0; c < std::min(int(order.size()), s.templates); ++c) {
         const TemplateView& view = library.views[std::size_t(order[std::size_t(c)])];
-        const Eigen::Vector3f viewCentroid = centroidOf(inTableFrame(*view.cloud, tableFromCamera));
+        const Eigen::Vector3f viewCentroid =
+            centroidOf(inTableFrame(*view.cloud, libraryTableFromCamera));
         for (int j = 0; j < s.turns; ++j) {
             // Seeds at 0, +-step/turns, +-2 step/turns, ...: nearest the template's own turn first.
             const double yaw = ((j + 1) / 2) * (j % 2 ? 1.0 : -1.0) * step / s.turns;
@@ -462,7 +465,7 @@ RegistrationResult modelIcp(const TemplateLibrary& library, const LibraryModel& 
     templateIndex = int(std::lround(turn / step) % library.k + library.k) % library.k;
     best.transform = cameraFromTable * initialToObserved *
                      turnAboutZ(-library.views[std::size_t(templateIndex)].yawRad) *
-                     tableFromCamera;
+                     libraryTableFromCamera;
     best.coarseTransform = best.transform;
     return best;
 }
@@ -521,9 +524,31 @@ std::string fitStatus(const TemplateLibrary& library, const PoseEstimate& e) {
     return status;
 }
 
+/// The table the target stands on (camera frame): the library's table frame laid onto the live
+/// `plane` by the smallest turn taking its normal onto the plane's, so that turns about the
+/// normal keep the library's reference to the camera, its origin dropped onto the plane. The
+/// library's own frame when there is no plane, or one with no finite normal.
+Eigen::Matrix4f liveTableFrame(const Eigen::Isometry3d& cameraFromTurntable,
+                               const std::optional<Eigen::Vector4f>& plane) {
+    const Eigen::Matrix4f library = cameraFromTurntable.matrix().cast<float>();
+    if (!plane || !plane->allFinite() || plane->head<3>().norm() < 1e-6f) return library;
+    const Eigen::Vector4d p = plane->cast<double>() / plane->head<3>().cast<double>().norm();
+    // The camera (the origin) is above the table: up is the side of the plane it is on.
+    const Eigen::Vector4d up = p[3] < 0.0 ? Eigen::Vector4d(-p) : p;
+    const Eigen::Vector3d normal = up.head<3>();
+    Eigen::Isometry3d frame = cameraFromTurntable;
+    frame.linear() =
+        Eigen::Quaterniond::FromTwoVectors(frame.linear().col(2), normal).toRotationMatrix() *
+        frame.linear();
+    const Eigen::Vector3d origin = cameraFromTurntable.translation();
+    frame.translation() = origin - (normal.dot(origin) + up[3]) * normal;
+    return frame.matrix().cast<float>();
+}
+
 PoseEstimate estimateUnchecked(const TemplateLibrary& library, const CloudXYZRGB& target,
                                PoseMethod method, const ParameterSet& params,
-                               const LibraryModel* model) {
+                               const LibraryModel* model,
+                               const std::optional<Eigen::Vector4f>& tablePlane) {
     PoseEstimate e;
     e.method = method;
     if (library.views.empty()) {
@@ -544,7 +569,7 @@ PoseEstimate estimateUnchecked(const TemplateLibrary& library, const CloudXYZRGB
     e.precise = timeStage(e.timings, "registration", [&] {
         if (method == PoseMethod::VfhModelIcp)
             return modelIcp(library, model ? *model : *buildLibraryModel(library, params), target,
-                            params, e);
+                            liveTableFrame(library.cameraFromTurntable, tablePlane), params, e);
         return registerTemplate(*library.views[std::size_t(e.templateIndex)].cloud, target, method,
                                 library.k, params, e.timings);
     });
@@ -607,12 +632,12 @@ std::shared_ptr<const LibraryModel> buildLibraryModel(const TemplateLibrary& lib
 }
 
 PoseEstimate estimatePose(const TemplateLibrary& library, const CloudXYZRGB& target,
-                          PoseMethod method, const ParameterSet& params,
-                          const LibraryModel* model) {
+                          PoseMethod method, const ParameterSet& params, const LibraryModel* model,
+                          const std::optional<Eigen::Vector4f>& tablePlane) {
     const auto start = std::chrono::steady_clock::now();
     PoseEstimate e;
     try {
-        e = estimateUnchecked(library, target, method, params, model);
+        e = estimateUnchecked(library, target, method, params, model, tablePlane);
     } catch (const std::exception& error) {  // PCL throws on some degenerate inputs
         e.method = method;
         e.status = std::string("pose estimation failed: ") + error.what();

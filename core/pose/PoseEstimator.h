@@ -82,10 +82,14 @@ struct LibraryModel {
 /// known turn from the initial template as in Eq. (2). Never throws: an empty library, an
 /// empty or tiny target or a failed registration come back with found = false and a status.
 /// `model`: the library's model from buildLibraryModel(), for the vfh+model-icp method; built
-/// on the fly when null (about a second: callers that estimate often keep one).
+/// on the fly when null (about a second: callers that estimate often keep one). `tablePlane`:
+/// the table the target was segmented on (TabletopSegmentation::plane, camera frame); the
+/// vfh+model-icp method keeps the object upright on it rather than on the library's capture-time
+/// table, as the camera moves against the table between sessions. Without it, the library's.
 PoseEstimate estimatePose(const TemplateLibrary& library, const CloudXYZRGB& target,
                           PoseMethod method, const ParameterSet& params,
-                          const LibraryModel* model = nullptr);
+                          const LibraryModel* model = nullptr,
+                          const std::optional<Eigen::Vector4f>& tablePlane = std::nullopt);
 
 /// The library's fused model and the tilt errors of the free and tilt-only ICPs on it
 /// (LibraryModel). Never throws: a library too small to measure them (fewer than 3 views) gets

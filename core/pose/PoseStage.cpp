@@ -66,7 +66,8 @@ void PoseStage::addLibrary(std::shared_ptr<const TemplateLibrary> library) {
 }
 
 std::shared_ptr<const PoseResult> PoseStage::update(
-    const Eigen::Vector3f& centroid, const std::function<CloudXYZRGBConstPtr()>& targetCloud) {
+    const Eigen::Vector3f& centroid, const std::optional<Eigen::Vector4f>& tablePlane,
+    const std::function<CloudXYZRGBConstPtr()>& targetCloud) {
     if (libraries_.empty()) return nullptr;
     if (last_ &&
         (centroid - lastCentroid_).norm() <= float(params_.get(param::pose_stage_reestimate_m))) {
@@ -97,7 +98,7 @@ std::shared_ptr<const PoseResult> PoseStage::update(
         for (const auto& l : libraries_) models_.push_back(buildLibraryModel(*l, params_));
     }
     result->estimate = estimatePose(library, target, method.value_or(PoseMethod::VfhModelIcp),
-                                    params_, models_[best].get());
+                                    params_, models_[best].get(), tablePlane);
     if (result->estimate.found) {
         auto moved = std::make_shared<CloudXYZRGB>();
         pcl::transformPointCloud(*library.views[std::size_t(result->estimate.templateIndex)].cloud,

@@ -2,6 +2,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,11 +50,14 @@ public:
         return libraries_;
     }
 
-    /// The pose of the locked object at `centroid`; null when no library is loaded. Reuses the
-    /// last result while the object stays where it was; otherwise asks `targetCloud` for the
-    /// object's points (gathering them at full resolution costs time, so only then).
+    /// The pose of the locked object at `centroid`, standing on `tablePlane` (the frame's table,
+    /// camera frame; the library's capture-time table without it); null when no library is
+    /// loaded. Reuses the last result while the object stays where it was; otherwise asks
+    /// `targetCloud` for the object's points (gathering them at full resolution costs time, so
+    /// only then).
     std::shared_ptr<const PoseResult> update(
-        const Eigen::Vector3f& centroid, const std::function<CloudXYZRGBConstPtr()>& targetCloud);
+        const Eigen::Vector3f& centroid, const std::optional<Eigen::Vector4f>& tablePlane,
+        const std::function<CloudXYZRGBConstPtr()>& targetCloud);
     /// Forgets the last estimate (the lock was lost).
     void reset() { last_.reset(); }
 

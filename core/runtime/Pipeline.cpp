@@ -178,7 +178,9 @@ std::shared_ptr<const PoseResult> Pipeline::estimatePose(const FrameResult& resu
     }
     const ObjectCluster& object =
         result.segmentation->clusters[std::size_t(result.determination.cluster)];
-    return pose_.update(object.centroid, [&] {
+    const TabletopSegmentation& segmentation = *result.segmentation;
+    const auto plane = segmentation.planeFound ? std::optional(segmentation.plane) : std::nullopt;
+    return pose_.update(object.centroid, plane, [&] {
         return clusterPointsAtFullResolution(*result.frame, *result.segmentation,
                                              result.determination.cluster, params_);
     });

@@ -109,6 +109,25 @@ TEST(PoseBenchmark, ThePaperProtocolAndRandomMotions) {
     EXPECT_GT(lifted, 5);
 }
 
+TEST(PoseBenchmark, TheCameraJitterTurnsAboutThePivotAndShiftsByTheGivenAmounts) {
+    const Scene scene = demoScene();
+    const Eigen::Vector3d pivot = scene.objects.front().worldFromObject.translation();
+    for (int i = 0; i < 20; ++i) {
+        const Eigen::Isometry3d moved =
+            cameraJitter(4, i, 10.0, 0.05, pivot, scene.worldFromCamera);
+        const Eigen::Isometry3d change = moved * scene.worldFromCamera.inverse();
+        EXPECT_NEAR(Eigen::AngleAxisd(change.linear()).angle(), 10.0 * M_PI / 180.0, 1e-9);
+        // Turned about the pivot, which then moves by the shift alone.
+        EXPECT_NEAR((change * pivot - pivot).norm(), 0.05, 1e-9);
+    }
+    EXPECT_TRUE(cameraJitter(4, 2, 10.0, 0.05, pivot, scene.worldFromCamera)
+                    .isApprox(cameraJitter(4, 2, 10.0, 0.05, pivot, scene.worldFromCamera)));
+    EXPECT_FALSE(cameraJitter(4, 2, 10.0, 0.05, pivot, scene.worldFromCamera)
+                     .isApprox(cameraJitter(4, 3, 10.0, 0.05, pivot, scene.worldFromCamera)));
+    EXPECT_TRUE(
+        cameraJitter(4, 2, 0.0, 0.0, pivot, scene.worldFromCamera).isApprox(scene.worldFromCamera));
+}
+
 TEST(PoseBenchmark, ATurnKeepingTheCupsHandleOutOfSightIsForgivenOneShowingItIsNot) {
     const Scene scene = demoScene();
     int cup = -1;
@@ -169,6 +188,26 @@ TEST(PoseBenchmark, ReportsEveryMethodAndTheTables) {
     EXPECT_GT(json["methods"]["vfh"]["rotation_error_deg_p50"].get<double>(), 10.0);
     EXPECT_NE(report.markdown.find("| mouse |"), std::string::npos) << report.markdown;
     EXPECT_NE(report.markdown.find("### vfh+model-icp"), std::string::npos);
+}
+
+TEST(PoseBenchmark, AMovedCameraIsScoredInItsOwnFrame) {
+    PoseBenchOptions options;
+    options.objects = {ObjectKind::Mouse};
+    options.repeats = 1;
+    options.methods = {PoseMethod::VfhModelIcp};
+    options.cameraJitterDeg = 10.0;
+    options.cameraJitterM = 0.05;
+    const PoseBenchReport report = runPoseBenchmark(options, ParameterSet());
+    const auto json = nlohmann::json::parse(report.json);
+    EXPECT_EQ(json["camera_jitter"]["deg"], 10.0);
+    EXPECT_NEAR(json["camera_jitter"]["mm"].get<double>(), 50.0, 1e-9);
+    // The truth is the same motion on the table however the camera moved: a wrong frame for
+    // either camera would show as a 10 deg error.
+    const auto& estimate = json["methods"]["vfh+model-icp"]["objects"]["mouse"]["estimates"][0];
+    EXPECT_NEAR(estimate["truth_euler_deg"][2].get<double>(), 45.0, 1e-6);
+    EXPECT_EQ(estimate["success"], true) << estimate.dump();
+    EXPECT_NE(report.markdown.find("the camera moved by 10.0 deg and 50 mm"), std::string::npos)
+        << report.markdown;
 }
 
 TEST(PoseBenchmark, AGivenLibraryIsReadInsteadOfACapture) {

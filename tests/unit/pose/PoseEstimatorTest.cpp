@@ -88,6 +88,49 @@ TEST(PoseEstimator, OursRecoversThePapersTransformOfTheBanana) {
     EXPECT_EQ(e.coarse.distances.size(), 6u);
 }
 
+TEST(PoseEstimator, TheObjectStandsOnTheLiveTableWhenTheCameraHasMoved) {
+    Library banana(ObjectKind::Banana);
+    const SceneObject& object = banana.turntable.object();
+    // After the capture, the camera looks 10 deg more steeply down at the object and stands
+    // 3 cm to its right.
+    Scene moved = banana.scene;
+    const Eigen::Isometry3d& worldFromCamera = banana.scene.worldFromCamera;
+    const Eigen::Vector3d right = worldFromCamera.linear().col(0);
+    const Eigen::Vector3d pivot = object.worldFromObject.translation();
+    moved.worldFromCamera = Eigen::Translation3d(0.03 * right) * Eigen::Translation3d(pivot) *
+                            Eigen::AngleAxisd(10.0 * M_PI / 180.0, right) *
+                            Eigen::Translation3d(-pivot) * worldFromCamera;
+    SimulatedTurntable live(moved, object.id, ParameterSet());
+    const Eigen::Isometry3d truth = paperProtocolMotion();
+    const Frame frame = live.frame(truth, 1000);
+    const TabletopSegmentation s = TabletopSegmenter(ParameterSet()).segment(frame);
+    ASSERT_TRUE(s.planeFound) << s.status;
+    const auto target = clusterPointsAtFullResolution(frame, s, 0, ParameterSet());
+    // targetFromInitial takes the capture's camera frame to the moved one.
+    const auto error = [&](const PoseEstimate& e) {
+        return poseError(Eigen::Isometry3d(live.cameraFromTurntable().inverse() *
+                                           Eigen::Isometry3d(e.targetFromInitial.cast<double>()) *
+                                           banana.library.cameraFromTurntable),
+                         truth);
+    };
+    const auto estimate = [&](const ParameterSet& params,
+                              const std::optional<Eigen::Vector4f>& table) {
+        const PoseEstimate e = estimatePose(banana.library, *target, PoseMethod::VfhModelIcp,
+                                            params, &banana.model(params), table);
+        EXPECT_TRUE(e.found) << e.status;
+        return e;
+    };
+    const PoseEstimate onLiveTable = estimate(ParameterSet(), s.plane);
+    EXPECT_LT(error(onLiveTable).degrees, 2.0) << onLiveTable.status;
+    EXPECT_LT(error(onLiveTable).translationM, 0.003) << onLiveTable.status;
+    // Upright without refining the tilt, the banana is as upright as the table it is kept on:
+    // the live one, or the capture's, 10 deg off.
+    ParameterSet upright;
+    upright.set(param::pose_model_free_refinement, false);
+    EXPECT_LT(error(estimate(upright, s.plane)).degrees, 2.0);
+    EXPECT_GT(error(estimate(upright, std::nullopt)).degrees, 7.0);
+}
+
 TEST(PoseEstimator, ATiltedCupIsFoundTiltedByTheTiltOnlyFit) {
     Library cup(ObjectKind::Cup);
     const ParameterSet params;
