@@ -115,6 +115,10 @@ add_test(NAME cli_bench_pose_unknown_object
          COMMAND lasergrasp-cli bench-pose --objects banana,knife)
 set_tests_properties(cli_bench_pose_unknown_object PROPERTIES
     PASS_REGULAR_EXPRESSION "object 'knife' is unknown" LABELS cli)
+add_test(NAME cli_eval_lock_needs_a_folder
+         COMMAND lasergrasp-cli eval-lock --mosd /nonexistent/mosd)
+set_tests_properties(cli_eval_lock_needs_a_folder PROPERTIES
+    PASS_REGULAR_EXPRESSION "--mosd: Directory does not exist: /nonexistent/mosd" LABELS cli)
 add_test(NAME cli_bench_pose_camera_jitter_needs_two_numbers
          COMMAND lasergrasp-cli bench-pose --objects banana --camera-jitter 10)
 set_tests_properties(cli_bench_pose_camera_jitter_needs_two_numbers PROPERTIES

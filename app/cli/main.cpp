@@ -27,6 +27,7 @@
 #include "eval/LaserWeightFit.h"
 #include "eval/ModelSearch.h"
 #include "eval/PoseBenchmark.h"
+#include "eval/RealLockEvaluation.h"
 #include "eval/ResultsReport.h"
 #include "eval/SegmentationEvaluation.h"
 #include "lasergrasp/Version.h"
@@ -164,6 +165,16 @@ int evalSegmentationCommand(const WorldOptions& world, const std::string& mosdDi
     options.imagesDir = imagesDir;
     options.seed = static_cast<std::uint64_t>(params.get(core::param::sim_seed));
     writeJson(core::runSimSegmentationEvaluation(options, params), jsonPath);
+    return 0;
+}
+
+/// The lock on real mOSD frames with a painted dot (eval-lock).
+int evalLockCommand(const WorldOptions& world, const std::string& mosdDir,
+                    core::RealLockOptions options, const std::string& jsonPath) {
+    const core::ParameterSet params = loadParameters(world);
+    options.seed = static_cast<std::uint64_t>(params.get(core::param::sim_seed));
+    writeJson(core::runRealLockEvaluation(core::mosdScenePaths(mosdDir), params, options),
+              jsonPath);
     return 0;
 }
 
@@ -546,6 +557,25 @@ int main(int argc, char** argv) {
         if (mosdDir.empty() && simScenes == 0) throw CLI::ValidationError("give --mosd or --sim");
     });
 
+    std::string lockMosdDir;
+    core::RealLockOptions lockOptions;
+    CLI::App* evalLock = app.add_subcommand(
+        "eval-lock",
+        "The lock on real RGB-D frames: a dot painted on each labelled object of mOSD scenes");
+    evalLock->add_option("--params", world.params, "Parameter JSON file");
+    evalLock->add_option("--seed", world.seed, "Seed of the aimed pixels, tremor and noise");
+    evalLock->add_option("--mosd", lockMosdDir, "Folder of mOSD scenes (*.pcd with labels)")
+        ->required()
+        ->check(CLI::ExistingDirectory);
+    evalLock
+        ->add_option("--frames-per-aim", lockOptions.framesPerAim,
+                     "Frames at 30 Hz the dot rests on each object")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 300));
+    evalLock->add_flag("--random-camera", lockOptions.randomCamera,
+                       "Draw each aim's camera and pointer as the detection benchmark does");
+    evalLock->add_option("--json", jsonPath, "Write the JSON report here ('-' or absent: stdout)");
+
     std::vector<int> fitSeeds{1, 2, 3, 4, 5, 6, 7, 8};
     int fitFrames = 1000;
     bool fitIdealCamera = false;
@@ -744,6 +774,7 @@ int main(int argc, char** argv) {
                                         jsonPath);
         if (evalSegmentation->parsed())
             return evalSegmentationCommand(world, mosdDir, simScenes, imagesDir, jsonPath);
+        if (evalLock->parsed()) return evalLockCommand(world, lockMosdDir, lockOptions, jsonPath);
         if (benchPose->parsed()) return benchPoseCommand(world, benchArgs, jsonPath);
         if (graspTrials->parsed()) return graspTrialsCommand(world, trialArgs, jsonPath);
         if (report->parsed()) return reportCommand(world, reportQuick, reportOut, reportReadme);

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
 namespace lasergrasp::core {
 
 namespace {
@@ -52,6 +55,43 @@ ObjectDetermination determineObject(const cv::Rect2f& lockedBox,
     out.status = describe(segmentation.clusters[std::size_t(out.cluster)], out.cluster,
                           segmentation.clusters.size(), out.distance);
     return out;
+}
+
+std::optional<Eigen::Vector3f> surfacePointAt(const Frame& frame, cv::Point2f pixel, int radiusPx) {
+    if (!frame.hasDepth()) return std::nullopt;
+    const cv::Point centre(int(std::lround(pixel.x)), int(std::lround(pixel.y)));
+    const cv::Rect window =
+        cv::Rect(centre.x - radiusPx, centre.y - radiusPx, 2 * radiusPx + 1, 2 * radiusPx + 1) &
+        cv::Rect(0, 0, frame.depth.cols, frame.depth.rows);
+    std::vector<float> depths;
+    for (int v = window.y; v < window.br().y; ++v) {
+        for (int u = window.x; u < window.br().x; ++u) {
+            const float z = frame.depth.at<float>(v, u);
+            if (std::isfinite(z) && z > 0.0f) depths.push_back(z);
+        }
+    }
+    if (depths.empty()) return std::nullopt;
+    const auto middle = depths.begin() + std::ptrdiff_t(depths.size() / 2);
+    std::nth_element(depths.begin(), middle, depths.end());
+    return frame.intrinsics.unproject(pixel.x, pixel.y, *middle).cast<float>();
+}
+
+int clusterHoldingPoint(const TabletopSegmentation& segmentation, const Eigen::Vector3f& point,
+                        float maxDistanceM) {
+    int best = -1;
+    float bestSquared = maxDistanceM * maxDistanceM;
+    for (std::size_t i = 0; i < segmentation.clusters.size(); ++i) {
+        const auto& cloud = segmentation.clusters[i].cloud;
+        if (!cloud) continue;
+        for (const auto& p : cloud->points) {
+            const float d = (p.getVector3fMap() - point).squaredNorm();
+            if (d <= bestSquared) {
+                bestSquared = d;
+                best = int(i);
+            }
+        }
+    }
+    return best;
 }
 
 }  // namespace lasergrasp::core

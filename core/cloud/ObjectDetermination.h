@@ -1,12 +1,16 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include <opencv2/core.hpp>
 
 #include "cloud/TabletopSegmenter.h"
 #include "sensor/CameraIntrinsics.h"
+#include "sensor/Frame.h"
 
 namespace lasergrasp::core {
 
@@ -28,5 +32,16 @@ struct ObjectDetermination {
 ObjectDetermination determineObject(const cv::Rect2f& lockedBox,
                                     const TabletopSegmentation& segmentation,
                                     const CameraIntrinsics& intrinsics, double threshold);
+
+/// The surface the camera sees at `pixel`: the median of the valid depths within `radiusPx`,
+/// unprojected (camera frame, metres); nullopt where none is valid. The laser's light does not
+/// reach the depth camera's infrared, so the depth under the dot is the object's.
+std::optional<Eigen::Vector3f> surfacePointAt(const Frame& frame, cv::Point2f pixel, int radiusPx);
+
+/// The cluster with a point within `maxDistanceM` of `point`, the nearest such; -1 when none.
+/// Where object boxes nest (a box on another, one behind another), it tells which object the
+/// dot is on, where the smallest box containing it need not be.
+int clusterHoldingPoint(const TabletopSegmentation& segmentation, const Eigen::Vector3f& point,
+                        float maxDistanceM);
 
 }  // namespace lasergrasp::core

@@ -76,27 +76,6 @@ const T& pick(const std::vector<T>& v, cv::RNG& rng) {
     return v[static_cast<std::size_t>(rng.uniform(0, static_cast<int>(v.size())))];
 }
 
-/// A colour camera and pointer drawn for one episode (DetectionEvalOptions::randomCamera):
-/// each of the real camera's effects on in about half the episodes, at a strength drawn within
-/// what webcams and RGB-D cameras show, and the pointer's power from a weak to a strong one.
-void randomiseCamera(ParameterSet& params, cv::RNG& rng) {
-    params.set(param::sim_camera_bayer, rng.uniform(0.0, 1.0) < 0.5);
-    params.set(param::sim_camera_chroma_420, rng.uniform(0.0, 1.0) < 0.5);
-    params.set(param::sim_camera_jpeg_quality,
-               rng.uniform(0.0, 1.0) < 0.3 ? 0 : rng.uniform(60, 96));
-    params.set(param::sim_camera_auto_exposure, rng.uniform(0.0, 1.0) < 0.5);
-    params.set(param::sim_camera_flicker_amplitude,
-               rng.uniform(0.0, 1.0) < 0.5 ? 0.0 : rng.uniform(0.05, 0.25));
-    params.set(param::sim_camera_shot_noise, rng.uniform(0.0, 1.5));
-    params.set(param::sim_camera_exposure_ms,
-               rng.uniform(0.0, 1.0) < 0.5 ? 0.0 : rng.uniform(5.0, 33.0));
-    params.set(param::sim_laser_power, rng.uniform(0.5, 3.0));
-    // The halo and its tint as the real photos show them (docs/benchmarks.md): from the faint
-    // pink ring on a white surface to the simulation's bright red one, log-uniformly.
-    params.set(param::sim_laser_halo_gain, 0.85 * std::exp(rng.uniform(std::log(0.1), 0.0)));
-    params.set(param::sim_laser_cross_talk, std::exp(rng.uniform(0.0, std::log(5.0))));
-}
-
 /// Points the simulated user's laser for one episode of the given case.
 void startEpisode(LaserCase c, const AimTargets& targets, const ParameterSet& simParams,
                   SimulatedSource& source, cv::RNG& rng) {
@@ -201,22 +180,6 @@ void saveMiss(const std::string& dir, int index, const std::string& caseName, co
     if (!log) throw std::runtime_error(dir + "/misses.jsonl: cannot write the file");
 }
 
-void countLock(LockCounts& c, int predicted, int idealId, int dotOn) {
-    ++c.frames;
-    if (predicted != 0) {
-        ++c.locked;
-        c.lockedRight += predicted == idealId || predicted == dotOn ? 1 : 0;
-    }
-    if (idealId != 0) {
-        ++c.idealOn;
-        c.idealOnSame += predicted == idealId ? 1 : 0;
-    } else {
-        ++c.idealOff;
-        c.lockedWhileIdealOff += predicted != 0 ? 1 : 0;
-    }
-    c.agreeForgiven += predicted == idealId ? 1 : 0;
-}
-
 /// Ends the dot's stay on an object: counts it when the ideal lock locked during it.
 void closeArrival(DetectorScore& s) {
     const LockArrival& a = s.arrival;
@@ -288,18 +251,6 @@ nlohmann::json orNull(const std::vector<double>& values, double p) {
     return values.empty() ? nlohmann::json(nullptr) : nlohmann::json(percentile(values, p));
 }
 
-/// The strict lock figures (lock_precision, lock_recall, false_lock_rate) and the forgiving
-/// agreement the benchmark used to report (both locks off counted as correct).
-nlohmann::json lockJson(const LockCounts& c) {
-    return {{"lock_precision", ratio(c.lockedRight, c.locked)},
-            {"lock_recall", ratio(c.idealOnSame, c.idealOn)},
-            {"false_lock_rate", ratio(c.lockedWhileIdealOff, c.idealOff)},
-            {"locked_frames", c.locked},
-            {"ideal_locked_frames", c.idealOn},
-            {"ideal_unlocked_frames", c.idealOff},
-            {"lock_accuracy_forgiven", ratio(c.agreeForgiven, c.frames)}};
-}
-
 nlohmann::json toJson(const DetectorScore& s) {
     nlohmann::json byCase = nlohmann::json::object();
     for (const auto& [name, counts] : s.lockByCase) {
@@ -334,6 +285,62 @@ nlohmann::json toJson(const DetectorScore& s) {
 }
 
 }  // namespace
+
+void randomiseCamera(ParameterSet& params, cv::RNG& rng) {
+    params.set(param::sim_camera_bayer, rng.uniform(0.0, 1.0) < 0.5);
+    params.set(param::sim_camera_chroma_420, rng.uniform(0.0, 1.0) < 0.5);
+    params.set(param::sim_camera_jpeg_quality,
+               rng.uniform(0.0, 1.0) < 0.3 ? 0 : rng.uniform(60, 96));
+    params.set(param::sim_camera_auto_exposure, rng.uniform(0.0, 1.0) < 0.5);
+    params.set(param::sim_camera_flicker_amplitude,
+               rng.uniform(0.0, 1.0) < 0.5 ? 0.0 : rng.uniform(0.05, 0.25));
+    params.set(param::sim_camera_shot_noise, rng.uniform(0.0, 1.5));
+    params.set(param::sim_camera_exposure_ms,
+               rng.uniform(0.0, 1.0) < 0.5 ? 0.0 : rng.uniform(5.0, 33.0));
+    params.set(param::sim_laser_power, rng.uniform(0.5, 3.0));
+    // The halo and its tint as the real photos show them (docs/benchmarks.md): from the faint
+    // pink ring on a white surface to the simulation's bright red one, log-uniformly.
+    params.set(param::sim_laser_halo_gain, 0.85 * std::exp(rng.uniform(std::log(0.1), 0.0)));
+    params.set(param::sim_laser_cross_talk, std::exp(rng.uniform(0.0, std::log(5.0))));
+}
+
+LockCounts& LockCounts::operator+=(const LockCounts& o) {
+    frames += o.frames;
+    locked += o.locked;
+    lockedRight += o.lockedRight;
+    idealOn += o.idealOn;
+    idealOnSame += o.idealOnSame;
+    idealOff += o.idealOff;
+    lockedWhileIdealOff += o.lockedWhileIdealOff;
+    agreeForgiven += o.agreeForgiven;
+    return *this;
+}
+
+void countLock(LockCounts& c, int predicted, int idealId, int dotOn) {
+    ++c.frames;
+    if (predicted != 0) {
+        ++c.locked;
+        c.lockedRight += predicted == idealId || predicted == dotOn ? 1 : 0;
+    }
+    if (idealId != 0) {
+        ++c.idealOn;
+        c.idealOnSame += predicted == idealId ? 1 : 0;
+    } else {
+        ++c.idealOff;
+        c.lockedWhileIdealOff += predicted != 0 ? 1 : 0;
+    }
+    c.agreeForgiven += predicted == idealId ? 1 : 0;
+}
+
+nlohmann::json lockJson(const LockCounts& c) {
+    return {{"lock_precision", ratio(c.lockedRight, c.locked)},
+            {"lock_recall", ratio(c.idealOnSame, c.idealOn)},
+            {"false_lock_rate", ratio(c.lockedWhileIdealOff, c.idealOff)},
+            {"locked_frames", c.locked},
+            {"ideal_locked_frames", c.idealOn},
+            {"ideal_unlocked_frames", c.idealOff},
+            {"lock_accuracy_forgiven", ratio(c.agreeForgiven, c.frames)}};
+}
 
 std::string laserCaseName(LaserCase c) {
     switch (c) {

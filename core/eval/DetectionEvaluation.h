@@ -8,6 +8,9 @@
 
 #include <functional>
 
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
 #include "params/ParameterTable.h"
 #include "sim/Scene.h"
 #include "sim/SimulatedSource.h"
@@ -55,7 +58,23 @@ struct LockCounts {
     int idealOff = 0;             ///< frames the ideal lock holds none
     int lockedWhileIdealOff = 0;  ///< ... and ours holds one
     int agreeForgiven = 0;        ///< ours equals the ideal, both off included (the old figure)
+
+    LockCounts& operator+=(const LockCounts& o);
 };
+
+/// Adds one frame: `predicted` is the object our lock holds, `idealId` the ideal lock's, `dotOn`
+/// the object the dot is on (0: none).
+void countLock(LockCounts& c, int predicted, int idealId, int dotOn);
+
+/// The strict lock figures (lock_precision, lock_recall, false_lock_rate), the frame counts and
+/// the forgiving agreement the benchmark used to report (both locks off counted as correct).
+nlohmann::json lockJson(const LockCounts& c);
+
+/// A colour camera and pointer drawn for one episode (DetectionEvalOptions::randomCamera): each
+/// of the real camera's effects (sim.camera.*) on in about half the episodes, at a strength
+/// drawn within what webcams and RGB-D cameras show, and the pointer's power and halo from a
+/// weak to a strong one.
+void randomiseCamera(ParameterSet& params, cv::RNG& rng);
 
 /// The dot's stay on one object, for the time to lock: from the first frame the dot is seen on
 /// the object to the first frame our lock holds it. Stays the ideal lock never locks (too short

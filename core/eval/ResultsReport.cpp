@@ -15,6 +15,7 @@
 #include "eval/HeadlessRun.h"
 #include "eval/LaserPhotoEvaluation.h"
 #include "eval/PoseBenchmark.h"
+#include "eval/RealLockEvaluation.h"
 #include "eval/RecordSession.h"
 #include "eval/SegmentationEvaluation.h"
 #include "io/OpenSource.h"
@@ -34,6 +35,7 @@ constexpr std::uint64_t kSegmentationSeed = 9;
 constexpr std::uint64_t kPosePaperSeed = 10;  // the paper's fixed motion; the seed is the noise
 constexpr std::uint64_t kPoseRandomSeed = 7;
 constexpr std::uint64_t kGraspSeed = 2;
+constexpr std::uint64_t kRealLockSeed = 7;  ///< eval-lock was looked at on seeds 1-6
 /// Hand-turned recordings of the guided capture: 1-3 were used while tuning it, 4-14 looked at
 /// while fixing its turn measurement.
 constexpr std::uint64_t kHandTurnedSeeds[] = {15, 16};
@@ -44,11 +46,12 @@ struct Sizes {
     int detectionFrames, segmentationScenes, paperRepeats, randomRepeats, graspTrials, runFrames,
         recordFrames;
     int handTurnedRecordings, guidedRepeats;  ///< of the guided capture's figures
+    int realLockFramesPerAim;
 };
 
 Sizes sizesFor(bool quick) {
-    return quick ? Sizes{300, 3, 1, 2, 1, 100, 150, 1, 2}
-                 : Sizes{2000, 20, 10, 10, 30, 300, 300, 2, 50};
+    return quick ? Sizes{300, 3, 1, 2, 1, 100, 150, 1, 2, 4}
+                 : Sizes{2000, 20, 10, 10, 30, 300, 300, 2, 50, 15};
 }
 
 std::string number(double value, int decimals) {
@@ -232,6 +235,18 @@ ResultsReport runResultsReport(const ResultsReportOptions& options, const Parame
         mosd = nlohmann::json::parse(
             runMosdSegmentationEvaluation(mosdScenePaths(options.mosdDir), params));
     }
+    std::optional<nlohmann::json> realLock, realLockRandom;
+    if (!options.mosdDir.empty()) {
+        step("lock on real frames");
+        RealLockOptions lockOptions;
+        lockOptions.seed = kRealLockSeed;
+        lockOptions.framesPerAim = sizes.realLockFramesPerAim;
+        realLock = nlohmann::json::parse(
+            runRealLockEvaluation(mosdScenePaths(options.mosdDir), params, lockOptions));
+        lockOptions.randomCamera = true;
+        realLockRandom = nlohmann::json::parse(
+            runRealLockEvaluation(mosdScenePaths(options.mosdDir), params, lockOptions));
+    }
     SimSegmentationOptions simSeg;
     simSeg.scenes = sizes.segmentationScenes;
     simSeg.seed = kSegmentationSeed;
@@ -309,6 +324,21 @@ ResultsReport runResultsReport(const ResultsReportOptions& options, const Parame
         photoRow("pointer_colour", "colour set");
         photoRow("auto_colour", "colour auto");
         photoRow("hsv_baseline", "HSV threshold baseline");
+    }
+    if (realLock) {
+        const auto lockRow = [&](const nlohmann::json& r, const std::string& camera) {
+            headline.push_back(
+                {"lock precision / recall on real RGB-D frames, " + camera,
+                 percent(r["lock"]["lock_precision"]) + " / " + percent(r["lock"]["lock_recall"]) +
+                     " (" + std::to_string(r["aims_locked_right"].get<int>()) + " of " +
+                     std::to_string(r["aims"].get<int>()) + " objects locked, laser recall " +
+                     percent(r["laser_recall"]) + ")",
+                 "a dot painted on each object of the mOSD scenes of `" + options.mosdLabel +
+                     "`, seed " + std::to_string(kRealLockSeed) +
+                     " (development data: looked at while choosing the lock rule)"});
+        };
+        lockRow(*realLock, "ideal camera");
+        lockRow(*realLockRandom, "random camera");
     }
     if (mosd) {
         headline.push_back(

@@ -274,14 +274,19 @@ void countDeterminations(SimulatedSource& source, const GroundTruth& reference,
             if (!r.determination.found()) continue;
             cv::Mat ids;
             simulated->truth.labels.convertTo(ids, CV_32S);
-            const Overlap o = overlap(ids, clusterLabelImage(*shared, *r.segmentation, params));
-            const int chosen = majorityObject(o, r.determination.cluster + 1);
+            const int chosen =
+                majorityObjectOf(ids, clusterLabelImage(*shared, *r.segmentation, params),
+                                 r.determination.cluster + 1);
             count.correct += chosen != 0 && chosen == simulated->truth.laser.hitObjectId ? 1 : 0;
         }
     }
 }
 
 }  // namespace
+
+int majorityObjectOf(const cv::Mat& objectIds, const cv::Mat& clusterLabels, int cluster) {
+    return majorityObject(overlap(objectIds, clusterLabels), cluster);
+}
 
 LabelledScene loadMosdScene(const std::string& pcdPath) {
     // The checked reader: PCL's own crashes on some broken files (io/CheckedPcd.h).

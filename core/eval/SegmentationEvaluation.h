@@ -22,6 +22,10 @@ struct LabelledScene {
 /// std::runtime_error naming the file and the problem.
 LabelledScene loadMosdScene(const std::string& pcdPath);
 
+/// The ground-truth object (objectIds, CV_32SC1) holding at least half the pixels labelled
+/// `cluster` in `clusterLabels` (CV_32SC1, clusterLabelImage()); 0 when none does.
+int majorityObjectOf(const cv::Mat& objectIds, const cv::Mat& clusterLabels, int cluster);
+
 /// The mOSD scenes (*.pcd) of a folder, sorted by name; throws when there are none.
 std::vector<std::string> mosdScenePaths(const std::string& folder);
 

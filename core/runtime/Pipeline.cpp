@@ -9,6 +9,7 @@
 
 #include "cloud/ClusterPixels.h"
 #include "cloud/DepthToCloud.h"
+#include "cloud/ObjectDetermination.h"
 #include "common/Paths.h"
 #include "vision/CnnDetector.h"
 #include "vision/CnnModelConfig.h"
@@ -17,6 +18,10 @@
 namespace lasergrasp::core {
 
 namespace {
+
+/// The dot's surface point is the median depth within this radius: the dot's own pixel may have
+/// none (an edge, a dark spot).
+constexpr int kDotDepthRadiusPx = 2;
 
 std::size_t countValid(const CloudXYZRGB& cloud) {
     std::size_t n = 0;
@@ -40,14 +45,16 @@ CnnModelConfig modelConfig(const std::string& path) {
 
 }  // namespace
 
-Detections proposalsFromClusters(const TabletopSegmentation& segmentation) {
+Detections proposalsFromClusters(const TabletopSegmentation& segmentation, int laserCluster) {
     Detections d;
-    for (const auto& cluster : segmentation.clusters) {
+    for (std::size_t i = 0; i < segmentation.clusters.size(); ++i) {
+        const ObjectCluster& cluster = segmentation.clusters[i];
         if (cluster.outlineBox.empty()) continue;
         Detection object;
         object.box = cv::Rect2f(cluster.outlineBox);
         object.score = 1.0f;  // a cluster is there or not; its kind is unknown
         object.source = "depth";
+        object.holdsLaser = int(i) == laserCluster;
         d.objects.push_back(object);
     }
     d.status = segmentation.status;
@@ -149,10 +156,17 @@ void Pipeline::configure(const ParameterSet& params, bool reloadCnn) {
     }
 }
 
-Detections Pipeline::detectObjects(const cv::Mat& image, FrameResult& result) {
+Detections Pipeline::detectObjects(const cv::Mat& image, const std::optional<Detection>& laser,
+                                   FrameResult& result) {
     if (cnn_)
         return timeStage(result.timings, "objects (cnn)", [&] { return cnn_->detect(image); });
-    Detections proposals = proposalsFromClusters(*result.segmentation);
+    int laserCluster = -1;
+    const double onObjectM = params_.get(param::vision_lock_dot_on_object_m);
+    if (laser && onObjectM > 0.0) {
+        if (const auto point = surfacePointAt(*result.frame, laser->centre(), kDotDepthRadiusPx))
+            laserCluster = clusterHoldingPoint(*result.segmentation, *point, float(onObjectM));
+    }
+    Detections proposals = proposalsFromClusters(*result.segmentation, laserCluster);
     if (params_.get(param::vision_objects_source) == "cnn") {
         proposals.status =
             "CNN unavailable (" + cnnError_ + "); boxes from depth: " + proposals.status;
@@ -219,7 +233,7 @@ FrameResult Pipeline::process(const FramePtr& frame) {
         }
         return std::make_shared<const TabletopSegmentation>(segmenter_.segment(*frame, light));
     });
-    result.detections = detectObjects(result.preprocessed, result);
+    result.detections = detectObjects(result.preprocessed, laser.laser, result);
     result.detections.laser = laser.laser;
     result.lock =
         timeStage(result.timings, "lock", [&] { return lock_.update(result.detections); });

@@ -67,7 +67,8 @@ public:
 
 private:
     void configure(const ParameterSet& params, bool reloadCnn);
-    Detections detectObjects(const cv::Mat& image, FrameResult& result);
+    Detections detectObjects(const cv::Mat& image, const std::optional<Detection>& laser,
+                             FrameResult& result);
     ObjectDetermination determine(const FrameResult& result) const;
     /// The locked object's pose, when it is determined and libraries are loaded.
     std::shared_ptr<const PoseResult> estimatePose(const FrameResult& result);
@@ -88,7 +89,8 @@ private:
     std::unique_ptr<GraspStage> grasp_;
 };
 
-/// Object boxes (kind unknown, source "depth") from the tabletop clusters.
-Detections proposalsFromClusters(const TabletopSegmentation& segmentation);
+/// Object boxes (kind unknown, source "depth") from the tabletop clusters; the one from cluster
+/// `laserCluster` (clusterHoldingPoint() of the dot's surface point; -1: none) holds the laser.
+Detections proposalsFromClusters(const TabletopSegmentation& segmentation, int laserCluster = -1);
 
 }  // namespace lasergrasp::core

@@ -18,6 +18,9 @@ struct Detection {
     std::string source;      ///< which detector made it ("yolo-fastest", "laser-classic", ...)
     std::string modelLabel;  ///< the model's own class name ("sports ball"), if any
     bool laser = false;      ///< the laser dot rather than an object
+    /// The object's own points hold the laser dot (depth proposals: a point near the dot's 3D
+    /// point); the lock prefers it to a smaller box the dot merely lies inside.
+    bool holdsLaser = false;
 
     bool isLaser() const { return laser; }
     /// Centre of the box (pixels).

@@ -45,7 +45,10 @@ std::optional<Detection> objectUnderLaser(const Detections& detections, float ma
     const Detection* best = nullptr;
     for (const auto& object : detections.objects) {
         if (!contains(object.box, detections.laser->box, marginPx)) continue;
-        if (!best || object.box.area() < best->box.area()) best = &object;
+        const bool better =
+            !best || (object.holdsLaser && !best->holdsLaser) ||
+            (object.holdsLaser == best->holdsLaser && object.box.area() < best->box.area());
+        if (better) best = &object;
     }
     return best ? std::optional<Detection>(*best) : std::nullopt;
 }

@@ -64,7 +64,8 @@ private:
     bool laserSeen_ = false;
 };
 
-/// The smallest object box that contains the laser box (grown by `marginPx`), if any.
+/// The object box that contains the laser box (grown by `marginPx`), if any: of several, one
+/// whose own points hold the dot (Detection::holdsLaser), else the smallest (the paper's rule).
 std::optional<Detection> objectUnderLaser(const Detections& detections, float marginPx);
 
 }  // namespace lasergrasp::core

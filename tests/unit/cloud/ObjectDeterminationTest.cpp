@@ -1,4 +1,9 @@
+#include <cmath>
+#include <limits>
+
 #include <gtest/gtest.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
 
 #include "cloud/ObjectDetermination.h"
 
@@ -59,4 +64,41 @@ TEST(ObjectDetermination, NoClustersSaysWhyAndABadCentroidNeverMatches) {
     TabletopSegmentation behind;
     behind.clusters = {clusterAt({0.0f, 0.0f, -0.5f}), clusterAt({0.0f, 0.0f, 0.0f})};
     EXPECT_FALSE(determineObject({310, 230, 20, 20}, behind, k, 10.0).found());
+}
+
+TEST(ObjectDetermination, TheDotsSurfacePointIsTheMedianDepthAroundItsPixel) {
+    Frame frame;
+    frame.intrinsics = CameraIntrinsics{};
+    frame.color = cv::Mat(frame.intrinsics.height, frame.intrinsics.width, CV_8UC3, cv::Scalar(0));
+    frame.depth = cv::Mat(frame.color.size(), CV_32FC1, cv::Scalar(0.8f));
+    frame.depth(cv::Rect(200, 100, 3, 3)).setTo(std::numeric_limits<float>::quiet_NaN());
+    frame.depth.at<float>(102, 203) = 3.0f;  // one stray depth does not move the median
+    const auto point = surfacePointAt(frame, {201.0f, 101.0f}, 2);
+    ASSERT_TRUE(point);
+    EXPECT_FLOAT_EQ(point->z(), 0.8f);
+    const Eigen::Vector3d expected = frame.intrinsics.unproject(201.0, 101.0, 0.8);
+    EXPECT_NEAR((point->cast<double>() - expected).norm(), 0.0, 1e-6);
+    // No valid depth around the pixel, or none at all: no point.
+    EXPECT_FALSE(surfacePointAt(frame, {201.0f, 101.0f}, 1));
+    frame.depth.release();
+    EXPECT_FALSE(surfacePointAt(frame, {201.0f, 101.0f}, 2));
+}
+
+TEST(ObjectDetermination, TheClusterHoldingTheDotIsTheNearestWithinTheDistance) {
+    const auto cloudAt = [](std::initializer_list<Eigen::Vector3f> points) {
+        auto cloud = std::make_shared<CloudXYZRGB>();
+        for (const Eigen::Vector3f& p : points) {
+            pcl::PointXYZRGB q;
+            q.getVector3fMap() = p;
+            cloud->push_back(q);
+        }
+        return cloud;
+    };
+    TabletopSegmentation s;
+    s.clusters = {clusterAt({0.0f, 0.0f, 0.70f}), clusterAt({0.0f, 0.0f, 0.75f})};
+    s.clusters[0].cloud = cloudAt({{0.0f, 0.0f, 0.700f}, {0.01f, 0.0f, 0.70f}});
+    s.clusters[1].cloud = cloudAt({{0.0f, 0.0f, 0.745f}});
+    EXPECT_EQ(clusterHoldingPoint(s, {0.0f, 0.0f, 0.742f}, 0.01f), 1);
+    EXPECT_EQ(clusterHoldingPoint(s, {0.0f, 0.0f, 0.703f}, 0.01f), 0);
+    EXPECT_EQ(clusterHoldingPoint(s, {0.0f, 0.0f, 0.60f}, 0.01f), -1);
 }

@@ -124,6 +124,21 @@ TEST(LockTracker, SmallestContainingBoxWinsForNestedBoxes) {
     EXPECT_EQ(*objectUnderLaser(d, 2.0f)->kind, ObjectKind::Toy);
 }
 
+TEST(LockTracker, ABoxWhosePointsHoldTheDotWinsOverASmallerOneItMerelyLiesIn) {
+    // A spoon lying across the toy: the dot inside both boxes is on the toy's surface.
+    Detections d;
+    d.objects = {object(ObjectKind::Toy, {50, 50, 300, 300}),
+                 object(ObjectKind::Spoon, {100, 100, 40, 120})};
+    d.objects[0].holdsLaser = true;
+    d.laser = laserAt(120, 150);
+    EXPECT_EQ(*objectUnderLaser(d, 2.0f)->kind, ObjectKind::Toy);
+    // Holding the dot is no licence to lock a box the dot is outside of.
+    d.objects[0].holdsLaser = false;
+    d.objects[1].holdsLaser = true;
+    d.laser = laserAt(250, 250);
+    EXPECT_EQ(*objectUnderLaser(d, 2.0f)->kind, ObjectKind::Toy);
+}
+
 TEST(LockTracker, TheLaserHeldOnAnotherObjectForTheDwellMovesTheLockThere) {
     LockTracker t(dwell(2, 4));
     t.update(scene(cv::Point2f(140, 150)));
