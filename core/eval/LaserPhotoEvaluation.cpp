@@ -12,22 +12,13 @@
 #include <opencv2/imgproc.hpp>
 
 #include "io/ImageFolderSequence.h"
+#include "io/LaserLabels.h"
 #include "io/OpenSource.h"
 #include "vision/LaserDetector.h"
 
 namespace lasergrasp::core {
 
 namespace {
-
-/// Splits a CSV row at commas (the labels never quote).
-std::vector<std::string> cells(const std::string& line) {
-    std::vector<std::string> out;
-    std::stringstream stream(line);
-    std::string cell;
-    while (std::getline(stream, cell, ',')) out.push_back(cell);
-    if (!line.empty() && line.back() == ',') out.emplace_back();
-    return out;
-}
 
 double number(const std::string& text, const std::string& where) {
     std::size_t used = 0;
@@ -47,9 +38,19 @@ double number(const std::string& text, const std::string& where) {
 struct PhotoFrame {
     std::string name;
     cv::Mat bgr;
-    std::string color;              ///< the pointer's ("" on dot-less frames: red settings)
-    std::vector<cv::Point2f> dots;  ///< in bgr's pixels; empty: dot-less
+    std::string color;                     ///< the pointer's ("" on dot-less frames: red settings)
+    std::vector<cv::Point2f> dots;         ///< in bgr's pixels; empty: dot-less
+    std::vector<cv::Point2f> distractors;  ///< in bgr's pixels: to see a detection taken there
 };
+
+/// The points of `points` inside `area`, in its own pixels.
+std::vector<cv::Point2f> pointsIn(const std::vector<cv::Point2f>& points, const cv::Rect& area) {
+    std::vector<cv::Point2f> inside;
+    for (const cv::Point2f& p : points) {
+        if (cv::Rect2f(area).contains(p)) inside.push_back(p - cv::Point2f(area.tl()));
+    }
+    return inside;
+}
 
 cv::Mat shrink(const cv::Mat& image, double scale) {
     if (scale == 1.0) return image;
@@ -61,10 +62,11 @@ cv::Mat shrink(const cv::Mat& image, double scale) {
 /// The photo shrunk, and its tiles that lie at least a dot's reach away from every dot.
 void addPhotoFrames(const LaserPhoto& photo, double tilePx, std::vector<PhotoFrame>& frames) {
     const cv::Mat bgr = shrink(readColourImage(photo.file), photo.scale);
-    std::vector<cv::Point2f> dots;
+    std::vector<cv::Point2f> dots, distractors;
     for (const cv::Point2f& d : photo.dots) dots.push_back(d * float(photo.scale));
+    for (const cv::Point2f& d : photo.distractors) distractors.push_back(d * float(photo.scale));
     const std::string name = photo.file.filename().string();
-    frames.push_back({name, bgr, photo.color, dots});
+    frames.push_back({name, bgr, photo.color, dots, distractors});
     if (dots.empty()) return;
     constexpr float kDotReachPx = 16.0f;
     const int tile = int(tilePx);
@@ -75,10 +77,12 @@ void addPhotoFrames(const LaserPhoto& photo, double tilePx, std::vector<PhotoFra
             const bool clear = std::none_of(
                 dots.begin(), dots.end(), [&](const cv::Point2f& d) { return reach.contains(d); });
             if (!clear) continue;
+            const cv::Rect area(x, y, tile, tile);
             frames.push_back({name + " tile " + std::to_string(x) + "," + std::to_string(y),
-                              bgr(cv::Rect(x, y, tile, tile)).clone(),
+                              bgr(area).clone(),
                               photo.color,
-                              {}});
+                              {},
+                              pointsIn(distractors, area)});
         }
     }
 }
@@ -87,7 +91,7 @@ void addSourceFrames(const std::string& uri, std::vector<PhotoFrame>& frames) {
     const auto source = openSource(SourceUri::parse(uri), PlaybackOptions{});
     while (const auto frame = source->grab()) {
         frames.push_back(
-            {uri + " #" + std::to_string(frame->sequence), frame->color.clone(), "", {}});
+            {uri + " #" + std::to_string(frame->sequence), frame->color.clone(), "", {}, {}});
     }
     if (!source->lastError().empty()) {
         throw std::runtime_error(uri + ": " + source->lastError());
@@ -159,7 +163,7 @@ std::vector<LaserPhoto> readLaserPhotos(const std::filesystem::path& csv,
     for (int lineNo = 1; std::getline(in, line); ++lineNo) {
         if (line.empty() || line[0] == '#') continue;
         const std::string where = csv.string() + ":" + std::to_string(lineNo);
-        const auto c = cells(line);
+        const auto c = splitCsvRow(line);
         if (header) {
             if (line != "file,color,scale,kind,x,y") {
                 throw std::runtime_error(where + ": the header must be file,color,scale,kind,x,y");
@@ -243,13 +247,17 @@ LaserPhotoReport evaluateLaserPhotos(const std::vector<LaserPhoto>& photos,
         const auto a = scoreFrame(frame, classic, report.pointerColour);
         const auto b = scoreFrame(frame, automatic, report.autoColour);
         const auto c = scoreFrame(frame, hsv, report.hsvBaseline);
-        if (frame.dots.empty() && !(a || b || c)) continue;
-        nlohmann::json dots = nlohmann::json::array();
-        for (const cv::Point2f& d : frame.dots) dots.push_back(pointJson(d));
+        if (frame.dots.empty() && frame.distractors.empty() && !(a || b || c)) continue;
+        const auto pointsJson = [](const std::vector<cv::Point2f>& points) {
+            nlohmann::json list = nlohmann::json::array();
+            for (const cv::Point2f& p : points) list.push_back(pointJson(p));
+            return list;
+        };
         report.perPhotoJson.push_back(nlohmann::json{
             {"frame", frame.name},
             {"size", {frame.bgr.cols, frame.bgr.rows}},
-            {"dots", dots},
+            {"dots", pointsJson(frame.dots)},
+            {"distractors", pointsJson(frame.distractors)},
             {"pointer_colour", pointJson(a)},
             {"auto_colour", pointJson(b)},
             {"hsv_baseline",

@@ -50,8 +50,8 @@ struct LaserPhotoReport {
     FootageScore autoColour;     ///< LaserGrasp with vision.laser.color = auto
     FootageScore hsvBaseline;    ///< hsvBaselineDot() with the pointer's colour
     /// {"laser_photos": {"pointer_colour": ..., "auto_colour": ..., "hsv_baseline": ... (each a
-    /// FootageScore), "frames_with_a_dot_or_a_detection": [frame, size, dots, each detector's
-    /// detection]}}.
+    /// FootageScore), "frames_with_a_dot_or_a_detection": [frame, size, dots, distractors, each
+    /// detector's detection]}}: a detection on a distractor is a false positive to look at.
     std::string toJson() const;
     std::vector<std::string> perPhotoJson;  ///< one JSON object per frame with a dot or a detection
 };

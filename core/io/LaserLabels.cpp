@@ -10,17 +10,14 @@ namespace lasergrasp::core {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-std::vector<std::string> splitCsv(const std::string& line) {
+std::vector<std::string> splitCsvRow(const std::string& line) {
     std::vector<std::string> fields;
     std::stringstream in(line);
     std::string field;
     while (std::getline(in, field, ',')) fields.push_back(field);
+    if (!line.empty() && line.back() == ',') fields.emplace_back();
     return fields;
 }
-
-}  // namespace
 
 std::map<std::uint64_t, LaserLabel> readLaserLabels(const fs::path& file) {
     std::ifstream in(file);
@@ -33,7 +30,7 @@ std::map<std::uint64_t, LaserLabel> readLaserLabels(const fs::path& file) {
     for (int number = 2; std::getline(in, line); ++number) {
         if (!line.empty() && line.back() == '\r') line.pop_back();
         if (line.empty()) continue;
-        const auto fields = splitCsv(line);
+        const auto fields = splitCsvRow(line);
         try {
             if (fields.size() < 4) throw std::invalid_argument("too few fields");
             LaserLabel label;

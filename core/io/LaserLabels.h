@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -15,6 +17,10 @@ struct LaserLabel {
     cv::Point2f pixel;
     std::optional<int> object;  ///< the object the user means (its id), when labelled
 };
+
+/// The fields of a CSV row split at commas (the project's label files never quote); a trailing
+/// comma gives an empty last field.
+std::vector<std::string> splitCsvRow(const std::string& line);
 
 /// labels.csv: a header `frame,visible,x,y[,object]`, then one line per labelled frame (frame
 /// = the source's frame index from 0; visible 0/1; x, y in pixels, ignored when not visible).

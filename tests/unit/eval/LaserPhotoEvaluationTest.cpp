@@ -122,6 +122,17 @@ TEST(LaserPhotos, ScoresDotsOnTheShrunkPhotoAndFalseDetectionsOnItsTiles) {
     EXPECT_EQ(report.hsvBaseline.falseOnDotless, 1) << "the disc is red enough for a threshold";
     const auto json = nlohmann::json::parse(report.toJson());
     EXPECT_EQ(json["laser_photos"]["pointer_colour"]["laser_recall"], 1.0);
+    // The disc is listed where the baseline's detection on it can be seen: in the left tile.
+    bool listed = false;
+    for (const auto& frame : json["laser_photos"]["frames_with_a_dot_or_a_detection"]) {
+        if (frame["frame"] != "dot.png tile 0,0") continue;
+        listed = true;
+        ASSERT_EQ(frame["distractors"].size(), 1u);
+        EXPECT_NEAR(frame["distractors"][0][0].get<double>(), 150.0, 1e-3);
+        EXPECT_NEAR(frame["hsv_baseline"][0].get<double>(), 150.0, 2.0);
+        EXPECT_TRUE(frame["pointer_colour"].is_null());
+    }
+    EXPECT_TRUE(listed) << json.dump();
 }
 
 TEST(LaserPhotos, TheLabelledRealPhotosAreThereAndInside) {
