@@ -32,6 +32,8 @@ constexpr int kMinObjectPixels = 50;
 constexpr int kInsetPx = 3;
 /// The smallest core a real dot shows (LaserPointer's floor).
 constexpr double kMinCoreRadiusPx = 1.0;
+/// A laser detection within this of the painted dot found it (the 4 px).
+constexpr double kLaserHitPx = 4.0;
 /// What a lock holds when its cloud is no one object's: counted as a lock, never a right one.
 constexpr int kNoOneObject = -1;
 
@@ -97,12 +99,10 @@ int lockedObject(const FrameResult& r, const LabelledScene& scene, const Paramet
 
 /// The real frame with the dot painted at `dot` through the simulated camera at `timeS`.
 FramePtr paintedFrame(const LabelledScene& scene, cv::Point2f dot, double coreRadiusPx,
-                      const ParameterSet& params, CameraPipeline& camera, double timeS,
-                      cv::RNG& rng) {
+                      DotLight light, CameraPipeline& camera, double timeS, cv::RNG& rng) {
     auto frame = std::make_shared<Frame>(scene.frame);
     frame->color = scene.frame.color.clone();
     frame->timestampS = timeS;
-    DotLight light = DotLight::of(LaserSettings::fromParameters(params));
     light.power *= camera.expose(frame->color, timeS);
     LaserPointer::drawDot(frame->color, dot, coreRadiusPx, light);
     camera.develop(frame->color, rng);
@@ -143,6 +143,7 @@ void scoreAim(const LabelledScene& scene, const std::vector<LabelledObject>& obj
     CameraPipeline camera(CameraPipelineSettings::fromParameters(params), scene.frame.color.size(),
                           aimSeed);
     const LaserSettings laser = LaserSettings::fromParameters(params);
+    const DotLight light = DotLight::of(laser);
     const HandTremor tremor(aimSeed, laser.tremorDeg);
     const cv::Point aim = object.interior[std::size_t(rng.uniform(0, int(object.interior.size())))];
     const double z = scene.frame.depth.at<float>(aim);
@@ -158,7 +159,7 @@ void scoreAim(const LabelledScene& scene, const std::vector<LabelledObject>& obj
         const Eigen::Vector2d offset = fx * tremor.offsetRad(startS + t);
         const cv::Point2f dot(float(aim.x + offset.x()), float(aim.y + offset.y()));
         const FrameResult r = pipeline.process(
-            paintedFrame(scene, dot, coreRadiusPx, params, camera, startS + t, rng));
+            paintedFrame(scene, dot, coreRadiusPx, light, camera, startS + t, rng));
         const int predicted = lockedObject(r, scene, params);
         const int idealId = idealObject(ideal.update(truthDetections(objects, dot)), objects);
         // The ideal lock says when a lock is due; the user's aim says on which object.
@@ -170,7 +171,7 @@ void scoreAim(const LabelledScene& scene, const std::vector<LabelledObject>& obj
         if (!lockedAfterS && predicted == object.id) lockedAfterS = t;
         ++score.laserFrames;
         score.laserFound +=
-            r.detections.laser && cv::norm(r.detections.laser->centre() - dot) <= 4.0;
+            r.detections.laser && cv::norm(r.detections.laser->centre() - dot) <= kLaserHitPx;
     }
     score.aimed.push_back({{"scene", scene.name},
                            {"object", object.id},
