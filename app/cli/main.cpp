@@ -104,6 +104,9 @@ std::vector<core::DetectorVariant> detectionVariants(const core::ParameterSet& b
                                                      const std::string& model) {
     std::vector<core::DetectorVariant> variants;
     variants.push_back({"classic+depth", base});
+    core::ParameterSet autoColor = base;
+    autoColor.set(core::param::vision_laser_color, std::string("auto"));
+    variants.push_back({"classic-auto-colour+depth", autoColor, false});
     core::ParameterSet preprocessed = base;
     preprocessed.set(core::param::vision_laser_input, std::string("preprocessed"));
     variants.push_back({"classic-on-preprocessed+depth", preprocessed});

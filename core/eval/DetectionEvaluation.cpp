@@ -284,6 +284,14 @@ nlohmann::json toJson(const DetectorScore& s) {
     return out;
 }
 
+/// Sets the pipeline's laser colour to the pointer's when it differs (a new detector: the user
+/// switching the colour in the GUI does the same).
+void followPointerColor(Pipeline& pipeline, ParameterSet& params, const std::string& color) {
+    if (params.get(param::vision_laser_color) == color) return;
+    params.set(param::vision_laser_color, color);
+    pipeline.setParameters(params);
+}
+
 }  // namespace
 
 void randomiseCamera(ParameterSet& params, cv::RNG& rng) {
@@ -298,6 +306,12 @@ void randomiseCamera(ParameterSet& params, cv::RNG& rng) {
     params.set(param::sim_camera_exposure_ms,
                rng.uniform(0.0, 1.0) < 0.5 ? 0.0 : rng.uniform(5.0, 33.0));
     params.set(param::sim_laser_power, rng.uniform(0.5, 3.0));
+    // A green pointer in one episode of three; from a fine spot (the real photos' dots, shrunk
+    // to this camera, have a core of about 1 px) to the default 1.5 mm, log-uniformly.
+    params.set(param::sim_laser_color,
+               std::string(rng.uniform(0.0, 1.0) < 1.0 / 3.0 ? "green" : "red"));
+    params.set(param::sim_laser_spot_radius_mm,
+               std::exp(rng.uniform(std::log(0.4), std::log(1.5))));
     // The halo and its tint as the real photos show them (docs/benchmarks.md): from the faint
     // pink ring on a white surface to the simulation's bright red one, log-uniformly.
     params.set(param::sim_laser_halo_gain, 0.85 * std::exp(rng.uniform(std::log(0.1), 0.0)));
@@ -379,25 +393,30 @@ void forEachEvaluationFrame(const Scene& scene, const ParameterSet& simParams,
     // Apart from the cases' draws, so that a random camera sees the same cases.
     cv::RNG cameraRng(options.seed * 104729 + 5);
     LaserCase current = LaserCase::Sweep;
+    std::string pointerColor = params.get(param::sim_laser_color);
     for (int i = 0; i < options.frames; ++i) {
         if (i % options.episodeFrames == 0) {
             current = drawCase(rng);
             ParameterSet episode = params;
             if (options.randomCamera) randomiseCamera(episode, cameraRng);
+            pointerColor = episode.get(param::sim_laser_color);
             startEpisode(current, targets, episode, source, rng);
         }
         const auto simulated = source.grabWithTruth();
         if (!simulated) throw std::runtime_error("the simulation stopped");
-        visit(EvaluationFrame{i, current, *simulated});
+        visit(EvaluationFrame{i, current, *simulated, pointerColor});
     }
 }
 
 std::string runDetectionEvaluation(const Scene& scene, const ParameterSet& simParams,
                                    const DetectionEvalOptions& options) {
     std::vector<std::unique_ptr<Pipeline>> pipelines;
+    std::vector<ParameterSet> variantParams;
     std::vector<DetectorScore> scores(options.variants.size());
-    for (const auto& v : options.variants)
+    for (const auto& v : options.variants) {
         pipelines.push_back(std::make_unique<Pipeline>(v.params));
+        variantParams.push_back(v.params);
+    }
     LockTracker ideal(simParams);
     std::map<std::string, int> caseFrames;
     forEachEvaluationFrame(scene, simParams, options, [&](const EvaluationFrame& f) {
@@ -409,6 +428,9 @@ std::string runDetectionEvaluation(const Scene& scene, const ParameterSet& simPa
         const std::string caseName = laserCaseName(f.laserCase);
         ++caseFrames[caseName];
         for (std::size_t v = 0; v < pipelines.size(); ++v) {
+            if (options.variants[v].followPointerColor) {
+                followPointerColor(*pipelines[v], variantParams[v], f.pointerColor);
+            }
             const FrameResult r = pipelines[v]->process(shared);
             const bool correct = laserCorrect(r, truth, options.laserHitRadiusPx);
             score(scores[v], r, truth, idealId, caseName, correct, options.minObservableLevels);

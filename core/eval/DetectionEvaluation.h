@@ -27,6 +27,9 @@ std::string laserCaseName(LaserCase c);
 struct DetectorVariant {
     std::string name;
     ParameterSet params;
+    /// Set vision.laser.color to each episode's pointer colour, as a user sets it to the
+    /// pointer's (false: keep the variant's own colour, e.g. "auto").
+    bool followPointerColor = true;
 };
 
 /// What the benchmark generates and runs.
@@ -113,6 +116,7 @@ struct EvaluationFrame {
     int index = 0;
     LaserCase laserCase{};
     const SimulatedFrame& simulated;
+    std::string pointerColor;  ///< the episode's sim.laser.color: "red" or "green"
 };
 
 /// Generates the benchmark's frames: scripted laser episodes of options.episodeFrames frames,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -120,12 +121,18 @@ LaserFitResult fitLaserWeights(const Scene& scene, const ParameterSet& params,
         frames.seed = seed;
         frames.frames = options.framesPerSeed;
         frames.randomCamera = options.randomCamera;
-        LaserDetector detector(params);
+        // Set to each episode's pointer colour, as the user sets it.
+        ParameterSet detectorParams = params;
+        auto detector = std::make_unique<LaserDetector>(detectorParams);
         forEachEvaluationFrame(scene, params, frames, [&](const EvaluationFrame& f) {
-            detector.detect(f.simulated.frame.color);
+            if (detectorParams.get(param::vision_laser_color) != f.pointerColor) {
+                detectorParams.set(param::vision_laser_color, f.pointerColor);
+                detector = std::make_unique<LaserDetector>(detectorParams);
+            }
+            detector->detect(f.simulated.frame.color);
             const LaserTruth& truth = f.simulated.truth.laser;
             const bool observable = laserObservable(truth, frames.minObservableLevels);
-            for (const LaserCandidate& c : detector.lastCandidates()) {
+            for (const LaserCandidate& c : detector->lastCandidates()) {
                 if (!c.rejection.empty() || c.fromAddedLight) continue;
                 const bool dot =
                     observable && cv::norm(c.centre - truth.pixel) <= options.hitRadiusPx;

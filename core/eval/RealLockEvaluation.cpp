@@ -138,6 +138,8 @@ void scoreAim(const LabelledScene& scene, const std::vector<LabelledObject>& obj
               std::uint64_t aimSeed, double startS, RealLockScore& score) {
     cv::RNG rng(aimSeed);
     if (options.randomCamera) randomiseCamera(params, rng);
+    // The user sets the detector to the pointer's colour.
+    params.set(param::vision_laser_color, params.get(param::sim_laser_color));
     Pipeline pipeline(params);
     LockTracker ideal(params);
     CameraPipeline camera(CameraPipelineSettings::fromParameters(params), scene.frame.color.size(),

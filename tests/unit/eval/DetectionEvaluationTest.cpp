@@ -1,3 +1,6 @@
+#include <set>
+#include <string>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -74,4 +77,42 @@ TEST(DetectionEvaluation, ARandomCameraSeesTheSameCasesThroughOtherPixels) {
     EXPECT_EQ(ideal["cases"], random["cases"]);
     EXPECT_NE(ideal["detectors"]["default"]["laser_px_error_p50"],
               random["detectors"]["default"]["laser_px_error_p50"]);
+}
+
+TEST(DetectionEvaluation, ARandomCameraDrawsTheSpotAndAGreenPointerInSomeEpisodes) {
+    ParameterSet params;
+    cv::RNG rng(11);
+    int green = 0;
+    std::set<double> spots;
+    for (int episode = 0; episode < 60; ++episode) {
+        randomiseCamera(params, rng);
+        green += params.get(param::sim_laser_color) == "green" ? 1 : 0;
+        const double spot = params.get(param::sim_laser_spot_radius_mm);
+        EXPECT_GE(spot, 0.4);
+        EXPECT_LE(spot, 1.5);
+        spots.insert(spot);
+    }
+    EXPECT_GT(green, 10);
+    EXPECT_LT(green, 30);
+    EXPECT_GT(spots.size(), 50u);
+}
+
+TEST(DetectionEvaluation, TheDetectorFollowsThePointerColourUnlessItsVariantSaysNot) {
+    DetectionEvalOptions options;
+    options.frames = 120;
+    options.seed = 4;
+    options.randomCamera = true;
+    ParameterSet red;
+    red.set(param::vision_laser_color, std::string("red"));
+    options.variants = {{"follows", red}, {"stays-red", red, false}};
+    options.defaultVariant = "follows";
+    std::set<std::string> colours;
+    forEachEvaluationFrame(demoScene(), ParameterSet(), options,
+                           [&](const EvaluationFrame& f) { colours.insert(f.pointerColor); });
+    ASSERT_EQ(colours.size(), 2u) << "this seed draws both pointers in 6 episodes";
+    const auto report =
+        nlohmann::json::parse(runDetectionEvaluation(demoScene(), ParameterSet(), options));
+    EXPECT_GT(report["detectors"]["follows"]["laser_recall"].get<double>(),
+              report["detectors"]["stays-red"]["laser_recall"].get<double>() + 0.05)
+        << "a red detector misses the green dots";
 }

@@ -14,6 +14,7 @@ TEST(LaserWeightFit, SeparatesTheDotFromOtherCandidatesAndWritesAWeightsFile) {
     LaserFitOptions options;
     options.seeds = {3};
     options.framesPerSeed = 80;
+    options.randomCamera = false;  // 4 episodes of the random camera may show no dot it finds
     const LaserFitResult fit =
         fitLaserWeights(loadSceneOrDemo("demo").scene, ParameterSet(), options);
     EXPECT_GT(fit.plain.dots, 20);
