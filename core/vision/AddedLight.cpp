@@ -1,7 +1,6 @@
 #include "vision/AddedLight.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -66,28 +65,22 @@ void AddedLight::measure(const cv::Mat& bgr) {
         constexpr float kGainTolerance = 0.01f;  // below this, noise: leave the background be
         if (std::abs(gain - 1.0f) > kGainTolerance) background_ *= gain;
     }
-    // One pass over the pixels instead of six whole-image OpenCV calls (subtract, max, channel
-    // sum, compare, count): the model runs on every frame inside the detector's time budget.
+    // One pass over the pixels instead of four whole-image OpenCV calls (subtract, max, channel
+    // sum): the model runs on every frame inside the detector's time budget.
     added_.create(frame_.size(), CV_32FC1);
-    std::atomic<long> changed{0};
-    const float level = float(settings_.changedLevel);
     cv::parallel_for_(cv::Range(0, frame_.rows), [&](const cv::Range& rows) {
-        long count = 0;
         for (int y = rows.start; y < rows.end; ++y) {
             const uchar* in = frame_.ptr<uchar>(y);
             const float* bg = background_.ptr<float>(y);
             float* out = added_.ptr<float>(y);
             for (int x = 0; x < frame_.cols; ++x, in += 3, bg += 3) {
-                const float sum = std::max(0.0f, float(in[0]) - bg[0]) +
-                                  std::max(0.0f, float(in[1]) - bg[1]) +
-                                  std::max(0.0f, float(in[2]) - bg[2]);
-                out[x] = sum;
-                count += sum >= level ? 1 : 0;
+                out[x] = std::max(0.0f, float(in[0]) - bg[0]) +
+                         std::max(0.0f, float(in[1]) - bg[1]) +
+                         std::max(0.0f, float(in[2]) - bg[2]);
             }
         }
-        changed += count;
     });
-    changedShare_ = double(changed.load()) / double(added_.total());
+    changedShare_ = changedBlockShare();
     if (changedShare_ > settings_.maxChangedShare) {
         // The scene itself changed: start again from this frame rather than fade into it.
         restart();
@@ -115,6 +108,29 @@ cv::Vec3f AddedLight::addedColourNear(const cv::Point2f& p, int radius, int room
         }
     }
     return sum;
+}
+
+double AddedLight::changedBlockShare() {
+    // Judged on 4 x 4 block means, not pixels: a sensor's noise (a few levels per channel, ten
+    // and more on a noisy webcam) averages out in them and alone never restarts the model,
+    // while a hand, a moved object or an exposure step covers whole blocks. The dot covers a
+    // few blocks at most.
+    constexpr double kBlock = 4.0;
+    cv::resize(frame_, frameBlocks_, {}, 1.0 / kBlock, 1.0 / kBlock, cv::INTER_AREA);
+    cv::resize(background_, backgroundBlocks_, frameBlocks_.size(), 0.0, 0.0, cv::INTER_AREA);
+    const float level = float(settings_.changedLevel);
+    long changed = 0;
+    for (int y = 0; y < frameBlocks_.rows; ++y) {
+        const uchar* in = frameBlocks_.ptr<uchar>(y);
+        const float* bg = backgroundBlocks_.ptr<float>(y);
+        for (int x = 0; x < frameBlocks_.cols; ++x, in += 3, bg += 3) {
+            const float sum = std::max(0.0f, float(in[0]) - bg[0]) +
+                              std::max(0.0f, float(in[1]) - bg[1]) +
+                              std::max(0.0f, float(in[2]) - bg[2]);
+            changed += sum >= level ? 1 : 0;
+        }
+    }
+    return double(changed) / double(std::max<std::size_t>(1, frameBlocks_.total()));
 }
 
 float AddedLight::globalGain() const {

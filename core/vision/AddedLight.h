@@ -84,13 +84,16 @@ public:
     /// the pixels where no channel may have clipped and channel `roomIn` had room to rise in the
     /// background (a clipped core, or a red dot on an orange, says nothing of its colour).
     cv::Vec3f addedColourNear(const cv::Point2f& p, int radius, int roomIn) const;
-    /// Share of the last frame's pixels that changed (added at least changedLevel).
+    /// Share of the last frame's 4 x 4 pixel blocks that changed (their mean added at least
+    /// changedLevel).
     double changedShare() const { return changedShare_; }
 
 private:
     /// The median ratio of the frame to the background over a sparse grid of lit, unclipped
     /// pixels and channels: an exposure or gain step, or a flickering light, scales the image.
     float globalGain() const;
+    /// changedShare() of the frame last measured against the background.
+    double changedBlockShare();
     /// Starts the background again from the frame last measured.
     void restart();
     /// Marks the dot's surroundings unknown in a first background; elsewhere, the dot has left.
@@ -100,6 +103,7 @@ private:
     cv::Mat background_;  ///< CV_32FC3
     cv::Mat frame_;       ///< the frame last measured (CV_8UC3)
     cv::Mat added_;
+    cv::Mat frameBlocks_, backgroundBlocks_;  ///< block means for changedBlockShare()
     cv::Mat unknown_, guard_;  ///< CV_8UC1: background not learnt without the dot; guard disc
     bool started_ = false;     ///< the background was (re)started from the last frame measured
     bool relearnt_ = false;    ///< ... and so holds nothing to learn from it

@@ -103,6 +103,25 @@ TEST(AddedLight, ASceneThatChangesAsAWholeIsLearntAgain) {
     EXPECT_LT(model.peakNear({100.f, 100.f}, 5), 40.0);
 }
 
+TEST(AddedLight, AWebcamsNoiseAloneNeverLearnsTheSceneAgain) {
+    // Noise of sigma 15 per channel (a noisy webcam, photon noise at these levels): about one
+    // pixel in seven adds 40 levels (B + G + R) by chance, far over the 1 % that means "the
+    // scene moved"; block means of 16 pixels take it down to sigma 4.
+    AddedLight model;
+    const cv::Mat table(240, 400, CV_8UC3, cv::Scalar(150, 160, 170));
+    for (int i = 0; i < 12; ++i) {
+        cv::Mat noise(table.size(), CV_16SC3), wide, noisy;
+        cv::RNG(300 + i).fill(noise, cv::RNG::NORMAL, 0, 15);
+        table.convertTo(wide, CV_16SC3);
+        wide += noise;
+        wide.convertTo(noisy, CV_8UC3);
+        model.measure(noisy);
+        model.learn(std::nullopt);
+    }
+    EXPECT_TRUE(model.ready()) << "changed share " << model.changedShare();
+    EXPECT_LT(model.changedShare(), 0.01);
+}
+
 TEST(AddedLight, FollowsAnExposureStepWithoutLosingTheDot) {
     AddedLightSettings settings = AddedLightSettings::fromParameters(ParameterSet());
     AddedLight following(settings);
