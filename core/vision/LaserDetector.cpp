@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
+#include <utility>
 
 #include <opencv2/imgproc.hpp>
 
@@ -41,10 +42,14 @@ constexpr double kBrightMaxClippedFar = 0.35;
 constexpr int kBrightSeedContrast = 8;
 
 /// A laser adds its light mostly to its own channel (about 0.8 of the unclipped halo's in the
-/// simulation, less where chroma subsampling smears it); flicker, exposure and compression
-/// noise add to every channel alike (a third each). Below kAddedColourMinLevels of
-/// unclipped added light (a dot clipped all round) the colour is unknown and not tested.
+/// simulation with an ideal camera); flicker, exposure and compression noise add to every
+/// channel alike (a third each). A pink dot (a camera's colour processing, chroma subsampling)
+/// holds only 0.3-0.5 in its channel: below kAddedLaserShare it is a dot only when it clipped
+/// its own channel at the centre (kAddedClearShare and up needs no clipping). Below
+/// kAddedColourMinLevels of unclipped added light (a dot clipped all round) the colour is
+/// unknown and not tested.
 constexpr double kAddedLaserShare = 0.5;
+constexpr double kAddedClearShare = 0.3;
 constexpr double kAddedColourMinLevels = 60.0;
 
 /// A candidate re-centred on a halo beside a highlight is only taken when the white around it is
@@ -218,6 +223,7 @@ std::string LaserDetector::name() const {
 
 void LaserDetector::reset() {
     prior_.reset();
+    lastAddedBlob_.reset();
     framesSincePrior_ = 0;
     candidates_.clear();
     change_.reset();
@@ -554,6 +560,7 @@ double LaserDetector::blurredAddedAt(const cv::Point2f& p) const {
 }
 
 std::optional<LaserCandidate> LaserDetector::addedLightCandidate(const cv::Mat& bgr) {
+    const std::optional<cv::Point2f> lastBlob = std::exchange(lastAddedBlob_, std::nullopt);
     if (!change_.ready()) return std::nullopt;
     double blurredPeak = 0.0;
     cv::Point at;
@@ -593,10 +600,23 @@ std::optional<LaserCandidate> LaserDetector::addedLightCandidate(const cv::Mat& 
     // twice that. The shape gates of a single frame do not apply: the core may be merged with
     // a highlight or lie on clipped steel.
     c.score = 2.0 * (peak / settings_.changeDotLight - 1.0) + 1.0;
+    // A dot stays where the hand holds it; a noise or compression peak of a webcam is
+    // elsewhere in the next frame. So the blob must have been the strongest one here in the last
+    // frame too (or lie at the last detection): one frame of latency for the dots only this
+    // path finds.
+    lastAddedBlob_ = c.centre;
+    const auto near = [&](const std::optional<cv::Point2f>& p) {
+        return p && cv::norm(c.centre - *p) <= settings_.priorRadiusPx;
+    };
     if (c.addedAreaPx > settings_.changeMaxAreaPx) {
         c.rejection =
             "added light too large for a dot (" + formatNumber(c.addedAreaPx, "%.0f") + " px)";
-    } else if (total >= kAddedColourMinLevels && share < kAddedLaserShare) {
+    } else if (!near(lastBlob) && !near(prior_)) {
+        c.rejection = "added light not here in the last frame: noise or compression";
+    } else if (total >= kAddedColourMinLevels &&
+               (share < kAddedClearShare ||
+                (share < kAddedLaserShare &&
+                 sampleBgr(bgr, c.centre.x, c.centre.y)[laserChannel(color)] < kClipped))) {
         c.rejection = "added light not " + laserColorName(color) + " (" +
                       formatNumber(100.0 * share, "%.0f") +
                       " % in its channel): flicker or exposure";

@@ -179,6 +179,7 @@ private:
     AddedLight change_;
     cv::Mat addedBlur_;
     std::optional<cv::Point2f> prior_;
+    std::optional<cv::Point2f> lastAddedBlob_;  ///< the last frame's strongest added light
     int framesSincePrior_ = 0;
 };
 

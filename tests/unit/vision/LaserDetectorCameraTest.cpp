@@ -2,6 +2,8 @@
 // set to "auto".
 #include <cmath>
 
+#include <optional>
+
 #include <gtest/gtest.h>
 
 #include "vision/LaserDetector.h"
@@ -106,13 +108,17 @@ void addBlob(cv::Mat& image, const cv::Point2f& centre, const cv::Vec3d& bgr) {
     }
 }
 
-/// The detection on a frame with `blob` added, after the grey table was learnt.
-LaserResult afterLearning(const cv::Vec3d& blob, const cv::Point2f& at) {
+/// The detection on the second of two frames with `blob` added at `at` and `secondAt`, after
+/// the grey table was learnt.
+LaserResult afterLearning(const cv::Vec3d& blob, const cv::Point2f& at,
+                          std::optional<cv::Point2f> secondAt = std::nullopt) {
     LaserDetector detector(settingsFor("red", 40));
     for (int i = 0; i < 8; ++i) detector.detect(greyTable(10 + i));
-    cv::Mat frame = greyTable(99);
-    addBlob(frame, at, blob);
-    return detector.detect(frame);
+    cv::Mat first = greyTable(98), second = greyTable(99);
+    addBlob(first, at, blob);
+    addBlob(second, secondAt.value_or(at), blob);
+    detector.detect(first);
+    return detector.detect(second);
 }
 
 }  // namespace
@@ -126,4 +132,16 @@ TEST(LaserDetectorCamera, AddedLightInEveryChannelIsFlickerNotADot) {
     // The same light, red: a dot without a core the single frame could see.
     const LaserResult red = afterLearning({8.0, 8.0, 120.0}, at);
     EXPECT_LT(errorOf(red, at), 2.0) << red.status;
+    // Pink (a camera's colour processing): a dot only where it clipped its own channel.
+    const LaserResult pink = afterLearning({45.0, 30.0, 60.0}, at);
+    EXPECT_FALSE(pink.laser.has_value()) << pink.status;
+    const LaserResult clippedPink = afterLearning({80.0, 80.0, 145.0}, at);
+    EXPECT_LT(errorOf(clippedPink, at), 2.0) << clippedPink.status;
+}
+
+TEST(LaserDetectorCamera, AddedLightThatJumpsFromFrameToFrameIsNoise) {
+    const cv::Point2f at(200.2f, 120.7f), elsewhere(80.4f, 60.2f);
+    const LaserResult jumped = afterLearning({8.0, 8.0, 120.0}, elsewhere, at);
+    EXPECT_FALSE(jumped.laser.has_value()) << jumped.status;
+    EXPECT_NE(jumped.status.find("not here in the last frame"), std::string::npos) << jumped.status;
 }
