@@ -1,6 +1,7 @@
 #include "vision/AddedLight.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -17,6 +18,12 @@ cv::Rect windowAround(const cv::Point2f& p, int radius, const cv::Size& size) {
     return cv::Rect(int(std::lround(p.x)) - radius, int(std::lround(p.y)) - radius, 2 * radius + 1,
                     2 * radius + 1) &
            cv::Rect(cv::Point(), size);
+}
+
+/// B + G + R of the light a difference adds (its darker channels add nothing).
+float addedOf(const cv::Vec3f& difference) {
+    return std::max(0.0f, difference[0]) + std::max(0.0f, difference[1]) +
+           std::max(0.0f, difference[2]);
 }
 
 }  // namespace
@@ -65,22 +72,7 @@ void AddedLight::measure(const cv::Mat& bgr) {
         constexpr float kGainTolerance = 0.01f;  // below this, noise: leave the background be
         if (std::abs(gain - 1.0f) > kGainTolerance) background_ *= gain;
     }
-    // One pass over the pixels instead of four whole-image OpenCV calls (subtract, max, channel
-    // sum): the model runs on every frame inside the detector's time budget.
-    added_.create(frame_.size(), CV_32FC1);
-    cv::parallel_for_(cv::Range(0, frame_.rows), [&](const cv::Range& rows) {
-        for (int y = rows.start; y < rows.end; ++y) {
-            const uchar* in = frame_.ptr<uchar>(y);
-            const float* bg = background_.ptr<float>(y);
-            float* out = added_.ptr<float>(y);
-            for (int x = 0; x < frame_.cols; ++x, in += 3, bg += 3) {
-                out[x] = std::max(0.0f, float(in[0]) - bg[0]) +
-                         std::max(0.0f, float(in[1]) - bg[1]) +
-                         std::max(0.0f, float(in[2]) - bg[2]);
-            }
-        }
-    });
-    changedShare_ = changedBlockShare();
+    changedShare_ = measureAdded();
     if (changedShare_ > settings_.maxChangedShare) {
         // The scene itself changed: start again from this frame rather than fade into it.
         restart();
@@ -110,27 +102,40 @@ cv::Vec3f AddedLight::addedColourNear(const cv::Point2f& p, int radius, int room
     return sum;
 }
 
-double AddedLight::changedBlockShare() {
-    // Judged on 4 x 4 block means, not pixels: a sensor's noise (a few levels per channel, ten
-    // and more on a noisy webcam) averages out in them and alone never restarts the model,
-    // while a hand, a moved object or an exposure step covers whole blocks. The dot covers a
-    // few blocks at most.
-    constexpr double kBlock = 4.0;
-    cv::resize(frame_, frameBlocks_, {}, 1.0 / kBlock, 1.0 / kBlock, cv::INTER_AREA);
-    cv::resize(background_, backgroundBlocks_, frameBlocks_.size(), 0.0, 0.0, cv::INTER_AREA);
-    const float level = float(settings_.changedLevel);
-    long changed = 0;
-    for (int y = 0; y < frameBlocks_.rows; ++y) {
-        const uchar* in = frameBlocks_.ptr<uchar>(y);
-        const float* bg = backgroundBlocks_.ptr<float>(y);
-        for (int x = 0; x < frameBlocks_.cols; ++x, in += 3, bg += 3) {
-            const float sum = std::max(0.0f, float(in[0]) - bg[0]) +
-                              std::max(0.0f, float(in[1]) - bg[1]) +
-                              std::max(0.0f, float(in[2]) - bg[2]);
-            changed += sum >= level ? 1 : 0;
+double AddedLight::measureAdded() {
+    // One pass over the pixels instead of whole-image OpenCV calls (subtract, max, channel sum,
+    // block means): the model runs on every frame inside the detector's time budget.
+    // Whether the scene moved is judged on 4 x 4 block means, not pixels: a sensor's noise (a
+    // few levels per channel, ten and more on a noisy webcam) averages out in them and alone
+    // never restarts the model, while a hand, a moved object or an exposure step covers whole
+    // blocks. The dot covers a few blocks at most. Partial blocks at the edges are left out.
+    constexpr int kBlock = 4;
+    const int blocksX = frame_.cols / kBlock, blocksY = frame_.rows / kBlock;
+    const float level = float(settings_.changedLevel) * kBlock * kBlock;
+    added_.create(frame_.size(), CV_32FC1);
+    std::atomic<long> changed{0};
+    cv::parallel_for_(cv::Range(0, blocksY + 1), [&](const cv::Range& bands) {
+        std::vector<cv::Vec3f> blockSum(static_cast<std::size_t>(blocksX));
+        long count = 0;
+        for (int band = bands.start; band < bands.end; ++band) {
+            std::fill(blockSum.begin(), blockSum.end(), cv::Vec3f());
+            for (int y = band * kBlock; y < std::min(frame_.rows, (band + 1) * kBlock); ++y) {
+                const uchar* in = frame_.ptr<uchar>(y);
+                const float* bg = background_.ptr<float>(y);
+                float* out = added_.ptr<float>(y);
+                for (int x = 0; x < frame_.cols; ++x, in += 3, bg += 3) {
+                    const cv::Vec3f d(float(in[0]) - bg[0], float(in[1]) - bg[1],
+                                      float(in[2]) - bg[2]);
+                    out[x] = addedOf(d);
+                    if (x / kBlock < blocksX) blockSum[std::size_t(x / kBlock)] += d;
+                }
+            }
+            if (band >= blocksY) continue;
+            for (const cv::Vec3f& d : blockSum) count += addedOf(d) >= level ? 1 : 0;
         }
-    }
-    return double(changed) / double(std::max<std::size_t>(1, frameBlocks_.total()));
+        changed += count;
+    });
+    return double(changed.load()) / double(std::max(1, blocksX * blocksY));
 }
 
 float AddedLight::globalGain() const {

@@ -92,8 +92,8 @@ private:
     /// The median ratio of the frame to the background over a sparse grid of lit, unclipped
     /// pixels and channels: an exposure or gain step, or a flickering light, scales the image.
     float globalGain() const;
-    /// changedShare() of the frame last measured against the background.
-    double changedBlockShare();
+    /// Fills added_ for the frame last measured and returns its changedShare().
+    double measureAdded();
     /// Starts the background again from the frame last measured.
     void restart();
     /// Marks the dot's surroundings unknown in a first background; elsewhere, the dot has left.
@@ -103,7 +103,6 @@ private:
     cv::Mat background_;  ///< CV_32FC3
     cv::Mat frame_;       ///< the frame last measured (CV_8UC3)
     cv::Mat added_;
-    cv::Mat frameBlocks_, backgroundBlocks_;  ///< block means for changedBlockShare()
     cv::Mat unknown_, guard_;  ///< CV_8UC1: background not learnt without the dot; guard disc
     bool started_ = false;     ///< the background was (re)started from the last frame measured
     bool relearnt_ = false;    ///< ... and so holds nothing to learn from it
