@@ -314,10 +314,11 @@ std::optional<cv::Point2f> LaserDetector::haloCentre(const cv::Mat& bgr, const c
 }
 
 LaserCandidate LaserDetector::measureAt(const cv::Mat& bgr, const cv::Point2f& centre,
-                                        LaserColor color) const {
+                                        LaserColor color, bool merged) const {
     LaserCandidate c;
     c.centre = centre;
     c.color = color;
+    c.mergedCore = merged;
     // Most seeds are off-white highlights: the core level settles them before the rays.
     const int tint = settings_.coreTint;
     c.coreLevel = coreLevelOf(sampleBgr(bgr, centre.x, centre.y), color, tint);
@@ -327,7 +328,8 @@ LaserCandidate LaserDetector::measureAt(const cv::Mat& bgr, const cv::Point2f& c
     const int laser = laserChannel(color);
     const int other1 = (laser + 1) % 3;
     const int other2 = (laser + 2) % 3;
-    std::vector<double> m(std::size_t(kRays) * n), lasr(m.size()), other(m.size());
+    std::vector<double> m(std::size_t(kRays) * n), lasr(m.size()), other(m.size()), o1(m.size()),
+        o2(m.size());  // darkest, laser, brightest other, and each other channel
     for (int t = 0; t < kRays; ++t) {
         const float* ox = rayOffsetX_.ptr<float>(t);
         const float* oy = rayOffsetY_.ptr<float>(t);
@@ -337,6 +339,8 @@ LaserCandidate LaserDetector::measureAt(const cv::Mat& bgr, const cv::Point2f& c
             m[i] = std::min({v[0], v[1], v[2]});
             lasr[i] = v[laser];
             other[i] = std::max(v[other1], v[other2]);
+            o1[i] = v[other1];
+            o2[i] = v[other2];
         }
     }
     // Median profile of the darkest channel (robust to the few rays that cross an edge): the
@@ -383,7 +387,13 @@ LaserCandidate LaserDetector::measureAt(const cv::Mat& bgr, const cv::Point2f& c
     int clippedNear = 0, clippedFar = 0;
     for (int t = 0; t < kRays; ++t) {
         const std::size_t i1 = std::size_t(t) * n + d1, i2 = std::size_t(t) * n + d2;
-        const double excess = (lasr[i1] - other[i1]) - (lasr[i2] - other[i2]);
+        // The halo's light is the laser's: the ring gains more in L than in either other channel
+        // (white light, a highlight's falloff, gains alike in all). Beside a highlight (merged)
+        // the ring crosses the highlight's own light, so only the brightest other channel counts.
+        const double gainL = lasr[i1] - lasr[i2];
+        const double excess = merged
+                                  ? gainL - (other[i1] - other[i2])
+                                  : std::min(gainL - (o1[i1] - o1[i2]), gainL - (o2[i1] - o2[i2]));
         evidence[t] = std::min(
             {excess, lasr[i1] - lasr[i2] + kLaserSlack, other[i1] - other[i2] + kOtherSlack});
         if (lasr[i1] >= kClipped) {
@@ -510,8 +520,7 @@ LaserCandidate LaserDetector::measureBest(const cv::Mat& bgr, const cv::Point2f&
                                           bool merged) const {
     std::optional<LaserCandidate> best;
     for (const LaserColor color : colors_) {
-        LaserCandidate c = measureAt(bgr, centre, color);
-        c.mergedCore = merged;
+        LaserCandidate c = measureAt(bgr, centre, color, merged);
         score(c);
         const bool better =
             !best || (c.rejection.empty() && !best->rejection.empty()) ||
@@ -591,7 +600,7 @@ std::optional<LaserCandidate> LaserDetector::addedLightCandidate(const cv::Mat& 
             total = sum;
         }
     }
-    LaserCandidate c = measureAt(bgr, centre, color);
+    LaserCandidate c = measureAt(bgr, centre, color, false);
     c.addedLight = peak;
     c.addedAtCentre = blurredAddedAt(c.centre);
     c.addedAreaPx = double(cv::countNonZero(strong));

@@ -87,9 +87,12 @@ struct LaserCandidate {
 ///    the core's half-contrast radius, contrast and roundness (size and shape gates); the laser
 ///    channel L and the other two O give the halo evidence, per ray, between d1, where the median
 ///    of excess = L - max(O) peaks just outside the core, and d2, one halo reach further out:
-///      min( excess(d1) - excess(d2), L(d1) - L(d2) + 10, maxO(d1) - maxO(d2) + 20 ):
-///    the halo must make the ring more laser-coloured, brighter in L and not darker in O (added
-///    light never darkens). Medians over rays ignore the few rays that cross an edge of the
+///      min( gain(L) - gain(O1), gain(L) - gain(O2), gain(L) + 10, gain(maxO) + 20 ),
+///    gain(X) = X(d1) - X(d2): the halo must make the ring gain more in L than in each other
+///    channel (a white highlight's falloff gains alike in all, even where one of them is clipped,
+///    as red on an orange), and not darken it (added light never darkens). Beside a highlight
+///    (a merged core, below) the ring crosses the highlight's own light, and only the brightest
+///    other channel is compared. Medians over rays ignore the few rays that cross an edge of the
 ///    surface. Where L is clipped around the core (a red dot on a bright, yellow or red surface)
 ///    the halo cannot be seen that way, and the share of clipped rays stands in for it.
 ///    A white region too large or irregular for a core may be a core merged with a highlight
@@ -141,8 +144,10 @@ private:
                                           const cv::Point& seed, LaserColor color) const;
     /// The core level image m of `color` (see the class comment) into `out`.
     void coreLevelImage(LaserColor color, cv::Mat& out);
-    /// The ray measurements (core, halo) of a candidate centred at `centre`, for one colour.
-    LaserCandidate measureAt(const cv::Mat& bgr, const cv::Point2f& centre, LaserColor color) const;
+    /// The ray measurements (core, halo) of a candidate centred at `centre`, for one colour;
+    /// `merged`: its core touches a highlight.
+    LaserCandidate measureAt(const cv::Mat& bgr, const cv::Point2f& centre, LaserColor color,
+                             bool merged) const;
     /// measureAt() and score() for every colour tried; the one that explains the spot best.
     LaserCandidate measureBest(const cv::Mat& bgr, const cv::Point2f& centre, bool merged) const;
     /// Why a measured candidate cannot be the dot, or "" when it may be.
