@@ -139,17 +139,16 @@ int evalDetectionCommand(const WorldOptions& world, int frames, bool randomCamer
 }
 
 /// Fits the laser detector's score weights on simulated frames and writes the weights file.
-int fitLaserWeightsCommand(const WorldOptions& world, const std::vector<int>& seeds, int frames,
-                           bool idealCamera, const std::string& checkedOn, const std::string& out) {
-    core::LaserFitOptions options;
-    options.seeds.assign(seeds.begin(), seeds.end());
-    options.framesPerSeed = frames;
-    options.randomCamera = !idealCamera;
+int fitLaserWeightsCommand(const WorldOptions& world, const core::LaserFitOptions& options,
+                           const std::string& checkedOn, const std::string& out) {
     const core::LaserFitResult fit =
         core::fitLaserWeights(loadWorld(world), loadParameters(world), options);
     writeJson(fit.toJson(checkedOn), out);
     std::cerr << "plain: " << fit.plain.dots << " dots, " << fit.plain.others << " others; "
-              << "merged: " << fit.merged.dots << " dots, " << fit.merged.others << " others\n";
+              << (fit.mergedKeptFrom.empty()
+                      ? "merged: " + std::to_string(fit.merged.dots) + " dots, " +
+                            std::to_string(fit.merged.others) + " others\n"
+                      : "merged: kept from " + fit.mergedKeptFrom + "\n");
     return 0;
 }
 
@@ -580,7 +579,7 @@ int main(int argc, char** argv) {
     evalLock->add_option("--json", jsonPath, "Write the JSON report here ('-' or absent: stdout)");
 
     std::vector<int> fitSeeds{1, 2, 3, 4, 5, 6, 7, 8};
-    int fitFrames = 1000;
+    core::LaserFitOptions fitOptions;
     bool fitIdealCamera = false;
     std::string fitCheckedOn = "not checked yet", fitOut;
     CLI::App* fitWeights = app.add_subcommand(
@@ -591,11 +590,25 @@ int main(int argc, char** argv) {
     fitWeights->add_option("--seeds", fitSeeds, "Seeds of the detection benchmark to fit on")
         ->delimiter(',')
         ->capture_default_str();
-    fitWeights->add_option("--frames", fitFrames, "Frames per seed")
+    std::vector<int> fitIdealSeeds;
+    fitWeights
+        ->add_option("--ideal-seeds", fitIdealSeeds,
+                     "Seeds whose frames are added with the parameters' camera")
+        ->delimiter(',');
+    fitWeights->add_option("--frames", fitOptions.framesPerSeed, "Frames per seed")
         ->capture_default_str()
         ->check(CLI::PositiveNumber);
     fitWeights->add_flag("--ideal-camera", fitIdealCamera,
                          "Fit on the parameters' camera instead of one drawn per episode");
+    fitWeights
+        ->add_option("--false-dot-cost", fitOptions.falseDotCost,
+                     "The other candidates together weigh this many times the dots (1: balanced)")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+    fitWeights
+        ->add_option("--merged-from", fitOptions.mergedFrom,
+                     "Keep the merged-core weights of this weights file instead of fitting them")
+        ->check(CLI::ExistingFile);
     fitWeights->add_option("--checked-on", fitCheckedOn, "Where the weights were checked (text)");
     fitWeights->add_option("--out", fitOut, "The weights file to write")->required();
 
@@ -798,8 +811,10 @@ int main(int argc, char** argv) {
         if (detectLaser->parsed())
             return detectLaserCommand(imagePath, world.params, top, jsonPath);
         if (fitWeights->parsed()) {
-            return fitLaserWeightsCommand(world, fitSeeds, fitFrames, fitIdealCamera, fitCheckedOn,
-                                          fitOut);
+            fitOptions.seeds.assign(fitSeeds.begin(), fitSeeds.end());
+            fitOptions.idealSeeds.assign(fitIdealSeeds.begin(), fitIdealSeeds.end());
+            fitOptions.randomCamera = !fitIdealCamera;
+            return fitLaserWeightsCommand(world, fitOptions, fitCheckedOn, fitOut);
         }
         if (evalPhotos->parsed()) {
             return evalLaserPhotosCommand(photoLabels, photoData, dotlessSources, world.params,

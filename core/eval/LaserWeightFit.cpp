@@ -37,11 +37,13 @@ struct Samples {
     int count(float label) const { return cv::countNonZero(labels == label); }
 };
 
-/// Class-balanced logistic regression by Newton's method (IRLS) on standardised features, with
-/// a light ridge so that separable data keeps finite weights: each class weighs half. Written
+/// Logistic regression by Newton's method (IRLS) on standardised features, with a light ridge so
+/// that separable data keeps finite weights: the dots together weigh 1, the others together
+/// `falseDotCost` (1: class-balanced, the classes are far from equal in number). Written
 /// out (a few lines of Eigen) because OpenCV's ml::LogisticRegression, plain gradient descent,
 /// was still far from the optimum after 5000 iterations here. `fixedZero` features are left out.
-LaserWeights fitOne(const Samples& s, const std::vector<int>& fixedZero, LaserFitCounts& counts) {
+LaserWeights fitOne(const Samples& s, const std::vector<int>& fixedZero, double falseDotCost,
+                    LaserFitCounts& counts) {
     counts.dots = s.count(1.0f);
     counts.others = s.count(0.0f);
     if (counts.dots == 0 || counts.others == 0) {
@@ -55,7 +57,8 @@ LaserWeights fitOne(const Samples& s, const std::vector<int>& fixedZero, LaserFi
         x(i, 0) = 1.0;
         for (int j = 0; j < kFeatures; ++j) x(i, j + 1) = s.features.at<float>(i, j);
         y(i) = s.labels.at<float>(i);
-        weight(i) = 0.5 / (y(i) > 0.5 ? counts.dots : counts.others);
+        weight(i) = y(i) > 0.5 ? 1.0 / (1.0 + falseDotCost) / counts.dots
+                               : falseDotCost / (1.0 + falseDotCost) / counts.others;
     }
     Eigen::VectorXd mean = Eigen::VectorXd::Zero(kFeatures + 1);
     Eigen::VectorXd scale = Eigen::VectorXd::Ones(kFeatures + 1);
@@ -111,48 +114,71 @@ std::string seedList(const std::vector<std::uint64_t>& seeds) {
     return out.str();
 }
 
+/// Adds the gated candidates of one seed's benchmark frames to the samples of their kind.
+void addCandidates(const Scene& scene, const ParameterSet& params, std::uint64_t seed,
+                   bool randomCamera, const LaserFitOptions& options, Samples& plain,
+                   Samples& merged) {
+    DetectionEvalOptions frames;
+    frames.seed = seed;
+    frames.frames = options.framesPerSeed;
+    frames.randomCamera = randomCamera;
+    // Set to each episode's pointer colour, as the user sets it.
+    ParameterSet detectorParams = params;
+    auto detector = std::make_unique<LaserDetector>(detectorParams);
+    forEachEvaluationFrame(scene, params, frames, [&](const EvaluationFrame& f) {
+        if (detectorParams.get(param::vision_laser_color) != f.pointerColor) {
+            detectorParams.set(param::vision_laser_color, f.pointerColor);
+            detector = std::make_unique<LaserDetector>(detectorParams);
+        }
+        detector->detect(f.simulated.frame.color);
+        const LaserTruth& truth = f.simulated.truth.laser;
+        const bool observable = laserObservable(truth, frames.minObservableLevels);
+        for (const LaserCandidate& c : detector->lastCandidates()) {
+            if (!c.rejection.empty() || c.fromAddedLight) continue;
+            const bool dot = observable && cv::norm(c.centre - truth.pixel) <= options.hitRadiusPx;
+            (c.mergedCore ? merged : plain).add(c, dot);
+        }
+    });
+}
+
 }  // namespace
 
 LaserFitResult fitLaserWeights(const Scene& scene, const ParameterSet& params,
                                const LaserFitOptions& options) {
     Samples plain, merged;
     for (const std::uint64_t seed : options.seeds) {
-        DetectionEvalOptions frames;
-        frames.seed = seed;
-        frames.frames = options.framesPerSeed;
-        frames.randomCamera = options.randomCamera;
-        // Set to each episode's pointer colour, as the user sets it.
-        ParameterSet detectorParams = params;
-        auto detector = std::make_unique<LaserDetector>(detectorParams);
-        forEachEvaluationFrame(scene, params, frames, [&](const EvaluationFrame& f) {
-            if (detectorParams.get(param::vision_laser_color) != f.pointerColor) {
-                detectorParams.set(param::vision_laser_color, f.pointerColor);
-                detector = std::make_unique<LaserDetector>(detectorParams);
-            }
-            detector->detect(f.simulated.frame.color);
-            const LaserTruth& truth = f.simulated.truth.laser;
-            const bool observable = laserObservable(truth, frames.minObservableLevels);
-            for (const LaserCandidate& c : detector->lastCandidates()) {
-                if (!c.rejection.empty() || c.fromAddedLight) continue;
-                const bool dot =
-                    observable && cv::norm(c.centre - truth.pixel) <= options.hitRadiusPx;
-                (c.mergedCore ? merged : plain).add(c, dot);
-            }
-        });
+        addCandidates(scene, params, seed, options.randomCamera, options, plain, merged);
+    }
+    for (const std::uint64_t seed : options.idealSeeds) {
+        addCandidates(scene, params, seed, false, options, plain, merged);
     }
     LaserFitResult result;
     try {
-        result.weights.plain = fitOne(plain, {}, result.plain);
-        result.weights.merged = fitOne(merged, {2}, result.merged);
+        result.weights.plain = fitOne(plain, {}, options.falseDotCost, result.plain);
+        if (options.mergedFrom.empty()) {
+            result.weights.merged = fitOne(merged, {2}, options.falseDotCost, result.merged);
+        } else {
+            result.weights.merged = loadLaserWeights(options.mergedFrom).merged;
+            result.mergedKeptFrom = options.mergedFrom;
+        }
     } catch (const std::runtime_error& e) {
         throw std::runtime_error(std::string("fitting the laser weights: ") + e.what());
     }
+    std::vector<std::string> sources;
+    if (!options.seeds.empty()) {
+        sources.push_back("sim.seed " + seedList(options.seeds) +
+                          (options.randomCamera ? " (a colour camera and pointer drawn per episode)"
+                                                : " (the parameters' camera)"));
+    }
+    if (!options.idealSeeds.empty()) {
+        sources.push_back("sim.seed " + seedList(options.idealSeeds) + " (the parameters' camera)");
+    }
     std::ostringstream provenance;
-    provenance << "class-balanced logistic regression (Newton's method) on the gated candidates of "
-               << options.framesPerSeed << " eval-detection frames of each of sim.seed "
-               << seedList(options.seeds)
-               << (options.randomCamera ? ", a colour camera and pointer drawn per episode"
-                                        : ", the parameters' camera");
+    provenance << "logistic regression (Newton's method) on the gated candidates of "
+               << options.framesPerSeed << " eval-detection frames of each of ";
+    for (std::size_t i = 0; i < sources.size(); ++i) provenance << (i ? " and " : "") << sources[i];
+    provenance << "; the other candidates together weigh " << options.falseDotCost
+               << " times the dots";
     result.weights.provenance = provenance.str();
     return result;
 }
@@ -164,7 +190,7 @@ std::string LaserFitResult::toJson(const std::string& checkedOn) const {
                               {"dots_above_half", std::round(c.dotsAboveHalf * 1e4) / 1e4},
                               {"others_below_half", std::round(c.othersBelowHalf * 1e4) / 1e4}};
     };
-    const nlohmann::json j = {
+    nlohmann::json out = {
         {"schema", 1},
         {"about",
          "Logistic weights of the classical laser detector's candidate features "
@@ -175,10 +201,15 @@ std::string LaserFitResult::toJson(const std::string& checkedOn) const {
           {"fitted_on", weights.provenance},
           {"checked_on", checkedOn},
           {"real_data", "none fitted on; the real photos are a check (eval-laser-photos)"}}},
-        {"fit", {{"plain", countsJson(plain)}, {"merged", countsJson(merged)}}},
+        {"fit", {{"plain", countsJson(plain)}}},
         {"plain", weightsJson(weights.plain)},
         {"merged", weightsJson(weights.merged)}};
-    return j.dump(2) + "\n";
+    if (mergedKeptFrom.empty()) {
+        out["fit"]["merged"] = countsJson(merged);
+    } else {
+        out["provenance"]["merged"] = "not fitted: kept from " + mergedKeptFrom;
+    }
+    return out.dump(2) + "\n";
 }
 
 }  // namespace lasergrasp::core

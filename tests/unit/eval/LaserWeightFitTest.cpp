@@ -12,9 +12,9 @@ using namespace lasergrasp::core;
 
 TEST(LaserWeightFit, SeparatesTheDotFromOtherCandidatesAndWritesAWeightsFile) {
     LaserFitOptions options;
-    options.seeds = {3};
+    options.seeds = {};
+    options.idealSeeds = {3};  // 4 episodes of the random camera may show no dot it finds
     options.framesPerSeed = 80;
-    options.randomCamera = false;  // 4 episodes of the random camera may show no dot it finds
     const LaserFitResult fit =
         fitLaserWeights(loadSceneOrDemo("demo").scene, ParameterSet(), options);
     EXPECT_GT(fit.plain.dots, 20);
@@ -23,13 +23,43 @@ TEST(LaserWeightFit, SeparatesTheDotFromOtherCandidatesAndWritesAWeightsFile) {
     EXPECT_GT(fit.plain.othersBelowHalf, 0.8);
     EXPECT_DOUBLE_EQ(fit.weights.merged.roundness, 0.0)
         << "a merged core's roundness is not its own";
-    EXPECT_NE(fit.weights.provenance.find("sim.seed 3"), std::string::npos);
+    EXPECT_NE(fit.weights.provenance.find("sim.seed 3 (the parameters' camera)"), std::string::npos)
+        << fit.weights.provenance;
 
     const auto file = std::filesystem::temp_directory_path() / "lasergrasp-fit-weights.json";
     std::ofstream(file) << fit.toJson("a unit test");
     const LaserWeightSet loaded = loadLaserWeights(file.string());
     EXPECT_NEAR(loaded.plain.bias, fit.weights.plain.bias, 1e-3);
     EXPECT_NE(loaded.provenance.find("a unit test"), std::string::npos);
+}
+
+TEST(LaserWeightFit, ACostlierFalseDotAsksMoreEvidenceAndAKeptMergedSetIsNotRefitted) {
+    LaserFitOptions options;
+    options.seeds = {3};
+    options.framesPerSeed = 90;  // the random camera: dots and others overlap
+    const Scene scene = loadSceneOrDemo("demo").scene;
+
+    const auto kept = std::filesystem::temp_directory_path() / "lasergrasp-kept-weights.json";
+    std::ofstream(kept) << R"({"schema": 1, "provenance": {"fitted_on": "a test"},
+        "plain": {"halo_median": 1, "halo_upper": 1, "roundness": 1, "saturated_near": 1,
+                  "saturated_far": 1, "bias": -1},
+        "merged": {"halo_median": 0.5, "halo_upper": 0.25, "roundness": 0, "saturated_near": 2,
+                   "saturated_far": 3, "bias": -7.5}})";
+    options.mergedFrom = kept.string();
+    const LaserFitResult balanced = fitLaserWeights(scene, ParameterSet(), options);
+
+    options.falseDotCost = 9.0;
+    const LaserFitResult strict = fitLaserWeights(scene, ParameterSet(), options);
+    EXPECT_GT(strict.plain.othersBelowHalf, balanced.plain.othersBelowHalf);
+    EXPECT_LT(strict.plain.dotsAboveHalf, balanced.plain.dotsAboveHalf);
+    EXPECT_DOUBLE_EQ(strict.weights.merged.bias, -7.5);
+    EXPECT_DOUBLE_EQ(strict.weights.merged.saturatedFar, 3.0);
+    EXPECT_NE(strict.weights.provenance.find("weigh 9 times"), std::string::npos)
+        << strict.weights.provenance;
+    const nlohmann::json file = nlohmann::json::parse(strict.toJson("a unit test"));
+    EXPECT_FALSE(file["fit"].contains("merged"));
+    EXPECT_NE(file["provenance"]["merged"].get<std::string>().find(kept.string()),
+              std::string::npos);
 }
 
 TEST(LaserWeightFit, SaysSoWhenThereIsNoDotToFitOn) {
