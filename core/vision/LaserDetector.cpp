@@ -328,8 +328,9 @@ LaserCandidate LaserDetector::measureAt(const cv::Mat& bgr, const cv::Point2f& c
     const int laser = laserChannel(color);
     const int other1 = (laser + 1) % 3;
     const int other2 = (laser + 2) % 3;
-    std::vector<double> m(std::size_t(kRays) * n), lasr(m.size()), other(m.size()), o1(m.size()),
-        o2(m.size());  // darkest, laser, brightest other, and each other channel
+    // The darkest channel, the laser's, and each other channel, per ray sample.
+    std::vector<double> m(std::size_t(kRays) * n), lasr(m.size()), o1(m.size()), o2(m.size());
+    const auto other = [&](std::size_t i) { return std::max(o1[i], o2[i]); };
     for (int t = 0; t < kRays; ++t) {
         const float* ox = rayOffsetX_.ptr<float>(t);
         const float* oy = rayOffsetY_.ptr<float>(t);
@@ -338,7 +339,6 @@ LaserCandidate LaserDetector::measureAt(const cv::Mat& bgr, const cv::Point2f& c
             const std::size_t i = std::size_t(t) * n + d;
             m[i] = std::min({v[0], v[1], v[2]});
             lasr[i] = v[laser];
-            other[i] = std::max(v[other1], v[other2]);
             o1[i] = v[other1];
             o2[i] = v[other2];
         }
@@ -374,7 +374,7 @@ LaserCandidate LaserDetector::measureAt(const cv::Mat& bgr, const cv::Point2f& c
         std::array<double, kRays> column;
         for (int t = 0; t < kRays; ++t) {
             const std::size_t i = std::size_t(t) * n + d;
-            column[t] = lasr[i] - other[i];
+            column[t] = lasr[i] - other(i);
         }
         const double excess = quantile(column, 0.5);
         if (excess > peak) {
@@ -392,10 +392,10 @@ LaserCandidate LaserDetector::measureAt(const cv::Mat& bgr, const cv::Point2f& c
         // the ring crosses the highlight's own light, so only the brightest other channel counts.
         const double gainL = lasr[i1] - lasr[i2];
         const double excess = merged
-                                  ? gainL - (other[i1] - other[i2])
+                                  ? gainL - (other(i1) - other(i2))
                                   : std::min(gainL - (o1[i1] - o1[i2]), gainL - (o2[i1] - o2[i2]));
         evidence[t] = std::min(
-            {excess, lasr[i1] - lasr[i2] + kLaserSlack, other[i1] - other[i2] + kOtherSlack});
+            {excess, lasr[i1] - lasr[i2] + kLaserSlack, other(i1) - other(i2) + kOtherSlack});
         if (lasr[i1] >= kClipped) {
             ++clippedNear;
             if (lasr[i2] >= kClipped) ++clippedFar;
