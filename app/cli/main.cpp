@@ -144,11 +144,13 @@ int fitLaserWeightsCommand(const WorldOptions& world, const core::LaserFitOption
     const core::LaserFitResult fit =
         core::fitLaserWeights(loadWorld(world), loadParameters(world), options);
     writeJson(fit.toJson(checkedOn), out);
-    std::cerr << "plain: " << fit.plain.dots << " dots, " << fit.plain.others << " others; "
-              << (fit.mergedKeptFrom.empty()
-                      ? "merged: " + std::to_string(fit.merged.dots) + " dots, " +
-                            std::to_string(fit.merged.others) + " others\n"
-                      : "merged: kept from " + fit.mergedKeptFrom + "\n");
+    for (const core::LaserCoreKind kind : core::kLaserCoreKinds) {
+        std::cerr << core::laserCoreKindName(kind) << ": "
+                  << (fit.wasKept(kind) ? "kept from " + fit.keptFrom
+                                        : std::to_string(fit.of(kind).dots) + " dots, " +
+                                              std::to_string(fit.of(kind).others) + " others")
+                  << "\n";
+    }
     return 0;
 }
 
@@ -605,10 +607,18 @@ int main(int argc, char** argv) {
                      "The other candidates together weigh this many times the dots (1: balanced)")
         ->capture_default_str()
         ->check(CLI::PositiveNumber);
+    std::vector<std::string> fitKept;
+    CLI::Option* keepFrom =
+        fitWeights
+            ->add_option("--keep-from", fitOptions.keptFrom, "The weights file --keep keeps from")
+            ->check(CLI::ExistingFile);
     fitWeights
-        ->add_option("--merged-from", fitOptions.mergedFrom,
-                     "Keep the merged-core weights of this weights file instead of fitting them")
-        ->check(CLI::ExistingFile);
+        ->add_option("--keep", fitKept,
+                     "Kinds whose weights are kept from --keep-from, not fitted (plain, merged, "
+                     "tinted)")
+        ->delimiter(',')
+        ->check(CLI::IsMember({"plain", "merged", "tinted"}))
+        ->needs(keepFrom);
     fitWeights->add_option("--checked-on", fitCheckedOn, "Where the weights were checked (text)");
     fitWeights->add_option("--out", fitOut, "The weights file to write")->required();
 
@@ -814,6 +824,9 @@ int main(int argc, char** argv) {
             fitOptions.seeds.assign(fitSeeds.begin(), fitSeeds.end());
             fitOptions.idealSeeds.assign(fitIdealSeeds.begin(), fitIdealSeeds.end());
             fitOptions.randomCamera = !fitIdealCamera;
+            for (const std::string& kind : fitKept) {
+                fitOptions.kept.push_back(*core::laserCoreKindNamed(kind));
+            }
             return fitLaserWeightsCommand(world, fitOptions, fitCheckedOn, fitOut);
         }
         if (evalPhotos->parsed()) {

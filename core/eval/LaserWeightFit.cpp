@@ -116,8 +116,8 @@ std::string seedList(const std::vector<std::uint64_t>& seeds) {
 
 /// Adds the gated candidates of one seed's benchmark frames to the samples of their kind.
 void addCandidates(const Scene& scene, const ParameterSet& params, std::uint64_t seed,
-                   bool randomCamera, const LaserFitOptions& options, Samples& plain,
-                   Samples& merged) {
+                   bool randomCamera, const LaserFitOptions& options,
+                   std::array<Samples, kLaserCoreKinds.size()>& samples) {
     DetectionEvalOptions frames;
     frames.seed = seed;
     frames.frames = options.framesPerSeed;
@@ -136,7 +136,7 @@ void addCandidates(const Scene& scene, const ParameterSet& params, std::uint64_t
         for (const LaserCandidate& c : detector->lastCandidates()) {
             if (!c.rejection.empty() || c.fromAddedLight) continue;
             const bool dot = observable && cv::norm(c.centre - truth.pixel) <= options.hitRadiusPx;
-            (c.mergedCore ? merged : plain).add(c, dot);
+            samples.at(int(c.kind())).add(c, dot);
         }
     });
 }
@@ -145,21 +145,32 @@ void addCandidates(const Scene& scene, const ParameterSet& params, std::uint64_t
 
 LaserFitResult fitLaserWeights(const Scene& scene, const ParameterSet& params,
                                const LaserFitOptions& options) {
-    Samples plain, merged;
+    std::array<Samples, kLaserCoreKinds.size()> samples;
     for (const std::uint64_t seed : options.seeds) {
-        addCandidates(scene, params, seed, options.randomCamera, options, plain, merged);
+        addCandidates(scene, params, seed, options.randomCamera, options, samples);
     }
     for (const std::uint64_t seed : options.idealSeeds) {
-        addCandidates(scene, params, seed, false, options, plain, merged);
+        addCandidates(scene, params, seed, false, options, samples);
     }
     LaserFitResult result;
+    result.kept = options.kept;
+    result.keptFrom = options.keptFrom;
     try {
-        result.weights.plain = fitOne(plain, {}, options.falseDotCost, result.plain);
-        if (options.mergedFrom.empty()) {
-            result.weights.merged = fitOne(merged, {2}, options.falseDotCost, result.merged);
-        } else {
-            result.weights.merged = loadLaserWeights(options.mergedFrom).merged;
-            result.mergedKeptFrom = options.mergedFrom;
+        const LaserWeightSet kept =
+            options.kept.empty() ? LaserWeightSet{} : loadLaserWeights(options.keptFrom);
+        for (const LaserCoreKind kind : kLaserCoreKinds) {
+            if (result.wasKept(kind)) {
+                result.weights.of(kind) = kept.of(kind);
+                continue;
+            }
+            const std::vector<int> fixedZero =
+                kind == LaserCoreKind::Merged ? std::vector<int>{2} : std::vector<int>{};
+            try {
+                result.weights.of(kind) = fitOne(samples.at(int(kind)), fixedZero,
+                                                 options.falseDotCost, result.counts.at(int(kind)));
+            } catch (const std::runtime_error& e) {
+                throw std::runtime_error(laserCoreKindName(kind) + " cores: " + e.what());
+            }
         }
     } catch (const std::runtime_error& e) {
         throw std::runtime_error(std::string("fitting the laser weights: ") + e.what());
@@ -201,15 +212,21 @@ std::string LaserFitResult::toJson(const std::string& checkedOn) const {
           {"fitted_on", weights.provenance},
           {"checked_on", checkedOn},
           {"real_data", "none fitted on; the real photos are a check (eval-laser-photos)"}}},
-        {"fit", {{"plain", countsJson(plain)}}},
-        {"plain", weightsJson(weights.plain)},
-        {"merged", weightsJson(weights.merged)}};
-    if (mergedKeptFrom.empty()) {
-        out["fit"]["merged"] = countsJson(merged);
-    } else {
-        out["provenance"]["merged"] = "not fitted: kept from " + mergedKeptFrom;
+        {"fit", nlohmann::json::object()}};
+    for (const LaserCoreKind kind : kLaserCoreKinds) {
+        const std::string name = laserCoreKindName(kind);
+        out[name] = weightsJson(weights.of(kind));
+        if (wasKept(kind)) {
+            out["provenance"][name] = "not fitted: kept from " + keptFrom;
+        } else {
+            out["fit"][name] = countsJson(of(kind));
+        }
     }
     return out.dump(2) + "\n";
+}
+
+bool LaserFitResult::wasKept(LaserCoreKind kind) const {
+    return std::find(kept.begin(), kept.end(), kind) != kept.end();
 }
 
 }  // namespace lasergrasp::core

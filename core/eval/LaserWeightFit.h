@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -22,7 +23,8 @@ struct LaserFitOptions {
     /// The other candidates together weigh this many times the dots (1: class-balanced). A
     /// false dot sends the arm to the wrong object, a missed frame only delays the lock.
     double falseDotCost = 1.0;
-    std::string mergedFrom;  ///< a weights file whose merged set is kept instead of fitted
+    std::vector<LaserCoreKind> kept;  ///< kinds whose weights are kept from keptFrom, not fitted
+    std::string keptFrom;             ///< a weights file (needed when `kept` is not empty)
 };
 
 /// The candidates one kind of weights was fitted on.
@@ -36,9 +38,14 @@ struct LaserFitCounts {
 /// Fitted weights and what they were fitted on.
 struct LaserFitResult {
     LaserWeightSet weights;
-    LaserFitCounts plain, merged;
-    std::string mergedKeptFrom;  ///< options.mergedFrom: the merged set was not fitted
-    /// The weights file (schema 1, "about", "provenance", "plain", "merged") that
+    std::array<LaserFitCounts, kLaserCoreKinds.size()> counts;  ///< per kind (fitted ones)
+    std::vector<LaserCoreKind> kept;  ///< options.kept: not fitted, copied from keptFrom
+    std::string keptFrom;
+    /// What the weights of this kind were fitted on.
+    const LaserFitCounts& of(LaserCoreKind kind) const { return counts.at(int(kind)); }
+    /// Whether this kind was kept rather than fitted.
+    bool wasKept(LaserCoreKind kind) const;
+    /// The weights file (schema 1, "about", "provenance", one set per kind) that
     /// loadLaserWeights() reads, with `checkedOn` as the provenance's "checked_on".
     std::string toJson(const std::string& checkedOn) const;
 };
@@ -46,10 +53,11 @@ struct LaserFitResult {
 /// Runs the detection benchmark's frames of every seed through a LaserDetector with `params`
 /// (the gates and windows as they will be used), and fits a logistic regression (Newton's
 /// method on standardised features, the classes weighed by options.falseDotCost) of "at the
-/// true dot" on the features of every candidate that passed the gates, apart for round and
-/// merged cores (or keeps the merged set of options.mergedFrom). A merged core's roundness is
-/// its highlight's, so its weight stays 0. Throws std::runtime_error when a kind has no dot or
-/// no other candidate to fit on, or when options.mergedFrom cannot be read.
+/// true dot" on the features of every candidate that passed the gates, apart for each kind
+/// (round, merged and tinted cores), or keeps the sets of options.kept from options.keptFrom.
+/// A merged core's roundness is its highlight's, so its weight stays 0. Throws
+/// std::runtime_error when a fitted kind has no dot or no other candidate to fit on, or when
+/// options.keptFrom cannot be read.
 LaserFitResult fitLaserWeights(const Scene& scene, const ParameterSet& params,
                                const LaserFitOptions& options);
 

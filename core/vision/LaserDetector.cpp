@@ -161,6 +161,8 @@ LaserDetectorSettings LaserDetectorSettings::fromParameters(const ParameterSet& 
                                 : LaserColor::Red;
     s.autoColor = color == "auto";
     s.coreTint = params.get(param::vision_laser_core_tint);
+    s.tintedCoreTint = params.get(param::vision_laser_tinted_core_tint);
+    s.tintedMinCoreLevel = params.get(param::vision_laser_tinted_min_core_level);
     s.minCoreContrast = params.get(param::vision_laser_min_core_contrast);
     s.minCoreLevel = params.get(param::vision_laser_min_core_level);
     s.minCoreRadiusPx = params.get(param::vision_laser_min_core_radius_px);
@@ -320,9 +322,12 @@ LaserCandidate LaserDetector::measureAt(const cv::Mat& bgr, const cv::Point2f& c
     c.color = color;
     c.mergedCore = merged;
     // Most seeds are off-white highlights: the core level settles them before the rays.
-    const int tint = settings_.coreTint;
-    c.coreLevel = coreLevelOf(sampleBgr(bgr, centre.x, centre.y), color, tint);
-    if (c.coreLevel < settings_.minCoreLevel) return c;
+    const cv::Vec3f atCentre = sampleBgr(bgr, centre.x, centre.y);
+    c.coreLevel = coreLevelOf(atCentre, color, settings_.coreTint);
+    c.tintedCore =
+        !merged && c.coreLevel < settings_.minCoreLevel &&
+        coreLevelOf(atCentre, color, settings_.tintedCoreTint) >= settings_.tintedMinCoreLevel;
+    if (c.coreLevel < settings_.minCoreLevel && !c.tintedCore) return c;
 
     const int n = rayLength_;
     const int laser = laserChannel(color);
@@ -410,7 +415,7 @@ LaserCandidate LaserDetector::measureAt(const cv::Mat& bgr, const cv::Point2f& c
 }
 
 std::string LaserDetector::gate(const LaserCandidate& c) const {
-    if (c.coreLevel < settings_.minCoreLevel) {
+    if (c.coreLevel < settings_.minCoreLevel && !c.tintedCore) {
         return "core not white (" + formatNumber(c.coreLevel, "%.1f") + " < " +
                std::to_string(settings_.minCoreLevel) + ")";
     }
@@ -446,11 +451,19 @@ std::string LaserDetector::gate(const LaserCandidate& c) const {
     return "";
 }
 
-void LaserDetector::coreLevelImage(LaserColor color, cv::Mat& out) {
+void LaserDetector::coreLevelImage(LaserColor color, int tint, cv::Mat& out) {
     const int laser = laserChannel(color);
     cv::min(channels_[(laser + 1) % 3], channels_[(laser + 2) % 3], out);
-    if (settings_.coreTint > 0) cv::add(out, cv::Scalar(settings_.coreTint), out);  // saturates
+    if (tint > 0) cv::add(out, cv::Scalar(tint), out);  // saturates
     cv::min(out, channels_[laser], out);
+}
+
+void LaserDetector::coreLevelOfColours(int tint, cv::Mat& out) {
+    coreLevelImage(colors_.front(), tint, out);
+    for (std::size_t i = 1; i < colors_.size(); ++i) {
+        coreLevelImage(colors_[i], tint, otherTinted_);
+        cv::max(out, otherTinted_, out);
+    }
 }
 
 std::vector<cv::Point> LaserDetector::seeds(const cv::Mat& bgr) {
@@ -460,18 +473,15 @@ std::vector<cv::Point> LaserDetector::seeds(const cv::Mat& bgr) {
     cv::split(bgr, channels_);
     cv::min(channels_[0], channels_[1], white_);
     cv::min(white_, channels_[2], white_);
-    coreLevelImage(colors_.front(), tinted_);
-    for (std::size_t i = 1; i < colors_.size(); ++i) {
-        coreLevelImage(colors_[i], otherTinted_);
-        cv::max(tinted_, otherTinted_, tinted_);
-    }
+    coreLevelOfColours(settings_.coreTint, tinted_);
+    coreLevelOfColours(std::max(settings_.coreTint, settings_.tintedCoreTint), seedLevel_);
     const cv::Mat aperture =
         cv::getStructuringElement(cv::MORPH_RECT, {topHatAperture_, topHatAperture_});
     cv::morphologyEx(white_, topHat_, cv::MORPH_TOPHAT, aperture);
     // Seeds are looser than the core gate (the seed pixel need not be the centre).
     constexpr int kSeedLevelSlack = 25;
-    cv::threshold(tinted_, bright_, settings_.minCoreLevel - kSeedLevelSlack - 1, 255,
-                  cv::THRESH_BINARY);
+    const int seedLevel = std::min(settings_.minCoreLevel, settings_.tintedMinCoreLevel);
+    cv::threshold(seedLevel_, bright_, seedLevel - kSeedLevelSlack - 1, 255, cv::THRESH_BINARY);
     cv::threshold(topHat_, strong_, settings_.minCoreContrast - 1, 255, cv::THRESH_BINARY);
     // On a bright surround (the opening, white - top-hat) a dot stands out by less: see gate().
     cv::subtract(white_, topHat_, opening_);
@@ -553,7 +563,7 @@ void LaserDetector::score(LaserCandidate& c) const {
     // thresholds, because the cues trade off: on a bright table the halo is faint but the core
     // is perfectly round; on a yellow banana the halo is invisible (clipped) but the clipping
     // itself is the evidence.
-    const LaserWeights& w = c.mergedCore ? settings_.weights.merged : settings_.weights.plain;
+    const LaserWeights& w = settings_.weights.of(c.kind());
     c.score = w.haloMedian * c.haloMedian + w.haloUpper * c.haloUpper + w.roundness * c.roundness +
               w.saturatedNear * c.saturatedNear + w.saturatedFar * c.saturatedFar + w.bias;
     applyPrior(c);

@@ -21,6 +21,8 @@ struct LaserDetectorSettings {
     LaserColor color{};
     bool autoColor{};           ///< try red and green, keep whichever explains a spot best
     int coreTint{};             ///< core level = min(L, each other channel + this): see gate()
+    int tintedCoreTint{};       ///< a core white only with this tint is a "tinted" core
+    int tintedMinCoreLevel{};   ///< the least level (with that tint) of a tinted core
     int minCoreContrast{};      ///< core brighter than its surroundings by this (8-bit levels)
     int minCoreLevel{};         ///< core level at the core centre at least this (near white)
     double minCoreRadiusPx{};   ///< half-contrast radius of the white core
@@ -63,11 +65,19 @@ struct LaserCandidate {
     double confidence = 0.0;      ///< logistic of the score, 0..1
     bool nearPrior = false;       ///< within the temporal prior's radius of the last detection
     bool mergedCore = false;      ///< the core touches a highlight; centre found from the halo
+    bool tintedCore = false;      ///< not white by core_tint, near white by tinted_core_tint
     bool fromAddedLight = false;  ///< found as a blob of light added to the static scene
     double addedLight = -1.0;     ///< peak light added to the scene at the core; -1: no model
     double addedAtCentre = -1.0;  ///< the same, lightly blurred, at the centre itself
     double addedAreaPx = 0.0;     ///< pixels adding at least half that peak around the centre
     std::string rejection;        ///< why it failed a gate ("too large (3.4 px)"), or ""
+
+    /// Which weights score it.
+    LaserCoreKind kind() const {
+        return mergedCore   ? LaserCoreKind::Merged
+               : tintedCore ? LaserCoreKind::Tinted
+                            : LaserCoreKind::Plain;
+    }
 };
 
 /// The classical laser-dot detector: finds the pointer's saturated white core and checks the
@@ -79,8 +89,12 @@ struct LaserCandidate {
 ///    than the aperture; its local maxima above the contrast threshold whose core level
 ///    min(L, O1 + t, O2 + t) (laser channel L, the other two O, t = vision.laser.core_tint) is
 ///    high are the seeds: the core may be white tinted towards the laser's colour, as a camera
-///    that clips only the laser's channel, chroma subsampling and shrinking all tint it. The
-///    core's size and contrast are measured on m, so that a bright halo of the laser's colour
+///    that clips only the laser's channel, chroma subsampling and shrinking all tint it. A core
+///    below that level whose level with the wider tint of vision.laser.tinted_core_tint still
+///    reaches vision.laser.tinted_min_core_level (the dot's light on a coloured surface, a camera
+///    that clips only L or nothing) is a "tinted" core, scored with its own weights: it looks
+///    more like the pinkish highlights of red objects than a white one does.
+///    The core's size and contrast are measured on m, so that a bright halo of the laser's colour
 ///    never counts as core. With the colour "auto" the core level is the larger of red's and
 ///    green's, and every candidate is measured for both.
 /// 2. Per seed, on 16 rays of samples around the T-weighted centre: the median profile of m gives
@@ -142,8 +156,10 @@ private:
     /// laser-coloured surroundings, or nullopt when there is no white pixel.
     std::optional<cv::Point2f> haloCentre(const cv::Mat& bgr, const cv::Mat& white,
                                           const cv::Point& seed, LaserColor color) const;
-    /// The core level image m of `color` (see the class comment) into `out`.
-    void coreLevelImage(LaserColor color, cv::Mat& out);
+    /// The core level image of `color` with this tint (see the class comment) into `out`.
+    void coreLevelImage(LaserColor color, int tint, cv::Mat& out);
+    /// The per-pixel maximum over the colours tried of their core level with this tint.
+    void coreLevelOfColours(int tint, cv::Mat& out);
     /// The ray measurements (core, halo) of a candidate centred at `centre`, for one colour;
     /// `merged`: its core touches a highlight.
     LaserCandidate measureAt(const cv::Mat& bgr, const cv::Point2f& centre, LaserColor color,
@@ -178,8 +194,8 @@ private:
     std::vector<cv::Point> annulus_;  ///< pixel offsets of the ring haloCentre() sums
     std::vector<LaserCandidate> candidates_;
     // Per-frame working images, kept between frames so that their memory is reused.
-    cv::Mat channels_[3], white_, tinted_, otherTinted_, topHat_, bright_, strong_, mask_, opening_,
-        brightSurround_, faint_;
+    cv::Mat channels_[3], white_, tinted_, seedLevel_, otherTinted_, topHat_, bright_, strong_,
+        mask_, opening_, brightSurround_, faint_;
     std::vector<cv::Point> points_;
     AddedLight change_;
     cv::Mat addedBlur_;

@@ -6,6 +6,7 @@
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -22,9 +23,9 @@ double weight(const nlohmann::json& set, const char* name, const std::string& wh
     return value;
 }
 
-LaserWeights weightsOf(const nlohmann::json& root, const char* name) {
+LaserWeights weightsOf(const nlohmann::json& root, const std::string& name) {
     if (!root.contains(name) || !root.at(name).is_object()) {
-        throw std::runtime_error(std::string("no \"") + name + "\" weights");
+        throw std::runtime_error("no \"" + name + "\" weights");
     }
     const nlohmann::json& set = root.at(name);
     return {weight(set, "halo_median", name),   weight(set, "halo_upper", name),
@@ -42,7 +43,10 @@ LaserWeightSet parse(const std::string& path) {
         if (!root.is_object() || root.value("schema", 0) != 1) {
             throw std::runtime_error("not a schema 1 weights file");
         }
-        LaserWeightSet set{weightsOf(root, "plain"), weightsOf(root, "merged"), ""};
+        LaserWeightSet set;
+        for (const LaserCoreKind kind : kLaserCoreKinds) {
+            set.of(kind) = weightsOf(root, laserCoreKindName(kind));
+        }
         // The provenance's texts only (a flat object of strings): nothing here recurses.
         if (root.contains("provenance") && root.at("provenance").is_object()) {
             for (const auto& [key, value] : root.at("provenance").items()) {
@@ -60,6 +64,33 @@ LaserWeightSet parse(const std::string& path) {
 }
 
 }  // namespace
+
+std::string laserCoreKindName(LaserCoreKind kind) {
+    switch (kind) {
+        case LaserCoreKind::Merged:
+            return "merged";
+        case LaserCoreKind::Tinted:
+            return "tinted";
+        case LaserCoreKind::Plain:
+            break;
+    }
+    return "plain";
+}
+
+std::optional<LaserCoreKind> laserCoreKindNamed(const std::string& name) {
+    for (const LaserCoreKind kind : kLaserCoreKinds) {
+        if (laserCoreKindName(kind) == name) return kind;
+    }
+    return std::nullopt;
+}
+
+const LaserWeights& LaserWeightSet::of(LaserCoreKind kind) const {
+    return kind == LaserCoreKind::Merged ? merged : kind == LaserCoreKind::Tinted ? tinted : plain;
+}
+
+LaserWeights& LaserWeightSet::of(LaserCoreKind kind) {
+    return const_cast<LaserWeights&>(std::as_const(*this).of(kind));
+}
 
 LaserWeightSet loadLaserWeights(const std::string& path) {
     static std::mutex mutex;

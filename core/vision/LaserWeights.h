@@ -1,5 +1,7 @@
 #pragma once
 
+#include <array>
+#include <optional>
 #include <string>
 
 namespace lasergrasp::core {
@@ -14,17 +16,33 @@ struct LaserWeights {
     double bias = 0.0;
 };
 
-/// The classical detector's fitted weights: for a round core, and for a core merged with a
-/// highlight (whose roundness is the highlight's), with where they were fitted.
+/// The kinds of laser candidate that have weights of their own.
+enum class LaserCoreKind { Plain, Merged, Tinted };
+/// Every kind, in the order of the weights file.
+inline constexpr std::array<LaserCoreKind, 3> kLaserCoreKinds{
+    LaserCoreKind::Plain, LaserCoreKind::Merged, LaserCoreKind::Tinted};
+/// "plain", "merged", "tinted": the kind's key in the weights file.
+std::string laserCoreKindName(LaserCoreKind kind);
+/// The kind a weights file key names, or nullopt.
+std::optional<LaserCoreKind> laserCoreKindNamed(const std::string& name);
+
+/// The classical detector's fitted weights: for a round core, for a core merged with a
+/// highlight (whose roundness is the highlight's) and for a tinted core (white only with
+/// vision.laser.tinted_core_tint), with where they were fitted.
 struct LaserWeightSet {
     LaserWeights plain;
     LaserWeights merged;
+    LaserWeights tinted;
     std::string provenance;  ///< what data, which seeds (the file's "provenance", as text)
+
+    /// The weights of one kind.
+    LaserWeights& of(LaserCoreKind kind);
+    const LaserWeights& of(LaserCoreKind kind) const;
 };
 
-/// Reads a weights file (resources/models/laser-classic-weights.json: schema 1, "plain" and
-/// "merged" with every weight a finite number). Throws std::runtime_error naming the file and
-/// the problem. Files are read once per path and cached.
+/// Reads a weights file (resources/models/laser-classic-weights.json: schema 1, "plain",
+/// "merged" and "tinted" with every weight a finite number). Throws std::runtime_error naming the
+/// file and the problem. Files are read once per path and cached.
 LaserWeightSet loadLaserWeights(const std::string& path);
 
 }  // namespace lasergrasp::core

@@ -44,6 +44,13 @@ LaserDetectorSettings settingsFor(const std::string& colour, int tint) {
     return LaserDetectorSettings::fromParameters(params);
 }
 
+/// The same settings with no core scored as a tinted one.
+LaserDetectorSettings withoutTintedCores(LaserDetectorSettings s) {
+    s.tintedCoreTint = s.coreTint;
+    s.tintedMinCoreLevel = 255;
+    return s;
+}
+
 double errorOf(const LaserResult& r, const cv::Point2f& truth) {
     return r.laser ? cv::norm(r.laser->centre() - truth) : 1e9;
 }
@@ -57,7 +64,7 @@ TEST(LaserDetectorCamera, ACoreClippedInTheLaserChannelOnlyNeedsTheCoreTint) {
     ASSERT_GE(core[2], 250);
     ASSERT_LT(core[1], 235) << "the core's other channels must not clip";
 
-    LaserDetector whiteOnly(settingsFor("red", 0));
+    LaserDetector whiteOnly(withoutTintedCores(settingsFor("red", 0)));
     const LaserResult missed = whiteOnly.detect(image);
     EXPECT_FALSE(missed.laser.has_value()) << missed.status;
 
@@ -65,6 +72,22 @@ TEST(LaserDetectorCamera, ACoreClippedInTheLaserChannelOnlyNeedsTheCoreTint) {
     const LaserResult found = tinted.detect(image);
     EXPECT_LT(errorOf(found, at), 1.0) << found.status;
     EXPECT_EQ(found.channel, 2);
+}
+
+TEST(LaserDetectorCamera, ACoreFarFromWhiteIsScoredAsATintedCore) {
+    // A green dot whose core is green-white only: red and blue reach 150 (a coloured surface, a
+    // camera that clips green only), far below what core_tint allows.
+    const cv::Point2f at(160.3f, 120.6f);
+    const cv::Mat image = tintedDot(1, 150.0, at);
+    LaserDetector tinted(settingsFor("green", 40));
+    const LaserResult found = tinted.detect(image);
+    EXPECT_LT(errorOf(found, at), 1.0) << found.status;
+    ASSERT_FALSE(tinted.lastCandidates().empty());
+    EXPECT_EQ(tinted.lastCandidates().front().kind(), LaserCoreKind::Tinted);
+
+    LaserDetector whiteOnly(withoutTintedCores(settingsFor("green", 40)));
+    const LaserResult missed = whiteOnly.detect(image);
+    EXPECT_FALSE(missed.laser.has_value()) << missed.status;
 }
 
 TEST(LaserDetectorCamera, AutoColourFindsRedAndGreenDotsAndSaysWhichLightsThem) {
@@ -122,6 +145,34 @@ LaserResult afterLearning(const cv::Vec3d& blob, const cv::Point2f& at,
 }
 
 }  // namespace
+
+TEST(LaserDetectorCamera, APinkHighlightOnARedSurfaceIsNoRedDot) {
+    // White light on a red surface: red clips, green and blue rise alike, and the falloff
+    // around it gains in every channel, with no red halo of its own.
+    cv::Mat image(240, 320, CV_8UC3, cv::Scalar(45, 50, 185));
+    cv::Mat noise(image.size(), CV_8UC3);
+    cv::RNG(7).fill(noise, cv::RNG::UNIFORM, 0, 4);
+    image += noise;
+    const cv::Point2f at(150.4f, 110.3f);
+    addBlob(image, at, {40.0, 40.0, 40.0});
+    for (int y = 100; y < 121; ++y) {
+        for (int x = 140; x < 161; ++x) {
+            const double d2 = (x - at.x) * (x - at.x) + (y - at.y) * (y - at.y);
+            const double core = 110.0 * std::exp(-0.5 * d2 / (1.4 * 1.4));
+            cv::Vec3b& p = image.at<cv::Vec3b>(y, x);
+            for (int k = 0; k < 3; ++k) p[k] = cv::saturate_cast<uchar>(p[k] + core);
+        }
+    }
+    const cv::Vec3b centre = image.at<cv::Vec3b>(110, 150);
+    ASSERT_GE(centre[2], 250);
+    ASSERT_LT(centre[1] + 40, 245) << "pink, not white even with core_tint";
+
+    LaserDetector detector(settingsFor("red", 40));
+    const LaserResult r = detector.detect(image);
+    EXPECT_FALSE(r.laser.has_value()) << r.status;
+    ASSERT_FALSE(detector.lastCandidates().empty()) << "the highlight is examined";
+    EXPECT_EQ(detector.lastCandidates().front().kind(), LaserCoreKind::Tinted);
+}
 
 TEST(LaserDetectorCamera, AddedLightInEveryChannelIsFlickerNotADot) {
     const cv::Point2f at(200.2f, 120.7f);

@@ -42,17 +42,20 @@ TEST(LaserWeights, TheShippedWeightsLoadWithTheirProvenance) {
     // A dot needs evidence: with every feature at zero the score is well below 0.
     EXPECT_LT(set.plain.bias, -5.0);
     EXPECT_LT(set.merged.bias, -5.0);
+    EXPECT_LT(set.tinted.bias, -5.0);
     EXPECT_NE(set.provenance.find("sim.seed"), std::string::npos) << set.provenance;
     EXPECT_NE(set.provenance.find("real_data"), std::string::npos) << set.provenance;
 }
 
 TEST(LaserWeights, AFileIsReadAsWritten) {
     const std::string text = std::string(R"({"schema": 1, "plain": )") + kSet + R"(, "merged": )" +
-                             kSet + R"(, "provenance": {"fitted_on": "x"}})";
+                             kSet + R"(, "tinted": )" + kSet +
+                             R"(, "provenance": {"fitted_on": "x"}})";
     const LaserWeightSet set = loadLaserWeights(writeWeights("good.json", text));
     EXPECT_DOUBLE_EQ(set.plain.haloUpper, 2.0);
     EXPECT_DOUBLE_EQ(set.merged.saturatedFar, 5.0);
     EXPECT_DOUBLE_EQ(set.merged.bias, -6.0);
+    EXPECT_DOUBLE_EQ(set.tinted.roundness, 3.0);
     EXPECT_EQ(set.provenance, "fitted_on: x");
 }
 
@@ -62,6 +65,9 @@ TEST(LaserWeights, BadFilesSayWhatIsWrong) {
               std::string::npos);
     const std::string noMerged = std::string(R"({"schema": 1, "plain": )") + kSet + "}";
     EXPECT_NE(loadError("merged.json", noMerged).find("no \"merged\" weights"), std::string::npos);
+    const std::string noTinted =
+        std::string(R"({"schema": 1, "plain": )") + kSet + R"(, "merged": )" + kSet + "}";
+    EXPECT_NE(loadError("tinted.json", noTinted).find("no \"tinted\" weights"), std::string::npos);
     const std::string text = R"({"schema": 1, "plain": {"halo_median": "high"}, "merged": {}})";
     EXPECT_NE(loadError("text.json", text).find("plain.halo_median is missing or not a number"),
               std::string::npos);
