@@ -18,11 +18,13 @@ namespace lasergrasp::core {
 
 namespace {
 
-constexpr int kFeatures = 5;  ///< halo median, halo upper, roundness, saturated near, far
+constexpr int kFeatures = int(std::tuple_size_v<LaserFeatures>);
 
 std::array<float, kFeatures> featuresOf(const LaserCandidate& c) {
-    return {float(c.haloMedian), float(c.haloUpper), float(c.roundness), float(c.saturatedNear),
-            float(c.saturatedFar)};
+    const LaserFeatures f = laserFeaturesOf(c);
+    std::array<float, kFeatures> out;
+    std::transform(f.begin(), f.end(), out.begin(), [](double v) { return float(v); });
+    return out;
 }
 
 /// The gated candidates of one kind: features (rows) and 1 at the dot, 0 elsewhere.
@@ -82,13 +84,13 @@ LaserWeights fitOne(const Samples& s, const std::vector<int>& fixedZero, double 
         theta -= step;
         if (step.norm() < 1e-8) break;
     }
-    std::array<double, kFeatures> w{};
+    LaserFeatures w{};
     double bias = theta(0);
     for (int j = 0; j < kFeatures; ++j) {
         w[j] = theta(j + 1) * scale(j + 1);
         bias -= w[j] * mean(j + 1);
     }
-    const LaserWeights out{w[0], w[1], w[2], w[3], w[4], bias};
+    const LaserWeights out = laserWeightsOf(w, bias);
     int dotsAbove = 0, othersBelow = 0;
     for (int i = 0; i < n; ++i) {
         double score = out.bias;
@@ -105,7 +107,8 @@ nlohmann::json weightsJson(const LaserWeights& w) {
     const auto round4 = [](double v) { return std::round(v * 1e4) / 1e4; };
     return {{"halo_median", round4(w.haloMedian)},     {"halo_upper", round4(w.haloUpper)},
             {"roundness", round4(w.roundness)},        {"saturated_near", round4(w.saturatedNear)},
-            {"saturated_far", round4(w.saturatedFar)}, {"bias", round4(w.bias)}};
+            {"saturated_far", round4(w.saturatedFar)}, {"added_known", round4(w.addedKnown)},
+            {"added_light", round4(w.addedLight)},     {"bias", round4(w.bias)}};
 }
 
 std::string seedList(const std::vector<std::uint64_t>& seeds) {

@@ -52,6 +52,10 @@ constexpr double kAddedLaserShare = 0.5;
 constexpr double kAddedClearShare = 0.3;
 constexpr double kAddedColourMinLevels = 60.0;
 
+/// Added light (B + G + R levels) above this scores no higher: a dot that clipped all three
+/// channels of a dark surface adds up to about 600, a faint one 50-150.
+constexpr double kScoredAddedLightCap = 300.0;
+
 /// A candidate re-centred on a halo beside a highlight is only taken when the white around it is
 /// irregular (rays leave the white at different radii): an isolated round blob is a highlight.
 constexpr double kMergedMaxRoundness = 0.85;
@@ -139,6 +143,17 @@ float coreLevelOf(const cv::Vec3f& bgr, LaserColor color, int tint) {
     const int laser = laserChannel(color);
     return std::min(
         {bgr[laser], bgr[(laser + 1) % 3] + float(tint), bgr[(laser + 2) % 3] + float(tint)});
+}
+
+LaserFeatures laserFeaturesOf(const LaserCandidate& c) {
+    const bool known = c.addedKnown && c.addedLight >= 0.0;
+    return {c.haloMedian,
+            c.haloUpper,
+            c.roundness,
+            c.saturatedNear,
+            c.saturatedFar,
+            known ? 1.0 : 0.0,
+            known ? std::min(c.addedLight, kScoredAddedLightCap) : 0.0};
 }
 
 std::string laserColorName(LaserColor color) {
@@ -553,8 +568,8 @@ void LaserDetector::score(LaserCandidate& c) const {
     if (change_.ready()) {
         c.addedLight = change_.peakNear(c.centre, centroidPx_);
         c.addedAtCentre = blurredAddedAt(c.centre);
-        if (c.rejection.empty() && c.addedLight < settings_.minAddedLight &&
-            change_.knownNear(c.centre, centroidPx_)) {
+        c.addedKnown = change_.knownNear(c.centre, centroidPx_);
+        if (c.rejection.empty() && c.addedLight < settings_.minAddedLight && c.addedKnown) {
             c.rejection = "static: adds no light to the scene (" +
                           formatNumber(c.addedLight, "%.0f") + " levels), a highlight";
         }
@@ -563,9 +578,7 @@ void LaserDetector::score(LaserCandidate& c) const {
     // thresholds, because the cues trade off: on a bright table the halo is faint but the core
     // is perfectly round; on a yellow banana the halo is invisible (clipped) but the clipping
     // itself is the evidence.
-    const LaserWeights& w = settings_.weights.of(c.kind());
-    c.score = w.haloMedian * c.haloMedian + w.haloUpper * c.haloUpper + w.roundness * c.roundness +
-              w.saturatedNear * c.saturatedNear + w.saturatedFar * c.saturatedFar + w.bias;
+    c.score = laserScore(settings_.weights.of(c.kind()), laserFeaturesOf(c));
     applyPrior(c);
     c.confidence = logistic(c.score);
 }

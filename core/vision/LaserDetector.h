@@ -70,6 +70,7 @@ struct LaserCandidate {
     double addedLight = -1.0;     ///< peak light added to the scene at the core; -1: no model
     double addedAtCentre = -1.0;  ///< the same, lightly blurred, at the centre itself
     double addedAreaPx = 0.0;     ///< pixels adding at least half that peak around the centre
+    bool addedKnown = false;      ///< the learnt scene is known here (addedLight is measured)
     std::string rejection;        ///< why it failed a gate ("too large (3.4 px)"), or ""
 
     /// Which weights score it.
@@ -112,7 +113,8 @@ struct LaserCandidate {
 ///    A white region too large or irregular for a core may be a core merged with a highlight
 ///    (the dot on the glossy mouse or spoon): it is measured again at the white pixel whose
 ///    surrounding ring is the most laser-coloured, and scored with its own weights.
-/// 3. A logistic score of those features (weights fitted on simulated frames, see the .cpp),
+/// 3. A logistic score of those features and, once the scene is learnt (4.), of the light the
+///    candidate adds to it (weights fitted on simulated frames, see the .cpp),
 ///    plus a bonus near the previous detection (temporal prior), gives the confidence. The best
 ///    candidate above vision.laser.min_confidence is the dot.
 /// 4. Across frames (AddedLight): once the static scene is learnt, a candidate that adds no light
@@ -208,6 +210,9 @@ private:
 int laserChannel(LaserColor color);
 /// "red", "green", "blue".
 std::string laserColorName(LaserColor color);
+/// The features the weights score (LaserFeatures' order); the added light is capped at 300
+/// levels and counts only where the learnt scene is known.
+LaserFeatures laserFeaturesOf(const LaserCandidate& c);
 /// The core level of one pixel for a pointer of this colour: min(L, O1 + tint, O2 + tint).
 float coreLevelOf(const cv::Vec3f& bgr, LaserColor color, int tint);
 

@@ -14,7 +14,9 @@ namespace lasergrasp::core {
 
 namespace {
 
-double weight(const nlohmann::json& set, const char* name, const std::string& where) {
+double weight(const nlohmann::json& set, const char* name, const std::string& where,
+              bool optional = false) {
+    if (optional && !set.contains(name)) return 0.0;
     if (!set.contains(name) || !set.at(name).is_number()) {
         throw std::runtime_error(where + "." + name + " is missing or not a number");
     }
@@ -28,9 +30,14 @@ LaserWeights weightsOf(const nlohmann::json& root, const std::string& name) {
         throw std::runtime_error("no \"" + name + "\" weights");
     }
     const nlohmann::json& set = root.at(name);
-    return {weight(set, "halo_median", name),   weight(set, "halo_upper", name),
-            weight(set, "roundness", name),     weight(set, "saturated_near", name),
-            weight(set, "saturated_far", name), weight(set, "bias", name)};
+    // A braced list is evaluated in order, so the first bad key is the one reported; "added_*"
+    // came later and may be absent in older files (0).
+    const LaserFeatures w{
+        weight(set, "halo_median", name),      weight(set, "halo_upper", name),
+        weight(set, "roundness", name),        weight(set, "saturated_near", name),
+        weight(set, "saturated_far", name),    weight(set, "added_known", name, true),
+        weight(set, "added_light", name, true)};
+    return laserWeightsOf(w, weight(set, "bias", name));
 }
 
 LaserWeightSet parse(const std::string& path) {
@@ -64,6 +71,15 @@ LaserWeightSet parse(const std::string& path) {
 }
 
 }  // namespace
+
+double laserScore(const LaserWeights& w, const LaserFeatures& f) {
+    return w.haloMedian * f[0] + w.haloUpper * f[1] + w.roundness * f[2] + w.saturatedNear * f[3] +
+           w.saturatedFar * f[4] + w.addedKnown * f[5] + w.addedLight * f[6] + w.bias;
+}
+
+LaserWeights laserWeightsOf(const LaserFeatures& w, double bias) {
+    return {w[0], w[1], w[2], w[3], w[4], w[5], w[6], bias};
+}
 
 std::string laserCoreKindName(LaserCoreKind kind) {
     switch (kind) {

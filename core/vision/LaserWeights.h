@@ -13,8 +13,18 @@ struct LaserWeights {
     double roundness = 0.0;
     double saturatedNear = 0.0;
     double saturatedFar = 0.0;
+    double addedKnown = 0.0;  ///< when the learnt scene is known at the candidate
+    double addedLight = 0.0;  ///< per level of light it adds to that scene (capped)
     double bias = 0.0;
 };
+
+/// A candidate's scored features, in this order: halo median, halo upper, roundness, saturated
+/// near, saturated far, added known (0 or 1), added light (see laserFeaturesOf()).
+using LaserFeatures = std::array<double, 7>;
+/// sum(weight * feature) + bias.
+double laserScore(const LaserWeights& w, const LaserFeatures& features);
+/// Weights in the order of LaserFeatures, and a bias.
+LaserWeights laserWeightsOf(const LaserFeatures& weights, double bias);
 
 /// The kinds of laser candidate that have weights of their own.
 enum class LaserCoreKind { Plain, Merged, Tinted };
@@ -41,7 +51,8 @@ struct LaserWeightSet {
 };
 
 /// Reads a weights file (resources/models/laser-classic-weights.json: schema 1, "plain",
-/// "merged" and "tinted" with every weight a finite number). Throws std::runtime_error naming the
+/// "merged" and "tinted" with every weight a finite number; "added_known" and "added_light"
+/// may be absent, as 0, in files that predate them). Throws std::runtime_error naming the
 /// file and the problem. Files are read once per path and cached.
 LaserWeightSet loadLaserWeights(const std::string& path);
 

@@ -59,6 +59,24 @@ TEST(LaserWeights, AFileIsReadAsWritten) {
     EXPECT_EQ(set.provenance, "fitted_on: x");
 }
 
+TEST(LaserWeights, TheAddedLightWeightsAreReadAndMayBeAbsent) {
+    const std::string withAdded =
+        R"({"halo_median": 0, "halo_upper": 0, "roundness": 0, "saturated_near": 0,
+            "saturated_far": 0, "added_known": -2, "added_light": 0.05, "bias": -1})";
+    const std::string text = std::string(R"({"schema": 1, "plain": )") + withAdded +
+                             R"(, "merged": )" + kSet + R"(, "tinted": )" + kSet + "}";
+    const LaserWeightSet set = loadLaserWeights(writeWeights("added.json", text));
+    EXPECT_DOUBLE_EQ(set.merged.addedKnown, 0.0) << "absent: 0";
+    LaserCandidate c;
+    c.addedKnown = true;
+    c.addedLight = 100.0;
+    EXPECT_DOUBLE_EQ(laserScore(set.plain, laserFeaturesOf(c)), -1.0 - 2.0 + 5.0);
+    c.addedLight = 1000.0;  // capped
+    EXPECT_DOUBLE_EQ(laserScore(set.plain, laserFeaturesOf(c)), -1.0 - 2.0 + 15.0);
+    c.addedKnown = false;  // the learnt scene does not know this place
+    EXPECT_DOUBLE_EQ(laserScore(set.plain, laserFeaturesOf(c)), -1.0);
+}
+
 TEST(LaserWeights, BadFilesSayWhatIsWrong) {
     EXPECT_NE(loadError("none.json", "").find("not valid JSON"), std::string::npos);
     EXPECT_NE(loadError("schema.json", R"({"schema": 2})").find("not a schema 1"),
