@@ -45,7 +45,7 @@ constexpr int kBrightSeedContrast = 8;
 /// simulation with an ideal camera); flicker, exposure and compression noise add to every
 /// channel alike (a third each). A pink dot (a camera's colour processing, chroma subsampling)
 /// holds only 0.3-0.5 in its channel: below kAddedLaserShare it is a dot only when it clipped
-/// its own channel at the centre (kAddedClearShare and up needs no clipping). Below
+/// its own channel within a pixel of the centre (kAddedClearShare and up needs no clipping). Below
 /// kAddedColourMinLevels of unclipped added light (a dot clipped all round) the colour is
 /// unknown and not tested.
 constexpr double kAddedLaserShare = 0.5;
@@ -101,6 +101,18 @@ cv::Vec3f sampleBgr(const cv::Mat& bgr, float x, float y) {
         out[k] = top + fy * (bottom - top);
     }
     return out;
+}
+
+/// Whether `channel` is clipped at a pixel within one pixel of `p` (the centre of a blob of
+/// added light is its light's centroid, which can miss a small clipped core by a pixel).
+bool clippedNear(const cv::Mat& bgr, const cv::Point2f& p, int channel) {
+    const int cx = int(std::lround(p.x)), cy = int(std::lround(p.y));
+    for (int y = std::max(0, cy - 1); y <= std::min(bgr.rows - 1, cy + 1); ++y) {
+        for (int x = std::max(0, cx - 1); x <= std::min(bgr.cols - 1, cx + 1); ++x) {
+            if (bgr.at<cv::Vec3b>(y, x)[channel] >= kClipped) return true;
+        }
+    }
+    return false;
 }
 
 double logistic(double x) {
@@ -647,8 +659,7 @@ std::optional<LaserCandidate> LaserDetector::addedLightCandidate(const cv::Mat& 
         c.rejection = "added light not here in the last frame: noise or compression";
     } else if (total >= kAddedColourMinLevels &&
                (share < kAddedClearShare ||
-                (share < kAddedLaserShare &&
-                 sampleBgr(bgr, c.centre.x, c.centre.y)[laserChannel(color)] < kClipped))) {
+                (share < kAddedLaserShare && !clippedNear(bgr, c.centre, laserChannel(color))))) {
         c.rejection = "added light not " + laserColorName(color) + " (" +
                       formatNumber(100.0 * share, "%.0f") +
                       " % in its channel): flicker or exposure";

@@ -132,14 +132,16 @@ void addBlob(cv::Mat& image, const cv::Point2f& centre, const cv::Vec3d& bgr) {
 }
 
 /// The detection on the second of two frames with `blob` added at `at` and `secondAt`, after
-/// the grey table was learnt.
+/// the grey table was learnt; `clippedAt`: a pixel whose red is clipped in both frames.
 LaserResult afterLearning(const cv::Vec3d& blob, const cv::Point2f& at,
-                          std::optional<cv::Point2f> secondAt = std::nullopt) {
+                          std::optional<cv::Point2f> secondAt = std::nullopt,
+                          std::optional<cv::Point> clippedAt = std::nullopt) {
     LaserDetector detector(settingsFor("red", 40));
     for (int i = 0; i < 8; ++i) detector.detect(greyTable(10 + i));
     cv::Mat first = greyTable(98), second = greyTable(99);
     addBlob(first, at, blob);
     addBlob(second, secondAt.value_or(at), blob);
+    if (clippedAt) first.at<cv::Vec3b>(*clippedAt)[2] = second.at<cv::Vec3b>(*clippedAt)[2] = 255;
     detector.detect(first);
     return detector.detect(second);
 }
@@ -188,6 +190,10 @@ TEST(LaserDetectorCamera, AddedLightInEveryChannelIsFlickerNotADot) {
     EXPECT_FALSE(pink.laser.has_value()) << pink.status;
     const LaserResult clippedPink = afterLearning({80.0, 80.0, 145.0}, at);
     EXPECT_LT(errorOf(clippedPink, at), 2.0) << clippedPink.status;
+    // A small clipped core a pixel beside the centroid of its light counts as clipped there.
+    const LaserResult besideCore = afterLearning({45.0, 30.0, 60.0}, at, std::nullopt,
+                                                 cv::Point(int(at.x) + 1, int(at.y) + 1));
+    EXPECT_LT(errorOf(besideCore, at), 2.0) << besideCore.status;
 }
 
 TEST(LaserDetectorCamera, AddedLightThatJumpsFromFrameToFrameIsNoise) {
