@@ -158,14 +158,13 @@ float coreLevelOf(const cv::Vec3f& bgr, LaserColor color, int tint) {
 }
 
 LaserFeatures laserFeaturesOf(const LaserCandidate& c) {
-    const bool known = c.addedKnown && c.addedLight >= 0.0;
     return {c.haloMedian,
             c.haloUpper,
             c.roundness,
             c.saturatedNear,
             c.saturatedFar,
-            known ? 1.0 : 0.0,
-            known ? std::min(c.addedLight, kScoredAddedLightCap) : 0.0};
+            c.addedKnown ? 1.0 : 0.0,
+            c.addedKnown ? std::min(c.addedLight, kScoredAddedLightCap) : 0.0};
 }
 
 std::string laserColorName(LaserColor color) {
