@@ -20,6 +20,13 @@ cv::Rect windowAround(const cv::Point2f& p, int radius, const cv::Size& size) {
            cv::Rect(cv::Point(), size);
 }
 
+/// The median of `values` (reordered; not empty).
+float medianOf(std::vector<float>& values) {
+    auto middle = values.begin() + std::ptrdiff_t(values.size() / 2);
+    std::nth_element(values.begin(), middle, values.end());
+    return *middle;
+}
+
 /// B + G + R of the light a difference adds (its darker channels add nothing).
 float addedOf(const cv::Vec3f& difference) {
     return std::max(0.0f, difference[0]) + std::max(0.0f, difference[1]) +
@@ -39,6 +46,7 @@ AddedLightSettings AddedLightSettings::fromParameters(const ParameterSet& params
     s.maxChangedShare = params.get(param::vision_laser_change_max_changed_share);
     s.clippedLevel = params.get(param::vision_laser_change_clipped_level);
     s.followGain = params.get(param::vision_laser_change_follow_gain);
+    s.gainCellPx = params.get(param::vision_laser_change_gain_cell_px);
     return s;
 }
 
@@ -67,11 +75,7 @@ void AddedLight::measure(const cv::Mat& bgr) {
         added_ = cv::Mat::zeros(frame_.size(), CV_32FC1);
         return;
     }
-    if (settings_.followGain) {
-        const float gain = globalGain();
-        constexpr float kGainTolerance = 0.01f;  // below this, noise: leave the background be
-        if (std::abs(gain - 1.0f) > kGainTolerance) background_ *= gain;
-    }
+    if (settings_.followGain) scaleBackgroundByGain();
     changedShare_ = measureAdded();
     if (changedShare_ > settings_.maxChangedShare) {
         // The scene itself changed: start again from this frame rather than fade into it.
@@ -138,30 +142,86 @@ double AddedLight::measureAdded() {
     return double(changed.load()) / double(std::max(1, blocksX * blocksY));
 }
 
-float AddedLight::globalGain() const {
-    // Every 8th pixel of every 8th row: a few thousand samples, enough for a median and far
-    // cheaper than the whole image. Dark pixels are mostly noise, clipped ones say nothing.
+cv::Mat AddedLight::cellGains() {
+    // Every 8th pixel of every 8th row: 75 samples in a 40 px cell, enough for a median that a
+    // dot and its halo (a few samples) do not move, and far cheaper than every pixel. Dark
+    // pixels are mostly noise, clipped ones say nothing.
     constexpr int kStride = 8;
     constexpr float kDarkest = 16.0f;
+    constexpr std::size_t kFewestSamples = 24;
+    const int cellPx = settings_.gainCellPx > 0 ? settings_.gainCellPx
+                                                : std::max(frame_.cols, frame_.rows);
+    const int cellsX = (frame_.cols + cellPx - 1) / cellPx;
+    const int cellsY = (frame_.rows + cellPx - 1) / cellPx;
     // One gain for all channels: exposure and sensor gain scale them alike, and a channel
     // clipped on a bright surface then takes the others' gain.
     const float clipped = float(settings_.clippedLevel);
-    std::vector<float> ratios;
-    for (int y = kStride / 2; y < frame_.rows; y += kStride) {
-        const uchar* in = frame_.ptr<uchar>(y);
-        const float* bg = background_.ptr<float>(y);
-        for (int x = kStride / 2; x < frame_.cols; x += kStride) {
-            for (int k = 0; k < 3; ++k) {
-                const float b = bg[3 * x + k], f = float(in[3 * x + k]);
-                if (b >= kDarkest && b < clipped && f < clipped) ratios.push_back(f / b);
+    cv::Mat gains(cellsY, cellsX, CV_32FC1, cv::Scalar(0.0f));   // 0: too few samples
+    cv::Mat levels(cellsY, cellsX, CV_32FC1, cv::Scalar(0.0f));  // mean background level
+    std::vector<float> measured;
+    for (int cy = 0; cy < cellsY; ++cy) {
+        for (int cx = 0; cx < cellsX; ++cx) {
+            ratios_.clear();
+            float levelSum = 0.0f;
+            const int yEnd = std::min(frame_.rows, (cy + 1) * cellPx);
+            const int xEnd = std::min(frame_.cols, (cx + 1) * cellPx);
+            for (int y = cy * cellPx + kStride / 2; y < yEnd; y += kStride) {
+                const uchar* in = frame_.ptr<uchar>(y);
+                const float* bg = background_.ptr<float>(y);
+                for (int x = cx * cellPx + kStride / 2; x < xEnd; x += kStride) {
+                    for (int k = 0; k < 3; ++k) {
+                        const float b = bg[3 * x + k], f = float(in[3 * x + k]);
+                        if (b < kDarkest || b >= clipped || f >= clipped) continue;
+                        ratios_.push_back(f / b);
+                        levelSum += b;
+                    }
+                }
             }
+            if (ratios_.size() < kFewestSamples) continue;
+            gains.at<float>(cy, cx) = medianOf(ratios_);
+            levels.at<float>(cy, cx) = levelSum / float(ratios_.size());
+            measured.push_back(gains.at<float>(cy, cx));
         }
     }
-    constexpr std::size_t kFewestSamples = 100;
-    if (ratios.size() < kFewestSamples) return 1.0f;
-    auto middle = ratios.begin() + std::ptrdiff_t(ratios.size() / 2);
-    std::nth_element(ratios.begin(), middle, ratios.end());
-    return *middle;
+    // The whole image's gain, for cells too dark or too clipped to measure their own and for
+    // those whose own differs from it by no more than noise: the background is a low envelope
+    // of the frames, so a cell's ratio sits above 1 by about the noise over its level (a few
+    // per cent in a dark cell) even when nothing changed.
+    constexpr float kCellTolerance = 0.02f;
+    constexpr float kNoiseLevels = 2.0f;
+    const float whole = measured.empty() ? 1.0f : medianOf(measured);
+    for (int i = 0; i < int(gains.total()); ++i) {
+        float& g = gains.at<float>(i);
+        const float level = levels.at<float>(i);
+        if (g == 0.0f || std::abs(g - whole) <= kCellTolerance + kNoiseLevels / level) g = whole;
+    }
+    return gains;
+}
+
+void AddedLight::scaleBackgroundByGain() {
+    const cv::Mat gains = cellGains();
+    double lowest = 1.0, highest = 1.0;
+    cv::minMaxLoc(gains, &lowest, &highest);
+    constexpr double kGainTolerance = 0.01;  // below this, noise: leave the background be
+    if (lowest == highest && std::abs(lowest - 1.0) <= kGainTolerance) return;
+    // Bilinear between the cells' centres, constant beyond the outer ones: resize maps them so
+    // when the cells tile the frame (a partial last cell shifts them by under half a cell).
+    cv::resize(gains, gainField_, frame_.size(), 0.0, 0.0, cv::INTER_LINEAR);
+    // A clipped channel's light is unknown, only at least the clipping level: scaled down with
+    // the rest, it would leave every clipped highlight "adding" light to the frame that still
+    // clips there. It stays as it is; if the frame now shows it darker, the quick fall learns it.
+    const float clipped = float(settings_.clippedLevel);
+    cv::parallel_for_(cv::Range(0, frame_.rows), [&](const cv::Range& rows) {
+        for (int y = rows.start; y < rows.end; ++y) {
+            const float* g = gainField_.ptr<float>(y);
+            float* bg = background_.ptr<float>(y);
+            for (int x = 0; x < frame_.cols; ++x, bg += 3) {
+                for (int c = 0; c < 3; ++c) {
+                    if (bg[c] < clipped) bg[c] *= g[x];
+                }
+            }
+        }
+    });
 }
 
 void AddedLight::restart() {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <optional>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -18,7 +19,8 @@ struct AddedLightSettings {
     int changedLevel{};        ///< added light (sum of 3 channels) that counts a pixel as changed
     double maxChangedShare{};  ///< more changed pixels than this: the scene itself moved
     int clippedLevel{};        ///< a channel this bright may have clipped under the camera's noise
-    bool followGain{};         ///< rescale the background when the whole image is scaled
+    bool followGain{};         ///< rescale the background when the image is scaled
+    int gainCellPx{};          ///< width of the cells the gain is measured in (0: one gain)
 
     /// The settings stored in a parameter set.
     static AddedLightSettings fromParameters(const ParameterSet& params);
@@ -39,9 +41,11 @@ struct AddedLightSettings {
 /// pixels around the dot detected in that frame stay unknown until the dot leaves them, and no
 /// candidate there can be called static (knownNear()).
 ///
-/// A change that scales the whole image (auto exposure, gain, a flickering or dimmed light) is
-/// followed: the background is scaled by the frame's median gain before the added
-/// light is measured, so that neither the step nor the dot present during it blinds the model.
+/// A change that scales the image (auto exposure, gain, a flickering or dimmed light) is
+/// followed: the background is scaled by the frame's gain before the added light is measured,
+/// so that neither the step nor the dot present during it blinds the model. The gain is the
+/// median ratio of frame to background in each cell of a coarse grid, blended between the cells,
+/// because a lamp flickering on one part of the table scales only that part.
 /// When more than a small share of the image changed after that (the camera moved, a new
 /// scene), the model says it is not ready and learns again; the detector then works on the
 /// single frame alone, as before the model existed. Written by hand: OpenCV's background
@@ -90,8 +94,12 @@ public:
 
 private:
     /// The median ratio of the frame to the background over a sparse grid of lit, unclipped
-    /// pixels and channels: an exposure or gain step, or a flickering light, scales the image.
-    float globalGain() const;
+    /// pixels and channels, per cell of gainCellPx (CV_32FC1; a cell with too few samples, or
+    /// within noise of the whole image's gain, takes that): an exposure or gain step, or a
+    /// flickering light, scales the image.
+    cv::Mat cellGains();
+    /// Scales the background by cellGains(), blended bilinearly between the cells' centres.
+    void scaleBackgroundByGain();
     /// Fills added_ for the frame last measured and returns its changedShare().
     double measureAdded();
     /// Starts the background again from the frame last measured.
@@ -103,6 +111,8 @@ private:
     cv::Mat background_;  ///< CV_32FC3
     cv::Mat frame_;       ///< the frame last measured (CV_8UC3)
     cv::Mat added_;
+    cv::Mat gainField_;   ///< CV_32FC1: the gain per pixel, blended from cellGains()
+    std::vector<float> ratios_;  ///< one cell's samples for cellGains(), kept for its memory
     cv::Mat unknown_, guard_;  ///< CV_8UC1: background not learnt without the dot; guard disc
     bool started_ = false;     ///< the background was (re)started from the last frame measured
     bool relearnt_ = false;    ///< ... and so holds nothing to learn from it

@@ -1,3 +1,6 @@
+#include <cmath>
+#include <vector>
+
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
@@ -140,6 +143,51 @@ TEST(AddedLight, FollowsAnExposureStepWithoutLosingTheDot) {
     // At most 60 + 31 + 2 on the brighter table (195, 224, 253) before the sensor clips.
     EXPECT_GT(following.peakNear({100.f, 100.f}, 2), 80.0) << "the dot still adds its light";
     EXPECT_LT(following.peakNear({200.f, 50.f}, 10), 40.0) << "the brighter table adds none";
+}
+
+TEST(AddedLight, FollowsALampFlickeringOnPartOfTheTable) {
+    AddedLightSettings settings = AddedLightSettings::fromParameters(ParameterSet());
+    AddedLight following(settings);
+    settings.gainCellPx = 0;  // one gain for the whole image
+    AddedLight global(settings);
+    learnScene(following, 10);
+    learnScene(global, 10);
+    // A lamp brightens a soft patch a third of the image across by up to 20 %, as
+    // sim.camera.flicker_amplitude does, while the dot is on the table outside it.
+    cv::Mat frame = tableWithHighlight(70), light;
+    cv::Mat patch(frame.size(), CV_32FC1);
+    for (int y = 0; y < patch.rows; ++y) {
+        for (int x = 0; x < patch.cols; ++x) {
+            const double d2 = (x - 150.0) * (x - 150.0) + (y - 120.0) * (y - 120.0);
+            patch.at<float>(y, x) = float(1.0 + 0.2 * std::exp(-0.5 * d2 / (65.0 * 65.0)));
+        }
+    }
+    frame.convertTo(light, CV_32FC3);
+    cv::Mat gain3;
+    cv::merge(std::vector<cv::Mat>{patch, patch, patch}, gain3);
+    light = light.mul(gain3);
+    light.convertTo(frame, CV_8UC3);
+    LaserPointer::drawDot(frame, {340.f, 60.f}, 2.0, 1.0);
+    following.measure(frame);
+    global.measure(frame);
+    EXPECT_FALSE(global.ready()) << "one gain cannot follow the patch: changed share "
+                                 << global.changedShare();
+    ASSERT_TRUE(following.ready()) << "changed share " << following.changedShare();
+    EXPECT_GT(following.peakNear({340.f, 60.f}, 2), 80.0) << "the dot still adds its light";
+    EXPECT_LT(following.peakNear({150.f, 120.f}, 10), 40.0) << "the lamp's patch adds none";
+}
+
+TEST(AddedLight, AClippedHighlightAddsNothingWhenTheExposureCloses) {
+    AddedLight model;
+    learnScene(model, 10);
+    // Auto exposure closes by 15 %: the table darkens, the highlight is still clipped (its
+    // light was far above the clipping level).
+    cv::Mat frame;
+    tableWithHighlight(61).convertTo(frame, CV_8UC3, 0.85);
+    cv::circle(frame, {300, 200}, 6, cv::Scalar::all(255), cv::FILLED);
+    model.measure(frame);
+    ASSERT_TRUE(model.ready()) << "changed share " << model.changedShare();
+    EXPECT_LT(model.peakNear({300.f, 200.f}, 3), 40.0) << "the clipped highlight adds nothing";
 }
 
 TEST(AddedLight, BadImagesThrowAndADisabledModelIsNeverReady) {
