@@ -710,10 +710,16 @@ LaserResult LaserDetector::detect(const cv::Mat& bgr) {
     }
     // Accepted candidates first. Among them, once the scene is learnt, the one adding the most
     // light: the dot's light reflected by steel nearby can pass every other test. Then by score.
+    // Where the learnt scene still holds the dot (there since the model started), its added
+    // light reads low: while an accepted candidate lies there, they all go by score.
+    const bool byAddedLight =
+        std::none_of(candidates_.begin(), candidates_.end(), [&](const LaserCandidate& c) {
+            return accepted(c) && change_.ready() && !c.fromAddedLight && !c.addedKnown;
+        });
     std::sort(candidates_.begin(), candidates_.end(),
               [&](const LaserCandidate& a, const LaserCandidate& b) {
                   if (accepted(a) != accepted(b)) return accepted(a);
-                  if (accepted(a) && a.addedAtCentre != b.addedAtCentre) {
+                  if (byAddedLight && accepted(a) && a.addedAtCentre != b.addedAtCentre) {
                       return a.addedAtCentre > b.addedAtCentre;
                   }
                   if (a.rejection.empty() != b.rejection.empty()) return a.rejection.empty();

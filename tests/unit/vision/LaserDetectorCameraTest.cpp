@@ -1,5 +1,6 @@
 // The laser detector on cameras that do not clip all channels of the dot, and with the colour
 // set to "auto".
+#include <algorithm>
 #include <cmath>
 
 #include <optional>
@@ -12,28 +13,36 @@ using namespace lasergrasp::core;
 
 namespace {
 
-/// A grey surface with a dot whose core clips only the laser's channel: the other channels of
-/// the core reach `otherCore` levels (a camera with chroma subsampling, a shrunk image), and a
-/// halo of the laser's colour around it.
+/// Adds a dot whose core clips the laser's channel and lifts the other channels to
+/// `otherCore` levels (on a 110 grey), with `halo` levels of the laser's colour around it.
+void addDot(cv::Mat& image, int laserChannel, double otherCore, const cv::Point2f& centre,
+            double halo = 120.0) {
+    for (int y = 0; y < image.rows; ++y) {
+        for (int x = 0; x < image.cols; ++x) {
+            const double d2 = (x - centre.x) * (x - centre.x) + (y - centre.y) * (y - centre.y);
+            const double core = std::exp(-0.5 * d2 / (1.4 * 1.4));
+            const double ring = std::exp(-0.5 * d2 / (4.0 * 4.0));
+            cv::Vec3b& p = image.at<cv::Vec3b>(y, x);
+            for (int k = 0; k < 3; ++k) {
+                const double lift = k == laserChannel
+                                        ? 400.0 * core + halo * ring
+                                        : (otherCore - 110.0) * core + halo / 12.0 * ring;
+                p[k] = cv::saturate_cast<uchar>(p[k] + lift);
+            }
+        }
+    }
+}
+
+/// A grey surface (the same sensor noise in every call) with a dot whose core clips only the
+/// laser's channel: the other channels of the core reach `otherCore` levels (a camera with
+/// chroma subsampling, a shrunk image), and a halo of the laser's colour around it.
 cv::Mat tintedDot(int laserChannel, double otherCore, const cv::Point2f& centre) {
     cv::Mat image(240, 320, CV_8UC3, cv::Scalar::all(110));
     cv::RNG rng(4);
     cv::Mat noise(image.size(), CV_8UC3);
     rng.fill(noise, cv::RNG::UNIFORM, 0, 4);
     image += noise;
-    for (int y = 0; y < image.rows; ++y) {
-        for (int x = 0; x < image.cols; ++x) {
-            const double d2 = (x - centre.x) * (x - centre.x) + (y - centre.y) * (y - centre.y);
-            const double core = std::exp(-0.5 * d2 / (1.4 * 1.4));
-            const double halo = std::exp(-0.5 * d2 / (4.0 * 4.0));
-            cv::Vec3b& p = image.at<cv::Vec3b>(y, x);
-            for (int k = 0; k < 3; ++k) {
-                const double lift = k == laserChannel ? 400.0 * core + 120.0 * halo
-                                                      : (otherCore - 110.0) * core + 10.0 * halo;
-                p[k] = cv::saturate_cast<uchar>(p[k] + lift);
-            }
-        }
-    }
+    addDot(image, laserChannel, otherCore, centre);
     return image;
 }
 
@@ -201,4 +210,30 @@ TEST(LaserDetectorCamera, AddedLightThatJumpsFromFrameToFrameIsNoise) {
     const LaserResult jumped = afterLearning({8.0, 8.0, 120.0}, elsewhere, at);
     EXPECT_FALSE(jumped.laser.has_value()) << jumped.status;
     EXPECT_NE(jumped.status.find("not here in the last frame"), std::string::npos) << jumped.status;
+}
+
+TEST(LaserDetectorCamera, ADotThereSinceTheSceneWasLearntOutranksAWeakerNewSpot) {
+    // The dot is on the table from the first frame, so the learnt scene holds its light and it
+    // adds none to it; a weaker dot-like spot that appears later adds all of its own.
+    const cv::Point2f dot(100.3f, 120.6f), spot(220.2f, 80.4f);
+    LaserDetector detector(settingsFor("red", 40));
+    for (int i = 0; i < 6; ++i) {
+        const LaserResult r = detector.detect(tintedDot(2, 250.0, dot));
+        ASSERT_LT(errorOf(r, dot), 1.5) << "frame " << i << ": " << r.status;
+    }
+    for (int i = 0; i < 3; ++i) {
+        cv::Mat frame = tintedDot(2, 250.0, dot);
+        addDot(frame, 2, 250.0, spot, 50.0);
+        const LaserResult r = detector.detect(frame);
+        EXPECT_LT(errorOf(r, dot), 1.5) << "frame " << i << ": " << r.status;
+        const auto& candidates = detector.lastCandidates();
+        const auto atSpot = std::find_if(candidates.begin(), candidates.end(), [&](const auto& c) {
+            return cv::norm(c.centre - spot) < 2.0;
+        });
+        ASSERT_NE(atSpot, candidates.end());
+        EXPECT_TRUE(atSpot->rejection.empty() &&
+                    atSpot->confidence >= detector.settings().minConfidence)
+            << "the spot passes too (confidence " << atSpot->confidence << "): only the rank "
+            << "decides";
+    }
 }
