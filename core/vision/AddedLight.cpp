@@ -27,6 +27,20 @@ float medianOf(std::vector<float>& values) {
     return *middle;
 }
 
+/// Gives `whole` to the cells of `gains` (0: not measured) too dark or too clipped to measure
+/// their own and to those whose own differs from it by no more than noise: the background is a
+/// low envelope of the frames, so a cell's ratio sits above 1 by about the noise over its mean
+/// `levels` (a few per cent in a dark cell) even when nothing changed.
+void takeWholeGainWithinNoise(cv::Mat& gains, const cv::Mat& levels, float whole) {
+    constexpr float kCellTolerance = 0.02f;
+    constexpr float kNoiseLevels = 2.0f;
+    for (int i = 0; i < int(gains.total()); ++i) {
+        float& g = gains.at<float>(i);
+        const float level = levels.at<float>(i);
+        if (g == 0.0f || std::abs(g - whole) <= kCellTolerance + kNoiseLevels / level) g = whole;
+    }
+}
+
 /// B + G + R of the light a difference adds (its darker channels add nothing).
 float addedOf(const cv::Vec3f& difference) {
     return std::max(0.0f, difference[0]) + std::max(0.0f, difference[1]) +
@@ -183,18 +197,8 @@ cv::Mat AddedLight::cellGains() {
             measured.push_back(gains.at<float>(cy, cx));
         }
     }
-    // The whole image's gain, for cells too dark or too clipped to measure their own and for
-    // those whose own differs from it by no more than noise: the background is a low envelope
-    // of the frames, so a cell's ratio sits above 1 by about the noise over its level (a few
-    // per cent in a dark cell) even when nothing changed.
-    constexpr float kCellTolerance = 0.02f;
-    constexpr float kNoiseLevels = 2.0f;
     const float whole = measured.empty() ? 1.0f : medianOf(measured);
-    for (int i = 0; i < int(gains.total()); ++i) {
-        float& g = gains.at<float>(i);
-        const float level = levels.at<float>(i);
-        if (g == 0.0f || std::abs(g - whole) <= kCellTolerance + kNoiseLevels / level) g = whole;
-    }
+    takeWholeGainWithinNoise(gains, levels, whole);
     return gains;
 }
 
