@@ -47,6 +47,7 @@ lasergrasp_unit_tests(vision ${PCL_IO_LIBRARIES})  # the CNN test reads a real K
 lasergrasp_unit_tests(pose ${PCL_IO_LIBRARIES})  # registration is tested on PCL's milk.pcd
 lasergrasp_unit_tests(arm)
 lasergrasp_unit_tests(grasp)
+lasergrasp_unit_tests(app lasergrasp_app_common)  # the executables' process settings
 
 if(LASERGRASP_BUILD_GUI)
     add_subdirectory(gui)

@@ -15,6 +15,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "CliOutput.h"
+#include "FreedMemory.h"
 #include "SourceCommands.h"
 #include "common/AtomicFile.h"
 #include "common/Paths.h"
@@ -467,6 +468,7 @@ int findModelCommand(const std::string& modelPath, const std::string& scenePath,
 }  // namespace
 
 int main(int argc, char** argv) {
+    lasergrasp::app::keepFreedMemoryInProcess();
     CLI::App app{std::string("lasergrasp-cli ") + lasergrasp::kVersion + ": " +
                  lasergrasp::kDescription + " (headless tool)"};
     app.set_version_flag("--version", std::string("lasergrasp-cli ") + lasergrasp::kVersion);

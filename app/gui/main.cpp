@@ -19,6 +19,7 @@
 #include <QSurfaceFormat>
 #include <QTimer>
 
+#include "FreedMemory.h"
 #include "SimulatedTurntables.h"
 #include "SourceOpening.h"
 #include "lasergrasp/Version.h"
@@ -259,6 +260,7 @@ void scheduleScreenshot(lasergrasp::ui::MainWindow& window, lasergrasp::ui::Work
 }  // namespace
 
 int main(int argc, char** argv) {
+    lasergrasp::app::keepFreedMemoryInProcess();
     Options options;
     {
         // --help, --version and argument errors must work without a display, so they are
