@@ -449,7 +449,7 @@ void CloudView::redraw() {
     }
 
     QString title =
-        showFiltered_ ? tr("Filtered cloud (pass-through, voxel grid)") : tr("Raw cloud");
+        showFiltered_ ? tr("Filtered cloud (pass-through)") : tr("Raw cloud");
     if (segmentation) {
         title += QStringLiteral(": ") + QString::fromStdString(segmentation->status);
     } else if (!result_->ok()) {

@@ -16,6 +16,7 @@
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
+#include "cloud/CameraGridSearch.h"
 #include "cloud/ClusterFootprint.h"
 #include "cloud/ConvexSplitter.h"
 #include "cloud/DepthToCloud.h"
@@ -25,6 +26,13 @@ namespace lasergrasp::core {
 namespace {
 
 using Cloud = pcl::PointCloud<pcl::PointXYZRGB>;
+
+/// Fewer points in the working range than this: no table to fit.
+constexpr std::size_t kMinWorkingPoints = 100;
+constexpr const char* kNoWorkingDepth = "no valid depth in the working range";
+constexpr const char* kTooFewWorkingPoints = "too few depth points in the working range";
+constexpr const char* kNoPlane = "no table plane found";
+
 Cloud::Ptr passThrough(const Cloud& in, const ParameterSet& p) {
     auto out = std::make_shared<Cloud>(in);
     const std::pair<const char*, ParameterKey<double>> axes[] = {{"x", param::cloud_pass_x_max_m},
@@ -45,6 +53,42 @@ Cloud::Ptr passThrough(const Cloud& in, const ParameterSet& p) {
         filtered = next;
     }
     return filtered;
+}
+
+/// The pass-through of passThrough() on the organized cloud, in place of the points it drops a
+/// NaN, so that the cloud stays the camera's grid for the image-space search of the clusters.
+/// `kept`: how many points it keeps.
+Cloud::Ptr passThroughOrganized(const Cloud& in, const ParameterSet& p, std::size_t& kept) {
+    auto out = std::make_shared<Cloud>(in);
+    const float zMin = float(p.get(param::cloud_pass_z_min_m));
+    const float zMax = float(p.get(param::cloud_pass_z_max_m));
+    const float xMax = float(p.get(param::cloud_pass_x_max_m));
+    const float yMax = float(p.get(param::cloud_pass_y_max_m));
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    kept = 0;
+    for (auto& pt : out->points) {
+        // The comparisons are false for NaN, so an invalid point stays invalid.
+        if (pt.z >= zMin && pt.z <= zMax && std::abs(pt.x) <= xMax && std::abs(pt.y) <= yMax) {
+            ++kept;
+        } else {
+            pt.x = pt.y = pt.z = nan;
+        }
+    }
+    return out;
+}
+
+/// The valid points of every `step`-th row and column of an organized cloud, as a dense cloud
+/// (for the view, step 1; for the table's RANSAC, which needs no more points than the voxel
+/// grid gives it, step 2).
+Cloud::Ptr gridSample(const Cloud& organized, int step) {
+    auto out = std::make_shared<Cloud>();
+    for (std::uint32_t v = 0; v < organized.height; v += std::uint32_t(step)) {
+        for (std::uint32_t u = 0; u < organized.width; u += std::uint32_t(step)) {
+            const auto& pt = organized.at(int(u), int(v));
+            if (std::isfinite(pt.z)) out->push_back(pt);
+        }
+    }
+    return out;
 }
 
 Cloud::Ptr voxelize(const Cloud::Ptr& in, double leaf) {
@@ -75,17 +119,6 @@ bool fitPlane(const Cloud::Ptr& cloud, const ParameterSet& p, Eigen::Vector4f& p
                             coefficients.values[3]);
     if (plane[3] < 0) plane = -plane;  // camera origin on the positive side
     return true;
-}
-
-Cloud::Ptr aboveTable(const Cloud& cloud, const Eigen::Vector4f& plane, const ParameterSet& p) {
-    const float minH = static_cast<float>(p.get(param::cloud_object_min_height_m));
-    const float maxH = static_cast<float>(p.get(param::cloud_object_max_height_m));
-    auto out = std::make_shared<Cloud>();
-    for (const auto& pt : cloud.points) {
-        const float h = plane.head<3>().dot(pt.getVector3fMap()) + plane[3];
-        if (h > minH && h < maxH) out->push_back(pt);
-    }
-    return out;
 }
 
 Cloud::Ptr removeOutliers(const Cloud::Ptr& cluster, const ParameterSet& p) {
@@ -121,19 +154,105 @@ ObjectCluster describeCluster(const Cloud::Ptr& cloud, const CameraIntrinsics& k
     return c;
 }
 
-std::vector<pcl::PointIndices> euclideanClusters(const Cloud::Ptr& objects, const ParameterSet& p) {
+/// Euclidean clusters of `cloud`'s points, with a k-d tree; with `search`, of the points of
+/// `indices` only, searched by it.
+std::vector<pcl::PointIndices> euclideanClusters(
+    const Cloud::Ptr& cloud, const ParameterSet& p, const pcl::IndicesPtr& indices = nullptr,
+    const pcl::search::Search<pcl::PointXYZRGB>::Ptr& search = nullptr) {
     std::vector<pcl::PointIndices> clusters;
-    if (objects->empty()) return clusters;
-    auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZRGB>>();
+    if (indices ? indices->empty() : cloud->empty()) return clusters;
     pcl::EuclideanClusterExtraction<pcl::PointXYZRGB> ec;
+    ec.setSearchMethod(search ? search
+                              : std::make_shared<pcl::search::KdTree<pcl::PointXYZRGB>>());
     ec.setClusterTolerance(p.get(param::cloud_cluster_tolerance_m));
     ec.setMinClusterSize(p.get(param::cloud_cluster_min_points));
     // No upper bound here: a region too large for an object is dropped below, and reported.
     ec.setMaxClusterSize(std::numeric_limits<int>::max());
-    ec.setSearchMethod(tree);
-    ec.setInputCloud(objects);
+    ec.setInputCloud(cloud);
+    if (indices) ec.setIndices(indices);
     ec.extract(clusters);
     return clusters;
+}
+
+/// The indices of `cloud`'s points between the object heights above `plane`.
+pcl::IndicesPtr aboveTableIndices(const Cloud& cloud, const Eigen::Vector4f& plane,
+                                  const ParameterSet& p) {
+    const float minH = static_cast<float>(p.get(param::cloud_object_min_height_m));
+    const float maxH = static_cast<float>(p.get(param::cloud_object_max_height_m));
+    auto out = std::make_shared<pcl::Indices>();
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+        const float h = plane.head<3>().dot(cloud[i].getVector3fMap()) + plane[3];
+        if (h > minH && h < maxH) out->push_back(pcl::index_t(i));  // false for NaN
+    }
+    return out;
+}
+
+/// Steps 1-6 of the class comment with the voxel grid (cloud.method "voxel"): the clusters'
+/// point clouds, or none and out.status when there is no table to stand on.
+std::vector<Cloud::Ptr> voxelClusters(const Frame& frame, const ParameterSet& p,
+                                      TabletopSegmentation& out) {
+    Cloud::Ptr cloud = timeStage(out.timings, "pass-through", [&] {
+        return passThrough(*depthToCloud(frame, p.get(param::cloud_stride)), p);
+    });
+    if (cloud->size() < kMinWorkingPoints) {
+        out.status = cloud->empty() ? kNoWorkingDepth : kTooFewWorkingPoints;
+        return {};
+    }
+    cloud = timeStage(out.timings, "voxel",
+                      [&] { return voxelize(cloud, p.get(param::cloud_voxel_leaf_m)); });
+    out.filtered = cloud;
+    out.planeFound = timeStage(out.timings, "plane", [&] { return fitPlane(cloud, p, out.plane); });
+    if (!out.planeFound) {
+        out.status = kNoPlane;
+        return {};
+    }
+    return timeStage(out.timings, "clusters", [&] {
+        auto objects = std::make_shared<Cloud>(*cloud, *aboveTableIndices(*cloud, out.plane, p));
+        std::vector<Cloud::Ptr> clusters;
+        for (const auto& indices : euclideanClusters(objects, p))
+            clusters.push_back(std::make_shared<Cloud>(*objects, indices.indices));
+        return clusters;
+    });
+}
+
+/// The same in the camera's image grid (cloud.method "organized"): RANSAC on the points of
+/// every second row and column of the grid, the Euclidean clusters searched among the grid's
+/// neighbours (CameraGridSearch: no voxel grid of the whole cloud, no k-d tree), each cluster
+/// then voxel sampled as the voxel path's are, so that the stages after it see the density they
+/// are tuned for.
+std::vector<Cloud::Ptr> organizedClusters(const Frame& frame, const ParameterSet& p,
+                                          TabletopSegmentation& out) {
+    std::size_t working = 0;
+    const Cloud::Ptr cloud = timeStage(out.timings, "pass-through", [&] {
+        return passThroughOrganized(*depthToCloud(frame, p.get(param::cloud_stride)), p, working);
+    });
+    if (working < kMinWorkingPoints) {
+        out.status = working == 0 ? kNoWorkingDepth : kTooFewWorkingPoints;
+        return {};
+    }
+    const Cloud::Ptr sample = timeStage(out.timings, "sample", [&] {
+        out.filtered = gridSample(*cloud, 1);
+        return gridSample(*cloud, 2);
+    });
+    out.planeFound = timeStage(out.timings, "plane", [&] { return fitPlane(sample, p, out.plane); });
+    if (!out.planeFound) {
+        out.status = kNoPlane;
+        return {};
+    }
+    return timeStage(out.timings, "clusters", [&] {
+        const double leaf = p.get(param::cloud_voxel_leaf_m);
+        const int minPoints = p.get(param::cloud_cluster_min_points);
+        std::vector<Cloud::Ptr> clusters;
+        const auto search =
+            std::make_shared<CameraGridSearch>(frame.intrinsics, p.get(param::cloud_stride));
+        for (const auto& indices :
+             euclideanClusters(cloud, p, aboveTableIndices(*cloud, out.plane, p), search)) {
+            auto cluster = voxelize(std::make_shared<Cloud>(*cloud, indices.indices), leaf);
+            // cloud.cluster.min_points counts voxels, as in the voxel path.
+            if (int(cluster->size()) >= minPoints) clusters.push_back(cluster);
+        }
+        return clusters;
+    });
 }
 
 }  // namespace
@@ -147,39 +266,20 @@ TabletopSegmentation TabletopSegmenter::segment(const Frame& frame,
         out.status = "no depth image";
         return out;
     }
-    Cloud::Ptr cloud = timeStage(out.timings, "pass-through", [&] {
-        return passThrough(*depthToCloud(frame, params_.get(param::cloud_stride)), params_);
-    });
-    if (cloud->size() < 100) {
-        out.status = cloud->empty() ? "no valid depth in the working range"
-                                    : "too few depth points in the working range";
-        return out;
-    }
-    cloud = timeStage(out.timings, "voxel",
-                      [&] { return voxelize(cloud, params_.get(param::cloud_voxel_leaf_m)); });
-    out.filtered = cloud;
-    out.planeFound =
-        timeStage(out.timings, "plane", [&] { return fitPlane(cloud, params_, out.plane); });
-    if (!out.planeFound) {
-        out.status = "no table plane found";
-        return out;
-    }
-    Cloud::Ptr objects;
-    const auto clusterIndices = timeStage(out.timings, "clusters", [&] {
-        objects = aboveTable(*cloud, out.plane, params_);
-        return euclideanClusters(objects, params_);
-    });
+    const std::vector<Cloud::Ptr> clusters = params_.get(param::cloud_method) == "voxel"
+                                                 ? voxelClusters(frame, params_, out)
+                                                 : organizedClusters(frame, params_, out);
+    if (!out.planeFound) return out;
     const int maxPoints = params_.get(param::cloud_cluster_max_points);
     int tooLarge = 0;
     std::vector<Cloud::Ptr> parts;
     timeStage(out.timings, "concave split", [&] {
-        for (const auto& indices : clusterIndices) {
-            if (int(indices.indices.size()) > maxPoints) {
+        for (const auto& cluster : clusters) {
+            if (int(cluster->size()) > maxPoints) {
                 ++tooLarge;
                 continue;
             }
-            const auto split =
-                splitConvex(std::make_shared<Cloud>(*objects, indices.indices), params_);
+            const auto split = splitConvex(cluster, params_);
             parts.insert(parts.end(), split.begin(), split.end());
         }
     });

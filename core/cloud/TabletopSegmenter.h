@@ -29,7 +29,9 @@ struct TabletopSegmentation {
     Eigen::Vector4f plane =
         Eigen::Vector4f::Zero();          ///< ax + by + cz + d = 0, normal to the camera
     std::vector<ObjectCluster> clusters;  ///< largest first
-    CloudXYZRGBConstPtr filtered;  ///< the pass-through and voxel-grid cloud the plane was fit to
+    /// The cloud after the pass-through: voxel sampled ("voxel"), or every cloud.stride-th pixel
+    /// ("organized"); the table is fit to it (to every second point of it: "organized").
+    CloudXYZRGBConstPtr filtered;
     std::vector<StageTiming> timings;
     std::string status;  ///< "3 objects", "no valid depth", "no table plane found", ...
 };
@@ -43,9 +45,11 @@ struct LaserLight {
 
 /// The paper's cloud stage (section 3.1) with PCL, in this order, chosen for speed:
 /// 1. depth to an organized cloud at cloud.stride (every 2nd pixel: a quarter of the points);
-/// 2. pass-through on z, x, y (drops NaN too); 3. voxel grid (5 mm): RANSAC and the k-d trees
-/// below then see about 30k points instead of 300k; 4. RANSAC table plane; 5. points above it;
-/// 6. Euclidean clusters; 7. concave split (LCCP) of clusters too large for one object;
+/// 2. pass-through on z, x, y; 3. with cloud.method "voxel", a voxel grid (5 mm): RANSAC and the
+/// k-d tree below then see about 30k points instead of 300k; with "organized" (the default, two
+/// to three times as fast), the cloud stays the camera's grid, RANSAC sees every second row and
+/// column of it and the clusters below are searched among the grid's neighbours, then voxel
+/// sampled; 4. RANSAC table plane; 5. points above it; 6. Euclidean clusters; 7. concave split (LCCP) of clusters too large for one object;
 /// 8. statistical outlier removal on each cluster only (cheaper than on the whole cloud, and
 /// it is the clusters that matter); 9. the flat low parts each cluster's height threshold cut
 /// off (fork handles), found in the image by hysteresis and joined to their cluster.

@@ -278,3 +278,41 @@ TEST(TabletopSegmenter, ARegionTooLargeForAnObjectIsIgnoredAndSaidSo) {
               std::string::npos)
         << s.status;
 }
+
+TEST(TabletopSegmenter, AHoleInTheDepthNarrowerThanTheToleranceDoesNotSplitAnObject) {
+    // A block with a column of pixels without depth across it (a specular stripe): 4 mm at half
+    // a metre, under the 15 mm cluster tolerance. The organized search looks across the hole in
+    // 3D, as the voxel path's k-d tree does; joining only neighbouring pixels would part it.
+    Frame f = tableFrame();
+    raise(f, {300, 250, 40, 30}, 0.03);
+    f.depth(cv::Rect(318, 250, 4, 30)).setTo(std::numeric_limits<float>::quiet_NaN());
+    for (const char* method : {"organized", "voxel"}) {
+        ParameterSet params;
+        params.set(param::cloud_method, std::string(method));
+        const auto s = TabletopSegmenter(params).segment(f);
+        ASSERT_EQ(s.clusters.size(), 1u) << method << ": " << s.status;
+        EXPECT_GT(coveredShare(s.clusters[0].box, {300, 250, 40, 30}), 0.9) << method;
+    }
+}
+
+TEST(TabletopSegmenter, TheOrganizedSearchFindsTheVoxelPathsObjectsInTheDemoScene) {
+    ParameterSet organized, voxel;
+    voxel.set(param::cloud_method, std::string("voxel"));
+    SimulatedSource source(demoScene(), organized, false);
+    const auto frame = source.grabWithTruth();
+    ASSERT_TRUE(frame);
+    const auto a = TabletopSegmenter(organized).segment(frame->frame);
+    const auto b = TabletopSegmenter(voxel).segment(frame->frame);
+    ASSERT_EQ(a.clusters.size(), b.clusters.size()) << a.status << " vs " << b.status;
+    EXPECT_NEAR(a.plane[3], b.plane[3], 0.003);
+    EXPECT_GT(a.plane.head<3>().dot(b.plane.head<3>()), std::cos(1.0 * M_PI / 180.0));
+    for (const auto& c : a.clusters) {
+        double best = 0;
+        for (const auto& d : b.clusters) {
+            const double iou =
+                double((c.outlineBox & d.outlineBox).area()) / (c.outlineBox | d.outlineBox).area();
+            best = std::max(best, iou);
+        }
+        EXPECT_GT(best, 0.95) << c.outlineBox;
+    }
+}

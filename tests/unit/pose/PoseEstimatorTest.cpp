@@ -20,10 +20,12 @@ namespace {
 
 /// A k-view library of the demo scene's object of `kind` and its simulated turntable.
 struct Library {
-    explicit Library(ObjectKind kind, int k = 6)
+    /// `cloudParams`: the parameters its templates and targets are segmented with.
+    explicit Library(ObjectKind kind, int k = 6, const ParameterSet& cloudParams = ParameterSet())
         : scene(demoScene()),
-          turntable(scene, idOf(scene, kind), ParameterSet()),
-          library(captureTemplates(turntable, kindName(kind), kind, k, ParameterSet())) {}
+          segmentation(cloudParams),
+          turntable(scene, idOf(scene, kind), cloudParams),
+          library(captureTemplates(turntable, kindName(kind), kind, k, cloudParams)) {}
 
     static int idOf(const Scene& scene, ObjectKind kind) {
         for (const auto& o : scene.objects) {
@@ -36,8 +38,8 @@ struct Library {
     /// (bench-pose's repetition r is frame 1000 + r).
     CloudXYZRGBConstPtr target(const Eigen::Isometry3d& motion, int index = 1000) {
         const Frame frame = turntable.frame(motion, index);
-        const TabletopSegmentation s = TabletopSegmenter(ParameterSet()).segment(frame);
-        return clusterPointsAtFullResolution(frame, s, 0, ParameterSet());
+        const TabletopSegmentation s = TabletopSegmenter(segmentation).segment(frame);
+        return clusterPointsAtFullResolution(frame, s, 0, segmentation);
     }
 
     /// The library's model built with `params`, on first use for its normal radius (the one
@@ -61,6 +63,7 @@ struct Library {
     }
 
     Scene scene;
+    ParameterSet segmentation;
     SimulatedTurntable turntable;
     TemplateLibrary library;
 
@@ -242,8 +245,16 @@ TEST(PoseEstimator, MethodNamesRoundTripAndAreThePoseMethodChoices) {
     EXPECT_FALSE(poseMethodFromName("icp-only"));
 }
 
+/// The voxel path's segmentation: on its spoon templates and targets the cases below show
+/// (the organized path's happen to find this spoon upright from upright seeds as well).
+ParameterSet voxelSegmentation() {
+    ParameterSet p;
+    p.set(param::cloud_method, std::string("voxel"));
+    return p;
+}
+
 TEST(PoseEstimator, ASpoonWithItsBowlRaisedIsFoundFromTiltedSeedsNotReversed) {
-    Library spoon(ObjectKind::Spoon);
+    Library spoon(ObjectKind::Spoon, 6, voxelSegmentation());
     ParameterSet params;
     // A random-protocol pose with the bowl end raised by 3 deg. On a model whose normals are
     // blurred over 15 mm, from upright seeds, the spoon fits best reversed (bowl where the handle
@@ -265,7 +276,7 @@ TEST(PoseEstimator, ASpoonWithItsBowlRaisedIsFoundFromTiltedSeedsNotReversed) {
 }
 
 TEST(PoseEstimator, TheSpoonsTiltAndShiftSettleInTurns) {
-    Library spoon(ObjectKind::Spoon);
+    Library spoon(ObjectKind::Spoon, 6, voxelSegmentation());
     ParameterSet params;
     // A random-protocol pose, the bowl raised and the spoon rolled. On a model whose normals are
     // blurred over 15 mm, one round of the tilt-only fit and the upright one leaves the roll
