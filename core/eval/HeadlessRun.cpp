@@ -37,6 +37,26 @@ private:
     std::vector<double>& grabMs_;  ///< written on the capture thread, read after it joined
 };
 
+/// What the processed frames measured, gathered on the processing thread.
+struct RunTally {
+    std::vector<double> pipelineMs, latencyMs;
+    std::map<std::string, std::vector<double>> stageMs;
+    std::uint64_t locked = 0, determined = 0;
+
+    void add(const FrameResult& r) {
+        pipelineMs.push_back(r.pipelineMs);
+        latencyMs.push_back(r.latencyMs);
+        for (const auto& t : r.timings) stageMs[t.stage].push_back(t.ms);
+        // The segmentation's own steps, so that a slow frame shows where its time went.
+        if (r.segmentation) {
+            for (const auto& t : r.segmentation->timings)
+                stageMs["segmentation/" + t.stage].push_back(t.ms);
+        }
+        locked += r.lock.locked ? 1 : 0;
+        determined += r.determination.found() ? 1 : 0;
+    }
+};
+
 nlohmann::json stagesJson(const std::map<std::string, std::pair<double, double>>& stages) {
     nlohmann::json j = nlohmann::json::object();
     for (const auto& [stage, ms] : stages) j[stage] = {{"p50", ms.first}, {"p95", ms.second}};
@@ -61,6 +81,8 @@ std::string HeadlessRunReport::toJson() const {
                               {"latency_ms_p50", latencyMsP50},
                               {"latency_ms_p95", latencyMsP95},
                               {"stages_ms", stagesJson(stageMs)},
+                              {"locked_frames", lockedFrames},
+                              {"determined_frames", determinedFrames},
                               {"last_status", lastStatus},
                               {"last_error", lastError}};
     return j.dump(2);
@@ -71,15 +93,12 @@ HeadlessRunReport runHeadless(std::unique_ptr<FrameSource> source,
                               bool lockstep) {
     HeadlessRunReport report;
     report.source = source->name();
-    std::vector<double> grabMs, pipelineMs, latencyMs;
-    std::map<std::string, std::vector<double>> stageMs;
+    std::vector<double> grabMs;
+    RunTally tally;
     std::mutex mutex;
     Worker::Callbacks callbacks{[&](FrameResultPtr r) {
                                     std::lock_guard<std::mutex> lock(mutex);
-                                    pipelineMs.push_back(r->pipelineMs);
-                                    latencyMs.push_back(r->latencyMs);
-                                    for (const auto& t : r->timings)
-                                        stageMs[t.stage].push_back(t.ms);
+                                    tally.add(*r);
                                     report.lastStatus = r->status;
                                     if (!r->ok()) report.lastError = r->error;
                                 },
@@ -110,14 +129,16 @@ HeadlessRunReport runHeadless(std::unique_ptr<FrameSource> source,
     report.errors = stats.errors;
     report.fps = report.wallS > 0 ? stats.processed / report.wallS : 0.0;
     report.sourceFps = report.wallS > 0 ? stats.grabbed / report.wallS : 0.0;
-    report.msPerFrameP50 = percentile(pipelineMs, 50);
-    report.msPerFrameP95 = percentile(pipelineMs, 95);
+    report.msPerFrameP50 = percentile(tally.pipelineMs, 50);
+    report.msPerFrameP95 = percentile(tally.pipelineMs, 95);
     report.sourceMsP50 = percentile(grabMs, 50);
     report.sourceMsP95 = percentile(grabMs, 95);
-    report.latencyMsP50 = percentile(latencyMs, 50);
-    report.latencyMsP95 = percentile(latencyMs, 95);
-    for (const auto& [stage, ms] : stageMs)
+    report.latencyMsP50 = percentile(tally.latencyMs, 50);
+    report.latencyMsP95 = percentile(tally.latencyMs, 95);
+    for (const auto& [stage, ms] : tally.stageMs)
         report.stageMs[stage] = {percentile(ms, 50), percentile(ms, 95)};
+    report.lockedFrames = tally.locked;
+    report.determinedFrames = tally.determined;
     return report;
 }
 

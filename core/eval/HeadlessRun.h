@@ -26,7 +26,10 @@ struct HeadlessRunReport {
     double sourceMsP95 = 0.0;
     double latencyMsP50 = 0.0;  ///< from the end of grab() to the result
     double latencyMsP95 = 0.0;
-    std::map<std::string, std::pair<double, double>> stageMs;  ///< stage -> {p50, p95}
+    /// stage -> {p50, p95}; the segmentation's own steps as "segmentation/STEP"
+    std::map<std::string, std::pair<double, double>> stageMs;
+    std::uint64_t lockedFrames = 0;      ///< processed frames with an object locked
+    std::uint64_t determinedFrames = 0;  ///< ... whose locked object's cluster was found (Eq. (1))
     std::string lastStatus;
     std::string lastError;
 
