@@ -12,6 +12,8 @@ CameraGridSearch::CameraGridSearch(const CameraIntrinsics& intrinsics, int strid
 
 void CameraGridSearch::setInputCloud(const PointCloudConstPtr& cloud,
                                      const pcl::IndicesConstPtr& indices) {
+    // The base's setInputCloud() would estimate the projection, and print an error for every
+    // frame whose estimate fails: its mask is set here as it sets it, without the estimate.
     input_ = cloud;
     indices_ = indices;
     if (indices_ && !indices_->empty()) {

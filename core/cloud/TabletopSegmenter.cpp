@@ -7,7 +7,6 @@
 #include <limits>
 
 #include <pcl/ModelCoefficients.h>
-#include <pcl/filters/passthrough.h>
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/point_cloud.h>
@@ -33,31 +32,9 @@ constexpr const char* kNoWorkingDepth = "no valid depth in the working range";
 constexpr const char* kTooFewWorkingPoints = "too few depth points in the working range";
 constexpr const char* kNoPlane = "no table plane found";
 
-Cloud::Ptr passThrough(const Cloud& in, const ParameterSet& p) {
-    auto out = std::make_shared<Cloud>(in);
-    const std::pair<const char*, ParameterKey<double>> axes[] = {{"x", param::cloud_pass_x_max_m},
-                                                                 {"y", param::cloud_pass_y_max_m}};
-    pcl::PassThrough<pcl::PointXYZRGB> pass;
-    pass.setInputCloud(out);
-    pass.setFilterFieldName("z");
-    pass.setFilterLimits(p.get(param::cloud_pass_z_min_m), p.get(param::cloud_pass_z_max_m));
-    auto filtered = std::make_shared<Cloud>();
-    pass.filter(*filtered);  // also drops NaN points
-    for (const auto& [axis, key] : axes) {
-        const double limit = p.get(key);
-        pass.setInputCloud(filtered);
-        pass.setFilterFieldName(axis);
-        pass.setFilterLimits(-limit, limit);
-        auto next = std::make_shared<Cloud>();
-        pass.filter(*next);
-        filtered = next;
-    }
-    return filtered;
-}
-
-/// The pass-through of passThrough() on the organized cloud, in place of the points it drops a
-/// NaN, so that the cloud stays the camera's grid for the image-space search of the clusters.
-/// `kept`: how many points it keeps.
+/// The pass-through on z, x and y (cloud.pass.*), in place of each point it drops a NaN, so that
+/// the cloud stays the camera's grid for the image-space search of the clusters (gridSample()
+/// gives the kept points as a dense cloud). `kept`: how many points it keeps.
 Cloud::Ptr passThroughOrganized(const Cloud& in, const ParameterSet& p, std::size_t& kept) {
     auto out = std::make_shared<Cloud>(in);
     const float zMin = float(p.get(param::cloud_pass_z_min_m));
@@ -77,9 +54,9 @@ Cloud::Ptr passThroughOrganized(const Cloud& in, const ParameterSet& p, std::siz
     return out;
 }
 
-/// The valid points of every `step`-th row and column of an organized cloud, as a dense cloud
-/// (for the view, step 1; for the table's RANSAC, which needs no more points than the voxel
-/// grid gives it, step 2).
+/// The valid points of every `step`-th row and column of an organized cloud, as a dense cloud:
+/// step 1 every point the pass-through kept, step 2 the table's RANSAC sample (which needs no
+/// more points than the voxel grid gives it).
 Cloud::Ptr gridSample(const Cloud& organized, int step) {
     auto out = std::make_shared<Cloud>();
     for (std::uint32_t v = 0; v < organized.height; v += std::uint32_t(step)) {
@@ -192,7 +169,9 @@ pcl::IndicesPtr aboveTableIndices(const Cloud& cloud, const Eigen::Vector4f& pla
 std::vector<Cloud::Ptr> voxelClusters(const Frame& frame, const ParameterSet& p,
                                       TabletopSegmentation& out) {
     Cloud::Ptr cloud = timeStage(out.timings, "pass-through", [&] {
-        return passThrough(*depthToCloud(frame, p.get(param::cloud_stride)), p);
+        std::size_t kept = 0;
+        return gridSample(
+            *passThroughOrganized(*depthToCloud(frame, p.get(param::cloud_stride)), p, kept), 1);
     });
     if (cloud->size() < kMinWorkingPoints) {
         out.status = cloud->empty() ? kNoWorkingDepth : kTooFewWorkingPoints;
