@@ -49,7 +49,8 @@ struct Sample {
     double rotationDeg = 0.0;
     double translationErrorMm = 0.0;
     double seconds = 0.0;
-    bool success = false;  ///< strict
+    std::map<std::string, double> stageMs;  ///< the estimator's steps, summed per step
+    bool success = false;                   ///< strict
     /// The turn about the object's axis the camera cannot see, forgiven by the _visible
     /// figures (0: none).
     double unseenTurnDeg = 0.0;
@@ -152,6 +153,7 @@ Sample scoreEstimate(const PoseEstimate& e, const Eigen::Isometry3d& estimated,
     s.frobeniusRatioVisible = visible.frobeniusRatio;
     s.successVisible = succeeds(visible);
     s.seconds = e.totalMs / 1000.0;
+    for (const auto& t : e.timings) s.stageMs[t.stage] += t.ms;
     s.ambiguous = e.ambiguous;
     s.found = e.found;
     return s;
@@ -190,6 +192,21 @@ std::vector<Sample> confident(const std::vector<Sample>& samples) {
     return kept;
 }
 
+/// Each step of the estimator over the estimates that took it: p50, p95 and how many took it.
+nlohmann::json stagesJson(const std::vector<Sample>& samples) {
+    std::map<std::string, std::vector<double>> ms;
+    for (const auto& s : samples) {
+        for (const auto& [stage, value] : s.stageMs) ms[stage].push_back(value);
+    }
+    nlohmann::json stages = nlohmann::json::object();
+    for (const auto& [stage, values] : ms) {
+        stages[stage] = {{"p50", percentile(values, 50)},
+                         {"p95", percentile(values, 95)},
+                         {"estimates", values.size()}};
+    }
+    return stages;
+}
+
 nlohmann::json objectJson(const std::vector<Sample>& samples, const MeshSymmetry& symmetry) {
     const Spread euler = spreadOf(samples, [](const Sample& s) { return s.eulerDeg; });
     const Spread t = spreadOf(samples, [](const Sample& s) { return s.translationMm; });
@@ -204,6 +221,8 @@ nlohmann::json objectJson(const std::vector<Sample>& samples, const MeshSymmetry
         {"P_r_mm", meanOf(samples, [](const Sample& s) { return s.translationErrorMm; })},
         {"rotation_error_deg_p50", percentile(valuesOf(samples, &Sample::rotationDeg), 50)},
         {"t_s", percentile(valuesOf(samples, &Sample::seconds), 50)},
+        {"t_s_p95", percentile(valuesOf(samples, &Sample::seconds), 95)},
+        {"stages_ms", stagesJson(samples)},
         {"success_rate", meanOf(samples, [](const Sample& s) { return s.success ? 1.0 : 0.0; })},
         {"found_rate", meanOf(samples, [](const Sample& s) { return s.found ? 1.0 : 0.0; })},
         {"ambiguous_rate",
@@ -451,6 +470,8 @@ PoseBenchReport runPoseBenchmark(const PoseBenchOptions& options, const Paramete
         methods[method] = {{"E_r", m["E_r"]},
                            {"P_r_mm", m["P_r_mm"]},
                            {"t_s", m["t_s"]},
+                           {"t_s_p95", m["t_s_p95"]},
+                           {"stages_ms", m["stages_ms"]},
                            {"success_rate", m["success_rate"]},
                            {"E_r_visible", m["E_r_visible"]},
                            {"success_rate_visible", m["success_rate_visible"]},

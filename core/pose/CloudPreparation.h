@@ -11,12 +11,11 @@
 #include <pcl/search/kdtree.h>
 
 #include "cloud/CloudTypes.h"
+#include "pose/PoseThreads.h"
 #include "pose/Registration.h"
 
 namespace lasergrasp::core {
 
-/// Threads a pose stage may use: the machine has two cores shared with the rest of the pipeline.
-constexpr int kPoseThreads = 2;
 
 /// The finite points of `in` only. Checked point by point because pcl::removeNaNFromPointCloud
 /// trusts is_dense, and a cloud from outside may claim to be dense while holding NaN or infinite

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <exception>
+#include <limits>
 #include <optional>
 #include <unordered_map>
 
@@ -224,16 +225,22 @@ public:
         std::vector<float> queries;
         queries.reserve(3 * input_->size());
         for (const auto& p : input_->points) queries.insert(queries.end(), {p.x, p.y, p.z});
-        const flann::Matrix<float> query(queries.data(), input_->size(), 3);
-        std::vector<std::vector<std::size_t>> nearest;
-        std::vector<std::vector<float>> sqDistances;
+        const std::size_t n = input_->size();
+        const flann::Matrix<float> query(queries.data(), n, 3);
+        // Flat result matrices: FLANN's vector-of-vectors form allocates twice per query.
+        nearest_.assign(n, 0);
+        sqDistances_.assign(n, std::numeric_limits<float>::infinity());
+        flann::Matrix<std::size_t> nearest(nearest_.data(), n, 1);
+        flann::Matrix<float> sqDistances(sqDistances_.data(), n, 1);
         flann::SearchParams params(-1);
-        params.cores = kPoseThreads;
+        // One thread: the estimator runs its independent ICPs on the pose threads instead, and
+        // FLANN's own threads over one batch of a few thousand queries gained nothing.
+        params.cores = 1;
         index_->knnSearch(query, nearest, sqDistances, 1, params);
-        const double limit = maxDistance * maxDistance;
-        for (std::size_t i = 0; i < nearest.size(); ++i) {
-            if (!nearest[i].empty() && sqDistances[i][0] <= limit)
-                correspondences.emplace_back(int(i), int(nearest[i][0]), sqDistances[i][0]);
+        const auto limit = float(maxDistance * maxDistance);
+        for (std::size_t i = 0; i < n; ++i) {
+            if (sqDistances_[i] <= limit)
+                correspondences.emplace_back(int(i), int(nearest_[i]), sqDistances_[i]);
         }
     }
 
@@ -249,6 +256,8 @@ public:
 private:
     CloudN::ConstPtr model_;
     std::shared_ptr<const flann::Index<flann::L2_Simple<float>>> index_;
+    std::vector<std::size_t> nearest_;  ///< per query, kept between iterations
+    std::vector<float> sqDistances_;
 };
 
 /// ModelTarget::unexplainedShares for one placement of `model`, the observed points in a tree.
@@ -291,7 +300,10 @@ double unexplainedShare(const CloudN& model, const Eigen::Matrix4f& cameraFromMo
 /// ICP of `source` onto `model` (FLANN `index` over its points) from `transform`, the rejection
 /// distance halving from icpStartDistanceM to icpMaxDistanceM; `transform` becomes the result.
 /// False when an ICP round does not converge (`transform` stays at the last converged round).
+/// `tree`, the model's own k-d tree, is handed to PCL's ICP so that it does not build one over
+/// the model at every call (it searches nothing with it: the correspondences are batched).
 bool alignOntoModel(const CloudN::ConstPtr& source, const CloudN::ConstPtr& model,
+                    const pcl::search::KdTree<PointN>::Ptr& tree,
                     const std::shared_ptr<const flann::Index<flann::L2_Simple<float>>>& index,
                     const RegistrationSettings& s, Eigen::Matrix4f& transform) {
     const auto estimation = pointToPlaneEstimation(s);
@@ -300,6 +312,7 @@ bool alignOntoModel(const CloudN::ConstPtr& source, const CloudN::ConstPtr& mode
         pcl::IterativeClosestPoint<PointN, PointN> icp;
         icp.setInputSource(source);
         icp.setInputTarget(model);
+        icp.setSearchMethodTarget(tree, true);
         icp.setCorrespondenceEstimation(std::make_shared<BatchedCorrespondences>(model, index));
         icp.setTransformationEstimation(estimation);
         icp.setMaxCorrespondenceDistance(distance);
@@ -353,11 +366,10 @@ std::vector<double> ModelTarget::unexplainedShares(
     if (observedPoints->empty()) return std::vector<double>(cameraFromModel.size(), 1.0);
     pcl::search::KdTree<pcl::PointXYZRGB> tree;
     tree.setInputCloud(observedPoints);
-    std::vector<double> shares;
-    for (const Eigen::Matrix4f& placement : cameraFromModel)
-        shares.push_back(
-            unexplainedShare(*prepared_->model, placement, tree, raySpacingRad, explainM));
-    return shares;
+    return inParallel(cameraFromModel.size(), [&](std::size_t i) {
+        return unexplainedShare(*prepared_->model, cameraFromModel[i], tree, raySpacingRad,
+                                explainM);
+    });
 }
 
 RegistrationResult ModelTarget::refine(const CloudXYZRGB& observed, const Eigen::Matrix4f& initial,
@@ -389,7 +401,8 @@ RegistrationResult ModelTarget::placed(const CloudXYZRGB& observed, const Eigen:
         bool converged = true;
         if (move) {
             timeStage(r.timings, "icp", [&] {
-                converged = alignOntoModel(src, prepared_->model, prepared_->index, s, r.transform);
+                converged = alignOntoModel(src, prepared_->model, prepared_->tree, prepared_->index,
+                                           s, r.transform);
             });
         }
         CloudN moved;

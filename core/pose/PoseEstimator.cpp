@@ -17,6 +17,7 @@
 #include "pose/KeypointRegistration.h"
 #include "pose/ModelRegistration.h"
 #include "pose/OverlapFilter.h"
+#include "pose/PoseThreads.h"
 
 namespace lasergrasp::core {
 
@@ -130,6 +131,7 @@ struct ModelSettings {
         settle = fine;
         settle.voxelLeafM = free.voxelLeafM;
         settle.icpStartDistanceM = settle.icpMaxDistanceM;
+        settle.icpIterations = p.get(param::pose_model_settle_iterations);
         modelLeafM = p.get(param::pose_model_voxel_leaf_m);
         templates = p.get(param::pose_model_templates);
         turns = p.get(param::pose_model_turns);
@@ -325,28 +327,50 @@ void sortByInliers(std::vector<BasinFit>& fits) {
     });
 }
 
+/// The basin `start` falls into: the fine upright fit from it and, with a `tiltSolver`,
+/// tiltRefinement; nullopt when the fine fit does not converge.
+std::optional<BasinFit> basinFit(const ModelTarget& model, const CloudXYZRGB& observed,
+                                 const Eigen::Matrix4f& start,
+                                 const RegistrationSettings* tiltSolver, const ModelSettings& s) {
+    BasinFit f{model.refine(observed, start, s.fine)};
+    if (!f.fit.converged) return std::nullopt;
+    if (tiltSolver) {
+        if (auto tilted = tiltRefinement(model, observed, f.fit, *tiltSolver, s))
+            f = {std::move(*tilted), true};
+    }
+    return f;
+}
+
 /// The fits of the pose.model.keep best distinct basins that the `seeds` (observed -> model,
 /// table frame) fall into, best first (most inliers): a few coarse upright iterations from each
-/// seed, then the fine upright fit and, with a `tiltSolver`, tiltRefinement. With `mustTilt`
+/// seed, then basinFit. Seeds and basins are refined on the pose threads. With `mustTilt`
 /// (the seeds were tilted), a basin whose tilt refinement fails is left out: its tilt is the
 /// seed's guess.
 std::vector<BasinFit> basinFits(const ModelTarget& model, const CloudXYZRGB& observed,
                                 const std::vector<Eigen::Matrix4f>& seeds,
                                 const RegistrationSettings* tiltSolver, double step,
-                                const ModelSettings& s, bool mustTilt) {
+                                const ModelSettings& s, bool mustTilt, PoseEstimate& e) {
+    const auto rough =
+        timeStage(e.timings, mustTilt ? "model icp: tilted seeds" : "model icp: seeds", [&] {
+            return inParallel(seeds.size(), [&](std::size_t i) {
+                return model.refine(observed, seeds[i], s.rough);
+            });
+        });
     std::vector<RegistrationResult> hypotheses;
-    for (const Eigen::Matrix4f& seed : seeds) {
-        RegistrationResult r = model.refine(observed, seed, s.rough);
-        if (r.converged) hypotheses.push_back(std::move(r));
+    for (const RegistrationResult& r : rough) {
+        if (r.converged) hypotheses.push_back(r);
     }
+    const std::vector<RegistrationResult> starts =
+        distinctBest(std::move(hypotheses), s.keep, step / 2.0);
+    const auto fits =
+        timeStage(e.timings, mustTilt ? "model icp: tilted basins" : "model icp: basins", [&] {
+            return inParallel(starts.size(), [&](std::size_t i) {
+                return basinFit(model, observed, starts[i].transform, tiltSolver, s);
+            });
+        });
     std::vector<BasinFit> finals;
-    for (const RegistrationResult& h : distinctBest(std::move(hypotheses), s.keep, step / 2.0)) {
-        BasinFit f{model.refine(observed, h.transform, s.fine)};
-        if (!f.fit.converged) continue;
-        if (auto tilted =
-                tiltSolver ? tiltRefinement(model, observed, f.fit, *tiltSolver, s) : std::nullopt)
-            f = {std::move(*tilted), true};
-        if (f.tilted || !mustTilt) finals.push_back(std::move(f));
+    for (const std::optional<BasinFit>& f : fits) {
+        if (f && (f->tilted || !mustTilt)) finals.push_back(*f);
     }
     sortByInliers(finals);
     return finals;
@@ -424,12 +448,12 @@ RegistrationResult modelIcp(const TemplateLibrary& library, const LibraryModel& 
         tiltSolver = &s.free;
     else if (s.freeRefinement && model.tiltOnlyErrorDeg <= s.maxTiltErrorDeg)
         tiltSolver = &s.tiltOnly;
-    std::vector<BasinFit> finals = basinFits(fused, observed, seeds, tiltSolver, step, s, false);
+    std::vector<BasinFit> finals = basinFits(fused, observed, seeds, tiltSolver, step, s, false, e);
     // A poor best fit: the object may be tilted too far for upright seeds to reach its basin.
     if (tiltSolver && (finals.empty() || finals.front().fit.inlierRatio < s.retryInlierRatio)) {
         std::vector<BasinFit> tilted =
             basinFits(fused, observed, tiltedSeeds(seeds, observedCentroid, s.seedTiltRad),
-                      tiltSolver, step, s, true);
+                      tiltSolver, step, s, true, e);
         finals.insert(finals.end(), std::make_move_iterator(tilted.begin()),
                       std::make_move_iterator(tilted.end()));
         sortByInliers(finals);
@@ -455,7 +479,9 @@ RegistrationResult modelIcp(const TemplateLibrary& library, const LibraryModel& 
     e.tiltRefined = finals.front().tilted;
     RegistrationResult best = std::move(finals.front().fit);
     if (e.ambiguous) {
-        if (auto turned = turnFromVisibility(fused, observed, target, best, cameraFromTable, s)) {
+        if (auto turned = timeStage(e.timings, "model icp: visibility turn", [&] {
+                return turnFromVisibility(fused, observed, target, best, cameraFromTable, s);
+            })) {
             best = std::move(*turned);
             e.turnFromVisibility = true;
         }

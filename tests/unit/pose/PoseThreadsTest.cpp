@@ -1,0 +1,47 @@
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "pose/PoseThreads.h"
+
+namespace lasergrasp::core {
+namespace {
+
+TEST(PoseThreads, EveryIndexRunsOnceAndTheResultsKeepTheirOrder) {
+    std::atomic<int> calls{0};
+    const auto squares = inParallel(50, [&](std::size_t i) {
+        ++calls;
+        return i * i;
+    });
+    ASSERT_EQ(squares.size(), 50u);
+    EXPECT_EQ(calls.load(), 50);
+    for (std::size_t i = 0; i < squares.size(); ++i) EXPECT_EQ(squares[i], i * i);
+}
+
+TEST(PoseThreads, TheWorkIsSharedByTheThreads) {
+    std::mutex mutex;
+    std::set<std::thread::id> threads;
+    inParallel(8, [&](std::size_t) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));  // long enough to share
+        const std::lock_guard<std::mutex> lock(mutex);
+        threads.insert(std::this_thread::get_id());
+        return 0;
+    });
+    EXPECT_EQ(threads.size(), std::size_t(kPoseThreads));
+}
+
+TEST(PoseThreads, NoWorkStartsNoThreadAndGivesNoResult) {
+    int calls = 0;
+    EXPECT_TRUE(inParallel(0, [&](std::size_t) { return ++calls; }).empty());
+    EXPECT_EQ(calls, 0);
+    const auto one = inParallel(1, [&](std::size_t) { return std::this_thread::get_id(); });
+    ASSERT_EQ(one.size(), 1u);
+    EXPECT_EQ(one[0], std::this_thread::get_id());  // a single task runs on the caller's thread
+}
+
+}  // namespace
+}  // namespace lasergrasp::core
