@@ -219,6 +219,8 @@ struct TrialOutcome {
     int redraws = 0;  ///< placements drawn again before one where the true plan was feasible
     int frames = 0;
     double seconds = 0.0;
+    std::vector<double> poseEstimateMs;  ///< the pose stage's frames that estimated afresh
+    std::vector<double> poseTrackingMs;  ///< ... and those that tracked
 };
 
 /// Everything the trials of one object share: its scene (the object alone), source, arm and
@@ -238,6 +240,8 @@ public:
         arm_ = std::static_pointer_cast<SimulatedArm>(setup.driver);
         pipeline_ = std::make_unique<Pipeline>(params, std::move(setup));
         pipeline_->addTemplateLibrary(std::move(library));
+        // The trials time a user who locks once the app has loaded its libraries.
+        pipeline_->poseStage().waitForModels();
         id_ = object.id;
     }
 
@@ -259,6 +263,10 @@ public:
             result = pipeline_->process(std::make_shared<const Frame>(std::move(*frame)));
             outcome.laserDetected = outcome.laserDetected || result.detections.laser.has_value();
             ++outcome.frames;
+            for (const StageTiming& t : result.timings) {
+                if (t.stage == "pose/estimate") outcome.poseEstimateMs.push_back(t.ms);
+                if (t.stage == "pose/tracking") outcome.poseTrackingMs.push_back(t.ms);
+            }
         };
         // The user aims at the object: at the pixel of its body nearest its centroid's image
         // (the centroid of a spoon or a banana may lie off the body). The first frame shows
@@ -389,12 +397,19 @@ std::string percent(int part, int whole) {
     return text;
 }
 
+/// p50, p95 and the count of `ms`.
+nlohmann::json timesJson(const std::vector<double>& ms) {
+    return {{"p50", percentile(ms, 50.0)}, {"p95", percentile(ms, 95.0)}, {"count", ms.size()}};
+}
+
 /// One object's (or the total's) counts.
 struct Tally {
     int trials = 0, successes = 0, laserDetections = 0, redraws = 0;
     std::map<std::string, int> failures;
     std::map<std::string, std::vector<std::string>> examples;  ///< a few details per failure
     std::vector<double> graspErrorsMm, seconds;
+    /// The first estimate of each trial's lock, and every estimate and tracking update after.
+    std::vector<double> firstPoseMs, laterPoseMs, trackingMs;
 
     void add(const TrialOutcome& o) {
         ++trials;
@@ -408,6 +423,11 @@ struct Tally {
         }
         if (o.graspErrorMm) graspErrorsMm.push_back(*o.graspErrorMm);
         seconds.push_back(o.seconds);
+        if (!o.poseEstimateMs.empty()) firstPoseMs.push_back(o.poseEstimateMs.front());
+        laterPoseMs.insert(laterPoseMs.end(),
+                           o.poseEstimateMs.begin() + (o.poseEstimateMs.empty() ? 0 : 1),
+                           o.poseEstimateMs.end());
+        trackingMs.insert(trackingMs.end(), o.poseTrackingMs.begin(), o.poseTrackingMs.end());
     }
     nlohmann::json toJson() const {
         nlohmann::json j = {{"trials", trials},
@@ -419,6 +439,9 @@ struct Tally {
                             {"failure_examples", examples}};
         if (!graspErrorsMm.empty()) j["grasp_error_mm_p50"] = percentile(graspErrorsMm, 50.0);
         if (!seconds.empty()) j["seconds_per_trial_p50"] = percentile(seconds, 50.0);
+        j["pose_first_estimate_ms"] = timesJson(firstPoseMs);
+        j["pose_later_estimates_ms"] = timesJson(laterPoseMs);
+        j["pose_tracking_ms"] = timesJson(trackingMs);
         return j;
     }
 };

@@ -1,8 +1,13 @@
 #include "eval/HeadlessRun.h"
 
+#include <algorithm>
 #include <chrono>
+#include <fstream>
 #include <mutex>
+#include <random>
 #include <vector>
+
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -37,24 +42,57 @@ private:
     std::vector<double>& grabMs_;  ///< written on the capture thread, read after it joined
 };
 
+/// Up to kTimingSamples values drawn uniformly from all offered (reservoir sampling, Vitter's
+/// algorithm R, by hand: the standard library has no bounded sample of a stream).
+class TimingSample {
+public:
+    void offer(double value, std::mt19937_64& random) {
+        ++offered_;
+        if (values_.size() < kTimingSamples) {
+            values_.push_back(value);
+            return;
+        }
+        const std::uint64_t slot =
+            std::uniform_int_distribution<std::uint64_t>(0, offered_ - 1)(random);
+        if (slot < kTimingSamples) values_[std::size_t(slot)] = value;
+    }
+    const std::vector<double>& values() const { return values_; }
+
+private:
+    std::vector<double> values_;
+    std::uint64_t offered_ = 0;
+};
+
 /// What the processed frames measured, gathered on the processing thread.
 struct RunTally {
-    std::vector<double> pipelineMs, latencyMs;
-    std::map<std::string, std::vector<double>> stageMs;
+    TimingSample pipelineMs, latencyMs;
+    std::map<std::string, TimingSample> stageMs;
     std::uint64_t locked = 0, determined = 0;
+    std::mt19937_64 random{1};
 
     void add(const FrameResult& r) {
-        pipelineMs.push_back(r.pipelineMs);
-        latencyMs.push_back(r.latencyMs);
-        for (const auto& t : r.timings) stageMs[t.stage].push_back(t.ms);
+        pipelineMs.offer(r.pipelineMs, random);
+        latencyMs.offer(r.latencyMs, random);
+        for (const auto& t : r.timings) stageMs[t.stage].offer(t.ms, random);
         // The segmentation's own steps, so that a slow frame shows where its time went.
         if (r.segmentation) {
             for (const auto& t : r.segmentation->timings)
-                stageMs["segmentation/" + t.stage].push_back(t.ms);
+                stageMs["segmentation/" + t.stage].offer(t.ms, random);
         }
         locked += r.lock.locked ? 1 : 0;
         determined += r.determination.found() ? 1 : 0;
     }
+};
+
+/// The resident memory at a minute into the run, at its end and at its largest.
+struct MemoryWatch {
+    void sample(double elapsedS) {
+        const double mb = residentMemoryMb();
+        if (elapsedS >= 60.0 && atMinute == 0.0) atMinute = mb;
+        end = mb;
+        largest = std::max(largest, mb);
+    }
+    double atMinute = 0.0, end = 0.0, largest = 0.0;
 };
 
 nlohmann::json stagesJson(const std::map<std::string, std::pair<double, double>>& stages) {
@@ -64,6 +102,13 @@ nlohmann::json stagesJson(const std::map<std::string, std::pair<double, double>>
 }
 
 }  // namespace
+
+double residentMemoryMb() {
+    std::ifstream statm("/proc/self/statm");
+    long pages = 0, resident = 0;
+    if (!(statm >> pages >> resident)) return 0.0;
+    return double(resident) * double(::sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
 
 std::string HeadlessRunReport::toJson() const {
     const nlohmann::json j = {{"source", source},
@@ -81,6 +126,9 @@ std::string HeadlessRunReport::toJson() const {
                               {"latency_ms_p50", latencyMsP50},
                               {"latency_ms_p95", latencyMsP95},
                               {"stages_ms", stagesJson(stageMs)},
+                              {"rss_mb_at_minute", rssMbAtMinute},
+                              {"rss_mb_end", rssMbEnd},
+                              {"rss_mb_max", rssMbMax},
                               {"locked_frames", lockedFrames},
                               {"determined_frames", determinedFrames},
                               {"last_status", lastStatus},
@@ -115,10 +163,16 @@ HeadlessRunReport runHeadless(std::unique_ptr<FrameSource> source,
     Worker worker(std::make_unique<FrameLimitSource>(std::move(timed), frames),
                   std::move(processor), std::move(callbacks));
     const auto start = Clock::now();
+    const auto elapsedS = [&] {
+        return std::chrono::duration<double>(Clock::now() - start).count();
+    };
+    MemoryWatch memory;
     worker.start();
-    while (!worker.waitUntilDrained(std::chrono::milliseconds(200))) {
+    for (double next = 0.0; !worker.waitUntilDrained(std::chrono::milliseconds(200));) {
+        if (elapsedS() >= next) memory.sample(elapsedS()), next += 1.0;
     }
-    report.wallS = std::chrono::duration<double>(Clock::now() - start).count();
+    report.wallS = elapsedS();
+    memory.sample(report.wallS);
     const WorkerStats stats = worker.stats();
     gate->open();
     worker.stop();
@@ -129,14 +183,17 @@ HeadlessRunReport runHeadless(std::unique_ptr<FrameSource> source,
     report.errors = stats.errors;
     report.fps = report.wallS > 0 ? stats.processed / report.wallS : 0.0;
     report.sourceFps = report.wallS > 0 ? stats.grabbed / report.wallS : 0.0;
-    report.msPerFrameP50 = percentile(tally.pipelineMs, 50);
-    report.msPerFrameP95 = percentile(tally.pipelineMs, 95);
+    report.msPerFrameP50 = percentile(tally.pipelineMs.values(), 50);
+    report.msPerFrameP95 = percentile(tally.pipelineMs.values(), 95);
     report.sourceMsP50 = percentile(grabMs, 50);
     report.sourceMsP95 = percentile(grabMs, 95);
-    report.latencyMsP50 = percentile(tally.latencyMs, 50);
-    report.latencyMsP95 = percentile(tally.latencyMs, 95);
+    report.latencyMsP50 = percentile(tally.latencyMs.values(), 50);
+    report.latencyMsP95 = percentile(tally.latencyMs.values(), 95);
     for (const auto& [stage, ms] : tally.stageMs)
-        report.stageMs[stage] = {percentile(ms, 50), percentile(ms, 95)};
+        report.stageMs[stage] = {percentile(ms.values(), 50), percentile(ms.values(), 95)};
+    report.rssMbAtMinute = memory.atMinute;
+    report.rssMbEnd = memory.end;
+    report.rssMbMax = memory.largest;
     report.lockedFrames = tally.locked;
     report.determinedFrames = tally.determined;
     return report;

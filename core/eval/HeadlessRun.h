@@ -28,6 +28,11 @@ struct HeadlessRunReport {
     double latencyMsP95 = 0.0;
     /// stage -> {p50, p95}; the segmentation's own steps as "segmentation/STEP"
     std::map<std::string, std::pair<double, double>> stageMs;
+    /// Resident memory (MB, /proc/self/statm) a minute into the run (0 for a shorter run), at
+    /// its end and at its largest, sampled every second: a run must not grow.
+    double rssMbAtMinute = 0.0;
+    double rssMbEnd = 0.0;
+    double rssMbMax = 0.0;
     std::uint64_t lockedFrames = 0;      ///< processed frames with an object locked
     std::uint64_t determinedFrames = 0;  ///< ... whose locked object's cluster was found (Eq. (1))
     std::string lastStatus;
@@ -37,9 +42,16 @@ struct HeadlessRunReport {
     std::string toJson() const;
 };
 
+/// The process's resident memory in MB; 0 where /proc/self/statm cannot be read.
+double residentMemoryMb();
+
 /// Runs `source` for `frames` frames through the Worker (as the GUI does) and reports. With
 /// `lockstep` every frame is processed (a recording played as fast as the pipeline takes it);
-/// without, frames the pipeline is too slow for are dropped, as from a live camera.
+/// without, frames the pipeline is too slow for are dropped, as from a live camera. The timing
+/// percentiles of a run longer than kTimingSamples frames come from a uniform sample of that
+/// many frames, so that a 30-minute run's own figures do not grow its memory.
+constexpr std::size_t kTimingSamples = 20000;
+
 HeadlessRunReport runHeadless(std::unique_ptr<FrameSource> source,
                               std::unique_ptr<FrameProcessor> processor, std::uint64_t frames,
                               bool lockstep = false);

@@ -397,6 +397,23 @@ std::vector<Eigen::Matrix4f> tiltedSeeds(const std::vector<Eigen::Matrix4f>& see
     return tilted;
 }
 
+/// `fit` (observed -> model, table frame `cameraFromTable`) as the motion taking template X onto
+/// the target (camera frame), X being the template nearest to the fit's turn (`templateIndex`).
+RegistrationResult templateOntoTarget(const TemplateLibrary& library, RegistrationResult fit,
+                                      const Eigen::Matrix4f& cameraFromTable, int& templateIndex) {
+    const Eigen::Matrix4f libraryTableFromCamera =
+        library.cameraFromTurntable.matrix().cast<float>().inverse();
+    const Eigen::Matrix4f initialToObserved = fit.transform.inverse();
+    const double step = 2.0 * M_PI / library.k;
+    templateIndex =
+        int(std::lround(yawOf(initialToObserved) / step) % library.k + library.k) % library.k;
+    fit.transform = cameraFromTable * initialToObserved *
+                    turnAboutZ(-library.views[std::size_t(templateIndex)].yawRad) *
+                    libraryTableFromCamera;
+    fit.coarseTransform = fit.transform;
+    return fit;
+}
+
 /// Ours. Registering one template view to the target is biased: each sees parts of the object
 /// the other does not, and ICP settles up to 6 degrees towards the template's own turn half-way
 /// between templates. So the target is registered onto the fused model of all views instead,
@@ -486,14 +503,7 @@ RegistrationResult modelIcp(const TemplateLibrary& library, const LibraryModel& 
             e.turnFromVisibility = true;
         }
     }
-    const Eigen::Matrix4f initialToObserved = best.transform.inverse();
-    const double turn = yawOf(initialToObserved);
-    templateIndex = int(std::lround(turn / step) % library.k + library.k) % library.k;
-    best.transform = cameraFromTable * initialToObserved *
-                     turnAboutZ(-library.views[std::size_t(templateIndex)].yawRad) *
-                     libraryTableFromCamera;
-    best.coarseTransform = best.transform;
-    return best;
+    return templateOntoTarget(library, std::move(best), cameraFromTable, templateIndex);
 }
 
 /// The template X onto the target with the method's registration.
@@ -571,6 +581,30 @@ Eigen::Matrix4f liveTableFrame(const Eigen::Isometry3d& cameraFromTurntable,
     return frame.matrix().cast<float>();
 }
 
+/// The estimate's last steps once the registration `e.precise` took template X
+/// (`e.templateIndex`) onto the target: its fitness, Eq. (2), found, good and the status.
+void finishEstimate(const TemplateLibrary& library, const CloudXYZRGB& target,
+                    const ParameterSet& params, PoseEstimate& e) {
+    if (!e.precise.converged) {
+        e.status = "registration failed: " + e.precise.status;
+        return;
+    }
+    // Every method is judged by the same fitness: template X moved onto the whole target.
+    const CloudXYZRGB& x = *library.views[std::size_t(e.templateIndex)].cloud;
+    const RegistrationSettings reg = RegistrationSettings::fromParameters(params);
+    timeStage(e.timings, "fitness",
+              [&] { measureFitness(x, target, reg.inlierDistanceM, e.precise); });
+    // Eq. (2): initial template -> X (the known turn) -> target (the registration).
+    e.targetFromInitial =
+        e.precise.transform * library.viewFromInitial(e.templateIndex).matrix().cast<float>();
+    e.found = true;
+    e.confidence = e.precise.inlierRatio;
+    e.good = e.precise.inlierRatio >= params.get(param::pose_estimate_min_inlier_ratio) &&
+             e.precise.inlierRmseM <= params.get(param::pose_estimate_max_rmse_m);
+    e.status = (e.good ? "" : "poor fit: ") + std::string(e.tracked ? "tracked: " : "") +
+               fitStatus(library, e);
+}
+
 PoseEstimate estimateUnchecked(const TemplateLibrary& library, const CloudXYZRGB& target,
                                PoseMethod method, const ParameterSet& params,
                                const LibraryModel* model,
@@ -599,23 +633,53 @@ PoseEstimate estimateUnchecked(const TemplateLibrary& library, const CloudXYZRGB
         return registerTemplate(*library.views[std::size_t(e.templateIndex)].cloud, target, method,
                                 library.k, params, e.timings);
     });
-    const CloudXYZRGB& x = *library.views[std::size_t(e.templateIndex)].cloud;
-    if (!e.precise.converged) {
-        e.status = "registration failed: " + e.precise.status;
-        return e;
-    }
-    // Every method is judged by the same fitness: template X moved onto the whole target.
-    const RegistrationSettings reg = RegistrationSettings::fromParameters(params);
-    timeStage(e.timings, "fitness",
-              [&] { measureFitness(x, target, reg.inlierDistanceM, e.precise); });
-    // Eq. (2): initial template -> X (the known turn) -> target (the registration).
-    e.targetFromInitial =
-        e.precise.transform * library.viewFromInitial(e.templateIndex).matrix().cast<float>();
-    e.found = true;
-    e.confidence = e.precise.inlierRatio;
-    e.good = e.precise.inlierRatio >= params.get(param::pose_estimate_min_inlier_ratio) &&
-             e.precise.inlierRmseM <= params.get(param::pose_estimate_max_rmse_m);
-    e.status = (e.good ? "" : "poor fit: ") + fitStatus(library, e);
+    finishEstimate(library, target, params, e);
+    return e;
+}
+
+/// `fit` (observed -> model) turned back to the turn of `seed`, about the observed `centroid`:
+/// the fit's shift with the seed's turn. Where the points do not hold the turn (an ambiguous
+/// estimate, a cup's handle out of sight), ICP lets it creep a few degrees a frame, back to
+/// where the handle would show; the turn the estimate settled stays.
+Eigen::Matrix4f withTurnOf(const Eigen::Matrix4f& seed, const Eigen::Matrix4f& fit,
+                           const Eigen::Vector3f& centroid) {
+    Eigen::Matrix4f kept = seed;
+    const Eigen::Vector3f centroidInModel = (fit * centroid.homogeneous()).head<3>();
+    kept.block<3, 1>(0, 3) = centroidInModel - seed.block<3, 3>(0, 0) * centroid;
+    return kept;
+}
+
+/// trackPose() without its guard against PCL's exceptions.
+PoseEstimate trackUnchecked(const TemplateLibrary& library, const CloudXYZRGB& target,
+                            const PoseEstimate& last, const Eigen::Vector3f& shift,
+                            const ParameterSet& params, const LibraryModel& model,
+                            const std::optional<Eigen::Vector4f>& tablePlane) {
+    PoseEstimate e = last;  // the turn's ambiguity and how it was settled stay the lock's
+    e.timings.clear();
+    e.found = e.good = false;
+    e.tracked = true;
+    const Eigen::Matrix4f cameraFromTable = liveTableFrame(library.cameraFromTurntable, tablePlane);
+    const Eigen::Matrix4f tableFromCamera = cameraFromTable.inverse();
+    const Eigen::Matrix4f libraryCameraFromTable =
+        library.cameraFromTurntable.matrix().cast<float>();
+    // targetFromInitial = cameraFromTable * initialToObserved * libraryTableFromCamera (Eq. (2)
+    // with X's own turn cancelling), so the last fit is recovered in this frame's table frame.
+    Eigen::Matrix4f modelFromObserved =
+        (tableFromCamera * last.targetFromInitial * libraryCameraFromTable).inverse();
+    Eigen::Matrix4f moveBack = Eigen::Matrix4f::Identity();
+    moveBack.block<3, 1>(0, 3) = -(tableFromCamera.block<3, 3>(0, 0) * shift);
+    modelFromObserved = modelFromObserved * moveBack;
+    const ModelSettings s(params);
+    const CloudXYZRGB observed = inTableFrame(target, tableFromCamera);
+    e.precise = timeStage(e.timings, "registration",
+                          [&] { return model.fused->refine(observed, modelFromObserved, s.fine); });
+    if (e.precise.converged && last.ambiguous)
+        e.precise.transform =
+            withTurnOf(modelFromObserved, e.precise.transform, centroidOf(observed));
+    if (e.precise.converged)
+        e.precise =
+            templateOntoTarget(library, std::move(e.precise), cameraFromTable, e.templateIndex);
+    finishEstimate(library, target, params, e);
     return e;
 }
 
@@ -667,6 +731,29 @@ PoseEstimate estimatePose(const TemplateLibrary& library, const CloudXYZRGB& tar
     } catch (const std::exception& error) {  // PCL throws on some degenerate inputs
         e.method = method;
         e.status = std::string("pose estimation failed: ") + error.what();
+    }
+    e.totalMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return e;
+}
+
+PoseEstimate trackPose(const TemplateLibrary& library, const CloudXYZRGB& target,
+                       const PoseEstimate& last, const Eigen::Vector3f& shift,
+                       const ParameterSet& params, const LibraryModel& model,
+                       const std::optional<Eigen::Vector4f>& tablePlane) {
+    const auto start = std::chrono::steady_clock::now();
+    PoseEstimate e;
+    if (!last.found || last.method != PoseMethod::VfhModelIcp || !model.fused) {
+        e = last;
+        e.found = e.good = false;
+        e.status = "nothing to track: the last estimate is not a vfh+model-icp one";
+    } else {
+        try {
+            e = trackUnchecked(library, target, last, shift, params, model, tablePlane);
+        } catch (const std::exception& error) {  // PCL throws on some degenerate inputs
+            e.found = e.good = false;
+            e.status = std::string("pose tracking failed: ") + error.what();
+        }
     }
     e.totalMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

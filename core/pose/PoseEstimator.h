@@ -57,6 +57,8 @@ struct PoseEstimate {
     /// Ambiguous, the turn was taken from the middle of the turns that keep out of the camera's
     /// view what it did not see (vfh+model-icp: a cup's handle behind it).
     bool turnFromVisibility = false;
+    /// Tracked from the last estimate of the same lock (trackPose), not estimated afresh.
+    bool tracked = false;
     std::vector<StageTiming> timings;  ///< vfh, coarse match, overlap filter, registration
     double totalMs = 0.0;
     std::string status;  ///< "cup: template 2, 0.4 mm RMSE, 93% inliers", "poor fit: ..."
@@ -90,6 +92,18 @@ PoseEstimate estimatePose(const TemplateLibrary& library, const CloudXYZRGB& tar
                           PoseMethod method, const ParameterSet& params,
                           const LibraryModel* model = nullptr,
                           const std::optional<Eigen::Vector4f>& tablePlane = std::nullopt);
+
+/// The pose of `target`, an object estimated a moment ago as `last` (by estimatePose with
+/// vfh+model-icp, or by this), tracked rather than searched afresh: the fine upright ICP onto the
+/// library's `model` from the last pose moved by `shift` (how far the object's centroid moved
+/// since, camera frame), scored as estimatePose scores. A few milliseconds instead of a search
+/// over seeds and basins. The last estimate's turn, and whether it was ambiguous, carry over: an
+/// ambiguous turn settled once by the visibility sweep stays settled for the lock. found = false
+/// when the ICP fails or `last` is not such an estimate; never throws.
+PoseEstimate trackPose(const TemplateLibrary& library, const CloudXYZRGB& target,
+                       const PoseEstimate& last, const Eigen::Vector3f& shift,
+                       const ParameterSet& params, const LibraryModel& model,
+                       const std::optional<Eigen::Vector4f>& tablePlane = std::nullopt);
 
 /// The library's fused model and the tilt errors of the free and tilt-only ICPs on it
 /// (LibraryModel). Never throws: a library too small to measure them (fewer than 3 views) gets

@@ -18,6 +18,15 @@ std::vector<VfhDescriptor> descriptorsOf(const TemplateLibrary& library) {
     return descriptors;
 }
 
+/// Template X moved onto the target by the estimate (camera frame); null when none was found.
+CloudXYZRGBConstPtr movedTemplate(const TemplateLibrary& library, const PoseEstimate& e) {
+    if (!e.found) return nullptr;
+    auto moved = std::make_shared<CloudXYZRGB>();
+    pcl::transformPointCloud(*library.views[std::size_t(e.templateIndex)].cloud, *moved,
+                             e.precise.transform);
+    return moved;
+}
+
 }  // namespace
 
 std::vector<std::shared_ptr<const TemplateLibrary>> loadTemplateLibraries(
@@ -45,36 +54,81 @@ std::vector<std::shared_ptr<const TemplateLibrary>> loadTemplateLibraries(
 PoseStage::PoseStage(const ParameterSet& params) : params_(params) {}
 
 void PoseStage::setParameters(const ParameterSet& params) {
-    if (changedUnder("pose.model.", params, params_) ||
-        changedUnder("pose.registration.", params, params_)) {
-        models_.clear();  // rebuilt on the next estimate
-    }
+    const bool rebuild = changedUnder("pose.model.", params, params_) ||
+                         changedUnder("pose.registration.", params, params_);
     params_ = params;
+    if (rebuild) {
+        for (std::size_t i = 0; i < libraries_.size(); ++i) buildModel(i);
+    }
     reset();
 }
 
 void PoseStage::addLibrary(std::shared_ptr<const TemplateLibrary> library) {
     const auto same = std::find_if(libraries_.begin(), libraries_.end(),
                                    [&](const auto& l) { return l->name == library->name; });
+    std::size_t index = std::size_t(same - libraries_.begin());
     if (same != libraries_.end()) {
         *same = std::move(library);
     } else {
         libraries_.push_back(std::move(library));
+        models_.emplace_back();
     }
-    models_.clear();
+    buildModel(index);
     reset();
+}
+
+void PoseStage::waitForModels() const {
+    for (const ModelFuture& m : models_) m.wait();
+}
+
+void PoseStage::buildModel(std::size_t index) {
+    // One library after another: a single background thread at a time beside the frames.
+    ModelFuture before = index > 0 ? models_[index - 1] : ModelFuture();
+    models_[index] = std::async(std::launch::async,
+                                [library = libraries_[index], params = params_, before] {
+                                    if (before.valid()) before.wait();
+                                    return buildLibraryModel(*library, params);
+                                })
+                         .share();
 }
 
 std::shared_ptr<const PoseResult> PoseStage::update(
     const Eigen::Vector3f& centroid, const std::optional<Eigen::Vector4f>& tablePlane,
     const std::function<CloudXYZRGBConstPtr()>& targetCloud) {
     if (libraries_.empty()) return nullptr;
-    if (last_ &&
-        (centroid - lastCentroid_).norm() <= float(params_.get(param::pose_stage_reestimate_m))) {
-        return last_;
-    }
+    const float moved = last_ ? (centroid - lastCentroid_).norm() : 0.0f;
+    if (last_ && moved <= float(params_.get(param::pose_stage_track_m))) return last_;
     const CloudXYZRGBConstPtr cloud = targetCloud();
-    const CloudXYZRGB& target = *cloud;
+    std::shared_ptr<const PoseResult> result;
+    if (last_ && moved <= float(params_.get(param::pose_stage_reestimate_m)))
+        result = tracked(*cloud, centroid - lastCentroid_, tablePlane);
+    if (!result) {
+        result = estimated(*cloud, tablePlane);
+        estimatedConfidence_ = result->estimate.confidence;
+    }
+    last_ = result;
+    lastCentroid_ = centroid;
+    return last_;
+}
+
+std::shared_ptr<const PoseResult> PoseStage::tracked(
+    const CloudXYZRGB& target, const Eigen::Vector3f& shift,
+    const std::optional<Eigen::Vector4f>& tablePlane) const {
+    const auto index = libraryIndex(last_->library);
+    if (!index || !last_->estimate.found) return nullptr;
+    PoseEstimate e = trackPose(*libraries_[*index], target, last_->estimate, shift, params_,
+                               model(*index), tablePlane);
+    // Against the fresh estimate, so that a drift a little per frame adds up.
+    const double loss = estimatedConfidence_ - e.confidence;
+    if (!e.found || loss > params_.get(param::pose_stage_track_inlier_loss)) return nullptr;
+    auto result = std::make_shared<PoseResult>(*last_);
+    result->estimate = std::move(e);
+    result->matchedTemplate = movedTemplate(*libraries_[*index], result->estimate);
+    return result;
+}
+
+std::shared_ptr<const PoseResult> PoseStage::estimated(
+    const CloudXYZRGB& target, const std::optional<Eigen::Vector4f>& tablePlane) const {
     auto result = std::make_shared<PoseResult>();
     const VfhDescriptor vfh = computeVfh(target, VfhSettings::fromParameters(params_));
     std::size_t best = 0;
@@ -93,21 +147,17 @@ std::shared_ptr<const PoseResult> PoseStage::update(
     result->library = library.name;
     result->kind = library.kind;
     const auto method = poseMethodFromName(params_.get(param::pose_method));
-    if (models_.size() != libraries_.size()) {
-        models_.clear();
-        for (const auto& l : libraries_) models_.push_back(buildLibraryModel(*l, params_));
-    }
     result->estimate = estimatePose(library, target, method.value_or(PoseMethod::VfhModelIcp),
-                                    params_, models_[best].get(), tablePlane);
-    if (result->estimate.found) {
-        auto moved = std::make_shared<CloudXYZRGB>();
-        pcl::transformPointCloud(*library.views[std::size_t(result->estimate.templateIndex)].cloud,
-                                 *moved, result->estimate.precise.transform);
-        result->matchedTemplate = moved;
+                                    params_, &model(best), tablePlane);
+    result->matchedTemplate = movedTemplate(library, result->estimate);
+    return result;
+}
+
+std::optional<std::size_t> PoseStage::libraryIndex(const std::string& name) const {
+    for (std::size_t i = 0; i < libraries_.size(); ++i) {
+        if (libraries_[i]->name == name) return i;
     }
-    last_ = result;
-    lastCentroid_ = centroid;
-    return last_;
+    return std::nullopt;
 }
 
 }  // namespace lasergrasp::core

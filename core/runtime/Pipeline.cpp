@@ -240,6 +240,12 @@ FrameResult Pipeline::process(const FramePtr& frame) {
     result.determination =
         timeStage(result.timings, "determination", [&] { return determine(result); });
     result.pose = timeStage(result.timings, "pose", [&] { return estimatePose(result); });
+    // A new pose was estimated or tracked on this frame: said apart, as the two differ 10-fold.
+    if (result.pose && result.pose != lastPose_) {
+        result.timings.push_back({result.pose->estimate.tracked ? "pose/tracking" : "pose/estimate",
+                                  result.timings.back().ms});
+    }
+    lastPose_ = result.pose;
     if (grasp_) {
         result.grasp = timeStage(result.timings, "grasp",
                                  [&] { return grasp_->update(result, pose_.libraries()); });

@@ -84,6 +84,7 @@ private:
     TabletopSegmenter segmenter_;
     LockTracker lock_;
     PoseStage pose_;
+    std::shared_ptr<const PoseResult> lastPose_;  ///< the last frame's, to tell a new one
     std::string libraryDir_;
     std::vector<std::string> libraryErrors_;
     std::unique_ptr<GraspStage> grasp_;

@@ -1,3 +1,4 @@
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <map>
@@ -10,6 +11,7 @@
 #include "cloud/ClusterPixels.h"
 #include "eval/PoseBenchmark.h"
 #include "pose/PoseEstimator.h"
+#include "pose/PoseStage.h"
 #include "pose/TemplateCapture.h"
 #include "sim/SceneLoader.h"
 #include "sim/SimulatedTurntable.h"
@@ -369,4 +371,122 @@ TEST(PoseEstimator, OursFindsTheThinObjectsOnPosesNoTuningSaw) {
         }
         EXPECT_GE(found, kPoses - 1) << kindName(kind);
     }
+}
+
+namespace {
+
+Eigen::Vector3f centroidOf(const CloudXYZRGB& cloud) {
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+    for (const auto& p : cloud.points) sum += p.getVector3fMap();
+    return sum / float(cloud.size());
+}
+
+/// `motion` followed by a push along the table: 8 mm along x, 4 mm along y, turned 4 deg.
+Eigen::Isometry3d pushed(const Eigen::Isometry3d& motion) {
+    return Eigen::Translation3d(0.008, 0.004, 0.0) * motion *
+           Eigen::AngleAxisd(4.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ());
+}
+
+}  // namespace
+
+TEST(PoseTracking, APushedBananaIsTrackedInAFractionOfAnEstimatesTime) {
+    Library banana(ObjectKind::Banana);
+    const ParameterSet params;
+    const Eigen::Isometry3d before = paperProtocolMotion();
+    const Eigen::Isometry3d after = pushed(before);
+    const auto first = banana.target(before, 1000);
+    const auto second = banana.target(after, 1001);
+    const PoseEstimate estimate = banana.ours(*first, params);
+    ASSERT_TRUE(estimate.found) << estimate.status;
+    const PoseEstimate tracked =
+        trackPose(banana.library, *second, estimate, centroidOf(*second) - centroidOf(*first),
+                  params, banana.model(params));
+    ASSERT_TRUE(tracked.found) << tracked.status;
+    EXPECT_TRUE(tracked.tracked);
+    EXPECT_TRUE(tracked.good) << tracked.status;
+    const PoseError error = poseError(banana.inTurntableFrame(tracked), after);
+    EXPECT_LT(error.degrees, 1.0) << tracked.status;
+    EXPECT_LT(error.translationM, 0.0015) << tracked.status;
+    // Left where it was, the estimate is 4 deg and 9 mm off.
+    EXPECT_GT(poseError(banana.inTurntableFrame(estimate), after).translationM, 0.008);
+    EXPECT_LT(tracked.totalMs, 0.3 * estimate.totalMs)
+        << tracked.totalMs << " ms tracked, " << estimate.totalMs << " ms estimated";
+}
+
+TEST(PoseTracking, AnAmbiguousCupKeepsTheTurnItsEstimateSettled) {
+    Library cup(ObjectKind::Cup);
+    const ParameterSet params;
+    const Eigen::Isometry3d before = paperProtocolMotion();  // the handle behind the cup
+    const auto first = cup.target(before, 2000);
+    const auto second = cup.target(before, 2001);  // the same place, new noise
+    const PoseEstimate estimate = cup.ours(*first, params);
+    ASSERT_TRUE(estimate.found && estimate.ambiguous) << estimate.status;
+    const PoseEstimate tracked = trackPose(cup.library, *second, estimate, Eigen::Vector3f::Zero(),
+                                           params, cup.model(params));
+    ASSERT_TRUE(tracked.found) << tracked.status;
+    EXPECT_TRUE(tracked.ambiguous);
+    EXPECT_EQ(tracked.turnFromVisibility, estimate.turnFromVisibility);
+    const PoseError drift =
+        poseError(cup.inTurntableFrame(tracked), cup.inTurntableFrame(estimate));
+    EXPECT_LT(drift.degrees, 2.0) << tracked.status;
+    EXPECT_LT(drift.translationM, 0.002) << tracked.status;
+}
+
+TEST(PoseTracking, NothingFoundIsNothingToTrack) {
+    Library banana(ObjectKind::Banana);
+    const PoseEstimate none;
+    const PoseEstimate tracked = trackPose(banana.library, *banana.target(paperProtocolMotion()),
+                                           none, Eigen::Vector3f::Zero(), ParameterSet(),
+                                           banana.model());
+    EXPECT_FALSE(tracked.found);
+    EXPECT_NE(tracked.status.find("nothing to track"), std::string::npos) << tracked.status;
+}
+
+TEST(PoseStage, KeepsAStillObjectsPoseTracksAPushAndEstimatesAJumpAfresh) {
+    Library banana(ObjectKind::Banana);
+    PoseStage stage;
+    stage.addLibrary(std::make_shared<const TemplateLibrary>(banana.library));
+    const Eigen::Isometry3d before = paperProtocolMotion();
+    int gathered = 0;
+    const auto update = [&](const CloudXYZRGBConstPtr& target) {
+        return stage.update(centroidOf(*target), std::nullopt, [&] {
+            ++gathered;
+            return target;
+        });
+    };
+    const auto first = update(banana.target(before, 1000));
+    ASSERT_TRUE(first && first->estimate.found) << (first ? first->estimate.status : "null");
+    EXPECT_FALSE(first->estimate.tracked);
+    // New noise, the object where it was: the same result, its points not even gathered.
+    EXPECT_EQ(update(banana.target(before, 1001)), first);
+    EXPECT_EQ(gathered, 1);
+    const auto pushedResult = update(banana.target(pushed(before), 1002));
+    ASSERT_TRUE(pushedResult && pushedResult->estimate.found);
+    EXPECT_TRUE(pushedResult->estimate.tracked) << pushedResult->estimate.status;
+    EXPECT_LT(poseError(banana.inTurntableFrame(pushedResult->estimate), pushed(before)).degrees,
+              1.0);
+    // 6 cm away: another object, or one moved while out of sight, is searched afresh.
+    const Eigen::Isometry3d far = Eigen::Translation3d(-0.06, 0.0, 0.0) * before;
+    const auto jumped = update(banana.target(far, 1003));
+    ASSERT_TRUE(jumped && jumped->estimate.found);
+    EXPECT_FALSE(jumped->estimate.tracked);
+    EXPECT_LT(poseError(banana.inTurntableFrame(jumped->estimate), far).translationM, 0.0015);
+}
+
+TEST(PoseStage, LoadingALibraryLeavesItsModelToTheBackground) {
+    Library cup(ObjectKind::Cup);
+    PoseStage stage;
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
+    stage.addLibrary(std::make_shared<const TemplateLibrary>(cup.library));
+    const auto added = Clock::now();
+    stage.waitForModels();
+    const auto built = Clock::now();
+    const auto ms = [](auto d) { return std::chrono::duration<double, std::milli>(d).count(); };
+    // The cup's model takes about a second; adding it, well under a tenth of that.
+    EXPECT_LT(ms(added - start), 0.1 * ms(built - start))
+        << ms(added - start) << " ms to add, " << ms(built - start) << " ms to build";
+    const auto target = cup.target(paperProtocolMotion(), 2000);
+    const auto result = stage.update(centroidOf(*target), std::nullopt, [&] { return target; });
+    ASSERT_TRUE(result && result->estimate.found);
 }
