@@ -19,6 +19,7 @@
 #include "cloud/ClusterFootprint.h"
 #include "cloud/ConvexSplitter.h"
 #include "cloud/DepthToCloud.h"
+#include "common/StageThreads.h"
 
 namespace lasergrasp::core {
 
@@ -139,8 +140,7 @@ std::vector<pcl::PointIndices> euclideanClusters(
     std::vector<pcl::PointIndices> clusters;
     if (indices ? indices->empty() : cloud->empty()) return clusters;
     pcl::EuclideanClusterExtraction<pcl::PointXYZRGB> ec;
-    ec.setSearchMethod(search ? search
-                              : std::make_shared<pcl::search::KdTree<pcl::PointXYZRGB>>());
+    ec.setSearchMethod(search ? search : std::make_shared<pcl::search::KdTree<pcl::PointXYZRGB>>());
     ec.setClusterTolerance(p.get(param::cloud_cluster_tolerance_m));
     ec.setMinClusterSize(p.get(param::cloud_cluster_min_points));
     // No upper bound here: a region too large for an object is dropped below, and reported.
@@ -213,7 +213,8 @@ std::vector<Cloud::Ptr> organizedClusters(const Frame& frame, const ParameterSet
         out.filtered = gridSample(*cloud, 1);
         return gridSample(*cloud, 2);
     });
-    out.planeFound = timeStage(out.timings, "plane", [&] { return fitPlane(sample, p, out.plane); });
+    out.planeFound =
+        timeStage(out.timings, "plane", [&] { return fitPlane(sample, p, out.plane); });
     if (!out.planeFound) {
         out.status = kNoPlane;
         return {};
@@ -221,14 +222,16 @@ std::vector<Cloud::Ptr> organizedClusters(const Frame& frame, const ParameterSet
     return timeStage(out.timings, "clusters", [&] {
         const double leaf = p.get(param::cloud_voxel_leaf_m);
         const int minPoints = p.get(param::cloud_cluster_min_points);
-        std::vector<Cloud::Ptr> clusters;
         const auto search =
             std::make_shared<CameraGridSearch>(frame.intrinsics, p.get(param::cloud_stride));
-        for (const auto& indices :
-             euclideanClusters(cloud, p, aboveTableIndices(*cloud, out.plane, p), search)) {
-            auto cluster = voxelize(std::make_shared<Cloud>(*cloud, indices.indices), leaf);
+        const std::vector<pcl::PointIndices> found =
+            euclideanClusters(cloud, p, aboveTableIndices(*cloud, out.plane, p), search);
+        std::vector<Cloud::Ptr> clusters;
+        for (auto& cluster : inParallel(found.size(), [&](std::size_t i) {
+                 return voxelize(std::make_shared<Cloud>(*cloud, found[i].indices), leaf);
+             })) {
             // cloud.cluster.min_points counts voxels, as in the voxel path.
-            if (int(cluster->size()) >= minPoints) clusters.push_back(cluster);
+            if (int(cluster->size()) >= minPoints) clusters.push_back(std::move(cluster));
         }
         return clusters;
     });
@@ -252,21 +255,21 @@ TabletopSegmentation TabletopSegmenter::segment(const Frame& frame,
     const int maxPoints = params_.get(param::cloud_cluster_max_points);
     int tooLarge = 0;
     std::vector<Cloud::Ptr> parts;
+    // Each cluster's split and outliers are its own: on the stage threads.
     timeStage(out.timings, "concave split", [&] {
-        for (const auto& cluster : clusters) {
-            if (int(cluster->size()) > maxPoints) {
-                ++tooLarge;
-                continue;
-            }
-            const auto split = splitConvex(cluster, params_);
-            parts.insert(parts.end(), split.begin(), split.end());
+        const auto splits = inParallel(clusters.size(), [&](std::size_t i) {
+            return int(clusters[i]->size()) > maxPoints ? std::vector<Cloud::Ptr>()
+                                                        : splitConvex(clusters[i], params_);
+        });
+        for (std::size_t i = 0; i < clusters.size(); ++i) {
+            tooLarge += int(clusters[i]->size()) > maxPoints ? 1 : 0;
+            parts.insert(parts.end(), splits[i].begin(), splits[i].end());
         }
     });
     timeStage(out.timings, "outliers", [&] {
-        for (const auto& part : parts) {
-            out.clusters.push_back(
-                describeCluster(removeOutliers(part, params_), frame.intrinsics));
-        }
+        out.clusters = inParallel(parts.size(), [&](std::size_t i) {
+            return describeCluster(removeOutliers(parts[i], params_), frame.intrinsics);
+        });
     });
     timeStage(out.timings, "low parts", [&] {
         const auto lowParts = findLowParts(frame, out.plane, params_, out.clusters);

@@ -116,6 +116,7 @@ std::string HeadlessRunReport::toJson() const {
                               {"grabbed", grabbed},
                               {"dropped", dropped},
                               {"errors", errors},
+                              {"late_frames", late},
                               {"wall_s", wallS},
                               {"fps", fps},
                               {"source_fps", sourceFps},
@@ -181,6 +182,7 @@ HeadlessRunReport runHeadless(std::unique_ptr<FrameSource> source,
     report.grabbed = stats.grabbed;
     report.dropped = stats.dropped;
     report.errors = stats.errors;
+    report.late = stats.late;
     report.fps = report.wallS > 0 ? stats.processed / report.wallS : 0.0;
     report.sourceFps = report.wallS > 0 ? stats.grabbed / report.wallS : 0.0;
     report.msPerFrameP50 = percentile(tally.pipelineMs.values(), 50);

@@ -17,6 +17,7 @@ struct HeadlessRunReport {
     std::uint64_t grabbed = 0;  ///< frames the source delivered
     std::uint64_t dropped = 0;  ///< frames replaced by newer ones before processing
     std::uint64_t errors = 0;   ///< frames whose pipeline failed
+    std::uint64_t late = 0;     ///< frames over the source's frame period (FrameResult::late)
     double wallS = 0.0;
     double fps = 0.0;            ///< processed frames per second of wall time
     double sourceFps = 0.0;      ///< delivered frames per second of wall time

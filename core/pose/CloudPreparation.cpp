@@ -32,7 +32,7 @@ CloudXYZRGB::Ptr voxelDownsample(const CloudXYZRGB::ConstPtr& in, double leafM) 
 pcl::PointCloud<pcl::Normal>::Ptr estimateNormals(const CloudXYZRGB::ConstPtr& cloud,
                                                   double radiusM) {
     auto normals = std::make_shared<pcl::PointCloud<pcl::Normal>>();
-    pcl::NormalEstimationOMP<pcl::PointXYZRGB, pcl::Normal> ne(kPoseThreads);
+    pcl::NormalEstimationOMP<pcl::PointXYZRGB, pcl::Normal> ne(kStageThreads);
     ne.setInputCloud(cloud);
     ne.setSearchMethod(std::make_shared<pcl::search::KdTree<pcl::PointXYZRGB>>());
     ne.setRadiusSearch(radiusM);
@@ -45,7 +45,7 @@ pcl::PointCloud<pcl::FPFHSignature33>::Ptr estimateFpfh(
     const CloudXYZRGB::ConstPtr& at, const CloudXYZRGB::ConstPtr& surface,
     const pcl::PointCloud<pcl::Normal>::ConstPtr& surfaceNormals, double radiusM) {
     auto features = std::make_shared<pcl::PointCloud<pcl::FPFHSignature33>>();
-    pcl::FPFHEstimationOMP<pcl::PointXYZRGB, pcl::Normal, pcl::FPFHSignature33> fe(kPoseThreads);
+    pcl::FPFHEstimationOMP<pcl::PointXYZRGB, pcl::Normal, pcl::FPFHSignature33> fe(kStageThreads);
     fe.setInputCloud(at);
     fe.setSearchSurface(surface);
     fe.setInputNormals(surfaceNormals);

@@ -11,7 +11,7 @@
 #include <pcl/search/kdtree.h>
 
 #include "cloud/CloudTypes.h"
-#include "pose/PoseThreads.h"
+#include "common/StageThreads.h"
 #include "pose/Registration.h"
 
 namespace lasergrasp::core {
@@ -26,12 +26,12 @@ CloudXYZRGB::Ptr finitePoints(const CloudXYZRGB& in);
 CloudXYZRGB::Ptr voxelDownsample(const CloudXYZRGB::ConstPtr& in, double leafM);
 
 /// Surface normals and curvature of `cloud` from its neighbours within `radiusM`, oriented
-/// towards the camera origin (the camera frame's viewpoint), on kPoseThreads threads.
+/// towards the camera origin (the camera frame's viewpoint), on kStageThreads threads.
 pcl::PointCloud<pcl::Normal>::Ptr estimateNormals(const CloudXYZRGB::ConstPtr& cloud,
                                                   double radiusM);
 
 /// FPFH features at the points of `at`, from the neighbours within `radiusM` in `surface` (with
-/// `surfaceNormals`), on kPoseThreads threads. `at` may be `surface` itself or keypoints of it.
+/// `surfaceNormals`), on kStageThreads threads. `at` may be `surface` itself or keypoints of it.
 pcl::PointCloud<pcl::FPFHSignature33>::Ptr estimateFpfh(
     const CloudXYZRGB::ConstPtr& at, const CloudXYZRGB::ConstPtr& surface,
     const pcl::PointCloud<pcl::Normal>::ConstPtr& surfaceNormals, double radiusM);

@@ -17,7 +17,7 @@
 #include "pose/KeypointRegistration.h"
 #include "pose/ModelRegistration.h"
 #include "pose/OverlapFilter.h"
-#include "pose/PoseThreads.h"
+#include "common/StageThreads.h"
 
 namespace lasergrasp::core {
 

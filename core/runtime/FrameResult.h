@@ -30,6 +30,9 @@ struct FrameResult {
     std::vector<StageTiming> timings;
     double pipelineMs = 0.0;  ///< time spent in the pipeline
     double latencyMs = 0.0;   ///< from the end of grab() to publication
+    /// The frame budget: the pipeline took longer than the source's frame period, so the frames
+    /// that came meanwhile were dropped (the newest is taken next, never a backlog).
+    bool late = false;
     std::string status;       ///< what happened, for the user ("locked: cup 0.93")
     std::string error;        ///< why the pipeline stopped on this frame; empty when it did not
 

@@ -18,7 +18,10 @@ Worker::Worker(std::unique_ptr<FrameSource> source, std::unique_ptr<FrameProcess
     : source_(std::move(source)),
       processor_(std::move(processor)),
       callbacks_(std::move(callbacks)),
-      sourceName_(source_ ? source_->name() : std::string("no source")) {}
+      sourceName_(source_ ? source_->name() : std::string("no source")) {
+    const double rateHz = source_ ? source_->info().rateHz : 0.0;
+    framePeriodMs_ = rateHz > 0.0 ? 1000.0 / rateHz : 0.0;
+}
 
 Worker::~Worker() {
     stop();
@@ -160,10 +163,12 @@ void Worker::processFrame(const FramePtr& frame, Clock::time_point grabbedAt) {
     result->frame = frame;
     result->pipelineMs = msSince(start);
     result->latencyMs = msSince(grabbedAt);
+    result->late = framePeriodMs_ > 0.0 && result->pipelineMs > framePeriodMs_;
     {
         std::lock_guard<std::mutex> lock(mutex_);
         ++stats_.processed;
         if (!result->ok()) ++stats_.errors;
+        if (result->late) ++stats_.late;
     }
     if (callbacks_.onResult) callbacks_.onResult(std::move(result));
 }

@@ -25,6 +25,8 @@ struct WorkerStats {
     std::uint64_t processed = 0;  ///< frames the pipeline ran on
     std::uint64_t dropped = 0;    ///< frames replaced by a newer one before processing
     std::uint64_t errors = 0;     ///< frames whose pipeline threw
+    /// Frames that took the pipeline longer than the source's frame period (FrameResult::late).
+    std::uint64_t late = 0;
     std::uint64_t commands = 0;   ///< commands run
 };
 
@@ -90,6 +92,7 @@ private:
     std::unique_ptr<FrameProcessor> processor_;
     Callbacks callbacks_;
     std::string sourceName_;
+    double framePeriodMs_ = 0.0;  ///< the source's nominal frame period; 0 when unknown
 
     mutable std::mutex mutex_;
     std::condition_variable wake_;

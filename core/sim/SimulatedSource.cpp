@@ -86,6 +86,13 @@ std::string SimulatedSource::name() const {
     return "simulation: " + scene_.name;
 }
 
+SourceInfo SimulatedSource::info() const {
+    SourceInfo i;
+    i.name = name();
+    i.rateHz = fps_;
+    return i;
+}
+
 void SimulatedSource::applyParameters(const ParameterSet& params) {
     noise_ = noise_.withSettings(SensorNoiseSettings::fromParameters(params));
     laserSettings_ = LaserSettings::fromParameters(params);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -38,6 +39,8 @@ public:
 
     /// "simulation: " + the scene's name.
     std::string name() const override;
+    /// Live, with depth, at sim.fps.
+    SourceInfo info() const override;
     /// The next frame; never ends.
     std::optional<Frame> grab() override;
     /// The next frame with what the simulation knows of it (for the harnesses and tests); the
@@ -92,7 +95,7 @@ private:
     CameraPipeline camera_{CameraPipelineSettings{}, cv::Size(), 0};
     std::unique_ptr<LaserScript> script_;
     std::unique_ptr<HandTremor> tremor_;
-    double fps_ = 30.0;
+    std::atomic<double> fps_{30.0};  ///< set with the parameters, read by info() from any thread
     std::uint64_t seed_ = 1;
     std::uint64_t nextSequence_ = 0;
     double sensorTimeS_ = 0.0;

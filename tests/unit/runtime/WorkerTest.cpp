@@ -20,6 +20,12 @@ class CountingSource : public FrameSource {
 public:
     explicit CountingSource(std::chrono::milliseconds period) : period_(period) {}
     std::string name() const override { return "counting"; }
+    SourceInfo info() const override {
+        SourceInfo i;
+        i.name = name();
+        i.rateHz = 1000.0 / double(period_.count());
+        return i;
+    }
     std::optional<Frame> grab() override {
         std::this_thread::sleep_for(period_);
         Frame f;
@@ -91,6 +97,28 @@ TEST(Worker, DropsStaleFramesInsteadOfQueueingThem) {
     for (std::size_t i = 1; i < out.results.size(); ++i) {
         EXPECT_GT(out.results[i]->frame->sequence, out.results[i - 1]->frame->sequence);
     }
+}
+
+TEST(Worker, MarksTheFramesThatOverranTheCamerasFramePeriodLate) {
+    const auto run = [](std::chrono::milliseconds period, std::chrono::milliseconds cost) {
+        Collector out;
+        Worker worker(
+            std::make_unique<FrameLimitSource>(std::make_unique<CountingSource>(period), 12),
+            std::make_unique<SlowProcessor>(cost, 0), out.callbacks());
+        worker.start();
+        EXPECT_TRUE(worker.waitUntilDrained(10s));
+        const WorkerStats s = worker.stats();
+        worker.stop();
+        std::uint64_t late = 0;
+        for (const auto& r : out.results) late += r->late ? 1 : 0;
+        EXPECT_EQ(late, s.late);
+        return std::pair(s.late, s.processed);
+    };
+    const auto [lateFast, processedFast] = run(5ms, 15ms);  // 3 frame periods per frame
+    EXPECT_EQ(lateFast, processedFast);
+    const auto [lateSlow, processedSlow] = run(40ms, 2ms);  // a twentieth of one
+    EXPECT_EQ(lateSlow, 0u);
+    EXPECT_GT(processedSlow, 0u);
 }
 
 TEST(Worker, StopsPromptly) {

@@ -2,16 +2,17 @@
 #include <chrono>
 #include <mutex>
 #include <set>
+#include <stdexcept>
 #include <thread>
 
 #include <gtest/gtest.h>
 
-#include "pose/PoseThreads.h"
+#include "common/StageThreads.h"
 
 namespace lasergrasp::core {
 namespace {
 
-TEST(PoseThreads, EveryIndexRunsOnceAndTheResultsKeepTheirOrder) {
+TEST(StageThreads, EveryIndexRunsOnceAndTheResultsKeepTheirOrder) {
     std::atomic<int> calls{0};
     const auto squares = inParallel(50, [&](std::size_t i) {
         ++calls;
@@ -22,7 +23,7 @@ TEST(PoseThreads, EveryIndexRunsOnceAndTheResultsKeepTheirOrder) {
     for (std::size_t i = 0; i < squares.size(); ++i) EXPECT_EQ(squares[i], i * i);
 }
 
-TEST(PoseThreads, TheWorkIsSharedByTheThreads) {
+TEST(StageThreads, TheWorkIsSharedByTheThreads) {
     std::mutex mutex;
     std::set<std::thread::id> threads;
     inParallel(8, [&](std::size_t) {
@@ -31,16 +32,29 @@ TEST(PoseThreads, TheWorkIsSharedByTheThreads) {
         threads.insert(std::this_thread::get_id());
         return 0;
     });
-    EXPECT_EQ(threads.size(), std::size_t(kPoseThreads));
+    EXPECT_EQ(threads.size(), std::size_t(kStageThreads));
 }
 
-TEST(PoseThreads, NoWorkStartsNoThreadAndGivesNoResult) {
+TEST(StageThreads, NoWorkStartsNoThreadAndGivesNoResult) {
     int calls = 0;
     EXPECT_TRUE(inParallel(0, [&](std::size_t) { return ++calls; }).empty());
     EXPECT_EQ(calls, 0);
     const auto one = inParallel(1, [&](std::size_t) { return std::this_thread::get_id(); });
     ASSERT_EQ(one.size(), 1u);
     EXPECT_EQ(one[0], std::this_thread::get_id());  // a single task runs on the caller's thread
+}
+
+TEST(StageThreads, AnExceptionComesBackToTheCallerAfterTheThreadsStop) {
+    std::atomic<int> calls{0};
+    EXPECT_THROW(inParallel(100,
+                            [&](std::size_t i) {
+                                ++calls;
+                                if (i == 3) throw std::runtime_error("a degenerate cluster");
+                                std::this_thread::sleep_for(std::chrono::milliseconds(1));
+                                return i;
+                            }),
+                 std::runtime_error);
+    EXPECT_LT(calls.load(), 100);  // the rest were not started
 }
 
 }  // namespace
