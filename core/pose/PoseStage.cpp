@@ -66,7 +66,7 @@ void PoseStage::setParameters(const ParameterSet& params) {
 void PoseStage::addLibrary(std::shared_ptr<const TemplateLibrary> library) {
     const auto same = std::find_if(libraries_.begin(), libraries_.end(),
                                    [&](const auto& l) { return l->name == library->name; });
-    std::size_t index = std::size_t(same - libraries_.begin());
+    const auto index = std::size_t(same - libraries_.begin());
     if (same != libraries_.end()) {
         *same = std::move(library);
     } else {
