@@ -669,10 +669,13 @@ PoseEstimate trackUnchecked(const TemplateLibrary& library, const CloudXYZRGB& t
     Eigen::Matrix4f moveBack = Eigen::Matrix4f::Identity();
     moveBack.block<3, 1>(0, 3) = -(tableFromCamera.block<3, 3>(0, 0) * shift);
     modelFromObserved = modelFromObserved * moveBack;
-    const ModelSettings s(params);
+    // The fine upright fit, a few iterations per rejection distance: it starts where the
+    // object was a frame ago.
+    RegistrationSettings track = ModelSettings(params).fine;
+    track.icpIterations = params.get(param::pose_stage_track_iterations);
     const CloudXYZRGB observed = inTableFrame(target, tableFromCamera);
     e.precise = timeStage(e.timings, "registration",
-                          [&] { return model.fused->refine(observed, modelFromObserved, s.fine); });
+                          [&] { return model.fused->refine(observed, modelFromObserved, track); });
     if (e.precise.converged && last.ambiguous)
         e.precise.transform =
             withTurnOf(modelFromObserved, e.precise.transform, centroidOf(observed));
