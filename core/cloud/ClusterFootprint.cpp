@@ -58,20 +58,23 @@ double tableNoiseSigma(const cv::Mat& height, const ParameterSet& params) {
     return 1.4826 * double(*middle);
 }
 
-}  // namespace
-
+/// Height of every pixel above the table plane (metres, CV_32F) after a 5x5 median; pixels
+/// without depth count as table.
 cv::Mat smoothedHeightAboveTable(const Frame& frame, const Eigen::Vector4f& plane) {
     const auto& k = frame.intrinsics;
+    // A pixel's height is (n . ray) z + d, with ray = ((u - cx) / fx, (v - cy) / fy, 1).
+    std::vector<float> rayX(std::size_t(frame.depth.cols));
+    for (int u = 0; u < frame.depth.cols; ++u)
+        rayX[std::size_t(u)] = plane[0] * float((u - k.cx) / k.fx);
     cv::Mat height(frame.depth.size(), CV_32F, cv::Scalar(0));
     for (int v = 0; v < frame.depth.rows; ++v) {
         const float* depthRow = frame.depth.ptr<float>(v);
         float* heightRow = height.ptr<float>(v);
-        const float rayY = plane[1] * float((v - k.cy) / k.fy);
+        const float rayYZ = plane[1] * float((v - k.cy) / k.fy) + plane[2];
         for (int u = 0; u < frame.depth.cols; ++u) {
             const float z = depthRow[u];
-            if (!std::isfinite(z) || z <= 0.0f) continue;
-            const float rayX = plane[0] * float((u - k.cx) / k.fx);
-            heightRow[u] = (rayX + rayY + plane[2]) * z + plane[3];
+            if (std::isfinite(z) && z > 0.0f)
+                heightRow[u] = (rayX[std::size_t(u)] + rayYZ) * z + plane[3];
         }
     }
     cv::Mat smoothed;
@@ -79,18 +82,31 @@ cv::Mat smoothedHeightAboveTable(const Frame& frame, const Eigen::Vector4f& plan
     return smoothed;
 }
 
-std::vector<LowPart> findLowParts(const Frame& frame, const Eigen::Vector4f& plane,
-                                  const ParameterSet& params,
-                                  const std::vector<ObjectCluster>& clusters) {
-    std::vector<LowPart> parts(clusters.size());
-    if (!params.get(param::cloud_object_grow_enabled) || clusters.empty()) return parts;
+}  // namespace
+
+LowRegions findLowRegions(const Frame& frame, const Eigen::Vector4f& plane,
+                          const ParameterSet& params) {
+    LowRegions out;
+    if (!params.get(param::cloud_object_grow_enabled)) return out;
     const cv::Mat height = smoothedHeightAboveTable(frame, plane);
     const double threshold = std::max(params.get(param::cloud_object_grow_height_m),
                                       kNoiseSigmas * tableNoiseSigma(height, params));
     cv::Mat low = (height > threshold) & (height < params.get(param::cloud_object_max_height_m));
     cv::morphologyEx(low, low, cv::MORPH_OPEN, cv::Mat());  // drops single noisy pixels
-    cv::Mat regions, stats, centroids;
-    const int count = cv::connectedComponentsWithStats(low, regions, stats, centroids, 8, CV_32S);
+    cv::Mat centroids;
+    out.count = cv::connectedComponentsWithStats(low, out.labels, out.stats, centroids, 8, CV_32S);
+    return out;
+}
+
+std::vector<LowPart> findLowParts(const Frame& frame, const Eigen::Vector4f& plane,
+                                  const ParameterSet& params,
+                                  const std::vector<ObjectCluster>& clusters,
+                                  const LowRegions& low) {
+    std::vector<LowPart> parts(clusters.size());
+    if (low.count < 2 || clusters.empty()) return parts;
+    const cv::Mat& regions = low.labels;
+    const cv::Mat& stats = low.stats;
+    const int count = low.count;
     const std::vector<int> owner = regionOwners(regions, count, clusters, frame.intrinsics);
     const int stride = std::max(1, params.get(param::cloud_stride));
     const float minHeight = float(params.get(param::cloud_object_min_height_m));

@@ -13,10 +13,6 @@ namespace lasergrasp::core {
 
 struct ObjectCluster;
 
-/// Height of every pixel above the table plane (metres, CV_32F) after a 5x5 median, which
-/// removes the depth noise but keeps edges and thin parts; pixels without depth count as table.
-cv::Mat smoothedHeightAboveTable(const Frame& frame, const Eigen::Vector4f& plane);
-
 /// The low, flat parts of one cluster's object that its height threshold cut off.
 struct LowPart {
     cv::Rect box;  ///< image box of the part (empty when there is none)
@@ -24,14 +20,29 @@ struct LowPart {
         points;  ///< its points under the object height threshold (camera frame)
 };
 
+/// The regions of the frame a cluster may grow into: connected pixels whose smoothed height
+/// above the table (a 5x5 median, which removes the depth noise but keeps edges and thin parts)
+/// lies between cloud.object.grow_height_m (at least 5 times the table's own noise) and the
+/// object height. They depend on the frame and the plane alone, so they are found while the
+/// clusters are searched.
+struct LowRegions {
+    cv::Mat labels;  ///< CV_32S, a region's number per pixel, 0 none
+    cv::Mat stats;   ///< each region's box and area (cv::connectedComponentsWithStats)
+    int count = 0;   ///< regions + 1: label 0 is the background
+};
+
+/// The low regions of `frame` above `plane`; none when cloud.object.grow_enabled is off.
+LowRegions findLowRegions(const Frame& frame, const Eigen::Vector4f& plane,
+                          const ParameterSet& params);
+
 /// Finds, for each cluster, the low, flat parts of its object that the cluster's height
 /// threshold cut off (a fork handle lies within millimetres of the table): a hysteresis
-/// threshold, with the cluster's points as seeds and the smoothed height map above
-/// cloud.object.grow_height_m as the region they may grow into. A low region touched by more
-/// than one cluster is left alone, so that neighbouring objects never merge. One entry per
-/// cluster; all empty when cloud.object.grow_enabled is off.
+/// threshold, with the cluster's points as seeds and the `regions` as what they may grow into.
+/// A low region touched by more than one cluster is left alone, so that neighbouring objects
+/// never merge. One entry per cluster; all empty when there are no regions.
 std::vector<LowPart> findLowParts(const Frame& frame, const Eigen::Vector4f& plane,
                                   const ParameterSet& params,
-                                  const std::vector<ObjectCluster>& clusters);
+                                  const std::vector<ObjectCluster>& clusters,
+                                  const LowRegions& regions);
 
 }  // namespace lasergrasp::core

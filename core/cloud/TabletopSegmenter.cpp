@@ -165,9 +165,10 @@ pcl::IndicesPtr aboveTableIndices(const Cloud& cloud, const Eigen::Vector4f& pla
 }
 
 /// Steps 1-6 of the class comment with the voxel grid (cloud.method "voxel"): the clusters'
-/// point clouds, or none and out.status when there is no table to stand on.
+/// point clouds and the `low` regions they may grow into, or none and out.status when there is
+/// no table to stand on.
 std::vector<Cloud::Ptr> voxelClusters(const Frame& frame, const ParameterSet& p,
-                                      TabletopSegmentation& out) {
+                                      TabletopSegmentation& out, LowRegions& low) {
     Cloud::Ptr cloud = timeStage(out.timings, "pass-through", [&] {
         std::size_t kept = 0;
         return gridSample(
@@ -185,6 +186,8 @@ std::vector<Cloud::Ptr> voxelClusters(const Frame& frame, const ParameterSet& p,
         out.status = kNoPlane;
         return {};
     }
+    low =
+        timeStage(out.timings, "low regions", [&] { return findLowRegions(frame, out.plane, p); });
     return timeStage(out.timings, "clusters", [&] {
         auto objects = std::make_shared<Cloud>(*cloud, *aboveTableIndices(*cloud, out.plane, p));
         std::vector<Cloud::Ptr> clusters;
@@ -198,9 +201,10 @@ std::vector<Cloud::Ptr> voxelClusters(const Frame& frame, const ParameterSet& p,
 /// every second row and column of the grid, the Euclidean clusters searched among the grid's
 /// neighbours (CameraGridSearch: no voxel grid of the whole cloud, no k-d tree), each cluster
 /// then voxel sampled as the voxel path's are, so that the stages after it see the density they
-/// are tuned for.
+/// are tuned for. The `low` regions are found on the second core meanwhile: the search of the
+/// clusters runs on one thread.
 std::vector<Cloud::Ptr> organizedClusters(const Frame& frame, const ParameterSet& p,
-                                          TabletopSegmentation& out) {
+                                          TabletopSegmentation& out, LowRegions& low) {
     std::size_t working = 0;
     const Cloud::Ptr cloud = timeStage(out.timings, "pass-through", [&] {
         return passThroughOrganized(*depthToCloud(frame, p.get(param::cloud_stride)), p, working);
@@ -224,8 +228,13 @@ std::vector<Cloud::Ptr> organizedClusters(const Frame& frame, const ParameterSet
         const int minPoints = p.get(param::cloud_cluster_min_points);
         const auto search =
             std::make_shared<CameraGridSearch>(frame.intrinsics, p.get(param::cloud_stride));
-        const std::vector<pcl::PointIndices> found =
-            euclideanClusters(cloud, p, aboveTableIndices(*cloud, out.plane, p), search);
+        std::vector<pcl::PointIndices> found;
+        concurrently(
+            [&] {
+                found =
+                    euclideanClusters(cloud, p, aboveTableIndices(*cloud, out.plane, p), search);
+            },
+            [&] { low = findLowRegions(frame, out.plane, p); });
         std::vector<Cloud::Ptr> clusters;
         for (auto& cluster : inParallel(found.size(), [&](std::size_t i) {
                  return voxelize(std::make_shared<Cloud>(*cloud, found[i].indices), leaf);
@@ -248,9 +257,10 @@ TabletopSegmentation TabletopSegmenter::segment(const Frame& frame,
         out.status = "no depth image";
         return out;
     }
+    LowRegions low;
     const std::vector<Cloud::Ptr> clusters = params_.get(param::cloud_method) == "voxel"
-                                                 ? voxelClusters(frame, params_, out)
-                                                 : organizedClusters(frame, params_, out);
+                                                 ? voxelClusters(frame, params_, out, low)
+                                                 : organizedClusters(frame, params_, out, low);
     if (!out.planeFound) return out;
     const int maxPoints = params_.get(param::cloud_cluster_max_points);
     int tooLarge = 0;
@@ -272,7 +282,7 @@ TabletopSegmentation TabletopSegmenter::segment(const Frame& frame,
         });
     });
     timeStage(out.timings, "low parts", [&] {
-        const auto lowParts = findLowParts(frame, out.plane, params_, out.clusters);
+        const auto lowParts = findLowParts(frame, out.plane, params_, out.clusters, low);
         for (std::size_t i = 0; i < lowParts.size(); ++i) {
             if (!lowParts[i].points || lowParts[i].points->empty()) continue;
             auto merged = std::make_shared<Cloud>(*out.clusters[i].cloud);

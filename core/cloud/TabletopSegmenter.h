@@ -52,7 +52,8 @@ struct LaserLight {
 /// sampled; 4. RANSAC table plane; 5. points above it; 6. Euclidean clusters; 7. concave split (LCCP) of clusters too large for one object;
 /// 8. statistical outlier removal on each cluster only (cheaper than on the whole cloud, and
 /// it is the clusters that matter); 9. the flat low parts each cluster's height threshold cut
-/// off (fork handles), found in the image by hysteresis and joined to their cluster.
+/// off (fork handles), found in the image by hysteresis and joined to their cluster; with
+/// "organized", the regions they grow into are found on the second core while step 6 runs.
 class TabletopSegmenter {
 public:
     /// Reads cloud.* from the parameter set.

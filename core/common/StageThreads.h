@@ -46,4 +46,28 @@ auto inParallel(std::size_t n, F&& f) {
     return results;
 }
 
+/// a() on the caller's thread and b() on one helper: two independent parts of one stage that
+/// return different things (a segmentation's cluster search and its low-region map). An
+/// exception from either is rethrown here once both have stopped, a()'s first.
+template <typename A, typename B>
+void concurrently(A&& a, B&& b) {
+    std::exception_ptr helperError;
+    std::thread helper([&] {
+        try {
+            b();
+        } catch (...) {
+            helperError = std::current_exception();
+        }
+    });
+    std::exception_ptr callerError;
+    try {
+        a();
+    } catch (...) {
+        callerError = std::current_exception();
+    }
+    helper.join();
+    if (callerError) std::rethrow_exception(callerError);
+    if (helperError) std::rethrow_exception(helperError);
+}
+
 }  // namespace lasergrasp::core

@@ -57,5 +57,34 @@ TEST(StageThreads, AnExceptionComesBackToTheCallerAfterTheThreadsStop) {
     EXPECT_LT(calls.load(), 100);  // the rest were not started
 }
 
+TEST(StageThreads, ConcurrentPartsRunOnTwoThreadsAndBothFinish) {
+    std::thread::id first, second;
+    std::atomic<bool> secondStarted{false};
+    concurrently(
+        [&] {
+            first = std::this_thread::get_id();
+            // Both run at once: the caller's part sees the helper's start before it returns.
+            while (!secondStarted) std::this_thread::yield();
+        },
+        [&] {
+            second = std::this_thread::get_id();
+            secondStarted = true;
+        });
+    EXPECT_EQ(first, std::this_thread::get_id());
+    EXPECT_NE(second, first);
+}
+
+TEST(StageThreads, AConcurrentPartsExceptionComesBackAfterBothStop) {
+    std::atomic<bool> otherFinished{false};
+    EXPECT_THROW(concurrently([] { throw std::runtime_error("no plane"); },
+                              [&] {
+                                  std::this_thread::sleep_for(std::chrono::milliseconds(10));
+                                  otherFinished = true;
+                              }),
+                 std::runtime_error);
+    EXPECT_TRUE(otherFinished);
+    EXPECT_THROW(concurrently([] {}, [] { throw std::logic_error("helper"); }), std::logic_error);
+}
+
 }  // namespace
 }  // namespace lasergrasp::core
