@@ -67,12 +67,17 @@ int runOnSource(const SourceArgs& args, const core::ParameterSet& params, std::u
                 const std::string& jsonPath) {
     app::OpenedSource opened = open(args, params);
     const bool lockstep = !opened.source->info().live && !args.realtime;
-    const auto report = core::runHeadless(
-        std::move(opened.source), std::make_unique<core::Pipeline>(params), frames, lockstep);
+    const auto report =
+        core::runHeadless(std::move(opened.source), std::make_unique<core::Pipeline>(params),
+                          frames, lockstep, opened.simulation);
     writeJson(report.toJson(), jsonPath);
     std::cerr << report.frames << " frames processed at " << report.fps << " fps, "
               << report.dropped << " dropped, pipeline p50 " << report.msPerFrameP50
               << " ms, source p50 " << report.sourceMsP50 << " ms\n";
+    if (report.restingFrames > 0) {
+        std::cerr << "lock held on " << report.lockedWhileResting << " of " << report.restingFrames
+                  << " frames with the dot resting on an object\n";
+    }
     if (!report.lastError.empty()) std::cerr << "last error: " << report.lastError << '\n';
     return report.errors == 0 && report.frames > 0 ? 0 : 1;
 }

@@ -138,10 +138,6 @@ Detections truthDetections(const GroundTruth& truth, double minObservableLevels)
     return d;
 }
 
-int lockedId(const LockState& lock, const GroundTruth& truth) {
-    return lock.locked && lock.target ? matchObject(lock.target->box, truth) : 0;
-}
-
 /// The stages of the detection path: pre-processing, the laser, the object boxes (the CNN when
 /// it ran, else the depth proposals, which need the segmentation) and the lock.
 std::map<std::string, double> detectionStageMs(const FrameResult& r) {
@@ -328,6 +324,10 @@ LockCounts& LockCounts::operator+=(const LockCounts& o) {
     lockedWhileIdealOff += o.lockedWhileIdealOff;
     agreeForgiven += o.agreeForgiven;
     return *this;
+}
+
+int lockedId(const LockState& lock, const GroundTruth& truth) {
+    return lock.locked && lock.target ? matchObject(lock.target->box, truth) : 0;
 }
 
 void countLock(LockCounts& c, int predicted, int idealId, int dotOn) {

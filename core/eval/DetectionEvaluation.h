@@ -14,6 +14,7 @@
 #include "params/ParameterTable.h"
 #include "sim/Scene.h"
 #include "sim/SimulatedSource.h"
+#include "vision/LockTracker.h"
 
 namespace lasergrasp::core {
 
@@ -64,6 +65,10 @@ struct LockCounts {
 
     LockCounts& operator+=(const LockCounts& o);
 };
+
+/// The object a lock holds, as the ground truth's object whose box best overlaps the locked box
+/// (IoU at least 0.3); 0 when nothing is locked or no box overlaps enough.
+int lockedId(const LockState& lock, const GroundTruth& truth);
 
 /// Adds one frame: `predicted` is the object our lock holds, `idealId` the ideal lock's, `dotOn`
 /// the object the dot is on (0: none).

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/Percentiles.h"
+#include "eval/DetectionEvaluation.h"
 #include "runtime/LockstepGate.h"
 #include "runtime/Worker.h"
 #include "sensor/ForwardingSource.h"
@@ -42,6 +43,61 @@ private:
     std::vector<double>& grabMs_;  ///< written on the capture thread, read after it joined
 };
 
+/// The simulation's truth of the frames grabbed and not yet scored, by sensor time: written by
+/// the capture thread, taken by the processing thread's results (in order, so everything
+/// before a result's frame is dropped with it and the log stays a few frames long).
+class AimTruthLog {
+public:
+    /// What the truth expects of a frame's lock.
+    struct Aim {
+        GroundTruth truth;     ///< the objects' boxes and the dot (no label image)
+        bool resting = false;  ///< the dot has been on truth.laser.hitObjectId for kLockSettleS
+    };
+
+    void add(double timestampS, GroundTruth truth) {
+        const int on = truth.laser.on && truth.laser.visible ? truth.laser.hitObjectId : 0;
+        if (on != restingOn_) restingOn_ = on, restingSinceS_ = timestampS;
+        truth.labels.release();
+        const bool resting = on != 0 && timestampS - restingSinceS_ >= kLockSettleS;
+        const std::lock_guard<std::mutex> lock(mutex_);
+        aims_.emplace(timestampS, Aim{std::move(truth), resting});
+    }
+
+    /// The aim of the frame taken at `timestampS`, if it was logged; forgets it and older ones.
+    std::optional<Aim> take(double timestampS) {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        const auto it = aims_.find(timestampS);
+        std::optional<Aim> aim;
+        if (it != aims_.end()) aim = std::move(it->second);
+        aims_.erase(aims_.begin(), aims_.upper_bound(timestampS));
+        return aim;
+    }
+
+private:
+    int restingOn_ = 0;  // capture thread only
+    double restingSinceS_ = 0.0;
+    std::mutex mutex_;
+    std::map<double, Aim> aims_;
+};
+
+/// Grabs from the simulation with its truth, logs the truth, and passes the frame on.
+class TruthLoggingSource : public ForwardingSource {
+public:
+    TruthLoggingSource(std::unique_ptr<FrameSource> inner, SimulatedSource& simulation,
+                       AimTruthLog& log)
+        : ForwardingSource(std::move(inner)), simulation_(simulation), log_(log) {}
+    std::optional<Frame> grab() override {
+        auto simulated = simulation_.grabWithTruth();
+        if (!simulated) return std::nullopt;
+        log_.add(simulated->frame.timestampS, std::move(simulated->truth));
+        return std::move(simulated->frame);
+    }
+
+private:
+    SimulatedSource& simulation_;  ///< the same object as inner()
+    AimTruthLog& log_;
+};
+
 /// Up to kTimingSamples values drawn uniformly from all offered (reservoir sampling, Vitter's
 /// algorithm R, by hand: the standard library has no bounded sample of a stream).
 class TimingSample {
@@ -67,10 +123,22 @@ private:
 struct RunTally {
     TimingSample pipelineMs, latencyMs;
     std::map<std::string, TimingSample> stageMs;
-    std::uint64_t locked = 0, determined = 0;
+    std::uint64_t processed = 0, locked = 0, determined = 0;
+    std::int64_t firstLock = -1;
+    double firstLockS = 0.0;
+    std::uint64_t resting = 0, lockedWhileResting = 0;
     std::mt19937_64 random{1};
 
-    void add(const FrameResult& r) {
+    /// The lock against the truth: on a frame whose dot rests on an object, the lock must hold
+    /// that object and Eq. (1) its cluster.
+    void score(const FrameResult& r, const AimTruthLog::Aim& aim) {
+        if (!aim.resting) return;
+        ++resting;
+        const bool right = lockedId(r.lock, aim.truth) == aim.truth.laser.hitObjectId;
+        lockedWhileResting += right && r.determination.found() ? 1 : 0;
+    }
+
+    void add(const FrameResult& r, double elapsedS) {
         pipelineMs.offer(r.pipelineMs, random);
         latencyMs.offer(r.latencyMs, random);
         for (const auto& t : r.timings) stageMs[t.stage].offer(t.ms, random);
@@ -81,6 +149,9 @@ struct RunTally {
         }
         locked += r.lock.locked ? 1 : 0;
         determined += r.determination.found() ? 1 : 0;
+        if (firstLock < 0 && r.lock.locked)
+            firstLock = std::int64_t(processed), firstLockS = elapsedS;
+        ++processed;
     }
 };
 
@@ -132,6 +203,10 @@ std::string HeadlessRunReport::toJson() const {
                               {"rss_mb_max", rssMbMax},
                               {"locked_frames", lockedFrames},
                               {"determined_frames", determinedFrames},
+                              {"first_lock_frame", firstLockFrame},
+                              {"first_lock_s", firstLockS},
+                              {"resting_frames", restingFrames},
+                              {"locked_while_resting", lockedWhileResting},
                               {"last_status", lastStatus},
                               {"last_error", lastError}};
     return j.dump(2);
@@ -139,15 +214,23 @@ std::string HeadlessRunReport::toJson() const {
 
 HeadlessRunReport runHeadless(std::unique_ptr<FrameSource> source,
                               std::unique_ptr<FrameProcessor> processor, std::uint64_t frames,
-                              bool lockstep) {
+                              bool lockstep, SimulatedSource* simulation) {
     HeadlessRunReport report;
     report.source = source->name();
     std::vector<double> grabMs;
     RunTally tally;
+    AimTruthLog truthLog;  // outlives the worker
     std::mutex mutex;
+    auto start = Clock::now();
+    const auto elapsedS = [&] {
+        return std::chrono::duration<double>(Clock::now() - start).count();
+    };
     Worker::Callbacks callbacks{[&](FrameResultPtr r) {
                                     std::lock_guard<std::mutex> lock(mutex);
-                                    tally.add(*r);
+                                    tally.add(*r, elapsedS());
+                                    if (!simulation || !r->frame) return;
+                                    if (auto aim = truthLog.take(r->frame->timestampS))
+                                        tally.score(*r, *aim);
                                     report.lastStatus = r->status;
                                     if (!r->ok()) report.lastError = r->error;
                                 },
@@ -155,6 +238,8 @@ HeadlessRunReport runHeadless(std::unique_ptr<FrameSource> source,
                                     std::lock_guard<std::mutex> lock(mutex);
                                     if (level != MessageLevel::Info) report.lastError = text;
                                 }};
+    if (simulation)
+        source = std::make_unique<TruthLoggingSource>(std::move(source), *simulation, truthLog);
     std::unique_ptr<FrameSource> timed = std::make_unique<TimedSource>(std::move(source), grabMs);
     const auto gate = std::make_shared<LockstepGate>();  // outlives the worker
     if (lockstep) {
@@ -163,11 +248,8 @@ HeadlessRunReport runHeadless(std::unique_ptr<FrameSource> source,
     }
     Worker worker(std::make_unique<FrameLimitSource>(std::move(timed), frames),
                   std::move(processor), std::move(callbacks));
-    const auto start = Clock::now();
-    const auto elapsedS = [&] {
-        return std::chrono::duration<double>(Clock::now() - start).count();
-    };
     MemoryWatch memory;
+    start = Clock::now();
     worker.start();
     for (double next = 0.0; !worker.waitUntilDrained(std::chrono::milliseconds(200));) {
         if (elapsedS() >= next) memory.sample(elapsedS()), next += 1.0;
@@ -198,6 +280,10 @@ HeadlessRunReport runHeadless(std::unique_ptr<FrameSource> source,
     report.rssMbMax = memory.largest;
     report.lockedFrames = tally.locked;
     report.determinedFrames = tally.determined;
+    report.firstLockFrame = tally.firstLock;
+    report.firstLockS = tally.firstLockS;
+    report.restingFrames = tally.resting;
+    report.lockedWhileResting = tally.lockedWhileResting;
     return report;
 }
 

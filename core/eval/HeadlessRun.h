@@ -7,6 +7,7 @@
 
 #include "runtime/FrameProcessor.h"
 #include "sensor/FrameSource.h"
+#include "sim/SimulatedSource.h"
 
 namespace lasergrasp::core {
 
@@ -36,6 +37,15 @@ struct HeadlessRunReport {
     double rssMbMax = 0.0;
     std::uint64_t lockedFrames = 0;      ///< processed frames with an object locked
     std::uint64_t determinedFrames = 0;  ///< ... whose locked object's cluster was found (Eq. (1))
+    /// Processed frames before the first locked one, and the seconds from the start of the run
+    /// to it (the laser settling, then the lock's dwell); -1 and 0 when nothing was locked.
+    std::int64_t firstLockFrame = -1;
+    double firstLockS = 0.0;
+    /// With the simulation's truth (runHeadless's `simulation`): processed frames whose dot had
+    /// rested on one object for kLockSettleS, and of those the ones locked on that object with
+    /// its cluster found. The strict figure: a sweep or a switched-off pointer expects no lock.
+    std::uint64_t restingFrames = 0;
+    std::uint64_t lockedWhileResting = 0;
     std::string lastStatus;
     std::string lastError;
 
@@ -53,8 +63,14 @@ double residentMemoryMb();
 /// many frames, so that a 30-minute run's own figures do not grow its memory.
 constexpr std::size_t kTimingSamples = 20000;
 
+/// How long the dot must have rested on one object before a frame expects it locked: the
+/// lock's dwell (vision.lock.dwell_frames, 3) at 15-30 processed frames per second.
+constexpr double kLockSettleS = 0.2;
+
+/// `simulation`: the simulation `source` is, when it is one; its laser truth then scores the
+/// lock (HeadlessRunReport::restingFrames).
 HeadlessRunReport runHeadless(std::unique_ptr<FrameSource> source,
                               std::unique_ptr<FrameProcessor> processor, std::uint64_t frames,
-                              bool lockstep = false);
+                              bool lockstep = false, SimulatedSource* simulation = nullptr);
 
 }  // namespace lasergrasp::core

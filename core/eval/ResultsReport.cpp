@@ -186,8 +186,10 @@ nlohmann::json graspTrials(int trials, const ParameterSet& params) {
 }
 
 HeadlessRunReport liveLoop(int frames, const ParameterSet& params) {
-    return runHeadless(std::make_unique<SimulatedSource>(demoScene(), params, false),
-                       std::make_unique<Pipeline>(params), std::uint64_t(frames));
+    auto simulation = std::make_unique<SimulatedSource>(demoScene(), params, false);
+    SimulatedSource* truth = simulation.get();
+    return runHeadless(std::move(simulation), std::make_unique<Pipeline>(params),
+                       std::uint64_t(frames), false, truth);
 }
 
 }  // namespace
@@ -368,7 +370,9 @@ ResultsReport runResultsReport(const ResultsReportOptions& options, const Parame
                         percent(grasp["teaching"]["centroid"]["total"]["success_rate"]), trials});
     headline.push_back(
         {"live loop",
-         number(run.fps, 1) + " frames/s, latency p50 " + number(run.latencyMsP50, 0) + " ms",
+         number(run.fps, 1) + " frames/s, latency p50 " + number(run.latencyMsP50, 0) +
+             " ms, locked on " + std::to_string(run.lockedWhileResting) + " of " +
+             std::to_string(run.restingFrames) + " frames with the dot at rest",
          "simulation demo, " + std::to_string(sizes.runFrames) + " frames as fast as they come"});
     headline.push_back({"recording 640x480 at 30 Hz",
                         std::to_string(recorded.dropped) + " of " +

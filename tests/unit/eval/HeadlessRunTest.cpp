@@ -26,4 +26,29 @@ TEST(HeadlessRun, ReportsTheSegmentationsStepsAndTheFramesWithTheLockedObject) {
     const auto json = nlohmann::json::parse(report.toJson());
     EXPECT_EQ(json["locked_frames"].get<std::uint64_t>(), report.lockedFrames);
     EXPECT_TRUE(json["stages_ms"].contains("segmentation/clusters"));
+    // The first lock comes once the dot has settled and the dwell has passed: not at once.
+    EXPECT_GE(report.firstLockFrame, 3);
+    EXPECT_GT(report.firstLockS, 0.0);
+    EXPECT_EQ(json["first_lock_frame"].get<std::int64_t>(), report.firstLockFrame);
+}
+
+TEST(HeadlessRun, ScoresTheLockAgainstTheSimulationsTruthOnFramesWhoseDotRests) {
+    const ParameterSet params;
+    auto simulation = std::make_unique<SimulatedSource>(demoScene(), params, false);
+    SimulatedSource* truth = simulation.get();
+    const HeadlessRunReport report =
+        runHeadless(std::move(simulation), std::make_unique<Pipeline>(params), 40, true, truth);
+    ASSERT_EQ(report.frames, 40u) << report.lastError;
+    // The scripted dot rests on its first object from about frame 6 (0.2 s) on.
+    EXPECT_GT(report.restingFrames, 20u);
+    EXPECT_LE(report.restingFrames, report.frames);
+    EXPECT_EQ(report.lockedWhileResting, report.restingFrames);
+    const auto json = nlohmann::json::parse(report.toJson());
+    EXPECT_EQ(json["resting_frames"].get<std::uint64_t>(), report.restingFrames);
+
+    // Without the truth there is nothing to score against.
+    const HeadlessRunReport blind =
+        runHeadless(std::make_unique<SimulatedSource>(demoScene(), params, false),
+                    std::make_unique<Pipeline>(params), 10, true);
+    EXPECT_EQ(blind.restingFrames, 0u);
 }
