@@ -5,12 +5,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include <pcl/ModelCoefficients.h>
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <pcl/sample_consensus/sac_model_plane.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
@@ -78,8 +80,13 @@ Cloud::Ptr voxelize(const Cloud::Ptr& in, double leaf) {
     return out;
 }
 
-/// RANSAC plane; the normal is oriented toward the camera so "above" means positive distance.
-bool fitPlane(const Cloud::Ptr& cloud, const ParameterSet& p, Eigen::Vector4f& plane) {
+/// The plane with its normal toward the camera, so that "above" means a positive distance.
+Eigen::Vector4f towardCamera(const Eigen::Vector4f& plane) {
+    return plane[3] < 0 ? Eigen::Vector4f(-plane) : plane;
+}
+
+/// RANSAC plane of `cloud`, when it holds cloud.plane.min_inlier_share of the points.
+std::optional<TablePlane> fitPlane(const Cloud::Ptr& cloud, const ParameterSet& p) {
     pcl::SACSegmentation<pcl::PointXYZRGB> sac;
     sac.setModelType(pcl::SACMODEL_PLANE);
     sac.setMethodType(pcl::SAC_RANSAC);
@@ -89,14 +96,50 @@ bool fitPlane(const Cloud::Ptr& cloud, const ParameterSet& p, Eigen::Vector4f& p
     pcl::PointIndices inliers;
     pcl::ModelCoefficients coefficients;
     sac.segment(inliers, coefficients);
-    const double minShare = p.get(param::cloud_plane_min_inlier_share);
-    if (coefficients.values.size() != 4 || inliers.indices.size() < minShare * cloud->size()) {
-        return false;
+    const double share =
+        double(inliers.indices.size()) / double(std::max<std::size_t>(1, cloud->size()));
+    if (coefficients.values.size() != 4 || share < p.get(param::cloud_plane_min_inlier_share)) {
+        return std::nullopt;
     }
-    plane = Eigen::Vector4f(coefficients.values[0], coefficients.values[1], coefficients.values[2],
-                            coefficients.values[3]);
-    if (plane[3] < 0) plane = -plane;  // camera origin on the positive side
-    return true;
+    const Eigen::Vector4f plane(coefficients.values[0], coefficients.values[1],
+                                coefficients.values[2], coefficients.values[3]);
+    return TablePlane{towardCamera(plane), share};
+}
+
+/// The `previous` frame's plane refined by least squares on its inliers in `cloud` (PCL's plane
+/// model), while it holds at least its fit's share of the points less
+/// cloud.plane.track_inlier_loss: the table of a live camera rarely moves, and the refinement
+/// follows a slow drift. None when it lost more (the camera or the table moved; objects cover
+/// it): then RANSAC fits again.
+std::optional<TablePlane> trackPlane(const Cloud::Ptr& cloud, const TablePlane& previous,
+                                     const ParameterSet& p) {
+    const double loss = p.get(param::cloud_plane_track_inlier_loss);
+    if (loss <= 0.0 || cloud->size() < kMinWorkingPoints) return std::nullopt;
+    pcl::SampleConsensusModelPlane<pcl::PointXYZRGB> model(cloud);
+    const Eigen::VectorXf coefficients = previous.coefficients;
+    pcl::Indices inliers;
+    model.selectWithinDistance(coefficients, p.get(param::cloud_plane_distance_m), inliers);
+    const double share = double(inliers.size()) / double(cloud->size());
+    if (share < previous.fitInlierShare - loss ||
+        share < p.get(param::cloud_plane_min_inlier_share))
+        return std::nullopt;
+    Eigen::VectorXf refined;
+    model.optimizeModelCoefficients(inliers, coefficients, refined);
+    if (refined.size() != 4 || !refined.allFinite()) return std::nullopt;
+    return TablePlane{towardCamera(refined.head<4>()), previous.fitInlierShare};
+}
+
+/// The table of `cloud`: the previous frame's while it holds, else RANSAC's; out.plane* say
+/// which, out.planeFound whether there is one.
+void findTable(const Cloud::Ptr& cloud, const ParameterSet& p,
+               const std::optional<TablePlane>& previous, TabletopSegmentation& out) {
+    std::optional<TablePlane> table = previous ? trackPlane(cloud, *previous, p) : std::nullopt;
+    out.planeTracked = table.has_value();
+    if (!table) table = fitPlane(cloud, p);
+    out.planeFound = table.has_value();
+    if (!table) return;
+    out.plane = table->coefficients;
+    out.planeFitInlierShare = table->fitInlierShare;
 }
 
 Cloud::Ptr removeOutliers(const Cloud::Ptr& cluster, const ParameterSet& p) {
@@ -168,6 +211,7 @@ pcl::IndicesPtr aboveTableIndices(const Cloud& cloud, const Eigen::Vector4f& pla
 /// point clouds and the `low` regions they may grow into, or none and out.status when there is
 /// no table to stand on.
 std::vector<Cloud::Ptr> voxelClusters(const Frame& frame, const ParameterSet& p,
+                                      const std::optional<TablePlane>& previous,
                                       TabletopSegmentation& out, LowRegions& low) {
     Cloud::Ptr cloud = timeStage(out.timings, "pass-through", [&] {
         std::size_t kept = 0;
@@ -181,7 +225,7 @@ std::vector<Cloud::Ptr> voxelClusters(const Frame& frame, const ParameterSet& p,
     cloud = timeStage(out.timings, "voxel",
                       [&] { return voxelize(cloud, p.get(param::cloud_voxel_leaf_m)); });
     out.filtered = cloud;
-    out.planeFound = timeStage(out.timings, "plane", [&] { return fitPlane(cloud, p, out.plane); });
+    timeStage(out.timings, "plane", [&] { findTable(cloud, p, previous, out); });
     if (!out.planeFound) {
         out.status = kNoPlane;
         return {};
@@ -204,6 +248,7 @@ std::vector<Cloud::Ptr> voxelClusters(const Frame& frame, const ParameterSet& p,
 /// are tuned for. The `low` regions are found on the second core meanwhile: the search of the
 /// clusters runs on one thread.
 std::vector<Cloud::Ptr> organizedClusters(const Frame& frame, const ParameterSet& p,
+                                          const std::optional<TablePlane>& previous,
                                           TabletopSegmentation& out, LowRegions& low) {
     std::size_t working = 0;
     const Cloud::Ptr cloud = timeStage(out.timings, "pass-through", [&] {
@@ -217,8 +262,7 @@ std::vector<Cloud::Ptr> organizedClusters(const Frame& frame, const ParameterSet
         out.filtered = gridSample(*cloud, 1);
         return gridSample(*cloud, 2);
     });
-    out.planeFound =
-        timeStage(out.timings, "plane", [&] { return fitPlane(sample, p, out.plane); });
+    timeStage(out.timings, "plane", [&] { findTable(sample, p, previous, out); });
     if (!out.planeFound) {
         out.status = kNoPlane;
         return {};
@@ -250,17 +294,24 @@ std::vector<Cloud::Ptr> organizedClusters(const Frame& frame, const ParameterSet
 
 TabletopSegmenter::TabletopSegmenter(const ParameterSet& params) : params_(params) {}
 
+std::optional<TablePlane> TabletopSegmenter::tableOf(const TabletopSegmentation& segmentation) {
+    if (!segmentation.planeFound) return std::nullopt;
+    return TablePlane{segmentation.plane, segmentation.planeFitInlierShare};
+}
+
 TabletopSegmentation TabletopSegmenter::segment(const Frame& frame,
-                                                const std::optional<LaserLight>& laser) const {
+                                                const std::optional<LaserLight>& laser,
+                                                const std::optional<TablePlane>& previous) const {
     TabletopSegmentation out;
     if (!frame.isValid() || !frame.hasDepth()) {
         out.status = "no depth image";
         return out;
     }
     LowRegions low;
-    const std::vector<Cloud::Ptr> clusters = params_.get(param::cloud_method) == "voxel"
-                                                 ? voxelClusters(frame, params_, out, low)
-                                                 : organizedClusters(frame, params_, out, low);
+    const std::vector<Cloud::Ptr> clusters =
+        params_.get(param::cloud_method) == "voxel"
+            ? voxelClusters(frame, params_, previous, out, low)
+            : organizedClusters(frame, params_, previous, out, low);
     if (!out.planeFound) return out;
     const int maxPoints = params_.get(param::cloud_cluster_max_points);
     int tooLarge = 0;

@@ -23,11 +23,21 @@ struct ObjectCluster {
     CloudXYZRGBConstPtr cloud;  ///< the cluster's points (camera frame)
 };
 
+/// A table plane and the share of the points it held when RANSAC fit it: where the next frame
+/// of a live camera starts (TabletopSegmenter::segment's `previous`).
+struct TablePlane {
+    Eigen::Vector4f coefficients = Eigen::Vector4f::Zero();  ///< ax + by + cz + d = 0
+    double fitInlierShare = 0.0;
+};
+
 /// The table plane and the objects standing on it, or why there are none.
 struct TabletopSegmentation {
     bool planeFound = false;
     Eigen::Vector4f plane =
-        Eigen::Vector4f::Zero();          ///< ax + by + cz + d = 0, normal to the camera
+        Eigen::Vector4f::Zero();  ///< ax + by + cz + d = 0, normal to the camera
+    /// The plane is the previous frame's, refined on this frame's points, not fit again.
+    bool planeTracked = false;
+    double planeFitInlierShare = 0.0;     ///< the share of points the plane held when RANSAC fit it
     std::vector<ObjectCluster> clusters;  ///< largest first
     /// The cloud after the pass-through: voxel sampled ("voxel"), or every cloud.stride-th pixel
     /// ("organized"); the table is fit to it (to every second point of it: "organized").
@@ -49,7 +59,8 @@ struct LaserLight {
 /// k-d tree below then see about 30k points instead of 300k; with "organized" (the default, two
 /// to three times as fast), the cloud stays the camera's grid, RANSAC sees every second row and
 /// column of it and the clusters below are searched among the grid's neighbours, then voxel
-/// sampled; 4. RANSAC table plane; 5. points above it; 6. Euclidean clusters; 7. concave split (LCCP) of clusters too large for one object;
+/// sampled; 4. RANSAC table plane (or the previous frame's, refined, while it holds); 5. points
+/// above it; 6. Euclidean clusters; 7. concave split (LCCP) of clusters too large for one object;
 /// 8. statistical outlier removal on each cluster only (cheaper than on the whole cloud, and
 /// it is the clusters that matter); 9. the flat low parts each cluster's height threshold cut
 /// off (fork handles), found in the image by hysteresis and joined to their cluster; with
@@ -63,8 +74,15 @@ public:
     /// `laser`, the laser dot found in the frame, if any: its light is neither an object's
     /// colour nor the table's, so near it the outline boxes' colour step leaves out the laser's
     /// channel.
+    /// `previous`, the table of the camera's previous frame: while it still holds nearly as
+    /// many points as when it was fit (cloud.plane.track_inlier_loss), it is refined by least
+    /// squares on its inliers instead of fit again by RANSAC.
     TabletopSegmentation segment(const Frame& frame,
-                                 const std::optional<LaserLight>& laser = std::nullopt) const;
+                                 const std::optional<LaserLight>& laser = std::nullopt,
+                                 const std::optional<TablePlane>& previous = std::nullopt) const;
+
+    /// The table `segmentation` found, as the next frame's `previous`; none without a plane.
+    static std::optional<TablePlane> tableOf(const TabletopSegmentation& segmentation);
 
 private:
     ParameterSet params_;

@@ -123,12 +123,14 @@ void Pipeline::setParameters(const ParameterSet& params) {
 void Pipeline::resetTracking() {
     laser_->reset();
     lock_.reset();
+    table_.reset();
 }
 
 void Pipeline::configure(const ParameterSet& params, bool reloadCnn) {
     params_ = params;
     preprocessor_ = Preprocessor(params);
     segmenter_ = TabletopSegmenter(params);
+    table_.reset();
     laserChannel_ = laserChannel(LaserDetectorSettings::fromParameters(params).color);
     pose_.setParameters(params);
     const std::string dir = params.get(param::pose_library_dir);
@@ -231,7 +233,10 @@ FrameResult Pipeline::process(const FramePtr& frame) {
             light =
                 LaserLight{laser.laser->box, laser.channel >= 0 ? laser.channel : laserChannel_};
         }
-        return std::make_shared<const TabletopSegmentation>(segmenter_.segment(*frame, light));
+        auto segmentation =
+            std::make_shared<const TabletopSegmentation>(segmenter_.segment(*frame, light, table_));
+        table_ = TabletopSegmenter::tableOf(*segmentation);
+        return segmentation;
     });
     result.detections = detectObjects(result.preprocessed, laser.laser, result);
     result.detections.laser = laser.laser;

@@ -36,7 +36,8 @@ public:
     /// Takes new parameters; the lock and the laser's temporal prior are kept unless their own
     /// parameters (vision.lock.*, vision.laser.*) changed.
     void setParameters(const ParameterSet& params) override;
-    /// Forgets the lock and the laser's temporal prior (the scene or the aim jumped).
+    /// Forgets the lock, the laser's temporal prior and the table plane (the scene or the aim
+    /// jumped).
     void resetTracking();
 
     /// Why the CNN is not in use ("", "disabled", or the load error).
@@ -82,6 +83,7 @@ private:
     std::unique_ptr<CnnDetector> cnn_;
     std::string cnnError_;
     TabletopSegmenter segmenter_;
+    std::optional<TablePlane> table_;  ///< the last frame's table, where the next one starts
     LockTracker lock_;
     PoseStage pose_;
     std::shared_ptr<const PoseResult> lastPose_;  ///< the last frame's, to tell a new one

@@ -316,3 +316,46 @@ TEST(TabletopSegmenter, TheOrganizedSearchFindsTheVoxelPathsObjectsInTheDemoScen
         EXPECT_GT(best, 0.95) << c.outlineBox;
     }
 }
+
+TEST(TabletopSegmenter, KeepsTheLastFramesTableWhileItHoldsAndFollowsItsDrift) {
+    Frame first = tableFrame();
+    addBlock(first, {200, 250, 40, 50}, 0.05);
+    addNoise(first);
+    const TabletopSegmentation fit = TabletopSegmenter().segment(first);
+    ASSERT_TRUE(fit.planeFound) << fit.status;
+    EXPECT_FALSE(fit.planeTracked);
+    // The next frame: the camera sank 4 mm, within the plane's inlier distance (8 mm).
+    Frame next = tableFrame(kCameraHeight - 0.004);
+    addBlock(next, {200, 250, 40, 50}, 0.05);
+    addNoise(next);
+    const TabletopSegmentation tracked =
+        TabletopSegmenter().segment(next, std::nullopt, TabletopSegmenter::tableOf(fit));
+    ASSERT_TRUE(tracked.planeFound) << tracked.status;
+    EXPECT_TRUE(tracked.planeTracked);
+    EXPECT_DOUBLE_EQ(tracked.planeFitInlierShare, fit.planeFitInlierShare);
+    // Refined on the new frame's points, not the old plane: 4 mm nearer the camera.
+    EXPECT_NEAR(tracked.plane[3], kCameraHeight - 0.004, 0.001);
+    EXPECT_GT(tracked.plane.head<3>().dot(upAxis(kTilt).cast<float>()), 0.9999);
+    EXPECT_EQ(tracked.clusters.size(), 1u) << tracked.status;
+}
+
+TEST(TabletopSegmenter, FitsTheTableAgainWhenTheLastOneNoLongerHolds) {
+    const TabletopSegmentation before = TabletopSegmenter().segment(tableFrame());
+    ASSERT_TRUE(before.planeFound);
+    // The camera was lifted by 10 cm: the old plane holds none of the new table.
+    const TabletopSegmentation after = TabletopSegmenter().segment(
+        tableFrame(kCameraHeight + 0.1), std::nullopt, TabletopSegmenter::tableOf(before));
+    ASSERT_TRUE(after.planeFound) << after.status;
+    EXPECT_FALSE(after.planeTracked);
+    EXPECT_NEAR(after.plane[3], kCameraHeight + 0.1, 0.002);
+
+    // cloud.plane.track_inlier_loss 0: RANSAC on every frame, even on the same one.
+    ParameterSet params;
+    params.set(param::cloud_plane_track_inlier_loss, 0.0);
+    const TabletopSegmentation refit = TabletopSegmenter(params).segment(
+        tableFrame(), std::nullopt, TabletopSegmenter::tableOf(before));
+    EXPECT_FALSE(refit.planeTracked);
+    EXPECT_TRUE(refit.planeFound);
+    // No plane, no table for the next frame.
+    EXPECT_FALSE(TabletopSegmenter::tableOf(TabletopSegmentation{}).has_value());
+}

@@ -172,3 +172,27 @@ TEST(Pipeline, AMissingModelIsReportedAndDepthProposalsTakeOver) {
     EXPECT_NE(r.detections.status.find("CNN unavailable"), std::string::npos)
         << r.detections.status;
 }
+
+TEST(Pipeline, FitsTheTableOnceAndTracksItOnTheFramesAfter) {
+    ParameterSet params;
+    SimulatedSource source(demoScene(), params, false);
+    Pipeline pipeline(params);
+    auto step = [&] { return pipeline.process(std::make_shared<const Frame>(*source.grab())); };
+    const FrameResult first = step();
+    ASSERT_TRUE(first.segmentation && first.segmentation->planeFound) << first.status;
+    EXPECT_FALSE(first.segmentation->planeTracked);
+    for (int i = 0; i < 3; ++i) {
+        const FrameResult later = step();
+        ASSERT_TRUE(later.segmentation->planeFound);
+        EXPECT_TRUE(later.segmentation->planeTracked) << "frame " << i + 1;
+        EXPECT_GT(later.segmentation->plane.head<3>().dot(first.segmentation->plane.head<3>()),
+                  0.9999f);
+    }
+    // New parameters or a jump in the scene start from a fresh fit.
+    params.set(param::cloud_outlier_stddev, 2.0);
+    pipeline.setParameters(params);
+    EXPECT_FALSE(step().segmentation->planeTracked);
+    EXPECT_TRUE(step().segmentation->planeTracked);
+    pipeline.resetTracking();
+    EXPECT_FALSE(step().segmentation->planeTracked);
+}
