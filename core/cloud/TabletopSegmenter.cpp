@@ -16,6 +16,7 @@
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
+#include <opencv2/imgproc.hpp>
 
 #include "cloud/CameraGridSearch.h"
 #include "cloud/ClusterFootprint.h"
@@ -79,6 +80,12 @@ Cloud::Ptr voxelize(const Cloud::Ptr& in, double leaf) {
     grid.filter(*out);
     return out;
 }
+
+/// A table plane and the share of the points it held when RANSAC fit it.
+struct TablePlane {
+    Eigen::Vector4f coefficients = Eigen::Vector4f::Zero();  ///< ax + by + cz + d = 0
+    double fitInlierShare = 0.0;
+};
 
 /// The plane with its normal toward the camera, so that "above" means a positive distance.
 Eigen::Vector4f towardCamera(const Eigen::Vector4f& plane) {
@@ -290,37 +297,73 @@ std::vector<Cloud::Ptr> organizedClusters(const Frame& frame, const ParameterSet
     });
 }
 
-}  // namespace
+/// Side of the blocks whose mean depth tells whether the scene moved: 256 pixels average the
+/// sensor's noise (a few millimetres per pixel) well below a moved object's centimetres.
+constexpr int kChangeBlockPx = 16;
 
-TabletopSegmenter::TabletopSegmenter(const ParameterSet& params) : params_(params) {}
-
-std::optional<TablePlane> TabletopSegmenter::tableOf(const TabletopSegmentation& segmentation) {
-    if (!segmentation.planeFound) return std::nullopt;
-    return TablePlane{segmentation.plane, segmentation.planeFitInlierShare};
+/// The mean valid depth of each block of `depth` and the share of its pixels that are valid.
+void blockMeans(const cv::Mat& depth, cv::Mat& means, cv::Mat& validShare) {
+    const cv::Mat valid = (depth == depth) & (depth > 0.0f);  // NaN == NaN is false
+    cv::Mat filled = cv::Mat::zeros(depth.size(), CV_32F);
+    depth.copyTo(filled, valid);
+    cv::Mat validF;
+    valid.convertTo(validF, CV_32F, 1.0 / 255.0);
+    const cv::Size blocks(depth.cols / kChangeBlockPx, depth.rows / kChangeBlockPx);
+    cv::Mat sums;
+    cv::resize(filled, sums, blocks, 0, 0, cv::INTER_AREA);
+    cv::resize(validF, validShare, blocks, 0, 0, cv::INTER_AREA);
+    cv::divide(sums, cv::max(validShare, 1e-6), means);
 }
 
-TabletopSegmentation TabletopSegmenter::segment(const Frame& frame,
-                                                const std::optional<LaserLight>& laser,
-                                                const std::optional<TablePlane>& previous) const {
-    TabletopSegmentation out;
-    if (!frame.isValid() || !frame.hasDepth()) {
-        out.status = "no depth image";
-        return out;
+/// Whether no block of `now` differs from `then` by more than `maxChangeM` in mean depth, nor
+/// by a quarter of its pixels in validity (an arm or a hand coming in); false for images of
+/// different sizes, an empty one, or a maxChangeM of 0.
+bool depthHeldStill(const cv::Mat& now, const cv::Mat& then, double maxChangeM) {
+    if (maxChangeM <= 0.0 || now.empty() || now.size() != then.size() || now.type() != CV_32F ||
+        then.type() != CV_32F)
+        return false;
+    cv::Mat meansNow, validNow, meansThen, validThen;
+    blockMeans(now, meansNow, validNow);
+    blockMeans(then, meansThen, validThen);
+    const cv::Mat bothValid = (validNow > 0.5) & (validThen > 0.5);
+    const cv::Mat moved = (cv::abs(meansNow - meansThen) > maxChangeM) & bothValid;
+    const cv::Mat appeared = cv::abs(validNow - validThen) > 0.25;
+    return cv::countNonZero(moved) == 0 && cv::countNonZero(appeared) == 0;
+}
+
+/// Joins to each of out.clusters the low parts of its object that its height threshold cut off.
+void growLowParts(const Frame& frame, const ParameterSet& params, const LowRegions& low,
+                  TabletopSegmentation& out) {
+    const auto lowParts = findLowParts(frame, out.plane, params, out.clusters, low);
+    for (std::size_t i = 0; i < lowParts.size(); ++i) {
+        if (!lowParts[i].points || lowParts[i].points->empty()) continue;
+        auto merged = std::make_shared<Cloud>(*out.clusters[i].cloud);
+        *merged += *lowParts[i].points;
+        const cv::Rect box = out.clusters[i].box | lowParts[i].box;
+        out.clusters[i] = describeCluster(voxelize(merged, params.get(param::cloud_voxel_leaf_m)),
+                                          frame.intrinsics);
+        out.clusters[i].box |= box;
     }
+}
+
+/// Steps 1-9 of the class comment: the table, from `previous` while it holds, and the objects
+/// on it, or out.status saying why there are none.
+void findObjects(const Frame& frame, const ParameterSet& params,
+                 const std::optional<TablePlane>& previous, TabletopSegmentation& out) {
     LowRegions low;
     const std::vector<Cloud::Ptr> clusters =
-        params_.get(param::cloud_method) == "voxel"
-            ? voxelClusters(frame, params_, previous, out, low)
-            : organizedClusters(frame, params_, previous, out, low);
-    if (!out.planeFound) return out;
-    const int maxPoints = params_.get(param::cloud_cluster_max_points);
+        params.get(param::cloud_method) == "voxel"
+            ? voxelClusters(frame, params, previous, out, low)
+            : organizedClusters(frame, params, previous, out, low);
+    if (!out.planeFound) return;
+    const int maxPoints = params.get(param::cloud_cluster_max_points);
     int tooLarge = 0;
     std::vector<Cloud::Ptr> parts;
     // Each cluster's split and outliers are its own: on the stage threads.
     timeStage(out.timings, "concave split", [&] {
         const auto splits = inParallel(clusters.size(), [&](std::size_t i) {
             return int(clusters[i]->size()) > maxPoints ? std::vector<Cloud::Ptr>()
-                                                        : splitConvex(clusters[i], params_);
+                                                        : splitConvex(clusters[i], params);
         });
         for (std::size_t i = 0; i < clusters.size(); ++i) {
             tooLarge += int(clusters[i]->size()) > maxPoints ? 1 : 0;
@@ -329,25 +372,10 @@ TabletopSegmentation TabletopSegmenter::segment(const Frame& frame,
     });
     timeStage(out.timings, "outliers", [&] {
         out.clusters = inParallel(parts.size(), [&](std::size_t i) {
-            return describeCluster(removeOutliers(parts[i], params_), frame.intrinsics);
+            return describeCluster(removeOutliers(parts[i], params), frame.intrinsics);
         });
     });
-    timeStage(out.timings, "low parts", [&] {
-        const auto lowParts = findLowParts(frame, out.plane, params_, out.clusters, low);
-        for (std::size_t i = 0; i < lowParts.size(); ++i) {
-            if (!lowParts[i].points || lowParts[i].points->empty()) continue;
-            auto merged = std::make_shared<Cloud>(*out.clusters[i].cloud);
-            *merged += *lowParts[i].points;
-            const cv::Rect box = out.clusters[i].box | lowParts[i].box;
-            out.clusters[i] = describeCluster(
-                voxelize(merged, params_.get(param::cloud_voxel_leaf_m)), frame.intrinsics);
-            out.clusters[i].box |= box;
-        }
-    });
-    timeStage(out.timings, "outline boxes", [&] {
-        for (std::size_t i = 0; i < out.clusters.size(); ++i)
-            out.clusters[i].outlineBox = fullResolutionBox(frame, out, int(i), params_, laser);
-    });
+    timeStage(out.timings, "low parts", [&] { growLowParts(frame, params, low, out); });
     out.status = out.clusters.empty()
                      ? "table found, no objects on it"
                      : std::to_string(out.clusters.size()) + " objects on the table";
@@ -355,6 +383,40 @@ TabletopSegmentation TabletopSegmenter::segment(const Frame& frame,
         out.status += "; " + std::to_string(tooLarge) + (tooLarge == 1 ? " region" : " regions") +
                       " above the table too large for an object ignored (cloud.cluster.max_points)";
     }
+}
+
+}  // namespace
+
+TabletopSegmenter::TabletopSegmenter(const ParameterSet& params) : params_(params) {}
+
+TabletopSegmentation TabletopSegmenter::segment(const Frame& frame,
+                                                const std::optional<LaserLight>& laser,
+                                                const TabletopSegmentation* previous) const {
+    TabletopSegmentation out;
+    if (!frame.isValid() || !frame.hasDepth()) {
+        out.status = "no depth image";
+        return out;
+    }
+    const bool still = previous && previous->planeFound && timeStage(out.timings, "unchanged", [&] {
+                           return depthHeldStill(frame.depth, previous->objectsDepth,
+                                                 params_.get(param::cloud_keep_max_change_m));
+                       });
+    if (still) {
+        std::vector<StageTiming> timings = std::move(out.timings);
+        out = *previous;
+        out.timings = std::move(timings);
+        out.objectsKept = out.planeTracked = true;
+    } else {
+        std::optional<TablePlane> table;
+        if (previous && previous->planeFound)
+            table = TablePlane{previous->plane, previous->planeFitInlierShare};
+        findObjects(frame, params_, table, out);
+        out.objectsDepth = frame.depth;
+    }
+    timeStage(out.timings, "outline boxes", [&] {
+        for (std::size_t i = 0; i < out.clusters.size(); ++i)
+            out.clusters[i].outlineBox = fullResolutionBox(frame, out, int(i), params_, laser);
+    });
     return out;
 }
 

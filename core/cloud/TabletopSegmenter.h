@@ -23,13 +23,6 @@ struct ObjectCluster {
     CloudXYZRGBConstPtr cloud;  ///< the cluster's points (camera frame)
 };
 
-/// A table plane and the share of the points it held when RANSAC fit it: where the next frame
-/// of a live camera starts (TabletopSegmenter::segment's `previous`).
-struct TablePlane {
-    Eigen::Vector4f coefficients = Eigen::Vector4f::Zero();  ///< ax + by + cz + d = 0
-    double fitInlierShare = 0.0;
-};
-
 /// The table plane and the objects standing on it, or why there are none.
 struct TabletopSegmentation {
     bool planeFound = false;
@@ -37,10 +30,14 @@ struct TabletopSegmentation {
         Eigen::Vector4f::Zero();  ///< ax + by + cz + d = 0, normal to the camera
     /// The plane is the previous frame's, refined on this frame's points, not fit again.
     bool planeTracked = false;
-    double planeFitInlierShare = 0.0;     ///< the share of points the plane held when RANSAC fit it
+    double planeFitInlierShare = 0.0;  ///< the share of points the plane held when RANSAC fit it
+    /// The clusters are an earlier frame's: the depth has held still since (cloud.keep.*).
+    bool objectsKept = false;
+    cv::Mat objectsDepth;                 ///< the depth image the clusters were found in
     std::vector<ObjectCluster> clusters;  ///< largest first
     /// The cloud after the pass-through: voxel sampled ("voxel"), or every cloud.stride-th pixel
-    /// ("organized"); the table is fit to it (to every second point of it: "organized").
+    /// ("organized"); the table is fit to it (to every second point of it: "organized"). With
+    /// objectsKept, the cloud of the frame they were found in, so that both show one frame.
     CloudXYZRGBConstPtr filtered;
     std::vector<StageTiming> timings;
     std::string status;  ///< "3 objects", "no valid depth", "no table plane found", ...
@@ -74,15 +71,16 @@ public:
     /// `laser`, the laser dot found in the frame, if any: its light is neither an object's
     /// colour nor the table's, so near it the outline boxes' colour step leaves out the laser's
     /// channel.
-    /// `previous`, the table of the camera's previous frame: while it still holds nearly as
-    /// many points as when it was fit (cloud.plane.track_inlier_loss), it is refined by least
-    /// squares on its inliers instead of fit again by RANSAC.
+    /// `previous`, the segmentation of the camera's previous frame, where this one starts:
+    /// - while no 16 px block of the depth has moved by more than cloud.keep.max_change_m since
+    ///   its clusters were found, they are kept, and only their outline boxes (which follow the
+    ///   laser) are found again;
+    /// - else, while its table still holds nearly as many points as when it was fit
+    ///   (cloud.plane.track_inlier_loss), the table is refined by least squares on its inliers
+    ///   instead of fit again by RANSAC.
     TabletopSegmentation segment(const Frame& frame,
                                  const std::optional<LaserLight>& laser = std::nullopt,
-                                 const std::optional<TablePlane>& previous = std::nullopt) const;
-
-    /// The table `segmentation` found, as the next frame's `previous`; none without a plane.
-    static std::optional<TablePlane> tableOf(const TabletopSegmentation& segmentation);
+                                 const TabletopSegmentation* previous = nullptr) const;
 
 private:
     ParameterSet params_;

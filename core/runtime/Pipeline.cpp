@@ -123,14 +123,14 @@ void Pipeline::setParameters(const ParameterSet& params) {
 void Pipeline::resetTracking() {
     laser_->reset();
     lock_.reset();
-    table_.reset();
+    lastSegmentation_.reset();
 }
 
 void Pipeline::configure(const ParameterSet& params, bool reloadCnn) {
     params_ = params;
     preprocessor_ = Preprocessor(params);
     segmenter_ = TabletopSegmenter(params);
-    table_.reset();
+    lastSegmentation_.reset();
     laserChannel_ = laserChannel(LaserDetectorSettings::fromParameters(params).color);
     pose_.setParameters(params);
     const std::string dir = params.get(param::pose_library_dir);
@@ -233,10 +233,9 @@ FrameResult Pipeline::process(const FramePtr& frame) {
             light =
                 LaserLight{laser.laser->box, laser.channel >= 0 ? laser.channel : laserChannel_};
         }
-        auto segmentation =
-            std::make_shared<const TabletopSegmentation>(segmenter_.segment(*frame, light, table_));
-        table_ = TabletopSegmenter::tableOf(*segmentation);
-        return segmentation;
+        lastSegmentation_ = std::make_shared<const TabletopSegmentation>(
+            segmenter_.segment(*frame, light, lastSegmentation_.get()));
+        return lastSegmentation_;
     });
     result.detections = detectObjects(result.preprocessed, laser.laser, result);
     result.detections.laser = laser.laser;

@@ -36,8 +36,8 @@ public:
     /// Takes new parameters; the lock and the laser's temporal prior are kept unless their own
     /// parameters (vision.lock.*, vision.laser.*) changed.
     void setParameters(const ParameterSet& params) override;
-    /// Forgets the lock, the laser's temporal prior and the table plane (the scene or the aim
-    /// jumped).
+    /// Forgets the lock, the laser's temporal prior and the last table and objects (the scene or
+    /// the aim jumped).
     void resetTracking();
 
     /// Why the CNN is not in use ("", "disabled", or the load error).
@@ -83,7 +83,8 @@ private:
     std::unique_ptr<CnnDetector> cnn_;
     std::string cnnError_;
     TabletopSegmenter segmenter_;
-    std::optional<TablePlane> table_;  ///< the last frame's table, where the next one starts
+    /// The last frame's table and objects, where the next one starts.
+    std::shared_ptr<const TabletopSegmentation> lastSegmentation_;
     LockTracker lock_;
     PoseStage pose_;
     std::shared_ptr<const PoseResult> lastPose_;  ///< the last frame's, to tell a new one

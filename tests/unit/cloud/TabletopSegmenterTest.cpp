@@ -328,10 +328,10 @@ TEST(TabletopSegmenter, KeepsTheLastFramesTableWhileItHoldsAndFollowsItsDrift) {
     Frame next = tableFrame(kCameraHeight - 0.004);
     addBlock(next, {200, 250, 40, 50}, 0.05);
     addNoise(next);
-    const TabletopSegmentation tracked =
-        TabletopSegmenter().segment(next, std::nullopt, TabletopSegmenter::tableOf(fit));
+    const TabletopSegmentation tracked = TabletopSegmenter().segment(next, std::nullopt, &fit);
     ASSERT_TRUE(tracked.planeFound) << tracked.status;
     EXPECT_TRUE(tracked.planeTracked);
+    EXPECT_FALSE(tracked.objectsKept);  // 4 mm over the 3 mm of cloud.keep.max_change_m
     EXPECT_DOUBLE_EQ(tracked.planeFitInlierShare, fit.planeFitInlierShare);
     // Refined on the new frame's points, not the old plane: 4 mm nearer the camera.
     EXPECT_NEAR(tracked.plane[3], kCameraHeight - 0.004, 0.001);
@@ -343,8 +343,8 @@ TEST(TabletopSegmenter, FitsTheTableAgainWhenTheLastOneNoLongerHolds) {
     const TabletopSegmentation before = TabletopSegmenter().segment(tableFrame());
     ASSERT_TRUE(before.planeFound);
     // The camera was lifted by 10 cm: the old plane holds none of the new table.
-    const TabletopSegmentation after = TabletopSegmenter().segment(
-        tableFrame(kCameraHeight + 0.1), std::nullopt, TabletopSegmenter::tableOf(before));
+    const TabletopSegmentation after =
+        TabletopSegmenter().segment(tableFrame(kCameraHeight + 0.1), std::nullopt, &before);
     ASSERT_TRUE(after.planeFound) << after.status;
     EXPECT_FALSE(after.planeTracked);
     EXPECT_NEAR(after.plane[3], kCameraHeight + 0.1, 0.002);
@@ -352,10 +352,55 @@ TEST(TabletopSegmenter, FitsTheTableAgainWhenTheLastOneNoLongerHolds) {
     // cloud.plane.track_inlier_loss 0: RANSAC on every frame, even on the same one.
     ParameterSet params;
     params.set(param::cloud_plane_track_inlier_loss, 0.0);
-    const TabletopSegmentation refit = TabletopSegmenter(params).segment(
-        tableFrame(), std::nullopt, TabletopSegmenter::tableOf(before));
+    params.set(param::cloud_keep_max_change_m, 0.0);
+    const TabletopSegmentation refit =
+        TabletopSegmenter(params).segment(tableFrame(), std::nullopt, &before);
     EXPECT_FALSE(refit.planeTracked);
     EXPECT_TRUE(refit.planeFound);
-    // No plane, no table for the next frame.
-    EXPECT_FALSE(TabletopSegmenter::tableOf(TabletopSegmentation{}).has_value());
+    // A previous frame without a plane gives no table to start from.
+    const TabletopSegmentation none;
+    EXPECT_FALSE(TabletopSegmenter().segment(tableFrame(), std::nullopt, &none).planeTracked);
+}
+
+TEST(TabletopSegmenter, KeepsTheObjectsWhileTheDepthHoldsStillAndFindsThemAgainWhenOneMoves) {
+    Frame first = tableFrame();
+    addBlock(first, {200, 250, 40, 50}, 0.05);
+    addBlock(first, {400, 220, 30, 30}, 0.04);
+    addNoise(first);
+    const TabletopSegmenter segmenter;
+    const TabletopSegmentation found = segmenter.segment(first);
+    ASSERT_EQ(found.clusters.size(), 2u) << found.status;
+    EXPECT_FALSE(found.objectsKept);
+
+    // The same scene with the sensor's fresh noise: the objects are kept, the boxes stay.
+    Frame again = tableFrame();
+    addBlock(again, {200, 250, 40, 50}, 0.05);
+    addBlock(again, {400, 220, 30, 30}, 0.04);
+    cv::Mat noise(again.depth.size(), CV_32FC1);
+    cv::RNG(8).fill(noise, cv::RNG::NORMAL, 0.0, 0.0015);
+    again.depth += noise;
+    const TabletopSegmentation kept = segmenter.segment(again, std::nullopt, &found);
+    EXPECT_TRUE(kept.objectsKept);
+    ASSERT_EQ(kept.clusters.size(), 2u);
+    for (std::size_t i = 0; i < 2; ++i) {
+        EXPECT_EQ(kept.clusters[i].box, found.clusters[i].box);
+        EXPECT_EQ(kept.clusters[i].outlineBox, found.clusters[i].outlineBox);
+    }
+
+    // The smaller block moved 60 px to the right: found again, where it is now.
+    Frame moved = tableFrame();
+    addBlock(moved, {200, 250, 40, 50}, 0.05);
+    addBlock(moved, {460, 220, 30, 30}, 0.04);
+    addNoise(moved);
+    const TabletopSegmentation refound = segmenter.segment(moved, std::nullopt, &kept);
+    EXPECT_FALSE(refound.objectsKept);
+    EXPECT_TRUE(refound.planeTracked);
+    ASSERT_EQ(refound.clusters.size(), 2u) << refound.status;
+    EXPECT_TRUE(refound.clusters[0].box.contains({475, 235}) ||
+                refound.clusters[1].box.contains({475, 235}));
+
+    // cloud.keep.max_change_m 0: segmented on every frame.
+    ParameterSet params;
+    params.set(param::cloud_keep_max_change_m, 0.0);
+    EXPECT_FALSE(TabletopSegmenter(params).segment(again, std::nullopt, &found).objectsKept);
 }

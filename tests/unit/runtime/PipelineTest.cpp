@@ -173,7 +173,7 @@ TEST(Pipeline, AMissingModelIsReportedAndDepthProposalsTakeOver) {
         << r.detections.status;
 }
 
-TEST(Pipeline, FitsTheTableOnceAndTracksItOnTheFramesAfter) {
+TEST(Pipeline, SegmentsTheStillDemoOnceAndKeepsItsTableAndObjectsOnTheFramesAfter) {
     ParameterSet params;
     SimulatedSource source(demoScene(), params, false);
     Pipeline pipeline(params);
@@ -185,6 +185,8 @@ TEST(Pipeline, FitsTheTableOnceAndTracksItOnTheFramesAfter) {
         const FrameResult later = step();
         ASSERT_TRUE(later.segmentation->planeFound);
         EXPECT_TRUE(later.segmentation->planeTracked) << "frame " << i + 1;
+        EXPECT_TRUE(later.segmentation->objectsKept) << "frame " << i + 1;
+        EXPECT_EQ(later.segmentation->clusters.size(), first.segmentation->clusters.size());
         EXPECT_GT(later.segmentation->plane.head<3>().dot(first.segmentation->plane.head<3>()),
                   0.9999f);
     }
