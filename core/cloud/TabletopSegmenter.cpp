@@ -248,18 +248,35 @@ std::vector<Cloud::Ptr> voxelClusters(const Frame& frame, const ParameterSet& p,
     });
 }
 
+/// Drops from `indices` the points of the organized `cloud` (every `stride`-th pixel) whose
+/// pixel lies in one of `boxes`.
+void dropInside(pcl::Indices& indices, const Cloud& cloud, int stride,
+                const std::vector<cv::Rect>& boxes) {
+    if (boxes.empty()) return;
+    const auto inAnyBox = [&](pcl::index_t i) {
+        const cv::Point pixel(int(std::size_t(i) % cloud.width) * stride,
+                              int(std::size_t(i) / cloud.width) * stride);
+        return std::any_of(boxes.begin(), boxes.end(),
+                           [&](const cv::Rect& box) { return box.contains(pixel); });
+    };
+    indices.erase(std::remove_if(indices.begin(), indices.end(), inAnyBox), indices.end());
+}
+
 /// The same in the camera's image grid (cloud.method "organized"): RANSAC on the points of
 /// every second row and column of the grid, the Euclidean clusters searched among the grid's
 /// neighbours (CameraGridSearch: no voxel grid of the whole cloud, no k-d tree), each cluster
 /// then voxel sampled as the voxel path's are, so that the stages after it see the density they
 /// are tuned for. The `low` regions are found on the second core meanwhile: the search of the
-/// clusters runs on one thread.
+/// clusters runs on one thread. The points in the boxes of the `kept` clusters are left out of
+/// the search; a table fit again (the camera moved) keeps none of them.
 std::vector<Cloud::Ptr> organizedClusters(const Frame& frame, const ParameterSet& p,
                                           const std::optional<TablePlane>& previous,
+                                          std::vector<ObjectCluster>& kept,
                                           TabletopSegmentation& out, LowRegions& low) {
     std::size_t working = 0;
+    const int stride = p.get(param::cloud_stride);
     const Cloud::Ptr cloud = timeStage(out.timings, "pass-through", [&] {
-        return passThroughOrganized(*depthToCloud(frame, p.get(param::cloud_stride)), p, working);
+        return passThroughOrganized(*depthToCloud(frame, stride), p, working);
     });
     if (working < kMinWorkingPoints) {
         out.status = working == 0 ? kNoWorkingDepth : kTooFewWorkingPoints;
@@ -274,16 +291,19 @@ std::vector<Cloud::Ptr> organizedClusters(const Frame& frame, const ParameterSet
         out.status = kNoPlane;
         return {};
     }
+    if (!out.planeTracked) kept.clear();
     return timeStage(out.timings, "clusters", [&] {
         const double leaf = p.get(param::cloud_voxel_leaf_m);
         const int minPoints = p.get(param::cloud_cluster_min_points);
-        const auto search =
-            std::make_shared<CameraGridSearch>(frame.intrinsics, p.get(param::cloud_stride));
+        const auto search = std::make_shared<CameraGridSearch>(frame.intrinsics, stride);
+        std::vector<cv::Rect> keptBoxes;
+        for (const ObjectCluster& c : kept) keptBoxes.push_back(c.box);
         std::vector<pcl::PointIndices> found;
         concurrently(
             [&] {
-                found =
-                    euclideanClusters(cloud, p, aboveTableIndices(*cloud, out.plane, p), search);
+                const pcl::IndicesPtr above = aboveTableIndices(*cloud, out.plane, p);
+                dropInside(*above, *cloud, stride, keptBoxes);
+                found = euclideanClusters(cloud, p, above, search);
             },
             [&] { low = findLowRegions(frame, out.plane, p); });
         std::vector<Cloud::Ptr> clusters;
@@ -300,9 +320,13 @@ std::vector<Cloud::Ptr> organizedClusters(const Frame& frame, const ParameterSet
 /// Side of the blocks whose mean depth tells whether the scene moved: 256 pixels average the
 /// sensor's noise (a few millimetres per pixel) well below a moved object's centimetres.
 constexpr int kChangeBlockPx = 16;
+/// A block whose share of valid pixels changed by more than this moved (an arm or a hand came
+/// in, or left).
+constexpr double kChangedValidShare = 0.25;
 
-/// The mean valid depth of each block of `depth` and the share of its pixels that are valid.
-void blockMeans(const cv::Mat& depth, cv::Mat& means, cv::Mat& validShare) {
+DepthBlocks depthBlocks(const cv::Mat& depth) {
+    DepthBlocks out;
+    if (depth.empty() || depth.type() != CV_32F) return out;
     const cv::Mat valid = (depth == depth) & (depth > 0.0f);  // NaN == NaN is false
     cv::Mat filled = cv::Mat::zeros(depth.size(), CV_32F);
     depth.copyTo(filled, valid);
@@ -311,31 +335,55 @@ void blockMeans(const cv::Mat& depth, cv::Mat& means, cv::Mat& validShare) {
     const cv::Size blocks(depth.cols / kChangeBlockPx, depth.rows / kChangeBlockPx);
     cv::Mat sums;
     cv::resize(filled, sums, blocks, 0, 0, cv::INTER_AREA);
-    cv::resize(validF, validShare, blocks, 0, 0, cv::INTER_AREA);
-    cv::divide(sums, cv::max(validShare, 1e-6), means);
+    cv::resize(validF, out.validShare, blocks, 0, 0, cv::INTER_AREA);
+    cv::divide(sums, cv::max(out.validShare, 1e-6), out.meanDepth);
+    return out;
 }
 
-/// Whether no block of `now` differs from `then` by more than `maxChangeM` in mean depth, nor
-/// by a quarter of its pixels in validity (an arm or a hand coming in); false for images of
-/// different sizes, an empty one, or a maxChangeM of 0.
-bool depthHeldStill(const cv::Mat& now, const cv::Mat& then, double maxChangeM) {
-    if (maxChangeM <= 0.0 || now.empty() || now.size() != then.size() || now.type() != CV_32F ||
-        then.type() != CV_32F)
-        return false;
-    cv::Mat meansNow, validNow, meansThen, validThen;
-    blockMeans(now, meansNow, validNow);
-    blockMeans(then, meansThen, validThen);
-    const cv::Mat bothValid = (validNow > 0.5) & (validThen > 0.5);
-    const cv::Mat moved = (cv::abs(meansNow - meansThen) > maxChangeM) & bothValid;
-    const cv::Mat appeared = cv::abs(validNow - validThen) > 0.25;
-    return cv::countNonZero(moved) == 0 && cv::countNonZero(appeared) == 0;
+/// The blocks (CV_8U, non-zero) whose mean depth moved by more than `maxChangeM` between
+/// `then` and `now`, or whose valid share changed by more than kChangedValidShare; an empty
+/// mask when the two cannot be compared (no blocks, different sizes, or a maxChangeM of 0):
+/// then everything may have moved.
+cv::Mat movedBlocks(const DepthBlocks& now, const DepthBlocks& then, double maxChangeM) {
+    if (maxChangeM <= 0.0 || now.meanDepth.empty() || now.meanDepth.size() != then.meanDepth.size())
+        return {};
+    const cv::Mat bothValid = (now.validShare > 0.5) & (then.validShare > 0.5);
+    const cv::Mat moved = (cv::abs(now.meanDepth - then.meanDepth) > maxChangeM) & bothValid;
+    return moved | (cv::abs(now.validShare - then.validShare) > kChangedValidShare);
 }
 
-/// Joins to each of out.clusters the low parts of its object that its height threshold cut off.
+/// The clusters of `previous` whose box, grown by a block, meets no block of `moved`.
+std::vector<ObjectCluster> clustersAwayFrom(const std::vector<ObjectCluster>& previous,
+                                            const cv::Mat& moved) {
+    std::vector<ObjectCluster> away;
+    const cv::Rect blocks(0, 0, moved.cols, moved.rows);
+    for (const ObjectCluster& c : previous) {
+        const cv::Point first(c.box.x / kChangeBlockPx - 1, c.box.y / kChangeBlockPx - 1);
+        const cv::Point last((c.box.br().x - 1) / kChangeBlockPx + 1,
+                             (c.box.br().y - 1) / kChangeBlockPx + 1);
+        const cv::Rect near = cv::Rect(first, last + cv::Point(1, 1)) & blocks;
+        if (near.empty() || cv::countNonZero(moved(near)) == 0) away.push_back(c);
+    }
+    return away;
+}
+
+/// `then` with the `moved` blocks taken from `now`: the depth each block's clusters were found
+/// in when only those were searched again. Each block keeps its own reference, so a slow drift
+/// is measured from where its objects were found and never hides in small steps.
+DepthBlocks withMovedBlocks(const DepthBlocks& then, const DepthBlocks& now, const cv::Mat& moved) {
+    DepthBlocks out{then.meanDepth.clone(), then.validShare.clone()};
+    now.meanDepth.copyTo(out.meanDepth, moved);
+    now.validShare.copyTo(out.validShare, moved);
+    return out;
+}
+
+/// Joins to each of the first `count` of out.clusters the low parts of its object that its
+/// height threshold cut off; the others (kept from an earlier frame) have theirs already, but
+/// take part so that no low region they touch is given to a neighbour.
 void growLowParts(const Frame& frame, const ParameterSet& params, const LowRegions& low,
-                  TabletopSegmentation& out) {
+                  std::size_t count, TabletopSegmentation& out) {
     const auto lowParts = findLowParts(frame, out.plane, params, out.clusters, low);
-    for (std::size_t i = 0; i < lowParts.size(); ++i) {
+    for (std::size_t i = 0; i < std::min(count, lowParts.size()); ++i) {
         if (!lowParts[i].points || lowParts[i].points->empty()) continue;
         auto merged = std::make_shared<Cloud>(*out.clusters[i].cloud);
         *merged += *lowParts[i].points;
@@ -347,14 +395,16 @@ void growLowParts(const Frame& frame, const ParameterSet& params, const LowRegio
 }
 
 /// Steps 1-9 of the class comment: the table, from `previous` while it holds, and the objects
-/// on it, or out.status saying why there are none.
+/// on it beside the `kept` ones (cloud.method "organized"), largest first, or out.status saying
+/// why there are none.
 void findObjects(const Frame& frame, const ParameterSet& params,
-                 const std::optional<TablePlane>& previous, TabletopSegmentation& out) {
+                 const std::optional<TablePlane>& previous, std::vector<ObjectCluster> kept,
+                 TabletopSegmentation& out) {
     LowRegions low;
     const std::vector<Cloud::Ptr> clusters =
         params.get(param::cloud_method) == "voxel"
             ? voxelClusters(frame, params, previous, out, low)
-            : organizedClusters(frame, params, previous, out, low);
+            : organizedClusters(frame, params, previous, kept, out, low);
     if (!out.planeFound) return;
     const int maxPoints = params.get(param::cloud_cluster_max_points);
     int tooLarge = 0;
@@ -375,7 +425,13 @@ void findObjects(const Frame& frame, const ParameterSet& params,
             return describeCluster(removeOutliers(parts[i], params), frame.intrinsics);
         });
     });
-    timeStage(out.timings, "low parts", [&] { growLowParts(frame, params, low, out); });
+    const std::size_t found = out.clusters.size();
+    out.clusters.insert(out.clusters.end(), kept.begin(), kept.end());
+    out.keptClusters = int(kept.size());
+    timeStage(out.timings, "low parts", [&] { growLowParts(frame, params, low, found, out); });
+    std::stable_sort(
+        out.clusters.begin(), out.clusters.end(),
+        [](const ObjectCluster& a, const ObjectCluster& b) { return a.points > b.points; });
     out.status = out.clusters.empty()
                      ? "table found, no objects on it"
                      : std::to_string(out.clusters.size()) + " objects on the table";
@@ -397,21 +453,33 @@ TabletopSegmentation TabletopSegmenter::segment(const Frame& frame,
         out.status = "no depth image";
         return out;
     }
-    const bool still = previous && previous->planeFound && timeStage(out.timings, "unchanged", [&] {
-                           return depthHeldStill(frame.depth, previous->objectsDepth,
-                                                 params_.get(param::cloud_keep_max_change_m));
-                       });
-    if (still) {
+    const bool comparable = previous && previous->planeFound;
+    DepthBlocks now;
+    cv::Mat moved;
+    timeStage(out.timings, "unchanged", [&] {
+        now = depthBlocks(frame.depth);
+        if (comparable)
+            moved = movedBlocks(now, previous->objectsDepth,
+                                params_.get(param::cloud_keep_max_change_m));
+    });
+    if (!moved.empty() && cv::countNonZero(moved) == 0) {
         std::vector<StageTiming> timings = std::move(out.timings);
         out = *previous;
         out.timings = std::move(timings);
         out.objectsKept = out.planeTracked = true;
+        out.keptClusters = int(out.clusters.size());
     } else {
         std::optional<TablePlane> table;
-        if (previous && previous->planeFound)
+        std::vector<ObjectCluster> kept;
+        if (comparable) {
             table = TablePlane{previous->plane, previous->planeFitInlierShare};
-        findObjects(frame, params_, table, out);
-        out.objectsDepth = frame.depth;
+            // The voxel path is the reference: it searches the whole frame.
+            if (!moved.empty() && params_.get(param::cloud_method) != "voxel")
+                kept = clustersAwayFrom(previous->clusters, moved);
+        }
+        findObjects(frame, params_, table, std::move(kept), out);
+        out.objectsDepth =
+            out.keptClusters > 0 ? withMovedBlocks(previous->objectsDepth, now, moved) : now;
     }
     timeStage(out.timings, "outline boxes", [&] {
         for (std::size_t i = 0; i < out.clusters.size(); ++i)

@@ -23,6 +23,12 @@ struct ObjectCluster {
     CloudXYZRGBConstPtr cloud;  ///< the cluster's points (camera frame)
 };
 
+/// A depth image in 16 px blocks, which tell where a scene moved between frames (cloud.keep.*).
+struct DepthBlocks {
+    cv::Mat meanDepth;   ///< CV_32F, the mean of each block's valid depths (metres)
+    cv::Mat validShare;  ///< CV_32F, the share of each block's pixels with a valid depth
+};
+
 /// The table plane and the objects standing on it, or why there are none.
 struct TabletopSegmentation {
     bool planeFound = false;
@@ -33,7 +39,10 @@ struct TabletopSegmentation {
     double planeFitInlierShare = 0.0;  ///< the share of points the plane held when RANSAC fit it
     /// The clusters are an earlier frame's: the depth has held still since (cloud.keep.*).
     bool objectsKept = false;
-    cv::Mat objectsDepth;                 ///< the depth image the clusters were found in
+    /// How many of the clusters are an earlier frame's: all with objectsKept, else those away
+    /// from every block that moved.
+    int keptClusters = 0;
+    DepthBlocks objectsDepth;             ///< the depth each block's clusters were found in
     std::vector<ObjectCluster> clusters;  ///< largest first
     /// The cloud after the pass-through: voxel sampled ("voxel"), or every cloud.stride-th pixel
     /// ("organized"); the table is fit to it (to every second point of it: "organized"). With
@@ -75,6 +84,9 @@ public:
     /// - while no 16 px block of the depth has moved by more than cloud.keep.max_change_m since
     ///   its clusters were found, they are kept, and only their outline boxes (which follow the
     ///   laser) are found again;
+    /// - else, with cloud.method "organized" and a tracked table, the clusters more than a block
+    ///   away from every block that moved are kept, and the clusters are searched again only
+    ///   among the points outside their boxes;
     /// - else, while its table still holds nearly as many points as when it was fit
     ///   (cloud.plane.track_inlier_loss), the table is refined by least squares on its inliers
     ///   instead of fit again by RANSAC.

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <optional>
 
@@ -61,6 +62,18 @@ void addNoise(Frame& f) {
     cv::Mat noise(f.depth.size(), CV_32FC1);
     cv::RNG(7).fill(noise, cv::RNG::NORMAL, 0.0, 0.0015);
     f.depth += noise;
+}
+
+/// The table with a larger block at (200, 250) and a smaller one at (smallX, 220), with the
+/// sensor's noise drawn from `noiseSeed`.
+Frame twoBlocks(int smallX = 400, int noiseSeed = 7) {
+    Frame f = tableFrame();
+    addBlock(f, {200, 250, 40, 50}, 0.05);
+    addBlock(f, {smallX, 220, 30, 30}, 0.04);
+    cv::Mat noise(f.depth.size(), CV_32FC1);
+    cv::RNG(std::uint64_t(noiseSeed)).fill(noise, cv::RNG::NORMAL, 0.0, 0.0015);
+    f.depth += noise;
+    return f;
 }
 
 double coveredShare(const cv::Rect& box, const cv::Rect& part) {
@@ -363,22 +376,13 @@ TEST(TabletopSegmenter, FitsTheTableAgainWhenTheLastOneNoLongerHolds) {
 }
 
 TEST(TabletopSegmenter, KeepsTheObjectsWhileTheDepthHoldsStillAndFindsThemAgainWhenOneMoves) {
-    Frame first = tableFrame();
-    addBlock(first, {200, 250, 40, 50}, 0.05);
-    addBlock(first, {400, 220, 30, 30}, 0.04);
-    addNoise(first);
     const TabletopSegmenter segmenter;
-    const TabletopSegmentation found = segmenter.segment(first);
+    const TabletopSegmentation found = segmenter.segment(twoBlocks());
     ASSERT_EQ(found.clusters.size(), 2u) << found.status;
     EXPECT_FALSE(found.objectsKept);
 
     // The same scene with the sensor's fresh noise: the objects are kept, the boxes stay.
-    Frame again = tableFrame();
-    addBlock(again, {200, 250, 40, 50}, 0.05);
-    addBlock(again, {400, 220, 30, 30}, 0.04);
-    cv::Mat noise(again.depth.size(), CV_32FC1);
-    cv::RNG(8).fill(noise, cv::RNG::NORMAL, 0.0, 0.0015);
-    again.depth += noise;
+    const Frame again = twoBlocks(400, 8);
     const TabletopSegmentation kept = segmenter.segment(again, std::nullopt, &found);
     EXPECT_TRUE(kept.objectsKept);
     ASSERT_EQ(kept.clusters.size(), 2u);
@@ -388,19 +392,58 @@ TEST(TabletopSegmenter, KeepsTheObjectsWhileTheDepthHoldsStillAndFindsThemAgainW
     }
 
     // The smaller block moved 60 px to the right: found again, where it is now.
-    Frame moved = tableFrame();
-    addBlock(moved, {200, 250, 40, 50}, 0.05);
-    addBlock(moved, {460, 220, 30, 30}, 0.04);
-    addNoise(moved);
+    const Frame moved = twoBlocks(460);
     const TabletopSegmentation refound = segmenter.segment(moved, std::nullopt, &kept);
     EXPECT_FALSE(refound.objectsKept);
     EXPECT_TRUE(refound.planeTracked);
     ASSERT_EQ(refound.clusters.size(), 2u) << refound.status;
-    EXPECT_TRUE(refound.clusters[0].box.contains({475, 235}) ||
-                refound.clusters[1].box.contains({475, 235}));
+    EXPECT_TRUE(refound.clusters[1].box.contains({475, 235})) << refound.clusters[1].box;
+    // The larger block, far from the move, is the earlier frame's cluster itself.
+    EXPECT_EQ(refound.keptClusters, 1);
+    EXPECT_EQ(refound.clusters[0].cloud, found.clusters[0].cloud);
+    // What a search of the whole frame finds.
+    const TabletopSegmentation whole = segmenter.segment(moved);
+    ASSERT_EQ(whole.clusters.size(), 2u);
+    for (std::size_t i = 0; i < 2; ++i) {
+        EXPECT_EQ(refound.clusters[i].points, whole.clusters[i].points);
+        EXPECT_EQ(refound.clusters[i].box, whole.clusters[i].box);
+    }
+    // Each block is measured from the frame its objects were found in: the moved scene, seen
+    // again with fresh noise, holds still everywhere.
+    EXPECT_TRUE(segmenter.segment(twoBlocks(460, 9), std::nullopt, &refound).objectsKept);
 
     // cloud.keep.max_change_m 0: segmented on every frame.
     ParameterSet params;
     params.set(param::cloud_keep_max_change_m, 0.0);
     EXPECT_FALSE(TabletopSegmenter(params).segment(again, std::nullopt, &found).objectsKept);
+}
+
+TEST(TabletopSegmenter, AnObjectBesideAMoveIsFoundAgainAndACameraMoveKeepsNone) {
+    const Frame first = twoBlocks();
+    const TabletopSegmenter segmenter;
+    const TabletopSegmentation found = segmenter.segment(first);
+    ASSERT_EQ(found.clusters.size(), 2u) << found.status;
+
+    // A hand comes in 10 px beside the larger block (within a block of its box): that block is
+    // searched again with the hand, the one far away is kept.
+    Frame hand = first;
+    addBlock(hand, {250, 250, 20, 20}, 0.1);
+    const TabletopSegmentation beside = segmenter.segment(hand, std::nullopt, &found);
+    EXPECT_EQ(beside.keptClusters, 1);
+    EXPECT_EQ(beside.clusters.size(), 3u) << beside.status;
+
+    // The camera was lifted by 10 cm: the table is fit again and no cluster is kept.
+    Frame lifted = tableFrame(kCameraHeight + 0.1);
+    addBlock(lifted, {400, 220, 30, 30}, 0.04);
+    const TabletopSegmentation refit = segmenter.segment(lifted, std::nullopt, &found);
+    EXPECT_FALSE(refit.planeTracked);
+    EXPECT_EQ(refit.keptClusters, 0);
+    ASSERT_EQ(refit.clusters.size(), 1u) << refit.status;
+    EXPECT_NE(refit.clusters[0].cloud, found.clusters[1].cloud);
+
+    // The voxel path, the reference, searches the whole frame.
+    ParameterSet voxel;
+    voxel.set(param::cloud_method, std::string("voxel"));
+    const TabletopSegmenter reference(voxel);
+    EXPECT_EQ(reference.segment(hand, std::nullopt, &found).keptClusters, 0);
 }
