@@ -18,7 +18,6 @@ const char* const GraspPanel::kNoArm =
     "There is no arm: this pipeline runs without one, so nothing can be jogged, taught or "
     "executed";
 const char* const GraspPanel::kNoResult = "Waiting for the pipeline's first result";
-const char* const GraspPanel::kStopUnavailable = "Nothing to stop: the arm is not moving";
 const char* const GraspPanel::kJogWhileExecuting =
     "The arm is executing a grasp: Stop it before jogging";
 const std::array<JogStep, 3> GraspPanel::kSteps{{{"1 mm / 1°", 0.001, 1.0, 0.02},
@@ -189,6 +188,10 @@ GraspPanel::GraspPanel(WorkerBridge* bridge, QWidget* parent)
     connect(teach_, &QPushButton::clicked, this, &GraspPanel::teach);
     connect(execute_, &QPushButton::clicked, this, &GraspPanel::execute);
     connect(stop_, &QPushButton::clicked, this, &GraspPanel::stop);
+    // Esc stops from anywhere in the window, disabled button or not: an E-stop is never refused.
+    auto* stopKey = new QShortcut(QKeySequence(Qt::Key_Escape), this);
+    stopKey->setContext(Qt::WindowShortcut);
+    connect(stopKey, &QShortcut::activated, this, &GraspPanel::stop);
     setResult(nullptr);
 }
 
@@ -303,10 +306,9 @@ void GraspPanel::updateControls() {
     execute_->setToolTip(grasp->canExecute
                              ? tr("Approaches, closes the fingers and lifts, after you confirm")
                              : QString::fromStdString(grasp->executeUnavailable));
-    const bool canStop = grasp->armMoving || executing;
-    stop_->setEnabled(canStop);
-    stop_->setToolTip(canStop ? tr("Halts the arm at once, ahead of every queued command")
-                              : tr(kStopUnavailable));
+    // Stop never waits for the arm to look busy: a result is already old when it is shown.
+    stop_->setEnabled(true);
+    stop_->setToolTip(tr("Halts the arm at once (Esc), whatever it is doing"));
 }
 
 void GraspPanel::updateJogTooltips() {
@@ -351,28 +353,33 @@ void GraspPanel::execute() {
         report(core::MessageLevel::Info, tr("Execute grasp: cancelled, the arm stays put"));
         return;
     }
-    postCommand(tr("Execute grasp"), Lane::Queued, [](core::FrameProcessor& processor) {
+    postCommand(tr("Execute grasp"), Lane::Motion, [](core::FrameProcessor& processor) {
         processor.executeGrasp();
         return std::string("started; Stop halts the arm at once");
     });
 }
 
 void GraspPanel::stop() {
-    postCommand(tr("Stop"), Lane::Urgent, [](core::FrameProcessor& processor) {
-        processor.stopArm();
-        return std::string("the arm was told to halt");
-    });
+    if (!bridge_) return;
+    bridge_->emergencyStop();
+    report(core::MessageLevel::Info, tr("Stop: the arm was told to halt at once"));
 }
 
 void GraspPanel::postCommand(const QString& name, Lane lane,
                              std::function<std::string(core::FrameProcessor&)> call) {
     if (!bridge_) return;  // the controls are disabled without a bridge
     const bool isJog = lane == Lane::Jog;
-    auto job = [self = QPointer<GraspPanel>(this), name, isJog,
+    const bool moves = lane != Lane::Queued;
+    const std::atomic<std::uint64_t>* stops = &bridge_->emergencyStops();
+    auto job = [self = QPointer<GraspPanel>(this), name, isJog, moves, stops,
+                stopsWhenAsked = stops->load(),
                 call = std::move(call)](core::FrameProcessor& processor) {
         core::MessageLevel level = core::MessageLevel::Info;
         QString text;
         try {
+            // A motion must never undo a Stop pressed while it waited for the worker.
+            if (moves && stops->load() != stopsWhenAsked)
+                throw std::runtime_error("Stop was pressed after it was asked for");
             text = QString::fromStdString(call(processor));
             if (!text.isEmpty()) text = QStringLiteral("%1: %2").arg(name, text);
         } catch (const std::runtime_error& e) {  // refused now, with a reason for the user
@@ -388,11 +395,7 @@ void GraspPanel::postCommand(const QString& name, Lane lane,
             if (!text.isEmpty()) self->report(level, text);
         });
     };
-    if (lane == Lane::Urgent) {
-        bridge_->postUrgent(name, std::move(job));
-    } else {
-        bridge_->post(name, std::move(job));
-    }
+    bridge_->post(name, std::move(job));
 }
 
 QString GraspPanel::planSummary(const core::GraspResult& grasp, const core::FrameResult& result) {

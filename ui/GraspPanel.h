@@ -31,11 +31,12 @@ struct JogStep {
 
 /// The grasp controls: jog buttons and keys that move the hand (arm base axes, hand axes, the
 /// fingers) by a chosen step, "Teach grasp", "Execute grasp" after the user confirms the plan,
-/// "Stop" (ahead of every queued command), and the plan, execution and outcome of the newest
-/// result. Enabled from the result's GraspResult; without one (no arm) everything is disabled and
-/// says why. Commands run on the worker through the bridge; their answers and refusals go to the
-/// panel's status line and the log. Jog keys work while the panel has the keyboard focus (click
-/// it), never while typing in another panel.
+/// "Stop" (and Esc anywhere in the window: the E-stop, which waits for nothing and is always
+/// enabled with an arm), and the plan, execution and outcome of the newest result. Enabled from
+/// the result's GraspResult; without one (no arm) everything is disabled and says why. Commands
+/// run on the worker through the bridge; their answers and refusals go to the panel's status
+/// line and the log; a motion asked for before a Stop is refused. Jog keys work while the panel
+/// has the keyboard focus (click it), never while typing in another panel.
 class GraspPanel : public QWidget {
     Q_OBJECT
 public:
@@ -43,8 +44,6 @@ public:
     static const char* const kNoArm;
     /// Shown before the first result arrives.
     static const char* const kNoResult;
-    /// Why Stop is disabled.
-    static const char* const kStopUnavailable;
     /// Why jogging is disabled during an execution.
     static const char* const kJogWhileExecuting;
     /// The step sizes offered; index kDefaultStep is chosen at start.
@@ -106,9 +105,10 @@ private:
     void teach();
     void execute();
     void stop();
-    /// How a command goes to the worker: behind the queued ones, ahead of them (Stop), or as the
-    /// one jog allowed on the worker at a time.
-    enum class Lane { Queued, Urgent, Jog };
+    /// How a command goes to the worker: behind the queued ones; as a motion, which is refused
+    /// when Stop was pressed after it was asked for; or as a jog, the one motion allowed on the
+    /// worker at a time.
+    enum class Lane { Queued, Motion, Jog };
     /// Runs `call` on the worker and reports its message (when not empty) or its refusal.
     void postCommand(const QString& name, Lane lane,
                      std::function<std::string(core::FrameProcessor&)> call);

@@ -171,9 +171,9 @@ void WorkerBridge::post(const QString& name,
     worker_->post(command(name, std::move(job)));
 }
 
-void WorkerBridge::postUrgent(const QString& name,
-                              std::function<GuiContinuation(core::FrameProcessor&)> job) {
-    worker_->postUrgent(command(name, std::move(job)));
+void WorkerBridge::emergencyStop() {
+    ++emergencyStops_;
+    worker_->emergencyStop();
 }
 
 void WorkerBridge::setParameters(const core::ParameterSet& params) {

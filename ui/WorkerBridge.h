@@ -99,9 +99,12 @@ public:
     /// Continuations run in the bridge's context, so none runs once the bridge is gone: capture
     /// a QPointer to a receiver that may go earlier.
     void post(const QString& name, std::function<GuiContinuation(core::FrameProcessor&)> job);
-    /// As post(), but the job runs ahead of every queued command (Stop): at the worker's next
-    /// pause between frames or commands, however many commands wait.
-    void postUrgent(const QString& name, std::function<GuiContinuation(core::FrameProcessor&)> job);
+    /// The E-stop: the arm halts at once, without waiting for the frame or command in progress
+    /// (core::Worker::emergencyStop()). GUI thread.
+    void emergencyStop();
+    /// How many times emergencyStop() was called: an arm motion asked for before the last one
+    /// must not run. Any thread; it lives as long as the bridge, and so outlives every job.
+    const std::atomic<std::uint64_t>& emergencyStops() const { return emergencyStops_; }
 
 public slots:
     /// Applies new parameters to the source at once and to the pipeline between frames.
@@ -141,6 +144,7 @@ private:
     QTimer coalesceTimer_;
     DisplayResult latest_;
     std::atomic<std::uint64_t> results_{0};  ///< results published by the worker
+    std::atomic<std::uint64_t> emergencyStops_{0};
     /// (time, results_) samples of about the last second, for the fps estimate.
     std::deque<std::pair<std::chrono::steady_clock::time_point, std::uint64_t>> rateSamples_;
 };

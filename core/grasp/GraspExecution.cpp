@@ -90,6 +90,11 @@ void GraspExecution::stop() {
     }
 }
 
+void GraspExecution::requestStop() {
+    stopRequested_.store(true);
+    driver_.stop();
+}
+
 bool GraspExecution::abortOnObservation(const GraspObservation& observation) {
     if (phase_ != GraspPhase::ToPregrasp && phase_ != GraspPhase::Approach) return false;
     if (!observation.locked) {
@@ -110,6 +115,7 @@ bool GraspExecution::abortOnObservation(const GraspObservation& observation) {
 }
 
 void GraspExecution::advance(double dtSeconds, const GraspObservation& observation) {
+    if (stopRequested_.exchange(false)) stop();
     if (abortOnObservation(observation)) {
         driver_.advance(0.0);  // takes the stop now, whatever dt is
         return;

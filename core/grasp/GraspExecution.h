@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <optional>
 #include <string>
 
@@ -36,7 +37,7 @@ struct GraspObservation {
 /// one the fingers close fully), Lift (moveLinear to the lift, a held object following the hand),
 /// Done. Ends in Failed when the driver refuses a move or faults, Aborted when the lock is lost
 /// or the object moves during ToPregrasp or Approach, Stopped on stop(). Owner thread only
-/// (the driver's); stop() too, as the driver's stop() takes effect at its next control step.
+/// (the driver's), but for requestStop(), the E-stop.
 class GraspExecution {
 public:
     /// Drives `driver`, closing in `world` (null: a real arm); both must outlive it.
@@ -59,6 +60,11 @@ public:
     /// Halts the arm at once (driver stop(): no motion after its next control step); a running
     /// execution ends Stopped.
     void stop();
+
+    /// The E-stop: thread safe, never blocks, also while the owner runs advance(). The driver
+    /// halts at once (its stop()); the execution ends Stopped at the owner's next advance(),
+    /// one start()ed before that too: the stop wins every race with a command.
+    void requestStop();
 
     /// Whether a move of the grasp is under way (ToPregrasp .. Lift).
     bool running() const;
@@ -93,6 +99,7 @@ private:
     std::string outcomeReason_;
     std::string outcomeDetail_;
     std::optional<Eigen::Vector3d> startCentroid_;
+    std::atomic<bool> stopRequested_{false};  ///< requestStop() not yet taken by advance()
 };
 
 }  // namespace lasergrasp::core

@@ -52,6 +52,10 @@ public:
     virtual void executeGrasp() { throw std::logic_error("this pipeline has no arm to execute"); }
     /// Halts the arm at once, whatever it is doing (never throws).
     virtual void stopArm() {}
+    /// The E-stop: halts the arm at once from any thread, also while process() or a command
+    /// runs on the worker thread, however long it takes. Never blocks, never throws; a running
+    /// grasp ends Stopped at the next frame. No effect for a processor without an arm.
+    virtual void emergencyStop() {}
 };
 
 }  // namespace lasergrasp::core

@@ -33,8 +33,8 @@ struct FrameResult {
     /// The frame budget: the pipeline took longer than the source's frame period, so the frames
     /// that came meanwhile were dropped (the newest is taken next, never a backlog).
     bool late = false;
-    std::string status;       ///< what happened, for the user ("locked: cup 0.93")
-    std::string error;        ///< why the pipeline stopped on this frame; empty when it did not
+    std::string status;  ///< what happened, for the user ("locked: cup 0.93")
+    std::string error;   ///< why the pipeline stopped on this frame; empty when it did not
 
     bool ok() const { return error.empty(); }
 };

@@ -23,7 +23,7 @@ namespace lasergrasp::core {
 /// lock and the object's centroid as its observation, plans for the locked object when it has a
 /// good pose and its library a taught grasp (again only when the pose or the arm's joints moved
 /// past grasp.replan.*: a plan costs milliseconds), and says what the grasp panel may offer.
-/// Worker thread only.
+/// Worker thread only, but for requestStop().
 class GraspStage {
 public:
     /// Throws std::invalid_argument when the setup has no driver.
@@ -57,6 +57,8 @@ public:
 
     /// Halts the arm at once; a running execution ends Stopped. Never throws.
     void stop() { execution_.stop(); }
+    /// The E-stop, from any thread: see GraspExecution::requestStop().
+    void requestStop() { execution_.requestStop(); }
 
     /// The arm driven.
     const ArmDriver& driver() const { return *setup_.driver; }

@@ -45,6 +45,7 @@ public:
     std::string teachGrasp() override { return inner_->teachGrasp(); }
     void executeGrasp() override { inner_->executeGrasp(); }
     void stopArm() override { inner_->stopArm(); }
+    void emergencyStop() override { inner_->emergencyStop(); }
 
 private:
     std::unique_ptr<FrameProcessor> inner_;

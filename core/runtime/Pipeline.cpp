@@ -102,6 +102,10 @@ void Pipeline::stopArm() {
     if (grasp_) grasp_->stop();
 }
 
+void Pipeline::emergencyStop() {
+    if (grasp_) grasp_->requestStop();  // grasp_ is set once, by the constructor
+}
+
 void Pipeline::setParameters(const ParameterSet& params) {
     // Reloading the model is slow: only when a value the CNN is built from has changed.
     static const char* const kCnnKeys[] = {

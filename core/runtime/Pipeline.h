@@ -63,6 +63,7 @@ public:
     std::string teachGrasp() override;
     void executeGrasp() override;
     void stopArm() override;
+    void emergencyStop() override;
     /// The grasp stage; null without an arm.
     const GraspStage* graspStage() const { return grasp_.get(); }
 

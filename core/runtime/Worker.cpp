@@ -35,7 +35,12 @@ void Worker::start() {
     processThread_ = std::thread(&Worker::processLoop, this);
 }
 
+void Worker::emergencyStop() {
+    if (processor_) processor_->emergencyStop();
+}
+
 void Worker::stop() {
+    emergencyStop();
     if (!running_) return;
     {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -52,14 +57,6 @@ void Worker::post(WorkerCommand command) {
     {
         std::lock_guard<std::mutex> lock(mutex_);
         commands_.push_back(std::move(command));
-    }
-    wake_.notify_all();
-}
-
-void Worker::postUrgent(WorkerCommand command) {
-    {
-        std::lock_guard<std::mutex> lock(mutex_);
-        commands_.push_front(std::move(command));
     }
     wake_.notify_all();
 }

@@ -27,7 +27,7 @@ struct WorkerStats {
     std::uint64_t errors = 0;     ///< frames whose pipeline threw
     /// Frames that took the pipeline longer than the source's frame period (FrameResult::late).
     std::uint64_t late = 0;
-    std::uint64_t commands = 0;   ///< commands run
+    std::uint64_t commands = 0;  ///< commands run
 };
 
 /// A command for the worker thread (capture templates, teach grasp, set parameters, ...).
@@ -40,8 +40,8 @@ struct WorkerCommand {
 ///
 /// A capture thread grabs frames into a mailbox of one: a frame not yet taken is replaced
 /// by the newer one and counted as dropped, so the pipeline always works on the newest frame.
-/// The processing thread runs queued commands ahead of frames; urgent commands (stop,
-/// E-stop) go ahead of every queued one. A throwing stage or command becomes an error result
+/// The processing thread runs queued commands ahead of frames; the E-stop (emergencyStop())
+/// waits for neither. A throwing stage or command becomes an error result
 /// or message; the worker keeps running. Results leave through the callbacks, on the
 /// processing thread, as immutable values.
 class Worker {
@@ -60,14 +60,16 @@ public:
 
     /// Starts both threads; no effect when running.
     void start();
-    /// Stops and joins both threads; returns within one grab() and one pipeline run.
+    /// Halts the arm first (emergencyStop()), then stops and joins both threads; returns within
+    /// one grab() and one pipeline run.
     void stop();
     bool isRunning() const { return running_; }
 
     /// Queues a command behind the ones already queued.
     void post(WorkerCommand command);
-    /// Queues a command ahead of every queued one.
-    void postUrgent(WorkerCommand command);
+    /// The E-stop: the processor's arm halts at once, from any thread, however long the frame
+    /// or command in progress takes (FrameProcessor::emergencyStop()).
+    void emergencyStop();
     /// Applies parameters to the source at once and to the pipeline as a queued command.
     void setParameters(const ParameterSet& params);
     /// Forwards a laser aim to the source (see FrameSource::aimLaserAt).

@@ -1,5 +1,7 @@
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -13,6 +15,7 @@
 
 #include "DemoGrasps.h"
 #include "ShownTooltip.h"
+#include "sim/SimulatedArm.h"
 #include "ui/GraspPanel.h"
 #include "ui/WorkerBridge.h"
 
@@ -40,6 +43,7 @@ public:
     }
     void executeGrasp() override { record("execute"); }
     void stopArm() override { record("stop"); }
+    void emergencyStop() override { record("emergency stop"); }  // the GUI thread's
 
     /// Makes teachGrasp() refuse with `message` (empty: accept). Before the command runs only.
     void refuseTeaching(const std::string& message) {
@@ -157,8 +161,9 @@ TEST_F(GraspPanelTest, ControlsFollowTheGraspResultAndDisabledOnesSayWhy) {
     EXPECT_EQ(shownTooltip(*panel_->teachButton()), panel_->teachButton()->toolTip());
     EXPECT_FALSE(panel_->executeButton()->isEnabled());
     EXPECT_EQ(panel_->executeButton()->toolTip(), "No plan: no object locked");
-    EXPECT_FALSE(panel_->stopButton()->isEnabled());
-    EXPECT_EQ(panel_->stopButton()->toolTip(), GraspPanel::kStopUnavailable);
+    // Stop is enabled with the arm at rest too: the result shown is already old.
+    EXPECT_TRUE(panel_->stopButton()->isEnabled());
+    EXPECT_EQ(panel_->stopButton()->toolTip(), "Halts the arm at once (Esc), whatever it is doing");
     EXPECT_EQ(panel_->planLabel()->text(), "Plan: no object locked");
     EXPECT_EQ(panel_->phaseLabel()->text(), "Phase: idle (arm at rest)");
     EXPECT_EQ(panel_->outcomeLabel()->text(), "Outcome: not judged");
@@ -168,7 +173,7 @@ TEST_F(GraspPanelTest, ControlsFollowTheGraspResultAndDisabledOnesSayWhy) {
     show(ready);
     EXPECT_TRUE(panel_->teachButton()->isEnabled());
     EXPECT_TRUE(panel_->executeButton()->isEnabled());
-    EXPECT_FALSE(panel_->stopButton()->isEnabled());
+    EXPECT_TRUE(panel_->stopButton()->isEnabled());
     EXPECT_TRUE(panel_->planLabel()->text().startsWith("Plan: feasible: clear of the table by"));
     EXPECT_TRUE(panel_->planLabel()->styleSheet().contains(GraspPanel::kFeasible.name()));
 
@@ -199,7 +204,7 @@ TEST_F(GraspPanelTest, ControlsFollowTheGraspResultAndDisabledOnesSayWhy) {
     show(failed);
     EXPECT_EQ(panel_->outcomeLabel()->text(),
               "Outcome: failed: no thumb contact\nArm fault: joint 2 beyond its limit");
-    EXPECT_FALSE(panel_->stopButton()->isEnabled());  // ended, at rest
+    EXPECT_TRUE(panel_->stopButton()->isEnabled());  // ended, at rest: still enabled
 
     const core::GraspResult infeasible =
         test::demoGraspResult(test::demoForkSidePlan(), core::ArmState{core::homePose(), {}});
@@ -369,26 +374,89 @@ TEST_F(GraspPanelTest, ExecuteRunsOnlyAfterTheUserConfirmsThePlan) {
     EXPECT_EQ(arm_->calls().size(), 1u);
 }
 
-TEST_F(GraspPanelTest, StopGoesAheadOfQueuedCommands) {
+TEST_F(GraspPanelTest, StopWaitsForNothingAndAMotionAskedBeforeItIsRefused) {
     core::GraspResult moving = feasible();
-    moving.phase = core::GraspPhase::Lift;
+    moving.phase = core::GraspPhase::ToPregrasp;
     moving.armMoving = true;
     moving.canTeach = true;  // lets the test queue a command behind a busy worker
     show(moving);
-    // Hold the worker in a command so that the teach queues behind it, then press Stop.
+    panel_->activateWindow();
+    ASSERT_TRUE(QTest::qWaitForWindowActive(panel_.get()));
+    panel_->setConfirmExecute([](const QString&) { return true; });
+    // Hold the worker in a command, queue an execute and a teach behind it, then press Esc.
     std::atomic<bool> release{false};
     bridge_->post("hold", [&release](core::FrameProcessor&) {
         while (!release) std::this_thread::sleep_for(std::chrono::milliseconds(1));
         return WorkerBridge::GuiContinuation();
     });
+    show(feasible());
+    QTest::mouseClick(panel_->executeButton(), Qt::LeftButton);
     QTest::mouseClick(panel_->teachButton(), Qt::LeftButton);
-    ASSERT_TRUE(panel_->stopButton()->isEnabled());
-    QTest::mouseClick(panel_->stopButton(), Qt::LeftButton);
+    QTest::keyClick(panel_->window(), Qt::Key_Escape);
+    // The stop reached the arm while the worker was still busy.
+    EXPECT_EQ(arm_->calls(), (std::vector<std::string>{"emergency stop"}));
     release = true;
     waitForWorker();
-    EXPECT_EQ(arm_->calls(), (std::vector<std::string>{"stop", "teach"}));
-    EXPECT_TRUE(log_.contains("0: Stop: the arm was told to halt"))
+    // The execute asked for before the stop does not run; the teach moves nothing and does.
+    EXPECT_EQ(arm_->calls(), (std::vector<std::string>{"emergency stop", "teach"}));
+    EXPECT_TRUE(log_.contains("0: Stop: the arm was told to halt at once"))
         << log_.join('\n').toStdString();
+    EXPECT_TRUE(log_.contains("1: Execute grasp refused: Stop was pressed after it was asked for"))
+        << log_.join('\n').toStdString();
+    // Asked for after the stop, it runs.
+    QTest::mouseClick(panel_->executeButton(), Qt::LeftButton);
+    waitForWorker();
+    EXPECT_EQ(arm_->calls().back(), "execute");
+}
+
+/// A pipeline whose E-stop halts a simulated arm.
+class SimulatedArmProcessor : public core::FrameProcessor {
+public:
+    core::FrameResult process(const core::FramePtr&) override { return {}; }
+    void emergencyStop() override { arm.stop(); }
+    core::SimulatedArm arm;  ///< driven by the test thread, its owner
+};
+
+TEST(GraspPanelEmergencyStopTest, EscHaltsTheArmWithin50MsWhileTheWorkerIsBusy) {
+    auto processor = std::make_unique<SimulatedArmProcessor>();
+    core::SimulatedArm& arm = processor->arm;
+    WorkerBridge bridge(nullptr, std::move(processor));
+    bridge.start();
+    GraspPanel panel(&bridge);
+    panel.show();
+    panel.activateWindow();
+    ASSERT_TRUE(QTest::qWaitForWindowActive(&panel));
+    panel.setResult(test::withGrasp(nullptr, feasible()));
+    // Keep the worker busy for the whole measurement, as a slow frame (a pose estimate) would,
+    // and let it go however the test ends.
+    std::atomic<bool> release{false};
+    bridge.post("slow frame", [&release](core::FrameProcessor&) {
+        while (!release) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        return WorkerBridge::GuiContinuation();
+    });
+    const std::shared_ptr<void> releaseAtExit(nullptr, [&release](void*) { release = true; });
+    core::JacoJoints away = arm.state().joints;
+    away.q[0] += 0.5;
+    std::vector<double> latencyMs;
+    for (int attempt = 0; attempt < 100; ++attempt) {
+        arm.clearFault();
+        ASSERT_TRUE(arm.moveToJoints(away, 0.5).accepted);
+        arm.advance(arm.controlStepS());
+        ASSERT_TRUE(arm.isMoving());
+        const auto pressed = std::chrono::steady_clock::now();
+        QTest::keyClick(panel.window(), Qt::Key_Escape);
+        while (arm.isMoving() || !arm.fault().latched) {
+            ASSERT_LT(std::chrono::steady_clock::now() - pressed, std::chrono::seconds(1));
+        }
+        latencyMs.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - pressed)
+                .count());
+        arm.advance(arm.controlStepS());  // the driver takes the stop: no motion after it
+    }
+    std::sort(latencyMs.begin(), latencyMs.end());
+    EXPECT_LE(latencyMs[98], 50.0) << "p99 of 100 stops";
+    std::printf("E-stop, key to halted arm: p50 %.3f ms, p99 %.3f ms\n", latencyMs[49],
+                latencyMs[98]);
 }
 
 TEST_F(GraspPanelTest, TeachReportsTheAnswerOrTheRefusalInThePanelAndTheLog) {

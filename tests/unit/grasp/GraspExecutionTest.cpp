@@ -1,4 +1,5 @@
 #include <memory>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -118,6 +119,30 @@ TEST(GraspExecution, StopHaltsWithinOneControlStep) {
     for (int j = 0; j < 6; ++j) EXPECT_NEAR(halted.q[j], before.q[j], 1e-12) << "joint " << j;
     EXPECT_EQ(arm.fault().message, "stopped by the user");
     EXPECT_TRUE(arm.fault().latched);
+}
+
+TEST(GraspExecution, TheEStopFromAnotherThreadHaltsAtOnceAndEndsStopped) {
+    const GraspPlan plan = topDownPlan(sceneWithOnly(ObjectKind::Mouse), 0.03);
+    SimulatedArm arm;
+    GraspExecution execution(arm, nullptr, graspExecutionOptionsFrom(ParameterSet()));
+    ASSERT_TRUE(execution.start(plan, seen()));
+    execution.advance(0.4, seen());
+    ASSERT_TRUE(arm.isMoving());
+    const JacoJoints before = arm.state().joints;
+    std::thread([&execution] { execution.requestStop(); }).join();
+    // Halted before the owner runs again: the driver took the stop at once.
+    EXPECT_FALSE(arm.isMoving());
+    EXPECT_TRUE(arm.fault().latched);
+    execution.advance(1.0, seen());
+    EXPECT_EQ(execution.phase(), GraspPhase::Stopped);
+    EXPECT_EQ(execution.status(), "stopped by the user");
+    for (int j = 0; j < 6; ++j) EXPECT_NEAR(arm.state().joints.q[j], before.q[j], 1e-12);
+    // Taken once: a later execution is not stopped by it.
+    arm.clearFault();
+    const GraspPlan again = topDownPlan(sceneWithOnly(ObjectKind::Mouse), 0.03);
+    ASSERT_TRUE(execution.start(again, seen())) << execution.status();
+    execution.advance(0.1, seen());
+    EXPECT_EQ(execution.phase(), GraspPhase::ToPregrasp);
 }
 
 TEST(GraspExecution, AbortsWhenTheLockIsLostDuringTheApproach) {

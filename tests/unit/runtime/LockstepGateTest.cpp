@@ -69,5 +69,19 @@ TEST(LockstepGateTest, OpeningTheGateReleasesASourceWaitingForAFrameNobodyWillPr
     EXPECT_LT(waited, LockstepGate::kStallTimeout / 2);
 }
 
+TEST(LockstepGateTest, TheEmergencyStopPassesThroughTheGate) {
+    struct Stoppable : core::FrameProcessor {
+        core::FrameResult process(const core::FramePtr&) override { return {}; }
+        void emergencyStop() override { ++stops; }
+        int stops = 0;
+    };
+    auto inner = std::make_unique<Stoppable>();
+    const Stoppable* stoppable = inner.get();
+    auto gate = std::make_shared<LockstepGate>();
+    const auto gated = gate->wrap(std::move(inner));
+    gated->emergencyStop();
+    EXPECT_EQ(stoppable->stops, 1);
+}
+
 }  // namespace
 }  // namespace lasergrasp::core

@@ -157,7 +157,7 @@ TEST(Worker, ThrowingStageBecomesErrorResultAndWorkerGoesOn) {
     EXPECT_EQ(worker.stats().errors, static_cast<std::uint64_t>(errors));
 }
 
-TEST(Worker, RunsCommandsInOrderWithUrgentFirstAndSurvivesThrowingCommands) {
+TEST(Worker, RunsCommandsInOrderAndSurvivesThrowingCommands) {
     Collector out;
     Worker worker(nullptr, std::make_unique<SlowProcessor>(0ms, 0), out.callbacks());
     std::vector<std::string> order;
@@ -168,18 +168,40 @@ TEST(Worker, RunsCommandsInOrderWithUrgentFirstAndSurvivesThrowingCommands) {
                                  order.push_back(name);
                              }};
     };
-    // Queue before start so that the urgent one has others to overtake.
     worker.post(record("a"));
     worker.post({"bad", [](FrameProcessor&) { throw std::runtime_error("no arm"); }});
     worker.post(record("b"));
-    worker.postUrgent(record("stop"));
     worker.start();
     ASSERT_TRUE(worker.waitUntilDrained(5s));
     worker.stop();
-    EXPECT_EQ(order, (std::vector<std::string>{"stop", "a", "b"}));
+    EXPECT_EQ(order, (std::vector<std::string>{"a", "b"}));
     ASSERT_EQ(out.messages.size(), 1u);
     EXPECT_NE(out.messages[0].find("no arm"), std::string::npos);
-    EXPECT_EQ(worker.stats().commands, 4u);
+    EXPECT_EQ(worker.stats().commands, 3u);
+}
+
+/// A processor whose frames take `cost` and which counts its E-stops.
+class EmergencyStopCounter : public SlowProcessor {
+public:
+    explicit EmergencyStopCounter(std::chrono::milliseconds cost) : SlowProcessor(cost, 0) {}
+    void emergencyStop() override { ++stops; }
+    std::atomic<int> stops{0};
+};
+
+TEST(Worker, TheEmergencyStopWaitsForNoFrameAndStopHaltsTheArmFirst) {
+    Collector out;
+    auto processor = std::make_unique<EmergencyStopCounter>(1000ms);
+    EmergencyStopCounter* counter = processor.get();
+    Worker worker(std::make_unique<CountingSource>(1ms), std::move(processor), out.callbacks());
+    worker.start();
+    std::this_thread::sleep_for(50ms);  // inside the first one-second frame
+    const auto before = std::chrono::steady_clock::now();
+    worker.emergencyStop();
+    EXPECT_EQ(counter->stops, 1);
+    EXPECT_LT(std::chrono::steady_clock::now() - before, 10ms);
+    EXPECT_EQ(worker.stats().processed, 0u);  // the frame is still running
+    worker.stop();
+    EXPECT_EQ(counter->stops, 2);
 }
 
 TEST(Worker, ReportsTheEndOfTheSource) {
