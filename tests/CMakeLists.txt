@@ -75,6 +75,16 @@ add_test(NAME cli_bad_params_file_is_an_error
          COMMAND lasergrasp-cli run --params /nonexistent/params.json --frames 3)
 set_tests_properties(cli_bad_params_file_is_an_error PROPERTIES
     PASS_REGULAR_EXPRESSION "error: /nonexistent/params.json: cannot open the file" LABELS cli)
+# A library that does not load is said, and the run goes on without it.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/params-bad-library-dir.json
+     "{\"schema\": 1, \"parameters\": {\"pose.library_dir\": "
+     "\"${CMAKE_CURRENT_SOURCE_DIR}/data/library-dir-with-a-bad-library\"}}")
+add_test(NAME cli_run_says_which_library_was_left_out
+         COMMAND lasergrasp-cli run --frames 3
+                 --params ${CMAKE_CURRENT_BINARY_DIR}/params-bad-library-dir.json)
+set_tests_properties(cli_run_says_which_library_was_left_out PROPERTIES
+    PASS_REGULAR_EXPRESSION "warning: template library left out: .*broken/metadata.json.*frames processed"
+    LABELS cli)
 add_test(NAME cli_missing_laser_weights_is_an_error
          COMMAND lasergrasp-cli run --frames 3
                  --params ${CMAKE_CURRENT_SOURCE_DIR}/data/params-missing-laser-weights.json)
@@ -195,3 +205,4 @@ set_tests_properties(cli_eval_footage_needs_an_ending_source PROPERTIES LABELS c
 
 get_property(cli_tests DIRECTORY PROPERTY TESTS)
 set_property(TEST ${cli_tests} APPEND PROPERTY ENVIRONMENT "${LASERGRASP_TEST_ENVIRONMENT}")
+

@@ -50,6 +50,15 @@ std::string turnsText(const std::vector<double>& turnsRad) {
     return text;
 }
 
+/// The pipeline of `params`, each template library it could not load said on stderr: a library
+/// left out is a kind the lock cannot name.
+std::unique_ptr<core::Pipeline> pipelineSayingWhatDidNotLoad(const core::ParameterSet& params) {
+    auto pipeline = std::make_unique<core::Pipeline>(params);
+    for (const std::string& error : pipeline->templateLibraries().errors)
+        std::cerr << "warning: template library left out: " << error << '\n';
+    return pipeline;
+}
+
 }  // namespace
 
 void addSourceOptions(CLI::App& cmd, SourceArgs& args) {
@@ -68,8 +77,8 @@ int runOnSource(const SourceArgs& args, const core::ParameterSet& params, std::u
     app::OpenedSource opened = open(args, params);
     const bool lockstep = !opened.source->info().live && !args.realtime;
     const auto report =
-        core::runHeadless(std::move(opened.source), std::make_unique<core::Pipeline>(params),
-                          frames, lockstep, opened.simulation);
+        core::runHeadless(std::move(opened.source), pipelineSayingWhatDidNotLoad(params), frames,
+                          lockstep, opened.simulation);
     writeJson(report.toJson(), jsonPath);
     std::cerr << report.frames << " frames processed at " << report.fps << " fps, "
               << report.dropped << " dropped, pipeline p50 " << report.msPerFrameP50
@@ -87,7 +96,7 @@ int recordCommand(const SourceArgs& args, const core::ParameterSet& params, cons
     app::OpenedSource opened = open(args, params);
     const auto report =
         core::recordSession(std::move(opened.source), opened.simulation,
-                            std::make_unique<core::Pipeline>(params), params, out, frames);
+                            pipelineSayingWhatDidNotLoad(params), params, out, frames);
     writeJson(report.toJson(), jsonPath);
     std::cerr << report.frames << " frames recorded at " << report.fps << " fps, " << report.dropped
               << " dropped, " << report.processed << " processed\n";

@@ -12,6 +12,12 @@ namespace lasergrasp::core {
 
 namespace {
 
+/// A PCD header is a few hundred bytes; only this much is searched for its sizes.
+constexpr std::size_t kMaxHeaderBytes = 64 * 1024;
+/// The smallest point of a body PCL reads without decompressing: "0 0 0\n" in ASCII (binary
+/// takes 12 bytes for x, y and z).
+constexpr std::uint64_t kMinBytesPerPoint = 6;
+
 /// Why a PCD header cannot describe the file's cloud, or "". PCL 1.13 trusts any header its
 /// readHeader() accepts, and that includes garbage bytes (no fields, no points): reading the body
 /// of such a file crashes, so every size the body reader relies on is checked against the file.
@@ -60,18 +66,64 @@ std::string pcdHeaderProblem(const pcl::PCLPointCloud2& header, int dataType, un
     return "";
 }
 
+/// What the header of a PCD file announces, read by hand because PCL's readHeader() allocates
+/// all the points at once.
+struct AnnouncedSize {
+    std::uint64_t points = 0;  ///< the larger of POINTS and WIDTH x HEIGHT (saturated)
+    bool compressed = false;   ///< DATA binary_compressed
+};
+
+AnnouncedSize announcedSize(const std::string& bytes) {
+    std::istringstream header(bytes.substr(0, kMaxHeaderBytes));
+    AnnouncedSize out;
+    std::uint64_t points = 0, width = 0, height = 1;
+    for (std::string line; std::getline(header, line);) {
+        std::istringstream words(line);
+        std::string key, value;
+        if (!(words >> key >> value)) continue;
+        if (key == "DATA") {
+            out.compressed = value == "binary_compressed";
+            break;
+        }
+        std::uint64_t number = 0;
+        if (!(std::istringstream(value) >> number)) continue;  // malformed: PCL's to reject
+        if (key == "POINTS") points = number;
+        if (key == "WIDTH") width = number;
+        if (key == "HEIGHT") height = number;
+    }
+    const std::uint64_t grid =
+        height != 0 && width > UINT64_MAX / height ? UINT64_MAX : width * height;
+    out.points = std::max(points, grid);
+    return out;
+}
+
 }  // namespace
 
 pcl::PCLPointCloud2 readPcdChecked(const std::string& file, const PcdRequirements& need) {
     const auto fail = [&](const std::string& problem) { throw PcdError(file + ": " + problem); };
     std::error_code ec;
     if (!std::filesystem::is_regular_file(file, ec)) fail("file not found");
+    const std::uintmax_t size = std::filesystem::file_size(file, ec);
+    if (!ec && size > need.maxFileBytes) {
+        fail("too large (" + std::to_string(size >> 20) + " MiB, the limit is " +
+             std::to_string(need.maxFileBytes >> 20) + " MiB)");
+    }
     // Read once into memory, so the header checks and the body read see the same bytes.
     std::ifstream in(file, std::ios::binary);
     std::ostringstream content;
     if (in) content << in.rdbuf();
     if (!in || in.bad()) fail("cannot read the file");
     const std::string bytes = content.str();
+    const AnnouncedSize announced = announcedSize(bytes);
+    if (announced.points > need.maxPoints) {
+        fail("its header announces " + std::to_string(announced.points) +
+             " points, more than the " + std::to_string(need.maxPoints) + " allowed");
+    }
+    // A compressed body may hold more points than bytes: it is bounded by maxPoints alone.
+    if (!announced.compressed && announced.points > bytes.size() / kMinBytesPerPoint) {
+        fail("not a readable PCD file (shorter than the " + std::to_string(announced.points) +
+             " points its header announces)");
+    }
 
     pcl::PCDReader reader;
     pcl::PCLPointCloud2 blob;

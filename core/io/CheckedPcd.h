@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -17,10 +18,17 @@ public:
 struct PcdRequirements {
     bool rgb = false;              ///< an rgb or rgba field
     bool allowCompressed = false;  ///< binary_compressed data (its sizes are checked by PCL only)
+    /// Larger files are refused before they are read: a 4K organized cloud is about 130 MB.
+    std::uint64_t maxFileBytes = std::uint64_t{1} << 30;
+    /// Headers announcing more points are refused before anything is allocated for them:
+    /// 50 million points are six 4K frames.
+    std::uint64_t maxPoints = 50'000'000;
 };
 
 /// Reads a PCD file (ASCII or binary) after checking every size PCL's body reader relies on:
-/// PCL 1.13 accepts garbage bytes as a header and then crashes or hangs reading the body.
+/// PCL 1.13 accepts garbage bytes as a header and then crashes or hangs reading the body, and
+/// its header reader allocates whatever the header announces, so the announced points are
+/// checked against the file and `need` before PCL sees the header.
 /// Requires float x, y, z fields, at least one point, and what `need` says.
 /// Throws PcdError ("<file>: file not found", "<file>: not a readable PCD file ...").
 pcl::PCLPointCloud2 readPcdChecked(const std::string& file, const PcdRequirements& need);

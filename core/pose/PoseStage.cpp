@@ -35,16 +35,30 @@ std::vector<std::shared_ptr<const TemplateLibrary>> loadTemplateLibraries(
     std::error_code ec;
     if (!std::filesystem::is_directory(dir, ec)) return libraries;
     std::vector<std::filesystem::path> folders;
-    for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
-        if (entry.is_directory() && std::filesystem::exists(entry.path() / "metadata.json"))
-            folders.push_back(entry.path());
+    // Every call with an error code: one entry that cannot be read (a symlink loop, a folder
+    // without permission) is reported and the others still load.
+    const auto unreadable = [&](const std::filesystem::path& path, const std::error_code& why) {
+        errors.push_back(path.string() + ": cannot be read (" + why.message() + ")");
+    };
+    for (std::filesystem::directory_iterator it(dir, ec), end; it != end; it.increment(ec)) {
+        if (ec) break;
+        std::error_code entryError;
+        const std::filesystem::path metadata = it->path() / "metadata.json";
+        if (!it->is_directory(entryError)) {
+            if (entryError) unreadable(it->path(), entryError);
+        } else if (std::filesystem::exists(metadata, entryError)) {
+            folders.push_back(it->path());
+        } else if (entryError) {
+            unreadable(it->path(), entryError);
+        }
     }
+    if (ec) unreadable(dir, ec);
     std::sort(folders.begin(), folders.end());
     for (const auto& folder : folders) {
         try {
             libraries.push_back(
                 std::make_shared<const TemplateLibrary>(loadTemplateLibrary(folder.string())));
-        } catch (const TemplateLibraryError& e) {
+        } catch (const std::exception& e) {  // TemplateLibraryError, or a file system's error
             errors.push_back(e.what());
         }
     }
@@ -84,12 +98,11 @@ void PoseStage::waitForModels() const {
 void PoseStage::buildModel(std::size_t index) {
     // One library after another: a single background thread at a time beside the frames.
     ModelFuture before = index > 0 ? models_[index - 1] : ModelFuture();
-    models_[index] = std::async(std::launch::async,
-                                [library = libraries_[index], params = params_, before] {
-                                    if (before.valid()) before.wait();
-                                    return buildLibraryModel(*library, params);
-                                })
-                         .share();
+    models_[index] =
+        std::async(std::launch::async, [library = libraries_[index], params = params_, before] {
+            if (before.valid()) before.wait();
+            return buildLibraryModel(*library, params);
+        }).share();
 }
 
 std::shared_ptr<const PoseResult> PoseStage::update(

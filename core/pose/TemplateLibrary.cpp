@@ -15,6 +15,7 @@
 
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/common/io.h>
+#include <pcl/common/point_tests.h>
 #include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_cloud.h>
@@ -284,6 +285,13 @@ CloudXYZRGBConstPtr readCloud(const fs::path& path, const std::string& namedBy) 
     try {
         auto cloud = std::make_shared<CloudXYZRGB>();
         pcl::fromPCLPointCloud2(readPcdChecked(path.string(), {true, false}), *cloud);
+        // A view is a segmented cluster, dense: a NaN or an infinity in it would abort FLANN's
+        // k-d tree at the first lock.
+        for (std::size_t i = 0; i < cloud->size(); ++i) {
+            if (!pcl::isFinite((*cloud)[i]))
+                throw TemplateLibraryError(path.string() + ": point " + std::to_string(i) +
+                                           " is not finite (named by " + namedBy + ")");
+        }
         return cloud;
     } catch (const PcdError& e) {
         throw TemplateLibraryError(e.what());

@@ -99,14 +99,21 @@ TEST(GraspExecution, GoesThroughEveryPhaseInOrderAndEndsAtTheLift) {
     EXPECT_FALSE(arm.isMoving());
 }
 
-TEST(GraspExecution, StopHaltsWithinOneControlStep) {
-    const GraspPlan plan = topDownPlan(sceneWithOnly(ObjectKind::Mouse), 0.03);
+/// A top-down grasp of the mouse, 0.4 s into its move to the pre-grasp.
+class MovingGrasp : public ::testing::Test {
+protected:
+    void SetUp() override {
+        ASSERT_TRUE(execution.start(topDownPlan(sceneWithOnly(ObjectKind::Mouse), 0.03), seen()));
+        execution.advance(0.4, seen());
+        ASSERT_TRUE(arm.isMoving());
+        before = arm.state().joints;
+    }
     SimulatedArm arm;
-    GraspExecution execution(arm, nullptr, graspExecutionOptionsFrom(ParameterSet()));
-    ASSERT_TRUE(execution.start(plan, seen()));
-    execution.advance(0.4, seen());
-    ASSERT_TRUE(arm.isMoving());
-    const JacoJoints before = arm.state().joints;
+    GraspExecution execution{arm, nullptr, graspExecutionOptionsFrom(ParameterSet())};
+    JacoJoints before;
+};
+
+TEST_F(MovingGrasp, StopHaltsWithinOneControlStep) {
     execution.stop();
     EXPECT_EQ(execution.phase(), GraspPhase::Stopped);
     EXPECT_EQ(execution.status(), "stopped by the user");
@@ -121,15 +128,8 @@ TEST(GraspExecution, StopHaltsWithinOneControlStep) {
     EXPECT_TRUE(arm.fault().latched);
 }
 
-TEST(GraspExecution, TheEStopFromAnotherThreadHaltsAtOnceAndEndsStopped) {
-    const GraspPlan plan = topDownPlan(sceneWithOnly(ObjectKind::Mouse), 0.03);
-    SimulatedArm arm;
-    GraspExecution execution(arm, nullptr, graspExecutionOptionsFrom(ParameterSet()));
-    ASSERT_TRUE(execution.start(plan, seen()));
-    execution.advance(0.4, seen());
-    ASSERT_TRUE(arm.isMoving());
-    const JacoJoints before = arm.state().joints;
-    std::thread([&execution] { execution.requestStop(); }).join();
+TEST_F(MovingGrasp, TheEStopFromAnotherThreadHaltsAtOnceAndEndsStopped) {
+    std::thread([this] { execution.requestStop(); }).join();
     // Halted before the owner runs again: the driver took the stop at once.
     EXPECT_FALSE(arm.isMoving());
     EXPECT_TRUE(arm.fault().latched);

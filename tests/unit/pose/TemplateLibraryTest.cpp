@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +15,7 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include "pose/PoseStage.h"
 #include "pose/TemplateLibrary.h"
 
 using namespace lasergrasp::core;
@@ -299,6 +301,24 @@ TEST_F(TemplateLibraryTest, MissingOrCorruptCloudIsRejectedNamingThePcd) {
              return replaced(replaced(pcd, "WIDTH 7", "WIDTH 0"), "POINTS 7", "POINTS 0");
          },
          "the cloud has no points"},
+        // PCL's header reader allocates what the header announces (16 GB here, 44-88 s).
+        {"a billion points announced",
+         [](const std::string& pcd) {
+             return replaced(replaced(pcd, "WIDTH 7", "WIDTH 1000000000"), "POINTS 7",
+                             "POINTS 1000000000");
+         },
+         "its header announces 1000000000 points, more than the 50000000 allowed"},
+        {"a coordinate that is not a number",
+         [](const std::string& pcd) {
+             // The body is binary, x first: the first point's x becomes a quiet NaN.
+             const std::string data = "DATA binary\n";
+             const std::size_t body = pcd.find(data) + data.size();
+             return pcd.substr(0, body) + std::string("\x00\x00\xc0\x7f", 4) + pcd.substr(body + 4);
+         },
+         "point 0 is not finite"},
+        {"more points announced than the file can hold",
+         [](const std::string& pcd) { return replaced(pcd, "POINTS 7", "POINTS 4000000"); },
+         "not a readable PCD file (shorter than the 4000000 points its header announces)"},
     };
     saveTemplateLibrary(makeLibrary(3), dir_);
     const std::string pcd = cloudPath(1);
@@ -307,7 +327,9 @@ TEST_F(TemplateLibraryTest, MissingOrCorruptCloudIsRejectedNamingThePcd) {
     for (const Case& c : cases) {
         SCOPED_TRACE(c.what);
         std::ofstream(pcd, std::ios::binary | std::ios::trunc) << c.corrupt(good.str());
+        const auto start = std::chrono::steady_clock::now();
         const std::string message = loadError();
+        EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
         EXPECT_NE(message.find(pcd + ": " + c.message), std::string::npos) << message;
     }
     std::ofstream(pcd, std::ios::binary | std::ios::trunc) << good.str();
@@ -318,6 +340,24 @@ TEST_F(TemplateLibraryTest, MissingOrCorruptCloudIsRejectedNamingThePcd) {
     EXPECT_NE(message.find(pcd + ": missing (named by views[1].cloud of " + metadataPath()),
               std::string::npos)
         << message;
+}
+
+TEST_F(TemplateLibraryTest, AFolderOfLibrariesLoadsTheGoodOnesAndNamesTheOthers) {
+    saveTemplateLibrary(makeLibrary(3), dir_);
+    // A symlink loop, a library of an unknown schema, and a file that is no library.
+    fs::create_symlink(root_ / "loop-b", root_ / "loop-a");
+    fs::create_symlink(root_ / "loop-a", root_ / "loop-b");
+    fs::create_directories(root_ / "future");
+    std::ofstream(root_ / "future" / "metadata.json") << R"({"schema": "1"})";
+    std::ofstream(root_ / "notes.txt") << "not a library";
+    std::vector<std::string> errors;
+    const auto libraries = loadTemplateLibraries(root_.string(), errors);
+    ASSERT_EQ(libraries.size(), 1u);
+    EXPECT_EQ(libraries[0]->name, "cup");
+    const std::string all = ::testing::PrintToString(errors);
+    EXPECT_EQ(errors.size(), 3u) << all;
+    EXPECT_NE(all.find((root_ / "loop-a").string() + ": cannot be read"), std::string::npos) << all;
+    EXPECT_NE(all.find((root_ / "future" / "metadata.json").string()), std::string::npos) << all;
 }
 
 TEST_F(TemplateLibraryTest, MissingFolderOrMetadataIsRejected) {
