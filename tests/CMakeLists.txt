@@ -206,3 +206,40 @@ set_tests_properties(cli_eval_footage_needs_an_ending_source PROPERTIES LABELS c
 get_property(cli_tests DIRECTORY PROPERTY TESTS)
 set_property(TEST ${cli_tests} APPEND PROPERTY ENVIRONMENT "${LASERGRASP_TEST_ENVIRONMENT}")
 
+# Bad inputs, tests/corpus/<loader>/: each through the CLI, parameters and scenes through the GUI
+# too, must end by itself within 10 s with a message naming the file (corpus/RunCase.cmake).
+function(lasergrasp_corpus_case name input)  # ARGN: the command line
+    string(REPLACE ";" "|" command "${ARGN}")
+    add_test(NAME corpus_${name}
+             COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${command}" -DNAME=${input}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/corpus/RunCase.cmake)
+    set_tests_properties(corpus_${name} PROPERTIES LABELS corpus TIMEOUT 30
+                         ENVIRONMENT "${LASERGRASP_TEST_ENVIRONMENT}")
+endfunction()
+set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
+set(cli $<TARGET_FILE:lasergrasp-cli>)
+set(gui $<TARGET_FILE:lasergrasp>)
+foreach(kind params scene)
+    file(GLOB inputs CONFIGURE_DEPENDS ${corpus}/${kind}/*)
+    foreach(input ${inputs})
+        get_filename_component(name ${input} NAME)
+        lasergrasp_corpus_case(${kind}_${name}_cli ${name} ${cli} run --frames 2 --${kind} ${input})
+        # The screenshot's name must not hold the input's: the GUI prints it.
+        string(MD5 shot ${name})
+        lasergrasp_corpus_case(${kind}_${name}_gui ${name} ${gui} --${kind} ${input} --frames 1
+                               --screenshot ${CMAKE_CURRENT_BINARY_DIR}/corpus-${shot}.png)
+    endforeach()
+endforeach()
+file(GLOB inputs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${corpus}/pcd/*.pcd)
+foreach(input ${inputs})
+    get_filename_component(name ${input} NAME)
+    lasergrasp_corpus_case(pcd_${name}_model ${name} ${cli} find-model --model ${input}
+                           --scene ${input})
+    lasergrasp_corpus_case(pcd_${name}_scene ${name} ${cli} find-model
+                           --model ${corpus}/pcd/valid-model/model.pcd --scene ${input})
+endforeach()
+file(GLOB inputs CONFIGURE_DEPENDS ${corpus}/labels/*.csv)
+foreach(input ${inputs})
+    get_filename_component(name ${input} NAME)
+    lasergrasp_corpus_case(labels_${name} ${name} ${cli} eval-laser-photos --labels ${input})
+endforeach()

@@ -179,7 +179,12 @@ std::vector<LaserPhoto> readLaserPhotos(const std::filesystem::path& csv,
         if (!(scale > 0.0 && scale <= 1.0))
             throw std::runtime_error(where + ": scale not in (0, 1]");
         auto [it, added] = index.emplace(c[0], photos.size());
-        if (added) photos.push_back({dataRoot / c[0], c[1], scale, {}, {}});
+        if (added) {
+            std::error_code ec;
+            if (!std::filesystem::is_regular_file(dataRoot / c[0], ec))
+                throw std::runtime_error(where + ": " + (dataRoot / c[0]).string() + " not found");
+            photos.push_back({dataRoot / c[0], c[1], scale, {}, {}});
+        }
         LaserPhoto& photo = photos[it->second];
         if (photo.color != c[1] || photo.scale != scale) {
             throw std::runtime_error(where + ": colour or scale differ from the file's first row");
@@ -196,6 +201,7 @@ std::vector<LaserPhoto> readLaserPhotos(const std::filesystem::path& csv,
         }
     }
     if (header) throw std::runtime_error(csv.string() + ": no header row");
+    if (photos.empty()) throw std::runtime_error(csv.string() + ": no photo is labelled");
     return photos;
 }
 

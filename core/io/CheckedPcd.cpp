@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -63,6 +64,20 @@ std::string pcdHeaderProblem(const pcl::PCLPointCloud2& header, int dataType, un
         return "binary_compressed PCD data is not supported (write binary)";
     if (dataType == 2 && bodyBytes < 8) return "not a readable PCD file (no compressed body)";
     if (dataType < 0 || dataType > 2) return "not a readable PCD file (unknown DATA type)";
+    return "";
+}
+
+/// Why a binary_compressed body at `dataIdx` of `bytes` cannot hold the `cloudBytes` its header
+/// announces, or "": PCL takes its two sizes (compressed, uncompressed; 32 bits each) on trust,
+/// reading past the file's end or allocating gigabytes.
+std::string compressedBodyProblem(const std::string& bytes, unsigned int dataIdx,
+                                  std::uint64_t cloudBytes) {
+    std::uint32_t sizes[2] = {0, 0};
+    std::memcpy(sizes, bytes.data() + dataIdx, sizeof sizes);  // 8 bytes, checked by the caller
+    if (std::uint64_t{sizes[0]} > bytes.size() - dataIdx - sizeof sizes)
+        return "not a readable PCD file (its compressed body runs past the end of the file)";
+    if (sizes[1] != cloudBytes)
+        return "not a readable PCD file (its compressed body does not hold the cloud)";
     return "";
 }
 
@@ -137,11 +152,12 @@ pcl::PCLPointCloud2 readPcdChecked(const std::string& file, const PcdRequirement
     try {
         status = reader.readHeader(stream, blob, origin, orientation, version, dataType, dataIdx);
         if (status == 0) {
-            if (const std::string problem =
-                    pcdHeaderProblem(blob, dataType, dataIdx, bytes.size(), need);
-                !problem.empty()) {
-                fail(problem);
+            std::string problem = pcdHeaderProblem(blob, dataType, dataIdx, bytes.size(), need);
+            if (problem.empty() && dataType == 2) {
+                problem = compressedBodyProblem(
+                    bytes, dataIdx, std::uint64_t{blob.width} * blob.height * blob.point_step);
             }
+            if (!problem.empty()) fail(problem);
             if (dataType == 0) {
                 stream.clear();
                 stream.seekg(dataIdx);

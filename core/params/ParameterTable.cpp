@@ -1,6 +1,8 @@
 #include "params/ParameterTable.h"
 
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <sstream>
 
@@ -124,12 +126,20 @@ std::size_t indexOf(const std::string& key) {
     throw ParameterError("unknown parameter '" + key + "'");
 }
 
-ParameterValue fromJsonValue(const nlohmann::json& j) {
+ParameterValue fromJsonValue(const std::string& key, const nlohmann::json& j) {
     if (j.is_boolean()) return j.get<bool>();
-    if (j.is_number_integer()) return j.get<int>();
+    if (j.is_number_integer()) {
+        // nlohmann converts by a cast, which would run 4294967303 as 7.
+        const bool fits = j.is_number_unsigned() ? j.get<std::uint64_t>() <= std::uint64_t(INT_MAX)
+                                                 : j.get<std::int64_t>() >= INT_MIN &&
+                                                       j.get<std::int64_t>() <= INT_MAX;
+        if (!fits) throw ParameterError(key + ": " + j.dump() + " does not fit an integer");
+        return j.get<int>();
+    }
     if (j.is_number_float()) return j.get<double>();
     if (j.is_string()) return j.get<std::string>();
-    throw ParameterError("unsupported JSON value " + j.dump());
+    // The type only (see fromJson).
+    throw ParameterError(key + ": unsupported JSON value (" + j.type_name() + ")");
 }
 
 }  // namespace
@@ -199,22 +209,28 @@ ParameterSet ParameterSet::fromJson(const std::string& text) {
     nlohmann::json root;
     try {
         root = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {  // a syntax error, a number overflow, ...
         throw ParameterError(std::string("not valid JSON: ") + e.what());
     }
     if (!root.is_object() || !root.contains("parameters") || !root["parameters"].is_object()) {
         throw ParameterError("expected an object with a \"parameters\" object");
     }
-    if (root.value("schema", 0) != kSchemaVersion) {
-        throw ParameterError("unsupported schema version " +
-                             root.value("schema", nlohmann::json()).dump() + " (this build reads " +
+    // By reference, never copied or dumped whole: copies and dump() recurse, and a value may be
+    // nested thousands of levels deep.
+    const auto schema = root.find("schema");
+    if (schema == root.end() || !schema->is_number_integer() ||
+        schema->get<std::int64_t>() != kSchemaVersion) {
+        const std::string found = schema == root.end()     ? std::string("none")
+                                  : schema->is_primitive() ? schema->dump()
+                                                           : std::string(schema->type_name());
+        throw ParameterError("unsupported schema version " + found + " (this build reads " +
                              std::to_string(kSchemaVersion) + ")");
     }
     ParameterSet result;
     std::string problems;
     for (const auto& [key, value] : root["parameters"].items()) {
         try {
-            result.set(key, fromJsonValue(value));
+            result.set(key, fromJsonValue(key, value));
         } catch (const ParameterError& e) {
             problems += std::string(problems.empty() ? "" : "; ") + e.what();
         }

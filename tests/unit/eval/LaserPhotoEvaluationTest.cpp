@@ -50,9 +50,11 @@ TEST(LaserPhotos, ReadsPhotosWithTheirDotsAndDistractors) {
               "# a comment\nfile,color,scale,kind,x,y\n"
               "a.jpg,red,0.25,laser,10,20\na.jpg,red,0.25,distractor,30,40\n"
               "b.png,,1,none,,\n");
-    const auto photos = readLaserPhotos(dir / "labels.csv", "/data");
+    writeText(dir / "a.jpg", "");
+    writeText(dir / "b.png", "");
+    const auto photos = readLaserPhotos(dir / "labels.csv", dir);
     ASSERT_EQ(photos.size(), 2u);
-    EXPECT_EQ(photos[0].file, fs::path("/data/a.jpg"));
+    EXPECT_EQ(photos[0].file, dir / "a.jpg");
     EXPECT_EQ(photos[0].color, "red");
     EXPECT_DOUBLE_EQ(photos[0].scale, 0.25);
     ASSERT_EQ(photos[0].dots.size(), 1u);
@@ -73,7 +75,11 @@ TEST(LaserPhotos, NamesTheLineOfABadLabel) {
         {header + "a.jpg,red,0.5,dot,1,2\n", "kind 'dot'"},
         {header + "a.jpg,red,0.5,laser,1,2\na.jpg,red,0.25,laser,3,4\n", ":3: colour or scale"},
         {header + "a.jpg,red,0.5,laser,1\n", "6 cells"},
+        {header + "gone.jpg,red,0.5,laser,1,2\n",
+         ":2: " + (dir / "gone.jpg").string() + " not found"},
+        {header, "no photo is labelled"},
         {"", "no header"}};
+    writeText(dir / "a.jpg", "");
     for (const auto& [text, expected] : cases) {
         writeText(dir / "labels.csv", text);
         try {

@@ -91,6 +91,34 @@ TEST(ParameterSet, BadJsonListsEveryProblem) {
     }
 }
 
+TEST(ParameterSet, HostileJsonIsAnErrorNeverACrashOrAWrappedValue) {
+    const auto problem = [](const std::string& json) {
+        try {
+            ParameterSet::fromJson(json);
+        } catch (const ParameterError& e) {
+            return std::string(e.what());
+        }
+        return std::string("accepted");
+    };
+    // A string schema once threw the JSON library's own type error past every handler.
+    EXPECT_EQ(problem(R"({"schema": "1", "parameters": {}})"),
+              "unsupported schema version \"1\" (this build reads 1)");
+    EXPECT_EQ(problem(R"({"parameters": {}})"),
+              "unsupported schema version none (this build reads 1)");
+    EXPECT_EQ(problem(R"({"schema": 1, "parameters": {"sim.seed": 4294967303}})"),
+              "sim.seed: 4294967303 does not fit an integer");
+    EXPECT_EQ(problem(R"({"schema": 1, "parameters": {"sim.seed": -4294967303}})"),
+              "sim.seed: -4294967303 does not fit an integer");
+    EXPECT_NE(problem(R"({"schema": 1, "parameters": {"sim.seed": 1e400}})").find("not valid JSON"),
+              std::string::npos);
+    // 80 000 levels: dumped or copied whole, it overflowed the stack.
+    const std::string deep = std::string(80000, '[') + std::string(80000, ']');
+    EXPECT_EQ(problem(R"({"schema": 1, "parameters": {"sim.seed": )" + deep + "}}"),
+              "sim.seed: unsupported JSON value (array)");
+    EXPECT_EQ(problem(R"({"schema": )" + deep + R"(, "parameters": {}})"),
+              "unsupported schema version array (this build reads 1)");
+}
+
 TEST(ParameterSet, FileSaveLoadAndErrorsNameTheFile) {
     const std::string path = tempPath("lasergrasp_params_test.json");
     ParameterSet p;
