@@ -4,8 +4,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
+#include <system_error>
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 namespace lasergrasp::core {
@@ -63,6 +65,29 @@ void replaceFileAtomically(const std::string& tmp, const std::string& path) {
     }
     const std::filesystem::path parent = std::filesystem::path(path).parent_path();
     syncFolder(parent.empty() ? "." : parent.string());
+}
+
+FolderWriteLock::FolderWriteLock(const std::string& folder) {
+    const std::string path = (std::filesystem::path(folder) / kFileName).string();
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) {
+        throw std::runtime_error(folder + ": cannot lock the folder (" +
+                                 std::generic_category().message(errno) + ")");
+    }
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+        const int error = errno;
+        ::close(fd_);
+        fd_ = -1;
+        if (error == EWOULDBLOCK) {
+            throw std::runtime_error("another save into " + folder + " is in progress");
+        }
+        throw std::runtime_error(folder + ": cannot lock the folder (" +
+                                 std::generic_category().message(error) + ")");
+    }
+}
+
+FolderWriteLock::~FolderWriteLock() {
+    if (fd_ >= 0) ::close(fd_);  // closing releases the lock
 }
 
 }  // namespace lasergrasp::core

@@ -328,6 +328,7 @@ void saveTemplateLibrary(const TemplateLibrary& library, const std::string& dir)
     if (ec) fail("cannot create the folder (" + ec.message() + ")");
 
     try {
+        const FolderWriteLock lock(dir);  // the loser of two saves is told, and changes nothing
         Json views = Json::array();
         std::set<std::string> referenced;
         for (const TemplateView& view : library.views) {

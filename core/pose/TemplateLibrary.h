@@ -66,8 +66,9 @@ public:
 /// cloud never overwrites one the current metadata.json names. Every file is written to a
 /// temporary name in `dir`, flushed and renamed into place, metadata.json last, so a crash leaves
 /// the old or the new library, never a mixture; view files the new metadata does not name are
-/// removed afterwards. An inconsistent library is refused before anything is written. Throws
-/// TemplateLibraryError.
+/// removed afterwards. An inconsistent library is refused before anything is written, and so is
+/// a save into a folder another save is writing (FolderWriteLock), which changes nothing there.
+/// Throws TemplateLibraryError.
 void saveTemplateLibrary(const TemplateLibrary& library, const std::string& dir);
 
 /// Reads and validates a library written by saveTemplateLibrary(). Throws TemplateLibraryError

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -6,6 +7,7 @@
 #include <functional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -15,6 +17,7 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include "common/AtomicFile.h"
 #include "pose/PoseStage.h"
 #include "pose/TemplateLibrary.h"
 
@@ -163,7 +166,8 @@ TEST_F(TemplateLibraryTest, RoundTripKeepsEveryFieldAndWritesTheDocumentedLayout
     ASSERT_EQ(meta["views"].size(), 3u);
     EXPECT_EQ(meta["views"][2]["vfh"].size(), 308u);
     // Three clouds and the metadata, and no temporary file left behind.
-    EXPECT_EQ(fileNames(dir_).size(), 4u);
+    EXPECT_EQ(fileNames(dir_).size(), 5u);  // and the writers' lock
+    EXPECT_EQ(fileNames(dir_).front(), FolderWriteLock::kFileName);
     for (const std::string& name : fileNames(dir_)) EXPECT_EQ(name.find(".tmp"), std::string::npos);
 }
 
@@ -360,6 +364,42 @@ TEST_F(TemplateLibraryTest, AFolderOfLibrariesLoadsTheGoodOnesAndNamesTheOthers)
     EXPECT_NE(all.find((root_ / "future" / "metadata.json").string()), std::string::npos) << all;
 }
 
+TEST_F(TemplateLibraryTest, TwoSavesAtOnceLeaveOneWholeLibraryAndTheLoserIsTold) {
+    const TemplateLibrary three = makeLibrary(3, true, 0);
+    const TemplateLibrary four = makeLibrary(4, true, 1);
+    int refused = 0;
+    for (int attempt = 0; attempt < 20; ++attempt) {
+        std::atomic<bool> go{false};
+        std::string errors[2];
+        const auto save = [&](const TemplateLibrary& library, std::string& error) {
+            while (!go) std::this_thread::yield();
+            try {
+                saveTemplateLibrary(library, dir_);
+            } catch (const TemplateLibraryError& e) {
+                error = e.what();
+            }
+        };
+        std::thread first(save, std::cref(three), std::ref(errors[0]));
+        std::thread second(save, std::cref(four), std::ref(errors[1]));
+        go = true;
+        first.join();
+        second.join();
+        EXPECT_TRUE(errors[0].empty() || errors[1].empty()) << errors[0] << errors[1];
+        for (const std::string& error : errors) {
+            if (error.empty()) continue;
+            ++refused;
+            EXPECT_NE(error.find("another save into " + dir_ + " is in progress"),
+                      std::string::npos)
+                << error;
+        }
+        // Whole: every view the metadata names is there, and nothing else but the lock.
+        const TemplateLibrary loaded = loadTemplateLibrary(dir_);
+        EXPECT_TRUE(loaded.k == 3 || loaded.k == 4) << loaded.k;
+        EXPECT_EQ(fileNames(dir_).size(), std::size_t(loaded.k) + 2);
+    }
+    EXPECT_GT(refused, 0) << "the saves never overlapped: the test proved nothing";
+}
+
 TEST_F(TemplateLibraryTest, MissingFolderOrMetadataIsRejected) {
     std::string message = loadError();
     EXPECT_NE(message.find(dir_ + ": no such folder"), std::string::npos) << message;
@@ -373,7 +413,7 @@ TEST_F(TemplateLibraryTest, SavingFewerViewsOverALibraryLeavesTheNewOneAndNoStal
     const TemplateLibrary smaller = makeLibrary(2, true, 1);
     saveTemplateLibrary(smaller, dir_);
     expectSameLibrary(smaller, loadTemplateLibrary(dir_));
-    EXPECT_EQ(fileNames(dir_).size(), 3u);  // two clouds and the metadata
+    EXPECT_EQ(fileNames(dir_).size(), 4u);  // two clouds, the metadata and the writers' lock
 }
 
 TEST_F(TemplateLibraryTest, SaveIntoAFileFailsWithoutTouchingIt) {
