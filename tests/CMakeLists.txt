@@ -238,6 +238,18 @@ foreach(input ${inputs})
     lasergrasp_corpus_case(pcd_${name}_scene ${name} ${cli} find-model
                            --model ${corpus}/pcd/valid-model/model.pcd --scene ${input})
 endforeach()
+# A mesh goes in through a scene that places it; the scene is written at configure time.
+file(GLOB inputs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${corpus}/mesh/*)
+foreach(input ${inputs})
+    get_filename_component(name ${input} NAME)
+    # Named by a hash: a message naming the scene or the screenshot must not pass for the mesh.
+    string(MD5 hash ${name})
+    set(scene ${CMAKE_CURRENT_BINARY_DIR}/corpus-mesh-${hash}.json)
+    file(WRITE ${scene} "{\"schema\": 1, \"objects\": [{\"class\": \"cup\", \"mesh\": \"${input}\", \"position\": [0, 0, 0]}]}\n")
+    lasergrasp_corpus_case(mesh_${name}_cli ${name} ${cli} run --frames 2 --scene ${scene})
+    lasergrasp_corpus_case(mesh_${name}_gui ${name} ${gui} --scene ${scene} --frames 1
+                           --screenshot ${CMAKE_CURRENT_BINARY_DIR}/corpus-${hash}.png)
+endforeach()
 file(GLOB inputs CONFIGURE_DEPENDS ${corpus}/labels/*.csv)
 foreach(input ${inputs})
     get_filename_component(name ${input} NAME)

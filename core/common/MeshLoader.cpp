@@ -1,6 +1,7 @@
 #include "common/MeshLoader.h"
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -17,6 +18,55 @@ namespace {
     throw SceneError(path + ": " + problem);
 }
 
+/// The largest mesh file read: a household object's scan is a few MB, a detailed CAD model tens.
+constexpr std::uintmax_t kMaxMeshFileBytes = std::uintmax_t(1) << 30;
+
+/// Bytes one value of a PLY property type takes at least: its size in a binary file, a digit and
+/// a separator in an ASCII one.
+std::uintmax_t plyValueBytes(const std::string& type, bool ascii) {
+    if (ascii) return 2;
+    if (type == "char" || type == "uchar" || type == "int8" || type == "uint8") return 1;
+    if (type == "short" || type == "ushort" || type == "int16" || type == "uint16") return 2;
+    if (type == "double" || type == "float64") return 8;
+    return 4;
+}
+
+/// Why a PLY file cannot hold the elements its header announces, or empty (also for a file that
+/// is not PLY). assimp allocates what the header announces before it reads the body, so a header
+/// saying 10^9 vertices took 8-12 GB and a minute before failing; no library checks this first.
+std::string plyAnnouncementProblem(const std::string& path, std::uintmax_t fileBytes) {
+    std::ifstream in(path, std::ios::binary);
+    std::string line;
+    if (!std::getline(in, line) || line.rfind("ply", 0) != 0) return {};
+    bool ascii = false;
+    std::uintmax_t needed = 0, count = 0;
+    for (int lines = 0; std::getline(in, line) && lines < 10000; ++lines) {
+        std::istringstream words(line);
+        std::string word, type;
+        words >> word;
+        if (word == "format") {
+            words >> type;
+            ascii = type == "ascii";
+        } else if (word == "element") {
+            words >> type >> count;
+            if (!words) return "its header has an element line that is not 'element NAME COUNT'";
+        } else if (word == "property") {
+            words >> type;
+            if (type == "list") words >> type;  // the count's type: at least that per element
+            const std::uintmax_t bytes = plyValueBytes(type, ascii);
+            // By division, so that no announced count overflows the sum (needed <= fileBytes).
+            if (count > (fileBytes - needed) / bytes) {
+                return "its header announces more elements than the file's " +
+                       std::to_string(fileBytes) + " bytes can hold (is it cut short?)";
+            }
+            needed += count * bytes;
+        } else if (word == "end_header") {
+            return {};
+        }
+    }
+    return "its header has no end_header line";
+}
+
 void checkReadable(const std::string& path) {
     namespace fs = std::filesystem;
     std::error_code ec;
@@ -24,7 +74,30 @@ void checkReadable(const std::string& path) {
     if (!fs::exists(status)) fail(path, "file not found");
     if (fs::is_directory(status)) fail(path, "is a directory, not a mesh file");
     if (!std::ifstream(path, std::ios::binary)) fail(path, "file cannot be read (permissions?)");
-    if (fs::file_size(path, ec) == 0) fail(path, "file is empty");
+    const std::uintmax_t bytes = fs::file_size(path, ec);
+    if (bytes == 0) fail(path, "file is empty");
+    if (bytes > kMaxMeshFileBytes) {
+        fail(path, "file is larger than the " + std::to_string(kMaxMeshFileBytes >> 20) +
+                       " MB a mesh may have");
+    }
+    if (const std::string why = plyAnnouncementProblem(path, bytes); !why.empty()) fail(path, why);
+}
+
+/// Why the imported scene cannot be post-processed, or empty: assimp's PLY reader leaves a face
+/// with no index in a file cut short, flagged as a polygon, and its triangulation then fails an
+/// assertion (Debian builds assimp with them on) that aborts the process. Its own validation lets
+/// such a face through, so the faces are looked at here before any post-processing step.
+std::string faceProblem(const aiScene& scene) {
+    for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
+        const aiMesh& mesh = *scene.mMeshes[m];
+        for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+            if (mesh.mFaces[f].mNumIndices == 0) {
+                return "face " + std::to_string(f + 1) + " of mesh " + std::to_string(m + 1) +
+                       " has no vertex (is the file cut short?)";
+            }
+        }
+    }
+    return {};
 }
 
 }  // namespace
@@ -42,10 +115,13 @@ Mesh loadMeshFile(const std::string& path, double scale) {
     // every node's transform and merges the node hierarchy into plain meshes.
     importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                                 aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-    const aiScene* scene = importer.ReadFile(
-        path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |
-                  aiProcess_SortByPType | aiProcess_PreTransformVertices |
-                  aiProcess_ValidateDataStructure | aiProcess_FindInvalidData);
+    const aiScene* scene = importer.ReadFile(path, aiProcess_ValidateDataStructure);
+    if (scene != nullptr) {
+        if (const std::string why = faceProblem(*scene); !why.empty()) fail(path, why);
+        scene = importer.ApplyPostProcessing(
+            aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |
+            aiProcess_SortByPType | aiProcess_PreTransformVertices | aiProcess_FindInvalidData);
+    }
     if (scene == nullptr) {
         const std::string error = importer.GetErrorString();
         // assimp reports a parsable file without faces as a failed validation; say it plainly.

@@ -126,6 +126,23 @@ TEST_F(SceneFilesTest, CorruptFilesGiveAssimpsReason) {
         << loadError(unknown);
 }
 
+TEST_F(SceneFilesTest, APlyCutShortOrAnnouncingTooMuchIsRefusedBeforeAssimpTouchesIt) {
+    const std::string header =
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+        "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    // assimp's triangulation aborts the process on this one's empty face (an assert).
+    const std::string cut = write("cut.ply", header + "0 0 0\n");
+    EXPECT_EQ(loadError(cut), cut + ": face 1 of mesh 1 has no vertex (is the file cut short?)");
+    std::string billion = header;
+    billion.replace(billion.find("vertex 3"), 8, "vertex 1000000000");
+    const std::string huge = write("huge.ply", billion + "0 0 0\n");
+    EXPECT_NE(loadError(huge).find(": its header announces more elements than the file's "),
+              std::string::npos)
+        << loadError(huge);
+    const std::string whole = write("whole.ply", header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+    EXPECT_EQ(loadError(whole), "");
+}
+
 TEST_F(SceneFilesTest, RejectsABadScale) {
     const std::string cube = write("cube.obj", test::boxObj(1, 1, 1));
     EXPECT_EQ(loadError(cube, 0.0), cube + ": scale 0 must be a positive number");
