@@ -16,6 +16,9 @@ WorkerBridge::WorkerBridge(std::unique_ptr<core::FrameSource> source,
     coalesceTimer_.setSingleShot(true);
     coalesceTimer_.setInterval(kCoalesceMs);
     connect(&coalesceTimer_, &QTimer::timeout, this, [this] { emit resultReady(latest_); });
+    heartbeatTimer_.setInterval(kHeartbeatMs);
+    connect(&heartbeatTimer_, &QTimer::timeout, this, [this] { worker_->screenAnswered(); });
+    heartbeatTimer_.start();
     gate_->open();
     makeWorker(std::move(source), std::move(processor));
 }
@@ -39,6 +42,13 @@ void WorkerBridge::makeWorker(std::unique_ptr<core::FrameSource> source,
     }
     worker_ = std::make_unique<core::Worker>(std::move(wrapped), gate_->wrap(std::move(processor)),
                                              std::move(callbacks));
+    applyWatchdog();
+}
+
+void WorkerBridge::applyWatchdog() {
+    core::WatchdogOptions options = watchdog_;
+    options.enabled = options.enabled && !lockstep();
+    worker_->setWatchdog(options);
 }
 
 WorkerBridge::~WorkerBridge() {
@@ -63,6 +73,7 @@ void WorkerBridge::setLockstep(bool on) {
     } else {
         gate_->open();
     }
+    applyWatchdog();
 }
 
 void WorkerBridge::replaceSession(std::unique_ptr<core::FrameSource> source,
@@ -178,6 +189,8 @@ void WorkerBridge::emergencyStop() {
 
 void WorkerBridge::setParameters(const core::ParameterSet& params) {
     worker_->setParameters(params);
+    watchdog_ = core::watchdogOptionsFrom(params);
+    applyWatchdog();
 }
 
 void WorkerBridge::aimLaserAt(const QPointF& pixel) {

@@ -44,6 +44,8 @@ class WorkerBridge : public QObject {
 public:
     /// Redraws are at most this often (about 66 Hz): faster than any camera we drive.
     static constexpr int kCoalesceMs = 15;
+    /// The screen's heartbeat period: a fifth of the watchdog's default 500 ms.
+    static constexpr int kHeartbeatMs = 100;
 
     WorkerBridge(std::unique_ptr<core::FrameSource> source,
                  std::unique_ptr<core::FrameProcessor> processor, QObject* parent = nullptr);
@@ -125,6 +127,8 @@ private:
                                 std::function<GuiContinuation(core::FrameProcessor&)> job);
     void onWorkerResult(core::FrameResultPtr result);  // processing thread
     void takePending();                                // GUI thread
+    /// Gives the worker the watchdog's options, off in lockstep mode.
+    void applyWatchdog();
     /// Builds the worker around `source` (tee, gate) and `processor`.
     void makeWorker(std::unique_ptr<core::FrameSource> source,
                     std::unique_ptr<core::FrameProcessor> processor);
@@ -142,6 +146,11 @@ private:
     std::atomic<bool> wakePosted_{false};  ///< a takePending() call is queued
 
     QTimer coalesceTimer_;
+    /// The screen's heartbeat to the worker's watchdog: it fires only while the GUI thread's
+    /// event loop runs, which is what the watchdog wants to know.
+    QTimer heartbeatTimer_;
+    /// From the parameters; the lockstep mode turns the watchdog off (frames at a test's pace).
+    core::WatchdogOptions watchdog_{false, 0.0, 0.0, 0.0, 10.0};
     DisplayResult latest_;
     std::atomic<std::uint64_t> results_{0};  ///< results published by the worker
     std::atomic<std::uint64_t> emergencyStops_{0};

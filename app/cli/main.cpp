@@ -30,6 +30,7 @@
 #include "eval/PoseBenchmark.h"
 #include "eval/RealLockEvaluation.h"
 #include "eval/ResultsReport.h"
+#include "eval/SafetyBench.h"
 #include "eval/SegmentationEvaluation.h"
 #include "lasergrasp/Version.h"
 #include "params/ParameterTable.h"
@@ -454,7 +455,9 @@ int findModelCommand(const std::string& modelPath, const std::string& scenePath,
                                    {"scene", scenePath},
                                    {"model_points", found.modelPoints},
                                    {"clusters", found.clusters},
+                                   {"found", found.cluster >= 0},
                                    {"cluster", found.cluster},
+                                   {"best_cluster", found.bestCluster},
                                    {"inlier_ratios", found.inlierRatios},
                                    {"inlier_rmse_mm", found.registration.inlierRmseM * 1000.0},
                                    {"inlier_ratio", found.registration.inlierRatio},
@@ -773,6 +776,25 @@ int main(int argc, char** argv) {
     benchArm->add_option("--seed", world.seed, "Seed of the joint vectors (default 1)");
     benchArm->add_option("--json", jsonPath, "Write the JSON report here ('-' or absent: stdout)");
 
+    core::SafetyBenchOptions safety;
+    CLI::App* safetyBench = app.add_subcommand(
+        "safety-bench",
+        "E-stop latency during a long stage, watchdog halt times, and commands sent outside the "
+        "arm's envelope over a random session (about 3 minutes)");
+    safetyBench->add_option("--estops", safety.estopTries, "E-stops, each during a long stage")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+    safetyBench->add_option("--watchdog-trips", safety.watchdogTries, "Trips of each watchdog")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+    safetyBench->add_option("--commands", safety.sessionCommands, "Commands of the random session")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+    safetyBench->add_option("--params", world.params, "Parameter JSON file");
+    safetyBench->add_option("--seed", world.seed, "Seed of the session (default 1)");
+    safetyBench->add_option("--json", jsonPath,
+                            "Write the JSON report here ('-' or absent: stdout)");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -806,6 +828,12 @@ int main(int argc, char** argv) {
         if (benchPose->parsed()) return benchPoseCommand(world, benchArgs, jsonPath);
         if (graspTrials->parsed()) return graspTrialsCommand(world, trialArgs, jsonPath);
         if (report->parsed()) return reportCommand(world, reportQuick, reportOut, reportReadme);
+        if (safetyBench->parsed()) {
+            safety.params = loadParameters(world);
+            safety.seed = std::uint64_t(std::max(world.seed, 1));
+            writeJson(core::runSafetyBench(safety), jsonPath);
+            return 0;
+        }
         if (benchArm->parsed()) {
             writeJson(core::runArmBenchmark(armPoses, std::uint64_t(std::max(world.seed, 1))),
                       jsonPath);

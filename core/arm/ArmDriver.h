@@ -2,9 +2,13 @@
 
 #include <Eigen/Geometry>
 
+#include <cstdint>
+#include <optional>
 #include <string>
 
+#include "arm/ArmPath.h"
 #include "arm/ArmState.h"
+#include "arm/SafetyEnvelope.h"
 
 namespace lasergrasp::core {
 
@@ -30,6 +34,14 @@ struct ArmFault {
     bool active() const { return !message.empty(); }
 };
 
+/// Why the arm was halted: the user's Stop, or a watchdog of the runtime that saw the arm moving
+/// on stale information (runtime/SafetyWatchdog).
+enum class StopCause { User, CameraSilent, FrameStale, ScreenSilent };
+
+/// The latched fault a stop leaves: "stopped by the user", "halted: the camera stopped sending
+/// frames", "halted: the pipeline fell behind the camera", "halted: the screen stopped answering".
+const char* stopMessage(StopCause cause);
+
 /// What every arm implements: the simulated Jaco now, a real Kinova driver later.
 ///
 /// Threading (see docs/architecture.md, section 3): one owner thread (the pipeline worker) calls
@@ -38,9 +50,13 @@ struct ArmFault {
 /// simulation integrates that much motion there, so tests and benches run as fast as they can
 /// and deterministically; a real driver, whose own thread talks to the arm, copies its latest
 /// feedback there instead. Poses are of the end effector (JacoKinematics' tool frame: +z points
-/// out of the palm between the fingers, the approach axis) in the arm's base frame.
+/// out of the palm between the fingers, the approach axis) in the arm's base frame. Motions go
+/// through the non-virtual move functions, which check them against the safety envelope: an
+/// implementation is only ever handed a checked motion (CheckedJointMove, CheckedLinearPath).
 class ArmDriver {
 public:
+    /// Every motion is checked against `envelope` before it is sent (see moveToJoints).
+    explicit ArmDriver(SafetyEnvelope envelope) : envelope_(std::move(envelope)) {}
     virtual ~ArmDriver() = default;
 
     /// The joints and fingers as of the last advance().
@@ -48,31 +64,32 @@ public:
 
     /// Moves every joint to target in joint space at speedFraction (0, 1] of each joint's speed
     /// limit, all joints arriving together; continuous joints take the short way round.
-    /// Refused when faulted with a latched fault, when the target or the path leaves the joint
-    /// limits, or when speedFraction is out of range.
-    virtual ArmCommandResult moveToJoints(const JacoJoints& target, double speedFraction) = 0;
+    /// Refused when faulted with a latched fault, when the path leaves the safety envelope
+    /// (joint limits, workspace, the user's keep-out box, the table: checked at samples along
+    /// it), or when speedFraction is out of range; slowed by the envelope near the user.
+    ArmCommandResult moveToJoints(const JacoJoints& target, double speedFraction);
 
     /// Moves the end effector to a pose of the base frame: IK from the current joints, then
     /// moveToJoints. Refused ("out of reach: ...", "outside joint limits: ...") when IK cannot
     /// reach it.
-    virtual ArmCommandResult moveToPose(const Eigen::Isometry3d& baseFromEndEffector,
-                                        double speedFraction) = 0;
+    ArmCommandResult moveToPose(const Eigen::Isometry3d& baseFromEndEffector, double speedFraction);
 
     /// Moves the end effector along the straight line (and the shortest turn) from where it is
     /// to the pose at speedMPerS along the line, as far as the joint speed limits allow: the
-    /// approach and the lift of a grasp. The whole path is checked before the arm moves
-    /// (planLinearPath in arm/ArmPath.h: IK at each waypoint seeded from the previous one, no
-    /// joint jump beyond the threshold); refused with that check's reason.
-    virtual ArmCommandResult moveLinear(const Eigen::Isometry3d& baseFromEndEffector,
-                                        double speedMPerS) = 0;
+    /// approach and the lift of a grasp. The whole path (planLinearPath in arm/ArmPath.h) is
+    /// planned and checked against the envelope before the arm moves, and the arm follows
+    /// exactly those waypoints; refused with that check's reason.
+    ArmCommandResult moveLinear(const Eigen::Isometry3d& baseFromEndEffector, double speedMPerS);
 
     /// Opens or closes the fingers to the closure (each value in [0, 1]) at the finger speed,
     /// concurrently with any joint motion.
     virtual ArmCommandResult setFingers(const FingerClosure& target) = 0;
 
     /// Halts joints and fingers at once: no motion after the next control step, and a latched
-    /// fault "stopped by the user". Thread safe, never blocks.
-    virtual void stop() = 0;
+    /// fault stopMessage(cause). Thread safe, never blocks.
+    virtual void stop(StopCause cause) = 0;
+    /// The user's Stop.
+    void stop() { stop(StopCause::User); }
 
     /// Clears a fault (a latched one too), so that the arm accepts motions again.
     virtual void clearFault() = 0;
@@ -88,6 +105,65 @@ public:
 
     /// The period, in s, at which the owner should call advance().
     virtual double controlStepS() const = 0;
+
+    /// The kinematics the arm moves by (FK of state().joints is where the hand is).
+    virtual const JacoKinematics& kinematics() const = 0;
+
+    /// The envelope every motion is checked against.
+    const SafetyEnvelope& envelope() const { return envelope_; }
+    /// New envelope limits, keeping the measured table.
+    void setEnvelopeOptions(const SafetyEnvelopeOptions& options);
+    /// The measured table (base frame, see SafetyEnvelope::setTable); owner thread.
+    void setTable(std::optional<Eigen::Vector4d> planeInBase) { envelope_.setTable(planeInBase); }
+    /// Motions sent to the arm, each after its envelope check passed.
+    std::uint64_t checkedMotions() const { return checkedMotions_; }
+
+protected:
+    /// A joint move that passed the envelope check: only ArmDriver makes one, so an
+    /// implementation cannot be handed a motion that was not checked.
+    class CheckedJointMove {
+    public:
+        const JacoJoints& target() const { return target_; }
+        double speedFraction() const { return speedFraction_; }
+
+    private:
+        friend class ArmDriver;
+        CheckedJointMove(JacoJoints target, double speedFraction)
+            : target_(target), speedFraction_(speedFraction) {}
+        JacoJoints target_;
+        double speedFraction_;
+    };
+    /// A straight-line path whose every waypoint passed the envelope check (as CheckedJointMove).
+    class CheckedLinearPath {
+    public:
+        const LinearPath& path() const { return path_; }
+        double speedMPerS() const { return speedMPerS_; }
+
+    private:
+        friend class ArmDriver;
+        CheckedLinearPath(LinearPath path, double speedMPerS)
+            : path_(std::move(path)), speedMPerS_(speedMPerS) {}
+        LinearPath path_;
+        double speedMPerS_;
+    };
+
+    /// Starts a checked joint move from the current joints; may still refuse (a fault, a speed
+    /// out of range), then through refuse().
+    virtual ArmCommandResult executeJointMove(const CheckedJointMove& move) = 0;
+    /// Starts moving along a checked path's waypoints, path().joints[0] being the current joints.
+    virtual ArmCommandResult executeLinearPath(const CheckedLinearPath& path) = 0;
+    /// How a straight-line move is cut into waypoints.
+    virtual LinearPathOptions linearPathOptions() const = 0;
+    /// Records a refused command (an unlatched fault, unless a latched one is there) and returns
+    /// the refusal.
+    virtual ArmCommandResult refuse(const std::string& reason) = 0;
+
+private:
+    /// The latched fault's refusal, or nullopt when the arm may move.
+    std::optional<ArmCommandResult> refusalWhenFaulted();
+
+    SafetyEnvelope envelope_;
+    std::uint64_t checkedMotions_ = 0;
 };
 
 }  // namespace lasergrasp::core

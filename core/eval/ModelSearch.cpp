@@ -1,5 +1,6 @@
 #include "eval/ModelSearch.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -33,6 +34,40 @@ CloudXYZRGBConstPtr loadModelCloud(const std::string& pcdPath) {
     return model;
 }
 
+namespace {
+
+/// Why the best fit cannot be defended (pose.search.*), or empty.
+std::string acceptanceProblem(const ModelSearchResult& r, const ParameterSet& params) {
+    double runnerUp = 0.0;
+    for (int i = 0; i < int(r.inlierRatios.size()); ++i) {
+        if (i != r.bestCluster) runnerUp = std::max(runnerUp, r.inlierRatios[std::size_t(i)]);
+    }
+    const double ratio = r.registration.inlierRatio;
+    const double minRatio = params.get(param::pose_search_min_inlier_ratio);
+    const double maxRmse = params.get(param::pose_search_max_rmse_m);
+    const double minMargin = params.get(param::pose_search_min_margin);
+    char text[200];
+    if (ratio < minRatio) {
+        std::snprintf(text, sizeof text,
+                      "the best fit, object %d, has an inlier ratio of %.2f (at least %.2f needed)",
+                      r.bestCluster + 1, ratio, minRatio);
+    } else if (r.registration.inlierRmseM > maxRmse) {
+        std::snprintf(text, sizeof text,
+                      "the best fit, object %d, has an inlier RMSE of %.1f mm (at most %.1f mm)",
+                      r.bestCluster + 1, r.registration.inlierRmseM * 1e3, maxRmse * 1e3);
+    } else if (ratio - runnerUp < minMargin) {
+        std::snprintf(text, sizeof text,
+                      "object %d (inlier ratio %.2f) fits hardly better than another (%.2f; a "
+                      "margin of %.2f needed)",
+                      r.bestCluster + 1, ratio, runnerUp, minMargin);
+    } else {
+        return {};
+    }
+    return text;
+}
+
+}  // namespace
+
 ModelSearchResult findModelInScene(const CloudXYZRGB& model, const Frame& scene,
                                    const ParameterSet& params) {
     const auto start = std::chrono::steady_clock::now();
@@ -47,16 +82,22 @@ ModelSearchResult findModelInScene(const CloudXYZRGB& model, const Frame& scene,
         result.inlierRatios.push_back(r.converged ? r.inlierRatio : 0.0);
         if (r.converged && r.inlierRatio > result.registration.inlierRatio) {
             result.registration = std::move(r);
-            result.cluster = i;
+            result.bestCluster = i;
         }
     }
     result.ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    if (result.cluster < 0) {
-        result.status = "the model fits none of the " + std::to_string(result.clusters) +
+    if (result.bestCluster < 0) {
+        result.status = "not found: the model fits none of the " + std::to_string(result.clusters) +
                         " objects (" + s.status + ")";
         return result;
     }
+    const std::string why = acceptanceProblem(result, params);
+    if (!why.empty()) {
+        result.status = "not found: " + why;
+        return result;
+    }
+    result.cluster = result.bestCluster;
     char text[160];
     std::snprintf(text, sizeof text, "found in object %d of %d: %s", result.cluster + 1,
                   result.clusters, fitnessText(result.registration).c_str());

@@ -71,8 +71,8 @@ void GraspExecution::fail(const std::string& why) {
     status_ = "failed: " + why;
 }
 
-void GraspExecution::halt(GraspPhase phase, const std::string& status) {
-    driver_.stop();
+void GraspExecution::halt(GraspPhase phase, const std::string& status, StopCause cause) {
+    driver_.stop(cause);
     if (phase == GraspPhase::Aborted) {
         // An abort is the execution's own decision, not a fault the user must clear: the stop
         // is taken at once and the latched "stopped by the user" cleared.
@@ -82,17 +82,18 @@ void GraspExecution::halt(GraspPhase phase, const std::string& status) {
     status_ = status;
 }
 
-void GraspExecution::stop() {
+void GraspExecution::stop(StopCause cause) {
     if (running()) {
-        halt(GraspPhase::Stopped, "stopped by the user");
+        halt(GraspPhase::Stopped, stopMessage(cause), cause);
     } else {
-        driver_.stop();
+        driver_.stop(cause);
     }
 }
 
-void GraspExecution::requestStop() {
+void GraspExecution::requestStop(StopCause cause) {
+    stopCause_.store(cause);  // before the flag: whoever takes the flag sees its cause
     stopRequested_.store(true);
-    driver_.stop();
+    driver_.stop(cause);
 }
 
 bool GraspExecution::abortOnObservation(const GraspObservation& observation) {
@@ -115,7 +116,7 @@ bool GraspExecution::abortOnObservation(const GraspObservation& observation) {
 }
 
 void GraspExecution::advance(double dtSeconds, const GraspObservation& observation) {
-    if (stopRequested_.exchange(false)) stop();
+    if (stopRequested_.exchange(false)) stop(stopCause_.load());
     if (abortOnObservation(observation)) {
         driver_.advance(0.0);  // takes the stop now, whatever dt is
         return;

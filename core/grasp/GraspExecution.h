@@ -57,14 +57,14 @@ public:
     /// phase at the control step a move ends.
     void advance(double dtSeconds, const GraspObservation& observation);
 
-    /// Halts the arm at once (driver stop(): no motion after its next control step); a running
-    /// execution ends Stopped.
-    void stop();
+    /// Halts the arm at once (driver stop(cause): no motion after its next control step); a
+    /// running execution ends Stopped, its status stopMessage(cause).
+    void stop(StopCause cause = StopCause::User);
 
     /// The E-stop: thread safe, never blocks, also while the owner runs advance(). The driver
-    /// halts at once (its stop()); the execution ends Stopped at the owner's next advance(),
+    /// halts at once (its stop(cause)); the execution ends Stopped at the owner's next advance(),
     /// one start()ed before that too: the stop wins every race with a command.
-    void requestStop();
+    void requestStop(StopCause cause = StopCause::User);
 
     /// Whether a move of the grasp is under way (ToPregrasp .. Lift).
     bool running() const;
@@ -85,7 +85,7 @@ private:
     void step();
     void enter(GraspPhase phase);
     void fail(const std::string& why);
-    void halt(GraspPhase phase, const std::string& status);
+    void halt(GraspPhase phase, const std::string& status, StopCause cause = StopCause::User);
     std::string progress() const;
 
     ArmDriver& driver_;
@@ -100,6 +100,7 @@ private:
     std::string outcomeDetail_;
     std::optional<Eigen::Vector3d> startCentroid_;
     std::atomic<bool> stopRequested_{false};  ///< requestStop() not yet taken by advance()
+    std::atomic<StopCause> stopCause_{StopCause::User};  ///< of that request
 };
 
 }  // namespace lasergrasp::core

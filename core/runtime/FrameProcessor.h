@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "arm/ArmDriver.h"
 #include "grasp/GraspResult.h"
 #include "params/ParameterTable.h"
 #include "runtime/FrameResult.h"
@@ -54,8 +55,12 @@ public:
     virtual void stopArm() {}
     /// The E-stop: halts the arm at once from any thread, also while process() or a command
     /// runs on the worker thread, however long it takes. Never blocks, never throws; a running
-    /// grasp ends Stopped at the next frame. No effect for a processor without an arm.
-    virtual void emergencyStop() {}
+    /// grasp ends Stopped at the next frame, saying stopMessage(cause). No effect for a
+    /// processor without an arm.
+    virtual void emergencyStop(StopCause /*cause*/) {}
+    /// Whether the arm was moving at the end of the last frame or command: the watchdogs guard
+    /// only a moving arm. Any thread.
+    virtual bool armMoving() const { return false; }
 };
 
 }  // namespace lasergrasp::core

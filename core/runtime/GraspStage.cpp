@@ -34,6 +34,18 @@ const TemplateLibrary* findLibrary(
     return nullptr;
 }
 
+/// The table top as the plane n.p + d = 0 of the arm base frame (n up), for the envelope;
+/// nullopt when the fit is not a plane.
+std::optional<Eigen::Vector4d> planeInBase(const TableTop& inCamera,
+                                           const Eigen::Isometry3d& cameraFromArmBase) {
+    const TableTop top = inCamera.transformed(cameraFromArmBase.inverse());
+    if (!top.frame.matrix().allFinite()) return std::nullopt;
+    const Eigen::Vector3d up = top.frame.linear().col(2);
+    Eigen::Vector4d plane;
+    plane << up, -up.dot(top.frame.translation());
+    return plane;
+}
+
 }  // namespace
 
 GraspStage::GraspStage(ArmSetup setup, const ParameterSet& params)
@@ -48,6 +60,7 @@ void GraspStage::setParameters(const ParameterSet& params) {
     params_ = params;
     cameraFromArmBase_ = setup_.cameraFromArmBase.value_or(cameraFromArmBaseParams(params));
     planner_ = GraspPlanner(graspPlannerOptionsFrom(params));
+    setup_.driver->setEnvelopeOptions(safetyEnvelopeOptionsFrom(params));
     execution_.setOptions(graspExecutionOptionsFrom(params));
     plan_.reset();  // planned again on the next frame, with the new options
 }
@@ -137,6 +150,7 @@ std::shared_ptr<const GraspResult> GraspStage::update(
     }
     if (frame.segmentation && frame.segmentation->planeFound) {
         table_ = TableTop::fromPlane(frame.segmentation->plane.cast<double>());
+        setup_.driver->setTable(planeInBase(*table_, cameraFromArmBase_));
     }
     object_.reset();
     const TemplateLibrary* library = nullptr;

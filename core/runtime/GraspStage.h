@@ -58,7 +58,7 @@ public:
     /// Halts the arm at once; a running execution ends Stopped. Never throws.
     void stop() { execution_.stop(); }
     /// The E-stop, from any thread: see GraspExecution::requestStop().
-    void requestStop() { execution_.requestStop(); }
+    void requestStop(StopCause cause) { execution_.requestStop(cause); }
 
     /// The arm driven.
     const ArmDriver& driver() const { return *setup_.driver; }

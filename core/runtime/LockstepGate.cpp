@@ -45,7 +45,8 @@ public:
     std::string teachGrasp() override { return inner_->teachGrasp(); }
     void executeGrasp() override { inner_->executeGrasp(); }
     void stopArm() override { inner_->stopArm(); }
-    void emergencyStop() override { inner_->emergencyStop(); }
+    void emergencyStop(StopCause cause) override { inner_->emergencyStop(cause); }
+    bool armMoving() const override { return inner_->armMoving(); }
 
 private:
     std::unique_ptr<FrameProcessor> inner_;

@@ -81,8 +81,13 @@ GraspStage& Pipeline::arm(const char* what) {
     return *grasp_;
 }
 
+void Pipeline::noteArmMotion() {
+    armMoving_ = grasp_ && grasp_->driver().isMoving();
+}
+
 void Pipeline::jogArm(const JogCommand& command) {
     arm("jog").jog(command);
+    noteArmMotion();
 }
 
 std::string Pipeline::teachGrasp() {
@@ -96,14 +101,16 @@ std::string Pipeline::teachGrasp() {
 
 void Pipeline::executeGrasp() {
     arm("execute").execute();
+    noteArmMotion();
 }
 
 void Pipeline::stopArm() {
     if (grasp_) grasp_->stop();
+    noteArmMotion();
 }
 
-void Pipeline::emergencyStop() {
-    if (grasp_) grasp_->requestStop();  // grasp_ is set once, by the constructor
+void Pipeline::emergencyStop(StopCause cause) {
+    if (grasp_) grasp_->requestStop(cause);  // grasp_ is set once, by the constructor
 }
 
 void Pipeline::setParameters(const ParameterSet& params) {
@@ -257,6 +264,7 @@ FrameResult Pipeline::process(const FramePtr& frame) {
     if (grasp_) {
         result.grasp = timeStage(result.timings, "grasp",
                                  [&] { return grasp_->update(result, pose_.libraries()); });
+        noteArmMotion();
     }
     result.cloud = timeStage(result.timings, "cloud", [&] {
         return depthToCloud(*frame, params_.get(param::cloud_display_stride));

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <optional>
 #include <string>
@@ -63,7 +64,8 @@ public:
     std::string teachGrasp() override;
     void executeGrasp() override;
     void stopArm() override;
-    void emergencyStop() override;
+    void emergencyStop(StopCause cause) override;
+    bool armMoving() const override { return armMoving_; }
     /// The grasp stage; null without an arm.
     const GraspStage* graspStage() const { return grasp_.get(); }
 
@@ -76,6 +78,8 @@ private:
     std::shared_ptr<const PoseResult> estimatePose(const FrameResult& result);
     void loadLibraries();
     GraspStage& arm(const char* what);
+    /// Keeps armMoving() up to date after a frame or an arm command.
+    void noteArmMotion();
 
     ParameterSet params_;
     Preprocessor preprocessor_;
@@ -92,6 +96,7 @@ private:
     std::string libraryDir_;
     std::vector<std::string> libraryErrors_;
     std::unique_ptr<GraspStage> grasp_;
+    std::atomic<bool> armMoving_{false};
 };
 
 /// Object boxes (kind unknown, source "depth") from the tabletop clusters; the one from cluster

@@ -18,7 +18,13 @@ Worker::Worker(std::unique_ptr<FrameSource> source, std::unique_ptr<FrameProcess
     : source_(std::move(source)),
       processor_(std::move(processor)),
       callbacks_(std::move(callbacks)),
-      sourceName_(source_ ? source_->name() : std::string("no source")) {
+      sourceName_(source_ ? source_->name() : std::string("no source")),
+      watchdog_(WatchdogOptions{false, 0.0, 0.0, 0.0, 10.0},
+                {[this] { return processor_ && processor_->armMoving(); },
+                 [this](const WatchdogTrip& trip) {
+                     emergencyStop(trip.cause);
+                     message(MessageLevel::Warning, trip.message);
+                 }}) {
     const double rateHz = source_ ? source_->info().rateHz : 0.0;
     framePeriodMs_ = rateHz > 0.0 ? 1000.0 / rateHz : 0.0;
 }
@@ -33,10 +39,11 @@ void Worker::start() {
     sourceEnded_ = !source_;
     if (source_) captureThread_ = std::thread(&Worker::captureLoop, this);
     processThread_ = std::thread(&Worker::processLoop, this);
+    watchdog_.start();
 }
 
-void Worker::emergencyStop() {
-    if (processor_) processor_->emergencyStop();
+void Worker::emergencyStop(StopCause cause) {
+    if (processor_) processor_->emergencyStop(cause);
 }
 
 void Worker::stop() {
@@ -50,6 +57,7 @@ void Worker::stop() {
     if (source_) source_->interrupt();  // a paused recording or a silent camera must not hold us
     if (captureThread_.joinable()) captureThread_.join();
     if (processThread_.joinable()) processThread_.join();
+    watchdog_.stop();
     running_ = false;
 }
 
@@ -90,13 +98,15 @@ void Worker::captureLoop() {
             break;
         }
         auto shared = std::make_shared<const Frame>(std::move(*frame));
+        const auto arrived = Clock::now();
         {
             std::lock_guard<std::mutex> lock(mutex_);
             ++stats_.grabbed;
             if (mailbox_) ++stats_.dropped;  // the pipeline never saw the older frame
             mailbox_ = std::move(shared);
-            mailboxTime_ = Clock::now();
+            mailboxTime_ = arrived;
         }
+        watchdog_.frameArrived(arrived);
         wake_.notify_all();
     }
     {
@@ -161,6 +171,7 @@ void Worker::processFrame(const FramePtr& frame, Clock::time_point grabbedAt) {
     result->pipelineMs = msSince(start);
     result->latencyMs = msSince(grabbedAt);
     result->late = framePeriodMs_ > 0.0 && result->pipelineMs > framePeriodMs_;
+    watchdog_.frameProcessed(grabbedAt);
     {
         std::lock_guard<std::mutex> lock(mutex_);
         ++stats_.processed;

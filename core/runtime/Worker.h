@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "runtime/FrameProcessor.h"
+#include "runtime/SafetyWatchdog.h"
 #include "sensor/FrameSource.h"
 
 namespace lasergrasp::core {
@@ -43,10 +44,12 @@ struct WorkerCommand {
 /// The processing thread runs queued commands ahead of frames; the E-stop (emergencyStop())
 /// waits for neither. A throwing stage or command becomes an error result
 /// or message; the worker keeps running. Results leave through the callbacks, on the
-/// processing thread, as immutable values.
+/// processing thread, as immutable values. A SafetyWatchdog, off until setWatchdog() turns it
+/// on, halts a moving arm when the camera, the pipeline or the screen goes silent.
 class Worker {
 public:
-    /// Where results and messages go; both are called on the processing thread.
+    /// Where results and messages go: on the processing thread, a watchdog's message on the
+    /// watchdog's thread.
     struct Callbacks {
         std::function<void(FrameResultPtr)> onResult;
         std::function<void(MessageLevel, const std::string&)> onMessage;
@@ -69,7 +72,12 @@ public:
     void post(WorkerCommand command);
     /// The E-stop: the processor's arm halts at once, from any thread, however long the frame
     /// or command in progress takes (FrameProcessor::emergencyStop()).
-    void emergencyStop();
+    void emergencyStop(StopCause cause = StopCause::User);
+    /// The watchdog's thresholds, and whether it watches at all (off by default: a run in
+    /// simulated time, or frames at a test's pace, has no wall-clock deadlines). Any thread.
+    void setWatchdog(const WatchdogOptions& options) { watchdog_.setOptions(options); }
+    /// The screen's heartbeat (see SafetyWatchdog::screenAnswered). Any thread.
+    void screenAnswered() { watchdog_.screenAnswered(); }
     /// Applies parameters to the source at once and to the pipeline as a queued command.
     void setParameters(const ParameterSet& params);
     /// Forwards a laser aim to the source (see FrameSource::aimLaserAt).
@@ -110,6 +118,7 @@ private:
     std::atomic<bool> sourceEnded_{false};
     std::thread captureThread_;
     std::thread processThread_;
+    SafetyWatchdog watchdog_;  ///< last: its thread stops before the members it uses go
 };
 
 }  // namespace lasergrasp::core

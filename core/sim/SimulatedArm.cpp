@@ -43,11 +43,12 @@ SimulatedArmOptions simulatedArmOptionsFrom(const ParameterSet& params) {
     options.controlStepS = params.get(param::arm_sim_control_step_s);
     options.linear = linearPathOptionsFrom(params);
     options.ik = ikToleranceFrom(params);
+    options.envelope = safetyEnvelopeOptionsFrom(params);
     return options;
 }
 
 SimulatedArm::SimulatedArm(SimulatedArmOptions options, ArmState initial)
-    : options_(options), kinematics_(options.ik) {
+    : ArmDriver(SafetyEnvelope(options.envelope)), options_(options), kinematics_(options.ik) {
     if (const std::string why = stateProblem(initial); !why.empty()) {
         throw std::invalid_argument("simulated arm: the initial state is " + why);
     }
@@ -67,7 +68,7 @@ void SimulatedArm::applyPendingStop() {
     segments_.clear();
     segmentElapsedS_ = 0.0;
     fingerTarget_ = state_.fingers;
-    fault_ = {"stopped by the user", true};
+    fault_ = {stopMessage(stopCause_.load()), true};
 }
 
 ArmCommandResult SimulatedArm::refuse(const std::string& reason) {
@@ -91,50 +92,24 @@ ArmCommandResult SimulatedArm::start(std::deque<Segment> segments) {
     return {true, {}, total};
 }
 
-ArmCommandResult SimulatedArm::moveToJoints(const JacoJoints& target, double speedFraction) {
+ArmCommandResult SimulatedArm::executeJointMove(const CheckedJointMove& move) {
     if (const std::string why = refusalBeforeMotion(); !why.empty()) return refuse(why);
-    if (!(speedFraction > 0.0 && speedFraction <= 1.0)) {
-        return refuse("speed fraction " + number(speedFraction) + " is outside (0, 1]");
-    }
     std::string why;
-    if (!withinLimits(target, &why)) return refuse("target out of joint limits: " + why);
-    const std::array<double, 6> delta = jointDelta(state_.joints, target);
+    if (!withinLimits(move.target(), &why)) return refuse("target out of joint limits: " + why);
+    const std::array<double, 6> delta = jointDelta(state_.joints, move.target());
     if (!jointPathWithinLimits(state_.joints, delta, &why)) return refuse(why);
-    return start({Segment{state_.joints, delta, jointMotionSeconds(delta, speedFraction)}});
+    return start({Segment{state_.joints, delta, jointMotionSeconds(delta, move.speedFraction())}});
 }
 
-ArmCommandResult SimulatedArm::moveToPose(const Eigen::Isometry3d& baseFromEndEffector,
-                                          double speedFraction) {
+ArmCommandResult SimulatedArm::executeLinearPath(const CheckedLinearPath& checked) {
     if (const std::string why = refusalBeforeMotion(); !why.empty()) return refuse(why);
-    const IkResult ik = kinematics_.inverseKinematics(baseFromEndEffector, state_.joints);
-    switch (ik.failure) {
-        case IkFailure::None:
-            return moveToJoints(ik.joints, speedFraction);
-        case IkFailure::JointLimits:
-            return refuse("outside joint limits: " + ik.status);
-        case IkFailure::InvalidTarget:
-            return refuse(ik.status);
-        case IkFailure::OutOfReach:
-            break;
-    }
-    return refuse("out of reach: " + ik.status);
-}
-
-ArmCommandResult SimulatedArm::moveLinear(const Eigen::Isometry3d& baseFromEndEffector,
-                                          double speedMPerS) {
-    if (const std::string why = refusalBeforeMotion(); !why.empty()) return refuse(why);
-    if (!(speedMPerS > 0.0 && speedMPerS <= kJacoMaxLinearSpeedMps)) {
-        return refuse("linear speed " + number(speedMPerS) + " m/s is outside (0, " +
-                      number(kJacoMaxLinearSpeedMps) + "]");
-    }
-    const LinearPath path =
-        planLinearPath(kinematics_, state_.joints, baseFromEndEffector, options_.linear);
-    if (!path.ok) return refuse("straight line not feasible: " + path.reason);
+    const LinearPath& path = checked.path();
     std::deque<Segment> segments;
     for (std::size_t k = 1; k < path.joints.size(); ++k) {
         const std::array<double, 6> delta = jointDelta(path.joints[k - 1], path.joints[k]);
         const double alongLine =
-            (path.poses[k].translation() - path.poses[k - 1].translation()).norm() / speedMPerS;
+            (path.poses[k].translation() - path.poses[k - 1].translation()).norm() /
+            checked.speedMPerS();
         // The hand slows down where a joint would exceed its speed limit at the asked speed.
         segments.push_back(
             {path.joints[k - 1], delta, std::max(alongLine, jointMotionSeconds(delta, 1.0))});
@@ -154,7 +129,10 @@ ArmCommandResult SimulatedArm::setFingers(const FingerClosure& target) {
     return {true, {}, farthest / options_.fingerSpeedPerS};
 }
 
-void SimulatedArm::stop() {
+void SimulatedArm::stop(StopCause cause) {
+    // The cause first: a reader that sees the request sees its cause (both sequentially
+    // consistent); of two stops at once either cause may be kept.
+    stopCause_.store(cause);
     stopRequested_.store(true);
 }
 
@@ -169,7 +147,7 @@ bool SimulatedArm::isMoving() const {
 }
 
 ArmFault SimulatedArm::fault() const {
-    if (stopRequested_.load()) return {"stopped by the user", true};
+    if (stopRequested_.load()) return {stopMessage(stopCause_.load()), true};
     return fault_;
 }
 

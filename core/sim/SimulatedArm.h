@@ -16,9 +16,10 @@ struct SimulatedArmOptions {
     double controlStepS{};     ///< the period the owner advances the arm at
     LinearPathOptions linear;
     IkTolerance ik;
+    SafetyEnvelopeOptions envelope;
 };
 
-/// The options from the parameter table (arm.sim.*, arm.linear.*, arm.ik.*).
+/// The options from the parameter table (arm.sim.*, arm.linear.*, arm.ik.*, arm.envelope.*).
 SimulatedArmOptions simulatedArmOptionsFrom(const ParameterSet& params);
 
 /// The Jaco 2 simulated by time-stepped motion within its limits: joints move along joint-space
@@ -34,13 +35,9 @@ public:
                           ArmState initial = ArmState{homePose(), {}});
 
     ArmState state() const override;
-    ArmCommandResult moveToJoints(const JacoJoints& target, double speedFraction) override;
-    ArmCommandResult moveToPose(const Eigen::Isometry3d& baseFromEndEffector,
-                                double speedFraction) override;
-    ArmCommandResult moveLinear(const Eigen::Isometry3d& baseFromEndEffector,
-                                double speedMPerS) override;
     ArmCommandResult setFingers(const FingerClosure& target) override;
-    void stop() override;
+    using ArmDriver::stop;
+    void stop(StopCause cause) override;
     void clearFault() override;
     bool isMoving() const override;
     ArmFault fault() const override;
@@ -52,8 +49,13 @@ public:
     /// with the reason, and nothing changed, when the state is not within the limits.
     ArmCommandResult resetTo(const ArmState& state);
 
-    /// The kinematics the arm moves by (FK of state().joints is where the hand is).
-    const JacoKinematics& kinematics() const { return kinematics_; }
+    const JacoKinematics& kinematics() const override { return kinematics_; }
+
+protected:
+    ArmCommandResult executeJointMove(const CheckedJointMove& move) override;
+    ArmCommandResult executeLinearPath(const CheckedLinearPath& path) override;
+    LinearPathOptions linearPathOptions() const override { return options_.linear; }
+    ArmCommandResult refuse(const std::string& reason) override;
 
 private:
     /// One joint-space piece of a motion: from `from` by delta in durationS.
@@ -64,7 +66,6 @@ private:
     };
 
     void applyPendingStop();
-    ArmCommandResult refuse(const std::string& reason);
     /// The reason a motion command is refused before looking at it, or empty.
     std::string refusalBeforeMotion();
     ArmCommandResult start(std::deque<Segment> segments);
@@ -77,6 +78,7 @@ private:
     FingerClosure fingerTarget_;
     ArmFault fault_;
     std::atomic<bool> stopRequested_{false};
+    std::atomic<StopCause> stopCause_{StopCause::User};  ///< of the pending stop
 };
 
 }  // namespace lasergrasp::core

@@ -43,7 +43,7 @@ public:
     }
     void executeGrasp() override { record("execute"); }
     void stopArm() override { record("stop"); }
-    void emergencyStop() override { record("emergency stop"); }  // the GUI thread's
+    void emergencyStop(core::StopCause) override { record("emergency stop"); }  // the GUI thread's
 
     /// Makes teachGrasp() refuse with `message` (empty: accept). Before the command runs only.
     void refuseTeaching(const std::string& message) {
@@ -413,7 +413,7 @@ TEST_F(GraspPanelTest, StopWaitsForNothingAndAMotionAskedBeforeItIsRefused) {
 class SimulatedArmProcessor : public core::FrameProcessor {
 public:
     core::FrameResult process(const core::FramePtr&) override { return {}; }
-    void emergencyStop() override { arm.stop(); }
+    void emergencyStop(core::StopCause cause) override { arm.stop(cause); }
     core::SimulatedArm arm;  ///< driven by the test thread, its owner
 };
 

@@ -1,3 +1,8 @@
+#include <atomic>
+#include <chrono>
+#include <thread>
+#include <vector>
+
 #include <gtest/gtest.h>
 #include <QElapsedTimer>
 #include <QEventLoop>
@@ -85,6 +90,50 @@ TEST(WorkerBridgeTest, ForwardsLaserAimAndWorkerMessages) {
     ASSERT_TRUE(QTest::qWaitFor([&] { return messages.count() >= 1; }, 10000));
     EXPECT_EQ(messages.first().at(0).value<core::MessageLevel>(), core::MessageLevel::Info);
     EXPECT_FALSE(messages.first().at(1).toString().isEmpty());
+}
+
+/// An arm said to be moving, whose halts are recorded.
+class MovingArmProcessor : public core::FrameProcessor {
+public:
+    core::FrameResult process(const core::FramePtr&) override { return {}; }
+    void emergencyStop(core::StopCause cause) override { causes.push_back(cause); }
+    bool armMoving() const override { return moving; }
+    std::atomic<bool> moving{true};
+    std::vector<core::StopCause> causes;  ///< read only once the bridge is stopped
+};
+
+TEST(WorkerBridgeTest, AGuiThreadThatStopsAnsweringHaltsAMovingArmAndSaysWhy) {
+    auto processor = std::make_unique<MovingArmProcessor>();
+    MovingArmProcessor* arm = processor.get();
+    WorkerBridge bridge(nullptr, std::move(processor));
+    QSignalSpy messages(&bridge, &WorkerBridge::message);
+    bridge.setParameters(core::ParameterSet());  // the watchdogs on, at their defaults
+    bridge.start();
+    QTest::qWait(300);  // heartbeats while the event loop runs: no halt
+    ASSERT_TRUE(messages.isEmpty()) << messages.first().at(1).toString().toStdString();
+    std::this_thread::sleep_for(std::chrono::milliseconds(700));  // the GUI thread hangs
+    ASSERT_TRUE(QTest::qWaitFor([&] { return messages.count() >= 1; }, 2000));
+    EXPECT_EQ(messages.first().at(0).value<core::MessageLevel>(), core::MessageLevel::Warning);
+    EXPECT_TRUE(
+        messages.first().at(1).toString().startsWith("arm halted: the screen did not answer for "))
+        << messages.first().at(1).toString().toStdString();
+    bridge.stop();
+    // The halt, and Worker::stop()'s own E-stop.
+    ASSERT_EQ(arm->causes.size(), 2u);
+    EXPECT_EQ(arm->causes.front(), core::StopCause::ScreenSilent);
+}
+
+TEST(WorkerBridgeTest, InLockstepModeTheWatchdogsAreOff) {
+    auto processor = std::make_unique<MovingArmProcessor>();
+    WorkerBridge bridge(nullptr, std::move(processor));
+    QSignalSpy messages(&bridge, &WorkerBridge::message);
+    bridge.setParameters(core::ParameterSet());
+    bridge.setLockstep(true);
+    bridge.start();
+    QTest::qWait(200);
+    std::this_thread::sleep_for(std::chrono::milliseconds(700));
+    QTest::qWait(100);
+    EXPECT_TRUE(messages.isEmpty()) << messages.first().at(1).toString().toStdString();
 }
 
 TEST(WorkerBridgeTest, StopsAnEndlessSourcePromptly) {

@@ -193,7 +193,11 @@ TEST(GraspExecution, RefusesAPlanThatIsNotFeasibleOrADriverThatRefuses) {
     outOfLimits.pregraspJoints.q[1] = 0.1;  // joint 2's limits are 47-313 deg
     EXPECT_FALSE(execution.start(outOfLimits, seen()));
     EXPECT_EQ(execution.phase(), GraspPhase::Failed);
-    EXPECT_EQ(execution.status().rfind("failed: to pre-grasp refused: target out of joint", 0), 0)
+    EXPECT_EQ(execution.status().rfind(
+                  "failed: to pre-grasp refused: outside the safety envelope: the target: "
+                  "out of joint limits: joint 2",
+                  0),
+              0)
         << execution.status();
 }
 

@@ -72,14 +72,14 @@ TEST(LockstepGateTest, OpeningTheGateReleasesASourceWaitingForAFrameNobodyWillPr
 TEST(LockstepGateTest, TheEmergencyStopPassesThroughTheGate) {
     struct Stoppable : core::FrameProcessor {
         core::FrameResult process(const core::FramePtr&) override { return {}; }
-        void emergencyStop() override { ++stops; }
+        void emergencyStop(core::StopCause) override { ++stops; }
         int stops = 0;
     };
     auto inner = std::make_unique<Stoppable>();
     const Stoppable* stoppable = inner.get();
     auto gate = std::make_shared<LockstepGate>();
     const auto gated = gate->wrap(std::move(inner));
-    gated->emergencyStop();
+    gated->emergencyStop(core::StopCause::User);
     EXPECT_EQ(stoppable->stops, 1);
 }
 

@@ -184,7 +184,7 @@ TEST(Worker, RunsCommandsInOrderAndSurvivesThrowingCommands) {
 class EmergencyStopCounter : public SlowProcessor {
 public:
     explicit EmergencyStopCounter(std::chrono::milliseconds cost) : SlowProcessor(cost, 0) {}
-    void emergencyStop() override { ++stops; }
+    void emergencyStop(StopCause) override { ++stops; }
     std::atomic<int> stops{0};
 };
 

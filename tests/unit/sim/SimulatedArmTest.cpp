@@ -115,7 +115,8 @@ TEST(SimulatedArm, RefusesATargetOutOfTheJointLimitsAndDoesNotMove) {
     const ArmCommandResult result = arm.moveToJoints(homeWith(2, 10 * kDeg), 1.0);
     EXPECT_FALSE(result.accepted);
     EXPECT_EQ(result.reason,
-              "target out of joint limits: joint 3 at 10.0 deg is out of its limits 19-341 deg");
+              "outside the safety envelope: the target: out of joint limits: joint 3 at 10.0 deg "
+              "is out of its limits 19-341 deg");
     EXPECT_EQ(arm.fault().message, result.reason);
     EXPECT_FALSE(arm.fault().latched);
     EXPECT_FALSE(arm.isMoving());
@@ -252,4 +253,47 @@ TEST(SimulatedArm, OptionsComeFromTheParameterTable) {
     EXPECT_DOUBLE_EQ(options.fingerSpeedPerS, 0.5);
     EXPECT_DOUBLE_EQ(SimulatedArm(options).controlStepS(), 0.02);
     EXPECT_NEAR(options.linear.maxJointStepRad, 5.0 * kDeg, 1e-12);
+}
+
+TEST(SimulatedArm, RefusesAMotionOutOfItsEnvelopeBeforeItMovesAndSlowsOneNearTheUser) {
+    SimulatedArmOptions options = simulatedArmOptionsFrom(ParameterSet());
+    const Eigen::Isometry3d home = JacoKinematics().forwardKinematics(homePose());
+    // The user's box from 8 to 16 cm below the hand's tool point: a move there enters it.
+    const Eigen::Vector3d below = home.translation() - Eigen::Vector3d(0, 0, 0.12);
+    options.envelope.user = Eigen::AlignedBox3d(below - Eigen::Vector3d::Constant(0.04),
+                                                below + Eigen::Vector3d::Constant(0.04));
+    SimulatedArm arm(options);
+    Eigen::Isometry3d down = home;
+    down.translation() = below;
+    const ArmCommandResult refused = arm.moveLinear(down, 0.05);
+    EXPECT_FALSE(refused.accepted);
+    EXPECT_EQ(refused.reason.rfind("outside the safety envelope: waypoint ", 0), 0)
+        << refused.reason;
+    EXPECT_EQ(arm.fault().message, refused.reason);
+    EXPECT_FALSE(arm.isMoving());
+    EXPECT_EQ(arm.checkedMotions(), 0u);
+
+    // 2 cm down stays clear of the box but comes within arm.envelope.near_user_m of it, so it
+    // goes at half speed.
+    Eigen::Isometry3d littleDown = home;
+    littleDown.translation().z() -= 0.02;
+    const ArmCommandResult slowed = arm.moveLinear(littleDown, 0.05);
+    ASSERT_TRUE(slowed.accepted) << slowed.reason;
+    EXPECT_EQ(arm.checkedMotions(), 1u);
+    SimulatedArm unhindered;
+    const ArmCommandResult normal = unhindered.moveLinear(littleDown, 0.05);
+    ASSERT_TRUE(normal.accepted);
+    EXPECT_NEAR(slowed.expectedDurationS, normal.expectedDurationS / options.envelope.nearUserSpeed,
+                1e-9);
+}
+
+TEST(SimulatedArm, AWatchdogsStopSaysWhyItHalted) {
+    SimulatedArm arm;
+    ASSERT_TRUE(arm.moveToJoints(homeWith(0, 0.5), 1.0).accepted);
+    arm.stop(StopCause::CameraSilent);
+    EXPECT_FALSE(arm.isMoving());
+    EXPECT_EQ(arm.fault().message, "halted: the camera stopped sending frames");
+    arm.advance(kStep);
+    EXPECT_TRUE(arm.fault().latched);
+    EXPECT_EQ(arm.fault().message, "halted: the camera stopped sending frames");
 }
