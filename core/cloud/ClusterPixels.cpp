@@ -242,7 +242,10 @@ cv::Rect fullResolutionBox(const Frame& frame, const TabletopSegmentation& segme
     float nearest = std::numeric_limits<float>::infinity();
     for (const auto& p : c.cloud->points) nearest = std::min(nearest, p.z);
     const int radius = int(std::ceil(reach * frame.intrinsics.fx / std::max(nearest, 0.1f)));
-    const auto [nearZ, farZ] = depthRangeNear(*c.cloud, frame.intrinsics, outer, radius);
+    // Not a structured binding: C++17 lambdas cannot capture one (GCC allows it, clang not).
+    const auto range = depthRangeNear(*c.cloud, frame.intrinsics, outer, radius);
+    const cv::Mat& nearZ = range.first;
+    const cv::Mat& farZ = range.second;
     const auto nearCluster = [&](int u, int v) {
         const float z = frame.depth.at<float>(v, u);
         const cv::Point local(u - outer.x, v - outer.y);
