@@ -5,7 +5,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
+#include <vector>
 
 #include <pcl/io/pcd_io.h>
 
@@ -13,11 +15,19 @@ namespace lasergrasp::core {
 
 namespace {
 
-/// A PCD header is a few hundred bytes; only this much is searched for its sizes.
+/// A PCD header is a few hundred bytes; one that runs on past this is refused.
 constexpr std::size_t kMaxHeaderBytes = 64 * 1024;
 /// The smallest point of a body PCL reads without decompressing: "0 0 0\n" in ASCII (binary
 /// takes 12 bytes for x, y and z).
 constexpr std::uint64_t kMinBytesPerPoint = 6;
+/// How many times its file an uncompressed cloud can take in memory: a value takes at most 8
+/// bytes there, and in the file its own bytes (binary) or at least 2 characters ("0 ", ASCII).
+constexpr std::uint64_t kMaxCloudBytesPerFileByte = 4;
+
+/// a * b, or UINT64_MAX when that overflows.
+std::uint64_t saturatedProduct(std::uint64_t a, std::uint64_t b) {
+    return b != 0 && a > UINT64_MAX / b ? UINT64_MAX : a * b;
+}
 
 /// Why a PCD header cannot describe the file's cloud, or "". PCL 1.13 trusts any header its
 /// readHeader() accepts, and that includes garbage bytes (no fields, no points): reading the body
@@ -51,6 +61,13 @@ std::string pcdHeaderProblem(const pcl::PCLPointCloud2& header, int dataType, un
         valuesPerPoint += std::max<std::uint32_t>(1, field.count);
     }
     if (pointBytes != header.point_step) return "not a readable PCD file (inconsistent fields)";
+    // PCL sizes the data at the POINTS line but reads header lines on past DATA, into the body: a
+    // COUNT line there changes the point size after the data was sized, and the body readers
+    // then run past the data's end.
+    if (header.data.size() != saturatedProduct(points, header.point_step) ||
+        header.row_step != std::uint64_t{header.point_step} * header.width) {
+        return "not a readable PCD file (its data does not fit its fields)";
+    }
     // Divided rather than multiplied: a header may announce up to 2^64 points.
     const std::uint64_t bodyBytes = fileSize - dataIdx;
     const bool tooShort = dataType == 1 ? points > bodyBytes / header.point_step
@@ -84,31 +101,76 @@ std::string compressedBodyProblem(const std::string& bytes, unsigned int dataIdx
 /// What the header of a PCD file announces, read by hand because PCL's readHeader() allocates
 /// all the points at once.
 struct AnnouncedSize {
-    std::uint64_t points = 0;  ///< the larger of POINTS and WIDTH x HEIGHT (saturated)
-    bool compressed = false;   ///< DATA binary_compressed
+    std::uint64_t points = 0;      ///< the larger of POINTS and WIDTH x HEIGHT (saturated)
+    std::uint64_t cloudBytes = 0;  ///< points x the sum of SIZE x COUNT (saturated)
+    bool compressed = false;       ///< the last DATA line says binary_compressed
+    bool complete = true;          ///< the header ends within kMaxHeaderBytes
 };
+
+/// The numbers after a header line's key; reading stops at the first word that is not one.
+std::vector<std::uint64_t> headerNumbers(std::istringstream& words) {
+    std::vector<std::uint64_t> numbers;
+    for (std::uint64_t number = 0; words >> number;) numbers.push_back(number);
+    return numbers;
+}
+
+/// The bytes of one point: the sum over the fields of SIZE x COUNT. A field the SIZE line leaves
+/// out counts as 8 bytes (the largest PCL knows), one the COUNT line leaves out as 1 value.
+std::uint64_t pointBytes(const std::vector<std::uint64_t>& sizes,
+                         const std::vector<std::uint64_t>& counts) {
+    std::uint64_t bytes = 0;
+    for (std::size_t i = 0; i < std::max(sizes.size(), counts.size()); ++i) {
+        const std::uint64_t field =
+            saturatedProduct(i < sizes.size() ? sizes[i] : 8, i < counts.size() ? counts[i] : 1);
+        bytes = field > UINT64_MAX - bytes ? UINT64_MAX : bytes + field;
+    }
+    return bytes;
+}
+
+/// Whether a header line's first word names `key`: PCL compares only its first letters.
+bool names(const std::string& word, const char* key) {
+    return word.rfind(key, 0) == 0;
+}
+
+/// Whether a line starting with `word` is one PCL's header reader reads on after: one of its
+/// keys, comments aside. It reads such lines on past DATA, into the body.
+bool isHeaderKey(const std::string& word) {
+    static const char* const keys[] = {"VERSION", "FIELDS", "COLUMNS",   "SIZE",   "TYPE", "COUNT",
+                                       "WIDTH",   "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+    return std::any_of(std::begin(keys), std::end(keys),
+                       [&](const char* key) { return names(word, key); });
+}
 
 AnnouncedSize announcedSize(const std::string& bytes) {
     std::istringstream header(bytes.substr(0, kMaxHeaderBytes));
     AnnouncedSize out;
-    std::uint64_t points = 0, width = 0, height = 1;
-    for (std::string line; std::getline(header, line);) {
+    std::uint64_t points = 0, width = 0, height = 1, largestPointBytes = 0;
+    std::vector<std::uint64_t> sizes, counts;
+    bool ended = false;
+    for (std::string line; !ended && std::getline(header, line);) {
         std::istringstream words(line);
-        std::string key, value;
-        if (!(words >> key >> value)) continue;
-        if (key == "DATA") {
-            out.compressed = value == "binary_compressed";
-            break;
+        std::string key;
+        if (!(words >> key) || key[0] == '#') continue;
+        ended = !isHeaderKey(key);
+        if (names(key, "DATA")) {
+            std::string value;
+            out.compressed = words >> value && names(value, "binary_compressed");
+            continue;
         }
-        std::uint64_t number = 0;
-        if (!(std::istringstream(value) >> number)) continue;  // malformed: PCL's to reject
-        if (key == "POINTS") points = number;
-        if (key == "WIDTH") width = number;
-        if (key == "HEIGHT") height = number;
+        // A key may repeat, and PCL acts on every line (each POINTS line allocates): the largest
+        // value counts.
+        const std::vector<std::uint64_t> numbers = headerNumbers(words);
+        if (names(key, "SIZE")) sizes = numbers;
+        if (names(key, "COUNT")) counts = numbers;
+        largestPointBytes = std::max(largestPointBytes, pointBytes(sizes, counts));
+        if (numbers.empty()) continue;  // malformed: PCL's to reject
+        if (names(key, "POINTS")) points = std::max(points, numbers[0]);
+        if (names(key, "WIDTH")) width = std::max(width, numbers[0]);
+        if (names(key, "HEIGHT")) height = std::max(height, numbers[0]);
     }
-    const std::uint64_t grid =
-        height != 0 && width > UINT64_MAX / height ? UINT64_MAX : width * height;
-    out.points = std::max(points, grid);
+    out.points = std::max(points, saturatedProduct(width, height));
+    out.cloudBytes = saturatedProduct(out.points, largestPointBytes);
+    out.complete = ended || bytes.size() <= kMaxHeaderBytes;
     return out;
 }
 
@@ -130,12 +192,22 @@ pcl::PCLPointCloud2 readPcdChecked(const std::string& file, const PcdRequirement
     if (!in || in.bad()) fail("cannot read the file");
     const std::string bytes = content.str();
     const AnnouncedSize announced = announcedSize(bytes);
+    if (!announced.complete) {
+        fail("not a readable PCD file (its header runs on past " +
+             std::to_string(kMaxHeaderBytes >> 10) + " KiB)");
+    }
     if (announced.points > need.maxPoints) {
         fail("its header announces " + std::to_string(announced.points) +
              " points, more than the " + std::to_string(need.maxPoints) + " allowed");
     }
-    // A compressed body may hold more points than bytes: it is bounded by maxPoints alone.
-    if (!announced.compressed && announced.points > bytes.size() / kMinBytesPerPoint) {
+    if (announced.cloudBytes > need.maxCloudBytes) {
+        fail("its header announces a cloud of " + std::to_string(announced.cloudBytes >> 20) +
+             " MiB, more than the " + std::to_string(need.maxCloudBytes >> 20) + " MiB allowed");
+    }
+    // A compressed body may hold more points than bytes: it is bounded by the limits alone.
+    if (!announced.compressed &&
+        (announced.points > bytes.size() / kMinBytesPerPoint ||
+         announced.cloudBytes / kMaxCloudBytesPerFileByte > bytes.size())) {
         fail("not a readable PCD file (shorter than the " + std::to_string(announced.points) +
              " points its header announces)");
     }

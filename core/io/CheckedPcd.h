@@ -23,6 +23,10 @@ struct PcdRequirements {
     /// Headers announcing more points are refused before anything is allocated for them:
     /// 50 million points are six 4K frames.
     std::uint64_t maxPoints = 50'000'000;
+    /// Headers announcing a larger cloud (points x the SIZE x COUNT of its fields) are refused
+    /// before PCL's header reader allocates and zero-fills it: a 4K organized x, y, z, rgb cloud
+    /// takes 130 MB, but one field with COUNT 10^9 makes a point take gigabytes.
+    std::uint64_t maxCloudBytes = std::uint64_t{1} << 30;
 };
 
 /// Reads a PCD file (ASCII or binary) after checking every size PCL's body reader relies on:

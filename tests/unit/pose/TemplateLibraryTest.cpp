@@ -292,11 +292,35 @@ TEST_F(TemplateLibraryTest, MissingOrCorruptCloudIsRejectedNamingThePcd) {
          "not a readable PCD file"},
         {"truncated body", [](const std::string& pcd) { return pcd.substr(0, pcd.size() - 10); },
          "not a readable PCD file (shorter than the 7 points its header announces)"},
+        // PCL sums the point size in 32 bits: this COUNT wraps it round to the same size, and
+        // the next one makes PCL's header reader allocate 4 GB per point (found by fuzz_pcd).
         {"COUNT wrapping to the same point size",
          [](const std::string& pcd) {
              return replaced(pcd, "COUNT 1 1 1 1", "COUNT 1 1 1 1073741825");
          },
-         "not a readable PCD file (inconsistent fields)"},
+         "its header announces a cloud of 28672 MiB, more than the 1024 MiB allowed"},
+        {"COUNT making a point take 4 GB",
+         [](const std::string& pcd) {
+             return replaced(pcd, "COUNT 1 1 1 1", "COUNT 1 1 1 1053741825");
+         },
+         "its header announces a cloud of 28137 MiB, more than the 1024 MiB allowed"},
+        // PCL reads header lines on in the body: this COUNT grows the point after the POINTS
+        // line sized the data (found by fuzz_pcd).
+        {"a COUNT line in the body",
+         [](const std::string& pcd) {
+             const std::string data = "DATA binary\n", count = "COUNT 1 1 1 1\n";
+             const std::string header = replaced(pcd, "COUNT 1 1 1 1", "COUNT 1 1 1 0");
+             const std::size_t body = header.find(data) + data.size();
+             return header.substr(0, body) + count + header.substr(body + count.size());
+         },
+         "not a readable PCD file (its data does not fit its fields)"},
+        {"a POINTS line in the body",
+         [](const std::string& pcd) {
+             const std::string data = "DATA binary\n", points = "POINTS 1000000000\n";
+             const std::size_t body = pcd.find(data) + data.size();
+             return pcd.substr(0, body) + points + pcd.substr(body + points.size());
+         },
+         "its header announces 1000000000 points, more than the 50000000 allowed"},
         {"no colour",
          [](const std::string& pcd) { return replaced(pcd, "x y z rgb", "x y z rgc"); },
          "has no rgb field"},
