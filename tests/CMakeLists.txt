@@ -243,3 +243,10 @@ foreach(input ${inputs})
     get_filename_component(name ${input} NAME)
     lasergrasp_corpus_case(labels_${name} ${name} ${cli} eval-laser-photos --labels ${input})
 endforeach()
+# Detector model descriptions: the CNN variant of eval-detection loads the file.
+file(GLOB inputs CONFIGURE_DEPENDS ${corpus}/model-config/*.json)
+foreach(input ${inputs})
+    get_filename_component(name ${input} NAME)
+    lasergrasp_corpus_case(model-config_${name} ${name} ${cli} eval-detection --frames 1
+                           --model ${input})
+endforeach()

@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/AtomicFile.h"
+#include "common/JsonMessage.h"
 #include "io/CheckedPcd.h"
 
 namespace lasergrasp::core {
@@ -252,9 +253,7 @@ public:
 private:
     [[noreturn]] void mistyped(const std::string& field, const char* expected,
                                const Json& value) const {
-        const std::string actual =
-            value.is_primitive() ? value.dump() : std::string("an ") + value.type_name();
-        fail(field + " must be " + expected + ", not " + actual.substr(0, 40));
+        fail(field + " must be " + expected + ", not " + jsonValueForMessage(value).substr(0, 40));
     }
 
     std::string file_;

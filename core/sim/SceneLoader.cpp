@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "common/JsonMessage.h"
 #include "common/MeshLoader.h"
 #include "sim/ProceduralMeshes.h"
 
@@ -311,7 +312,8 @@ Scene readScene(const Field& root, const std::string& path) {
         throw SceneError(path + ": schema is missing (this version reads schema 1)");
     const Field schema = root.at("schema");
     if (!schema.value().is_number_integer() || schema.value().get<long>() != 1) {
-        schema.fail(schema.value().dump() + " is not supported (this version reads schema 1)");
+        schema.fail(jsonValueForMessage(schema.value()) +
+                    " is not supported (this version reads schema 1)");
     }
     Scene scene = demoWorld();
     scene.name = fs::path(path).stem().string();
@@ -435,7 +437,7 @@ Scene loadScene(const std::string& path) {
     json root;
     try {
         root = json::parse(text.str());
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // a syntax error, or a number overflow (1e400)
         // Keep nlohmann's "at line L, column C: ..." and drop its "[json.exception...]" prefix.
         const std::string what = e.what();
         const auto at = what.find(" at line ");

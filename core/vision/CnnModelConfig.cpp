@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/JsonMessage.h"
+
 namespace lasergrasp::core {
 
 namespace {
@@ -37,7 +39,7 @@ public:
     std::string text(const std::string& key) const {
         const json& v = require(key);
         if (!v.is_string() || v.get<std::string>().empty()) {
-            fail("\"" + key + "\" must be a non-empty string, got " + v.dump());
+            fail("\"" + key + "\" must be a non-empty string, got " + jsonValueForMessage(v));
         }
         return v.get<std::string>();
     }
@@ -58,7 +60,8 @@ public:
     int integer(const std::string& key, int fallback) const {
         if (!root_.contains(key)) return fallback;
         const json& v = root_.at(key);
-        if (!v.is_number_integer()) fail("\"" + key + "\" must be an integer, got " + v.dump());
+        if (!v.is_number_integer())
+            fail("\"" + key + "\" must be an integer, got " + jsonValueForMessage(v));
         return v.get<int>();
     }
 
@@ -66,7 +69,7 @@ public:
         if (!root_.contains(key)) return fallback;
         const json& v = root_.at(key);
         if (!v.is_number() || v.get<double>() < 0.0 || v.get<double>() > 1.0) {
-            fail("\"" + key + "\" must be a number in [0, 1], got " + v.dump());
+            fail("\"" + key + "\" must be a number in [0, 1], got " + jsonValueForMessage(v));
         }
         return v.get<float>();
     }
@@ -91,7 +94,7 @@ CnnModelConfig loadCnnModelConfig(const std::string& jsonPath, const std::string
     json root;
     try {
         root = json::parse(buffer.str());
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // a syntax error, or a number overflow (1e400)
         throw CnnModelError(jsonPath + ": not valid JSON: " + e.what());
     }
     const JsonReader reader(root, jsonPath);
@@ -124,7 +127,8 @@ CnnModelConfig loadCnnModelConfig(const std::string& jsonPath, const std::string
     }
     for (const auto& [modelClass, target] : classMap.items()) {
         if (!target.is_string()) {
-            reader.fail("class_map[\"" + modelClass + "\"] must be a string, got " + target.dump());
+            reader.fail("class_map[\"" + modelClass + "\"] must be a string, got " +
+                        jsonValueForMessage(target));
         }
         config.classMap[modelClass] = target.get<std::string>();
     }

@@ -323,6 +323,17 @@ TEST_P(BadSceneFile, IsRejectedWithAPreciseMessage) {
     std::filesystem::remove(file);
 }
 
+// The message names a nested value's type only: dump() recursed until the stack overflowed.
+TEST(SceneLoader, DeeplyNestedSchemaIsRejectedByItsType) {
+    const std::string file =
+        (std::filesystem::temp_directory_path() / "lasergrasp-deep-schema.json").string();
+    const std::string deep = std::string(80000, '[') + std::string(80000, ']');
+    std::ofstream(file) << R"({"schema": )" + deep + R"(, "objects": []})";
+    EXPECT_EQ(sceneError(file),
+              file + ": schema an array is not supported (this version reads schema 1)");
+    std::filesystem::remove(file);
+}
+
 INSTANTIATE_TEST_SUITE_P(
     SceneLoader, BadSceneFile,
     ::testing::Values(
@@ -332,6 +343,9 @@ INSTANTIATE_TEST_SUITE_P(
                  "invalid JSON at line 4, column 21: syntax error while parsing object key - "
                  "unexpected ','; expected string literal"},
         BadScene{"array", "[1, 2]", "the top level must be a JSON object, got array"},
+        BadScene{"overflow", R"({"schema": 1, "ambient": 1e400, "objects": []})",
+                 "invalid JSON: [json.exception.out_of_range.406] number overflow parsing "
+                 "'1e400'"},
         BadScene{"noschema", R"({"objects": []})",
                  "schema is missing (this version reads schema 1)"},
         BadScene{"schema2", R"({"schema": 2, "objects": []})",

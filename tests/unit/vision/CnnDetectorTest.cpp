@@ -364,6 +364,13 @@ TEST(CnnModelConfig, BadFilesGiveErrorsNamingTheFile) {
     expectModelError([&] { loadCnnModelConfig(badScore, "/d"); }, {badScore, "score_threshold"});
     const std::string badResize = edited("\"stretch\"", "\"crop\"");
     expectModelError([&] { loadCnnModelConfig(badResize, "/d"); }, {badResize, "\"crop\""});
+    const std::string overflow = edited("0.25", "1e400");
+    expectModelError([&] { loadCnnModelConfig(overflow, "/d"); }, {overflow, "not valid JSON"});
+    // A nested value is named by its type only: dump() recursed until the stack overflowed.
+    const std::string deepName =
+        edited("\"yolo-fastest-1.1-coco\"", std::string(80000, '[') + std::string(80000, ']'));
+    expectModelError([&] { loadCnnModelConfig(deepName, "/d"); },
+                     {deepName, "\"name\" must be a non-empty string, got an array"});
 }
 
 TEST(CnnModelConfig, TableValuesOverrideOnlyWhenNotZero) {
