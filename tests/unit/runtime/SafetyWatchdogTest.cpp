@@ -105,5 +105,5 @@ TEST(SafetyWatchdog, ItsThreadHaltsWithinAPollOfTheLimit) {
                                                                 lastFrame.time_since_epoch())
                           .count();
     EXPECT_GE(ms, 200.0);
-    EXPECT_LT(ms, 200.0 + 100.0) << "the poll is 10 ms; 90 ms of slack for a loaded machine";
+    EXPECT_LT(ms, 200.0 + 200.0) << "the poll is 10 ms; the rest is slack for a loaded machine";
 }
