@@ -139,6 +139,9 @@ add_test(NAME cli_capture_templates
                  --out ${CMAKE_CURRENT_BINARY_DIR}/cli-library-spoon)
 set_tests_properties(cli_capture_templates PROPERTIES
     PASS_REGULAR_EXPRESSION "cli-library-spoon: 3 views of spoon" LABELS cli)
+add_test(NAME cli_json_to_a_full_disk_fails COMMAND lasergrasp-cli bench-arm --poses 2 --json /dev/full)
+set_tests_properties(cli_json_to_a_full_disk_fails PROPERTIES LABELS cli
+                     PASS_REGULAR_EXPRESSION "/dev/full: cannot write the file")
 add_test(NAME cli_find_model_missing_file
          COMMAND lasergrasp-cli find-model --model /nonexistent/milk.pcd --scene /nonexistent/s.pcd)
 set_tests_properties(cli_find_model_missing_file PROPERTIES

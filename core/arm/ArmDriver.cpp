@@ -1,5 +1,6 @@
 #include "arm/ArmDriver.h"
 
+#include <algorithm>
 #include <sstream>
 
 namespace lasergrasp::core {
@@ -15,6 +16,23 @@ std::string speedProblem(double speed, double max, const char* what, const char*
 }
 
 }  // namespace
+
+std::string fingerClosureProblem(const FingerClosure& closure) {
+    for (int f = 0; f < 3; ++f) {
+        const double c = closure.value[std::size_t(f)];
+        if (!(c >= 0.0 && c <= 1.0)) {
+            std::ostringstream out;
+            out << "finger " << f << " closure " << c << " is outside [0, 1]";
+            return out.str();
+        }
+    }
+    return {};
+}
+
+void ArmDriver::forgetMotion() {
+    motionPath_.clear();
+    fingerTarget_.reset();
+}
 
 const char* stopMessage(StopCause cause) {
     switch (cause) {
@@ -42,16 +60,52 @@ std::optional<ArmCommandResult> ArmDriver::refusalWhenFaulted() {
     return refuse("faulted: " + f.message + " (clear the fault first)");
 }
 
+EnvelopeCheck ArmDriver::checkPath(const std::vector<JacoJoints>& path,
+                                   const FingerClosure& fingerTarget) const {
+    const FingerClosure now = state().fingers;
+    EnvelopeCheck check = envelope_.checkPath(path, now);
+    if (!check.ok || fingerTarget.value == now.value) return check;
+    const EnvelopeCheck closing = envelope_.checkPath(path, fingerTarget);
+    if (!closing.ok) return closing;
+    check.speedFactor = std::min(check.speedFactor, closing.speedFactor);
+    return check;
+}
+
+void ArmDriver::noteAccepted(const ArmCommandResult& result, std::vector<JacoJoints> path,
+                             const FingerClosure& fingerTarget) {
+    if (!result.accepted) return;
+    ++checkedMotions_;
+    motionPath_ = std::move(path);
+    fingerTarget_ = fingerTarget;
+}
+
 ArmCommandResult ArmDriver::moveToJoints(const JacoJoints& target, double speedFraction) {
     if (auto refused = refusalWhenFaulted()) return *refused;
     if (auto why = speedProblem(speedFraction, 1.0, "speed fraction", ""); !why.empty()) {
         return refuse(why);
     }
     const ArmState now = state();
-    const EnvelopeCheck check = envelope_.checkPath({now.joints, target}, now.fingers);
+    const FingerClosure fingers = fingerTarget_.value_or(now.fingers);
+    std::vector<JacoJoints> path{now.joints, target};
+    const EnvelopeCheck check = checkPath(path, fingers);
     if (!check.ok) return refuse("outside the safety envelope: " + check.reason);
-    ++checkedMotions_;
-    return executeJointMove(CheckedJointMove(target, speedFraction * check.speedFactor));
+    const ArmCommandResult r =
+        executeJointMove(CheckedJointMove(target, speedFraction * check.speedFactor));
+    noteAccepted(r, std::move(path), fingers);
+    return r;
+}
+
+ArmCommandResult ArmDriver::setFingers(const FingerClosure& target) {
+    if (auto refused = refusalWhenFaulted()) return *refused;
+    if (const std::string why = fingerClosureProblem(target); !why.empty()) return refuse(why);
+    const ArmState now = state();
+    std::vector<JacoJoints> path = isMoving() ? motionPath_ : std::vector<JacoJoints>{};
+    if (path.empty()) path = {now.joints};
+    const EnvelopeCheck check = checkPath(path, target);
+    if (!check.ok) return refuse("outside the safety envelope: " + check.reason);
+    const ArmCommandResult r = executeFingers(CheckedFingers(target));
+    noteAccepted(r, std::move(path), target);
+    return r;
 }
 
 ArmCommandResult ArmDriver::moveToPose(const Eigen::Isometry3d& baseFromEndEffector,
@@ -82,10 +136,14 @@ ArmCommandResult ArmDriver::moveLinear(const Eigen::Isometry3d& baseFromEndEffec
     LinearPath path =
         planLinearPath(kinematics(), now.joints, baseFromEndEffector, linearPathOptions());
     if (!path.ok) return refuse("straight line not feasible: " + path.reason);
-    const EnvelopeCheck check = envelope_.checkPath(path.joints, now.fingers);
+    const FingerClosure fingers = fingerTarget_.value_or(now.fingers);
+    const EnvelopeCheck check = checkPath(path.joints, fingers);
     if (!check.ok) return refuse("outside the safety envelope: " + check.reason);
-    ++checkedMotions_;
-    return executeLinearPath(CheckedLinearPath(std::move(path), speedMPerS * check.speedFactor));
+    std::vector<JacoJoints> joints = path.joints;
+    const ArmCommandResult r =
+        executeLinearPath(CheckedLinearPath(std::move(path), speedMPerS * check.speedFactor));
+    noteAccepted(r, std::move(joints), fingers);
+    return r;
 }
 
 }  // namespace lasergrasp::core

@@ -42,6 +42,10 @@ enum class StopCause { User, CameraSilent, FrameStale, ScreenSilent };
 /// frames", "halted: the pipeline fell behind the camera", "halted: the screen stopped answering".
 const char* stopMessage(StopCause cause);
 
+/// Why a finger closure is not one the fingers can take ("finger 1 closure 1.5 is outside
+/// [0, 1]"), or empty.
+std::string fingerClosureProblem(const FingerClosure& closure);
+
 /// What every arm implements: the simulated Jaco now, a real Kinova driver later.
 ///
 /// Threading (see docs/architecture.md, section 3): one owner thread (the pipeline worker) calls
@@ -82,8 +86,10 @@ public:
     ArmCommandResult moveLinear(const Eigen::Isometry3d& baseFromEndEffector, double speedMPerS);
 
     /// Opens or closes the fingers to the closure (each value in [0, 1]) at the finger speed,
-    /// concurrently with any joint motion.
-    virtual ArmCommandResult setFingers(const FingerClosure& target) = 0;
+    /// concurrently with any joint motion. Checked against the envelope too: closing fingers
+    /// reach lower, so the joints where they are (and, while the arm moves, along its path)
+    /// are checked with the new closure.
+    ArmCommandResult setFingers(const FingerClosure& target);
 
     /// Halts joints and fingers at once: no motion after the next control step, and a latched
     /// fault stopMessage(cause). Thread safe, never blocks.
@@ -133,6 +139,16 @@ protected:
         JacoJoints target_;
         double speedFraction_;
     };
+    /// A finger closure that passed the envelope check (as CheckedJointMove).
+    class CheckedFingers {
+    public:
+        const FingerClosure& target() const { return target_; }
+
+    private:
+        friend class ArmDriver;
+        explicit CheckedFingers(FingerClosure target) : target_(target) {}
+        FingerClosure target_;
+    };
     /// A straight-line path whose every waypoint passed the envelope check (as CheckedJointMove).
     class CheckedLinearPath {
     public:
@@ -152,8 +168,12 @@ protected:
     virtual ArmCommandResult executeJointMove(const CheckedJointMove& move) = 0;
     /// Starts moving along a checked path's waypoints, path().joints[0] being the current joints.
     virtual ArmCommandResult executeLinearPath(const CheckedLinearPath& path) = 0;
+    /// Starts moving the fingers to a checked closure.
+    virtual ArmCommandResult executeFingers(const CheckedFingers& fingers) = 0;
     /// How a straight-line move is cut into waypoints.
     virtual LinearPathOptions linearPathOptions() const = 0;
+    /// Forgets the last motion's path and finger target (the arm was put somewhere at rest).
+    void forgetMotion();
     /// Records a refused command (an unlatched fault, unless a latched one is there) and returns
     /// the refusal.
     virtual ArmCommandResult refuse(const std::string& reason) = 0;
@@ -161,9 +181,20 @@ protected:
 private:
     /// The latched fault's refusal, or nullopt when the arm may move.
     std::optional<ArmCommandResult> refusalWhenFaulted();
+    /// The envelope check of a joint path with the fingers as they are and as they are heading:
+    /// they may close while the joints move.
+    EnvelopeCheck checkPath(const std::vector<JacoJoints>& path,
+                            const FingerClosure& fingerTarget) const;
+    /// Counts an accepted motion and remembers what it will sweep.
+    void noteAccepted(const ArmCommandResult& result, std::vector<JacoJoints> path,
+                      const FingerClosure& fingerTarget);
 
     SafetyEnvelope envelope_;
     std::uint64_t checkedMotions_ = 0;
+    /// The joint path of the last accepted motion, and where the fingers were last sent: what
+    /// a finger command made while they move is checked along.
+    std::vector<JacoJoints> motionPath_;
+    std::optional<FingerClosure> fingerTarget_;
 };
 
 }  // namespace lasergrasp::core

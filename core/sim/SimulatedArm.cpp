@@ -11,28 +11,11 @@ namespace lasergrasp::core {
 
 namespace {
 
-std::string number(double value) {
-    std::ostringstream out;
-    out << value;
-    return out.str();
-}
-
-/// Why the closure is not valid, or empty.
-std::string closureProblem(const FingerClosure& closure) {
-    for (int f = 0; f < 3; ++f) {
-        const double c = closure.value[f];
-        if (!(c >= 0.0 && c <= 1.0)) {
-            return "finger " + std::to_string(f) + " closure " + number(c) + " is outside [0, 1]";
-        }
-    }
-    return {};
-}
-
 /// Why the state is not one the arm can be in, or empty.
 std::string stateProblem(const ArmState& state) {
     std::string why;
     if (!withinLimits(state.joints, &why)) return "out of joint limits: " + why;
-    return closureProblem(state.fingers);
+    return fingerClosureProblem(state.fingers);
 }
 
 }  // namespace
@@ -117,9 +100,9 @@ ArmCommandResult SimulatedArm::executeLinearPath(const CheckedLinearPath& checke
     return start(std::move(segments));
 }
 
-ArmCommandResult SimulatedArm::setFingers(const FingerClosure& target) {
+ArmCommandResult SimulatedArm::executeFingers(const CheckedFingers& checked) {
+    const FingerClosure& target = checked.target();
     if (const std::string why = refusalBeforeMotion(); !why.empty()) return refuse(why);
-    if (const std::string why = closureProblem(target); !why.empty()) return refuse(why);
     double farthest = 0.0;
     for (int f = 0; f < 3; ++f) {
         farthest = std::max(farthest, std::abs(target.value[f] - state_.fingers.value[f]));
@@ -186,6 +169,7 @@ ArmCommandResult SimulatedArm::resetTo(const ArmState& state) {
         return {false, "cannot reset to a state " + why, 0.0};
     }
     stopRequested_.store(false);
+    forgetMotion();
     state_ = {canonicalJoints(state.joints), state.fingers};
     fingerTarget_ = state.fingers;
     segments_.clear();

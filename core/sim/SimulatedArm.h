@@ -35,7 +35,6 @@ public:
                           ArmState initial = ArmState{homePose(), {}});
 
     ArmState state() const override;
-    ArmCommandResult setFingers(const FingerClosure& target) override;
     using ArmDriver::stop;
     void stop(StopCause cause) override;
     void clearFault() override;
@@ -54,6 +53,7 @@ public:
 protected:
     ArmCommandResult executeJointMove(const CheckedJointMove& move) override;
     ArmCommandResult executeLinearPath(const CheckedLinearPath& path) override;
+    ArmCommandResult executeFingers(const CheckedFingers& fingers) override;
     LinearPathOptions linearPathOptions() const override { return options_.linear; }
     ArmCommandResult refuse(const std::string& reason) override;
 

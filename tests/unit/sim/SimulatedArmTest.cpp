@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "arm/ArmGeometry.h"
+#include "arm/SafetyEnvelope.h"
 #include "params/ParameterTable.h"
 #include "sim/SimulatedArm.h"
 
@@ -296,4 +298,25 @@ TEST(SimulatedArm, AWatchdogsStopSaysWhyItHalted) {
     arm.advance(kStep);
     EXPECT_TRUE(arm.fault().latched);
     EXPECT_EQ(arm.fault().message, "halted: the camera stopped sending frames");
+}
+
+TEST(SimulatedArm, ClosingTheFingersIsCheckedAgainstTheEnvelopeToo) {
+    // A small keep-out box where finger 1's tip goes when the hand closes, clear of the open hand
+    // (the space between open fingers is free).
+    FingerClosure closed;
+    closed.value = {1.0, 1.0, 1.0};
+    const ArmLinkPoses poses = armLinkPoses(ArmState{homePose(), closed});
+    const Eigen::Vector3d tip = poses[distalLink(1)] * linkProxies(distalLink(1)).front().b;
+    SimulatedArmOptions options = simulatedArmOptionsFrom(ParameterSet());
+    options.envelope.user = Eigen::AlignedBox3d(tip - Eigen::Vector3d::Constant(0.002),
+                                                tip + Eigen::Vector3d::Constant(0.002));
+    SimulatedArm arm(options);
+    const ArmCommandResult refused = arm.setFingers(closed);
+    EXPECT_FALSE(refused.accepted);
+    EXPECT_EQ(refused.reason.rfind("outside the safety envelope: the target: the finger ", 0), 0u)
+        << refused.reason;
+    EXPECT_FALSE(arm.isMoving());
+    FingerClosure half;
+    half.value = {0.2, 0.2, 0.2};
+    EXPECT_TRUE(arm.setFingers(half).accepted) << "a little closing stays clear of it";
 }
