@@ -76,7 +76,9 @@ TEST_F(MilkCartonSearch, AModelInItsOwnFrameIsFoundInTheRightObjectOrNotFoundNev
         const ModelSearchResult r = search(inItsOwnFrame(*model, turn));
         EXPECT_TRUE(r.cluster == -1 || r.cluster == carton)
             << "turned " << turn.angle() << " rad: " << r.status;
-        if (r.cluster == -1) EXPECT_EQ(r.status.rfind("not found: ", 0), 0u) << r.status;
+        if (r.cluster == -1) {
+            EXPECT_EQ(r.status.rfind("not found: ", 0), 0u) << r.status;
+        }
         found += r.cluster == carton;
         std::printf("turned %.1f rad: %s\n", turn.angle(), r.status.c_str());
     }
