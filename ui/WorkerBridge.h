@@ -150,7 +150,7 @@ private:
     /// event loop runs, which is what the watchdog wants to know.
     QTimer heartbeatTimer_;
     /// From the parameters; the lockstep mode turns the watchdog off (frames at a test's pace).
-    core::WatchdogOptions watchdog_{false, 0.0, 0.0, 0.0, 10.0};
+    core::WatchdogOptions watchdog_;
     DisplayResult latest_;
     std::atomic<std::uint64_t> results_{0};  ///< results published by the worker
     std::atomic<std::uint64_t> emergencyStops_{0};

@@ -16,13 +16,14 @@ namespace lasergrasp::core {
 
 class ParameterSet;
 
-/// How stale each signal may be while the arm moves (safety.watchdog.*), in ms.
+/// How stale each signal may be while the arm moves (safety.watchdog.*), in ms. Default
+/// constructed: off.
 struct WatchdogOptions {
-    bool enabled = true;
-    double cameraMs{};    ///< since the camera's last frame
-    double frameAgeMs{};  ///< of the newest frame the pipeline has finished
-    double screenMs{};    ///< since the screen's last heartbeat (once it has sent one)
-    double pollMs{};      ///< how often the watchdog thread looks
+    bool enabled = false;
+    double cameraMs{};     ///< since the camera's last frame
+    double frameAgeMs{};   ///< of the newest frame the pipeline has finished
+    double screenMs{};     ///< since the screen's last heartbeat (once it has sent one)
+    double pollMs = 10.0;  ///< how often the watchdog thread looks
 };
 
 /// The options from the parameter table.

@@ -19,12 +19,11 @@ Worker::Worker(std::unique_ptr<FrameSource> source, std::unique_ptr<FrameProcess
       processor_(std::move(processor)),
       callbacks_(std::move(callbacks)),
       sourceName_(source_ ? source_->name() : std::string("no source")),
-      watchdog_(WatchdogOptions{false, 0.0, 0.0, 0.0, 10.0},
-                {[this] { return processor_ && processor_->armMoving(); },
-                 [this](const WatchdogTrip& trip) {
-                     emergencyStop(trip.cause);
-                     message(MessageLevel::Warning, trip.message);
-                 }}) {
+      watchdog_(WatchdogOptions{}, {[this] { return processor_ && processor_->armMoving(); },
+                                    [this](const WatchdogTrip& trip) {
+                                        emergencyStop(trip.cause);
+                                        message(MessageLevel::Warning, trip.message);
+                                    }}) {
     const double rateHz = source_ ? source_->info().rateHz : 0.0;
     framePeriodMs_ = rateHz > 0.0 ? 1000.0 / rateHz : 0.0;
 }
