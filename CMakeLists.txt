@@ -29,6 +29,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(orocos_kdl 1.4 REQUIRED)  # arm kinematics; no imported target, only variables
+find_package(fcl 0.7 REQUIRED)  # collision checking of the arm against the observed octree (octomap)
 find_package(PCL 1.12 REQUIRED COMPONENTS common io filters search kdtree segmentation features registration
              keypoints recognition visualization)
 find_package(PkgConfig REQUIRED)

@@ -59,10 +59,11 @@ lasergrasp_core_library(pose FOLDERS pose
             ${PCL_FILTERS_LIBRARIES} ${PCL_FEATURES_LIBRARIES} ${PCL_REGISTRATION_LIBRARIES}
             ${PCL_KDTREE_LIBRARIES} ${PCL_SEARCH_LIBRARIES} ${PCL_KEYPOINTS_LIBRARIES}
             ${PCL_RECOGNITION_LIBRARIES} FLANN::FLANN)  # FLANN: PCL finds it (batched search)
-# Arm model (Kinova Jaco kinematics through orocos KDL, kept out of the public headers).
+# Arm model (Kinova Jaco kinematics through orocos KDL, collisions through FCL and octomap,
+# both kept out of the public headers).
 lasergrasp_core_library(arm FOLDERS arm
     PUBLIC lasergrasp_core_common
-    PRIVATE ${orocos_kdl_LIBRARIES} nlohmann_json::nlohmann_json)
+    PRIVATE ${orocos_kdl_LIBRARIES} nlohmann_json::nlohmann_json fcl)
 target_include_directories(lasergrasp_core_arm SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 lasergrasp_core_library(grasp FOLDERS grasp
     PUBLIC lasergrasp_core_arm)

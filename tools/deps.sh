@@ -8,7 +8,7 @@ packages=(
     qtbase5-dev libqt5opengl5-dev libvtk9-qt-dev
     libpcl-dev libopencv-dev libassimp-dev libeigen3-dev
     nlohmann-json3-dev libcli11-dev libgtest-dev liborocos-kdl-dev
-    libopenni2-dev librosbag-dev libsensor-msgs-dev
+    libopenni2-dev librosbag-dev libsensor-msgs-dev libfcl-dev liboctomap-dev
     xvfb xauth libgl1-mesa-dri
 )
 

@@ -51,6 +51,7 @@ const char* stopMessage(StopCause cause) {
 void ArmDriver::setEnvelopeOptions(const SafetyEnvelopeOptions& options) {
     SafetyEnvelope envelope(options);
     envelope.setTable(envelope_.table());
+    envelope.setObstacles(envelope_.obstacles());
     envelope_ = std::move(envelope);
 }
 

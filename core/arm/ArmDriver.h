@@ -82,7 +82,8 @@ public:
     /// to the pose at speedMPerS along the line, as far as the joint speed limits allow: the
     /// approach and the lift of a grasp. The whole path (planLinearPath in arm/ArmPath.h) is
     /// planned and checked against the envelope before the arm moves, and the arm follows
-    /// exactly those waypoints; refused with that check's reason.
+    /// those waypoints (a real driver's blends, like JointTrajectory's, cut each corner by a
+    /// fraction of a degree); refused with that check's reason.
     ArmCommandResult moveLinear(const Eigen::Isometry3d& baseFromEndEffector, double speedMPerS);
 
     /// Opens or closes the fingers to the closure (each value in [0, 1]) at the finger speed,
@@ -117,10 +118,14 @@ public:
 
     /// The envelope every motion is checked against.
     const SafetyEnvelope& envelope() const { return envelope_; }
-    /// New envelope limits, keeping the measured table.
+    /// New envelope limits, keeping the measured table and the observed obstacles.
     void setEnvelopeOptions(const SafetyEnvelopeOptions& options);
     /// The measured table (base frame, see SafetyEnvelope::setTable); owner thread.
     void setTable(std::optional<Eigen::Vector4d> planeInBase) { envelope_.setTable(planeInBase); }
+    /// The observed obstacles (see SafetyEnvelope::setObstacles); owner thread.
+    void setObstacles(std::shared_ptr<const ObstacleMap> obstacles) {
+        envelope_.setObstacles(std::move(obstacles));
+    }
     /// Motions sent to the arm, each after its envelope check passed.
     std::uint64_t checkedMotions() const { return checkedMotions_; }
 

@@ -71,6 +71,78 @@ double jointMotionSeconds(const std::array<double, 6>& delta, double speedFracti
     return seconds;
 }
 
+namespace {
+
+/// The largest change of any joint's velocity between two legs.
+double largestChange(const std::array<double, 6>& from, const std::array<double, 6>& to) {
+    double largest = 0.0;
+    for (int i = 0; i < 6; ++i) largest = std::max(largest, std::abs(to[i] - from[i]));
+    return largest;
+}
+
+}  // namespace
+
+JointTrajectory::JointTrajectory(std::vector<JacoJoints> via, const std::vector<double>& legS,
+                                 double maxAccelRadPerS2) {
+    for (JacoJoints& q : via) q = canonicalJoints(q);
+    // Legs of no duration go nowhere: their via points are dropped.
+    via_.push_back(via.at(0));
+    std::vector<double> legs;
+    for (std::size_t k = 0; k + 1 < via.size(); ++k) {
+        if (!(legS.at(k) > 0.0)) continue;
+        std::array<double, 6> v = jointDelta(via_.back(), via[k + 1]);
+        for (double& x : v) x /= legS[k];
+        velocity_.push_back(v);
+        legs.push_back(legS[k]);
+        via_.push_back(via[k + 1]);
+    }
+    // The velocity change at each via point, at rest before the first and after the last.
+    const std::array<double, 6> rest{};
+    for (std::size_t j = 0; j < via_.size(); ++j) {
+        const std::array<double, 6>& before = j == 0 ? rest : velocity_[j - 1];
+        const std::array<double, 6>& after = j == legs.size() ? rest : velocity_[j];
+        blendS_.push_back(largestChange(before, after) / maxAccelRadPerS2);
+    }
+    // Slowing by s scales the blends by s and the legs by 1 / s.
+    for (std::size_t k = 0; k < legs.size(); ++k) {
+        const double blends = 0.5 * (blendS_[k] + blendS_[k + 1]);
+        if (blends > legs[k]) speedScale_ = std::min(speedScale_, std::sqrt(legs[k] / blends));
+    }
+    for (double& b : blendS_) b *= speedScale_;
+    for (auto& v : velocity_) {
+        for (double& x : v) x *= speedScale_;
+    }
+    viaS_.push_back(0.5 * blendS_.front());
+    for (double leg : legs) viaS_.push_back(viaS_.back() + leg / speedScale_);
+    durationS_ = viaS_.back() + 0.5 * blendS_.back();
+}
+
+JacoJoints JointTrajectory::at(double t) const {
+    if (t <= 0.0) return via_.front();
+    if (t >= durationS_) return via_.back();
+    const std::array<double, 6> rest{};
+    for (std::size_t j = 0; j < via_.size(); ++j) {
+        const double since = t - viaS_[j];
+        const std::array<double, 6>& before = j == 0 ? rest : velocity_[j - 1];
+        std::array<double, 6> offset{};
+        if (std::abs(since) <= 0.5 * blendS_[j] && blendS_[j] > 0.0) {
+            // In the blend: the velocity goes from `before` to `after` at a constant rate.
+            const std::array<double, 6>& after = j + 1 == via_.size() ? rest : velocity_[j];
+            const double into = since + 0.5 * blendS_[j];
+            for (int i = 0; i < 6; ++i) {
+                offset[i] =
+                    before[i] * since + 0.5 * (after[i] - before[i]) / blendS_[j] * into * into;
+            }
+            return jointsAlong(via_[j], offset, 1.0);
+        }
+        if (j + 1 < via_.size() && since >= 0.0 && t <= viaS_[j + 1] - 0.5 * blendS_[j + 1]) {
+            for (int i = 0; i < 6; ++i) offset[i] = velocity_[j][i] * since;
+            return jointsAlong(via_[j], offset, 1.0);
+        }
+    }
+    return via_.back();
+}
+
 LinearPathOptions linearPathOptionsFrom(const ParameterSet& params) {
     return {params.get(param::arm_linear_step_m), params.get(param::arm_linear_step_deg) * kDeg,
             params.get(param::arm_linear_max_joint_step_deg) * kDeg};

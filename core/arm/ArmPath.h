@@ -33,6 +33,36 @@ bool jointPathWithinLimits(const JacoJoints& from, const std::array<double, 6>& 
 /// limit: the slowest joint sets it, the others are slowed to arrive together.
 double jointMotionSeconds(const std::array<double, 6>& delta, double speedFraction);
 
+/// A joint path through via points, timed so that no joint accelerates beyond a limit: each leg
+/// at its own constant velocity (from its nominal duration), and around each via point, and from
+/// and to rest at the ends, a parabolic blend in which the velocity changes at the limit (the
+/// classic linear-with-parabolic-blends timing, written here because no library in the build
+/// times a joint path). A blend cuts its corner by at most dv^2 / (8 a) in joint space, dv the
+/// velocity change (0.1 deg for 0.2 rad/s at 2 rad/s^2). Where blends would overlap (legs too
+/// short for their change of velocity), the whole path is slowed until they fit.
+class JointTrajectory {
+public:
+    /// The path through `via` (at least one point) whose leg k takes legS[k] s at its nominal
+    /// speed (legS has one entry fewer than via); maxAccelRadPerS2 > 0.
+    JointTrajectory(std::vector<JacoJoints> via, const std::vector<double>& legS,
+                    double maxAccelRadPerS2);
+
+    /// How long the motion takes, from rest to rest.
+    double durationS() const { return durationS_; }
+    /// The joints t s after the start (the start before 0, the end after durationS()).
+    JacoJoints at(double t) const;
+    /// The factor (<= 1) the nominal speeds were scaled by so that the blends fit.
+    double speedScale() const { return speedScale_; }
+
+private:
+    std::vector<JacoJoints> via_;
+    std::vector<std::array<double, 6>> velocity_;  ///< of each leg, rad/s
+    std::vector<double> viaS_;                     ///< when the path would be at each via point
+    std::vector<double> blendS_;                   ///< the blend's length at each via point
+    double durationS_ = 0.0;
+    double speedScale_ = 1.0;
+};
+
 /// How finely a straight-line move is cut into IK waypoints and what joint motion between two of
 /// them counts as a jump (a singularity or a change of arm configuration, not a line).
 struct LinearPathOptions {

@@ -114,6 +114,9 @@ std::string SafetyEnvelope::problem(const ArmState& state, bool* nearUser) const
             }
         }
     }
+    if (obstacles_) {
+        if (std::string hit = obstacles_->problem(state); !hit.empty()) return hit;
+    }
     if (nearUser) {
         *nearUser = options_.userKeepOut &&
                     options_.user.exteriorDistance(poses.baseFromEndEffector.translation()) <

@@ -2,11 +2,13 @@
 
 #include <Eigen/Geometry>
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "arm/ArmState.h"
+#include "arm/ObstacleMap.h"
 
 namespace lasergrasp::core {
 
@@ -48,6 +50,12 @@ public:
     /// until a plane is measured, and then the table is not checked.
     void setTable(std::optional<Eigen::Vector4d> planeInBase) { table_ = planeInBase; }
     const std::optional<Eigen::Vector4d>& table() const { return table_; }
+    /// What the camera sees besides the object to grasp (base frame); no link may touch it.
+    /// Null: nothing observed, nothing checked.
+    void setObstacles(std::shared_ptr<const ObstacleMap> obstacles) {
+        obstacles_ = std::move(obstacles);
+    }
+    const std::shared_ptr<const ObstacleMap>& obstacles() const { return obstacles_; }
     const SafetyEnvelopeOptions& options() const { return options_; }
 
     /// Why the arm in this state is outside the envelope (empty: inside); `nearUser`, when
@@ -63,6 +71,7 @@ public:
 private:
     SafetyEnvelopeOptions options_;
     std::optional<Eigen::Vector4d> table_;
+    std::shared_ptr<const ObstacleMap> obstacles_;
 };
 
 }  // namespace lasergrasp::core

@@ -276,8 +276,36 @@ ArmCommandResult randomCommand(SimulatedArm& arm, std::mt19937_64& rng, int inde
     }
 }
 
-/// The session: random commands to a simulated arm whose table is measured; every control
-/// step of every accepted motion judged by an envelope of its own.
+/// Points of `count` random blocks (4-10 cm) standing on the table in front of the arm: the
+/// objects a camera would see.
+std::vector<Eigen::Vector3d> blocksOnTheTable(std::mt19937_64& rng, int count) {
+    std::uniform_real_distribution<double> x(0.25, 0.75), y(-0.6, 0.6), size(0.04, 0.10);
+    std::vector<Eigen::Vector3d> points;
+    for (int b = 0; b < count; ++b) {
+        const Eigen::Vector3d half(size(rng) / 2, size(rng) / 2, size(rng) / 2);
+        const Eigen::Vector3d centre(x(rng), y(rng), half.z());
+        for (double i = -half.x(); i <= half.x(); i += 0.005) {
+            for (double j = -half.y(); j <= half.y(); j += 0.005) {
+                for (double k = -half.z(); k <= half.z(); k += 0.005) {
+                    points.push_back(centre + Eigen::Vector3d(i, j, k));
+                }
+            }
+        }
+    }
+    return points;
+}
+
+/// The largest joint acceleration, in rad/s^2, between three joint states dt apart.
+double jointAcceleration(const JacoJoints& a, const JacoJoints& b, const JacoJoints& c, double dt) {
+    const std::array<double, 6> first = jointDelta(a, b), second = jointDelta(b, c);
+    double largest = 0.0;
+    for (int i = 0; i < 6; ++i) largest = std::max(largest, std::abs(second[i] - first[i]));
+    return largest / (dt * dt);
+}
+
+/// The session: random commands to a simulated arm whose table and objects on it are seen;
+/// every control step of every accepted motion judged by an envelope of its own, and its joint
+/// accelerations measured.
 nlohmann::json uncheckedSession(const SafetyBenchOptions& options) {
     SimulatedArm arm(simulatedArmOptionsFrom(options.params));
     const Eigen::Vector4d table(0, 0, 1, 0.0);  // the table top at the base plate's height
@@ -285,6 +313,14 @@ nlohmann::json uncheckedSession(const SafetyBenchOptions& options) {
     SafetyEnvelope judge(safetyEnvelopeOptionsFrom(options.params));
     judge.setTable(table);
     std::mt19937_64 rng(mixSeed(options.seed, 2));
+    const std::vector<Eigen::Vector3d> objects = blocksOnTheTable(rng, 4);
+    const ObstacleMapOptions seen = obstacleMapOptionsFrom(options.params);
+    arm.setObstacles(std::make_shared<const ObstacleMap>(objects, seen, arm.state(), table));
+    judge.setObstacles(std::make_shared<const ObstacleMap>(objects, seen, arm.state(), table));
+    const double accelLimit =
+        options.params.get(param::arm_limits_joint_accel_deg_s2) * M_PI / 180.0;
+    double fastestAccel = 0.0;
+    int overAccel = 0;
     int accepted = 0, refusedByEnvelope = 0, unchecked = 0;
     std::int64_t steps = 0;
     std::vector<std::string> violations;
@@ -297,14 +333,24 @@ nlohmann::json uncheckedSession(const SafetyBenchOptions& options) {
         }
         ++accepted;
         bool left = false;
+        double motionAccel = 0.0;
+        // From rest: the state before the first step is held as if for a step.
+        JacoJoints before = arm.state().joints, last = before;
         for (int s = 0; s < 100000 && arm.isMoving(); ++s, ++steps) {
             arm.advance(arm.controlStepS());
+            const JacoJoints now = arm.state().joints;
+            motionAccel =
+                std::max(motionAccel, jointAcceleration(before, last, now, arm.controlStepS()));
+            before = last;
+            last = now;
             if (std::string why = judge.problem(arm.state()); !why.empty() && !left) {
                 left = true;
                 if (violations.size() < 5) violations.push_back(why);
             }
         }
         unchecked += left;
+        fastestAccel = std::max(fastestAccel, motionAccel);
+        overAccel += motionAccel > accelLimit * 1.001;  // 0.1 %: rounding of the steps
     }
     return {{"commands", options.sessionCommands},
             {"accepted", accepted},
@@ -312,6 +358,10 @@ nlohmann::json uncheckedSession(const SafetyBenchOptions& options) {
             {"refused_otherwise", options.sessionCommands - accepted - refusedByEnvelope},
             {"control_steps_judged", steps},
             {"unchecked_commands_sent", unchecked},
+            {"observed_voxels", judge.obstacles()->occupiedVoxels()},
+            {"joint_accel_limit_deg_s2", accelLimit * 180.0 / M_PI},
+            {"max_joint_accel_deg_s2", fastestAccel * 180.0 / M_PI},
+            {"motions_over_accel_limit", overAccel},
             {"first_violations", violations}};
 }
 

@@ -148,17 +148,27 @@ GraspPlan GraspPlanner::plan(const GraspRequest& request) const {
     plan.checks.push_back("pre-grasp IK: " + preIk.status);
     plan.pregraspJoints = preIk.joints;
 
-    const auto checkTable = [&](const JacoJoints& joints, const std::string& where) {
+    // The table, then the other objects the camera sees (the fingers as they are now: the
+    // driver checks each motion again with the closure it is sent with).
+    const auto collision = [&](const JacoJoints& joints,
+                               const std::string& where) -> std::optional<Failure> {
         const double clearance = tableClearance(joints, table);
         plan.tableClearanceM = std::min(plan.tableClearanceM, clearance);
-        if (clearance >= 0.0) return std::string();
-        return where + millimetres(": the arm is %.0f mm too close to the table", -clearance);
+        if (clearance < 0.0) {
+            return Failure{
+                "collides with the table",
+                where + millimetres(": the arm is %.0f mm too close to the table", -clearance)};
+        }
+        if (!request.obstacles) return std::nullopt;
+        std::string hit = request.obstacles->problem(ArmState{joints, request.current.fingers});
+        if (hit.empty()) return std::nullopt;
+        return Failure{"collides with an observed object", where + ": " + hit};
     };
     // The poses themselves first, so that a grasp under the table is reported as such.
     for (const auto& [joints, where] :
          {std::pair{graspIk.joints, "grasp"}, std::pair{preIk.joints, "pre-grasp"}}) {
-        if (const std::string hit = checkTable(joints, where); !hit.empty()) {
-            return failed(plan, "collides with the table", hit);
+        if (const auto failure = collision(joints, where)) {
+            return failed(plan, failure->reason, failure->detail);
         }
     }
     const std::array<double, 6> toPregrasp = jointDelta(request.current.joints, preIk.joints);
@@ -169,21 +179,19 @@ GraspPlan GraspPlanner::plan(const GraspRequest& request) const {
     for (int s = 0; s <= options_.pathSamples; ++s) {
         const JacoJoints joints =
             jointsAlong(request.current.joints, toPregrasp, double(s) / options_.pathSamples);
-        if (const std::string hit = checkTable(joints, "move to the pre-grasp"); !hit.empty()) {
-            return failed(plan, "collides with the table", hit);
+        if (const auto failure = collision(joints, "move to the pre-grasp")) {
+            return failed(plan, failure->reason, failure->detail);
         }
     }
 
-    // The approach and the lift: straight lines whose every waypoint is clear of the table.
+    // The approach and the lift: straight lines whose every waypoint is clear.
     const auto straight = [&](const JacoJoints& from, const Eigen::Isometry3d& to,
                               const std::string& name, const char* infeasible,
                               LinearPath& path) -> std::optional<Failure> {
         path = planLinearPath(kinematics_, from, to, options_.linear);
         if (!path.ok) return Failure{infeasible, name + ": " + path.reason};
         for (const JacoJoints& joints : path.joints) {
-            if (std::string hit = checkTable(joints, name); !hit.empty()) {
-                return Failure{"collides with the table", hit};
-            }
+            if (auto failure = collision(joints, name)) return failure;
         }
         plan.checks.push_back(name + ": " + std::to_string(path.joints.size() - 1) +
                               " straight-line waypoints solved");

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 #include "arm/ArmPath.h"
 #include "arm/ArmState.h"
 #include "arm/JacoKinematics.h"
+#include "arm/ObstacleMap.h"
 #include "params/ParameterTable.h"
 
 namespace lasergrasp::core {
@@ -63,6 +65,8 @@ struct GraspRequest {
     Eigen::Isometry3d cameraFromArmBase = Eigen::Isometry3d::Identity();
     TableTop tableInCamera;
     ArmState current;
+    /// The objects the camera sees besides this one (base frame); null: none checked.
+    std::shared_ptr<const ObstacleMap> obstacles;
 };
 
 /// A grasp worked out for the arm, or why it cannot be done.
@@ -74,8 +78,9 @@ struct GraspRequest {
 struct GraspPlan {
     bool feasible = false;
     /// Empty when feasible, else one of: "no pose estimate", "no taught grasp", "out of reach",
-    /// "outside joint limits", "collides with the table", "approach path not feasible",
-    /// "lift path not feasible". Stable: the GUI and the grasp-trials counts key on it.
+    /// "outside joint limits", "collides with the table", "collides with an observed object",
+    /// "approach path not feasible", "lift path not feasible". Stable: the GUI and the grasp-trials
+    /// counts key on it.
     std::string reason;
     std::string detail;  ///< what exactly failed, e.g. "pre-grasp: unreachable: the target is ..."
     /// Every check done, in order, with its outcome ("grasp IK: reached ...", "table: clear by
@@ -102,7 +107,8 @@ struct GraspPlan {
 /// the grasp and the pre-grasp from the current joints within the joint limits, the joint move
 /// to the pre-grasp, the straight approach and the lift clear of the table (the arm's axis
 /// through its joint frames, shoulder to wrist, above the top by the table margin, the hand's by
-/// the hand clearance, wherever they are over the top's footprint). Deterministic; never throws.
+/// the hand clearance, wherever they are over the top's footprint), and every link clear of the
+/// request's observed obstacles at the same poses. Deterministic; never throws.
 /// Not thread safe (its JacoKinematics keeps scratch state): one planner per thread.
 class GraspPlanner {
 public:

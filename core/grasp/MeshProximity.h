@@ -12,9 +12,10 @@ namespace lasergrasp::core {
 /// Nearest-surface queries on one triangle mesh, in the mesh's own frame: the closest point, the
 /// outward normal there and a signed distance (negative inside). Objects have under 20k
 /// triangles and a grasp asks a few thousand points, so a small bounding-volume tree over the
-/// triangles answers exactly in microseconds. Written by hand because the libraries that do this
-/// are not in the build (FCL, libigl) and PCL's kd-tree over sampled surface points would be
-/// approximate by the sampling step, which is as large as a fork is thick. Immutable after
+/// triangles answers exactly in microseconds. Written by hand: FCL's distance queries give no
+/// sign (inside or out) and no surface normal, libigl is not in the build, and PCL's kd-tree
+/// over sampled surface points would be approximate by the sampling step, which is as large as
+/// a fork is thick. Immutable after
 /// construction: safe to share between threads.
 class MeshProximity {
 public:

@@ -61,6 +61,7 @@ void GraspStage::setParameters(const ParameterSet& params) {
     cameraFromArmBase_ = setup_.cameraFromArmBase.value_or(cameraFromArmBaseParams(params));
     planner_ = GraspPlanner(graspPlannerOptionsFrom(params));
     setup_.driver->setEnvelopeOptions(safetyEnvelopeOptionsFrom(params));
+    observed_.setOptions(obstacleMapOptionsFrom(params));
     execution_.setOptions(graspExecutionOptionsFrom(params));
     plan_.reset();  // planned again on the next frame, with the new options
 }
@@ -115,7 +116,7 @@ void GraspStage::replanIfNeeded(const TemplateLibrary* library) {
                         movedApart(plannedObject_, object_->cameraFromObject,
                                    params_.get(param::grasp_replan_translation_m),
                                    params_.get(param::grasp_replan_rotation_deg) * kDeg) ||
-                        !plannedGrasp_.isApprox(*taughtGrasp_) ||
+                        !plannedGrasp_.isApprox(*taughtGrasp_) || plannedObstacles_ != obstacles_ ||
                         std::any_of(turned.begin(), turned.end(),
                                     [&](double d) { return std::abs(d) > jointLimit; });
     if (!replan) return;
@@ -125,7 +126,9 @@ void GraspStage::replanIfNeeded(const TemplateLibrary* library) {
     request.cameraFromArmBase = cameraFromArmBase_;
     request.tableInCamera = *table_;
     request.current = setup_.driver->state();
+    request.obstacles = obstacles_;
     plan_ = planner_.plan(request);
+    plannedObstacles_ = obstacles_;
     plannedObject_ = object_->cameraFromObject;
     plannedGrasp_ = *taughtGrasp_;
     plannedJoints_ = joints;
@@ -152,6 +155,10 @@ std::shared_ptr<const GraspResult> GraspStage::update(
         table_ = TableTop::fromPlane(frame.segmentation->plane.cast<double>());
         setup_.driver->setTable(planeInBase(*table_, cameraFromArmBase_));
     }
+    obstacles_ = observed_.update(
+        frame.segmentation.get(), locked_ ? frame.determination.cluster : -1,
+        cameraFromArmBase_.inverse(), setup_.driver->state(), setup_.driver->envelope().table());
+    setup_.driver->setObstacles(obstacles_);
     object_.reset();
     const TemplateLibrary* library = nullptr;
     if (locked_ && frame.pose) {

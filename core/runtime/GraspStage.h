@@ -15,6 +15,7 @@
 #include "params/ParameterTable.h"
 #include "pose/TemplateLibrary.h"
 #include "runtime/FrameResult.h"
+#include "runtime/ObservedObstacles.h"
 
 namespace lasergrasp::core {
 
@@ -22,7 +23,9 @@ namespace lasergrasp::core {
 /// timestamps, at most grasp.exec.max_frame_step_s at once), runs the grasp execution with the
 /// lock and the object's centroid as its observation, plans for the locked object when it has a
 /// good pose and its library a taught grasp (again only when the pose or the arm's joints moved
-/// past grasp.replan.*: a plan costs milliseconds), and says what the grasp panel may offer.
+/// past grasp.replan.*, or the other objects seen changed: a plan costs milliseconds), and says
+/// what the grasp panel may offer. The other objects are the arm's obstacles, in the plan and
+/// in every motion the driver is sent (runtime/ObservedObstacles).
 /// Worker thread only, but for requestStop().
 class GraspStage {
 public:
@@ -94,7 +97,9 @@ private:
     bool locked_ = false;
     std::optional<LockedObject> object_;
     GraspObservation observation_;
-    std::optional<TableTop> table_;                 ///< the last fitted table plane (camera frame)
+    std::optional<TableTop> table_;  ///< the last fitted table plane (camera frame)
+    ObservedObstacles observed_;
+    std::shared_ptr<const ObstacleMap> obstacles_;  ///< this frame's, as the driver has them
     std::optional<Eigen::Isometry3d> taughtGrasp_;  ///< of the locked object's library
 
     std::optional<GraspPlan> plan_;
@@ -103,6 +108,7 @@ private:
     Eigen::Isometry3d plannedObject_ = Eigen::Isometry3d::Identity();
     Eigen::Isometry3d plannedGrasp_ = Eigen::Isometry3d::Identity();
     JacoJoints plannedJoints_;
+    std::shared_ptr<const ObstacleMap> plannedObstacles_;
 
     std::optional<Eigen::Isometry3d> jogTarget_;  ///< where the last jog step sends the hand
 };

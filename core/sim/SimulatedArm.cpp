@@ -24,6 +24,7 @@ SimulatedArmOptions simulatedArmOptionsFrom(const ParameterSet& params) {
     SimulatedArmOptions options;
     options.fingerSpeedPerS = params.get(param::arm_sim_finger_speed);
     options.controlStepS = params.get(param::arm_sim_control_step_s);
+    options.maxJointAccelRadPerS2 = params.get(param::arm_limits_joint_accel_deg_s2) * M_PI / 180.0;
     options.linear = linearPathOptionsFrom(params);
     options.ik = ikToleranceFrom(params);
     options.envelope = safetyEnvelopeOptionsFrom(params);
@@ -35,8 +36,10 @@ SimulatedArm::SimulatedArm(SimulatedArmOptions options, ArmState initial)
     if (const std::string why = stateProblem(initial); !why.empty()) {
         throw std::invalid_argument("simulated arm: the initial state is " + why);
     }
-    if (!(options_.fingerSpeedPerS > 0.0) || !(options_.controlStepS > 0.0)) {
-        throw std::invalid_argument("simulated arm: finger speed and control step must be > 0");
+    if (!(options_.fingerSpeedPerS > 0.0) || !(options_.controlStepS > 0.0) ||
+        !(options_.maxJointAccelRadPerS2 > 0.0)) {
+        throw std::invalid_argument(
+            "simulated arm: finger speed, control step and acceleration limit must be > 0");
     }
     state_ = {canonicalJoints(initial.joints), initial.fingers};
     fingerTarget_ = initial.fingers;
@@ -48,8 +51,7 @@ ArmState SimulatedArm::state() const {
 
 void SimulatedArm::applyPendingStop() {
     if (!stopRequested_.exchange(false)) return;
-    segments_.clear();
-    segmentElapsedS_ = 0.0;
+    motion_.reset();
     fingerTarget_ = state_.fingers;
     fault_ = {stopMessage(stopCause_.load()), true};
 }
@@ -66,13 +68,10 @@ std::string SimulatedArm::refusalBeforeMotion() {
     return {};
 }
 
-ArmCommandResult SimulatedArm::start(std::deque<Segment> segments) {
-    double total = 0.0;
-    for (const Segment& s : segments) total += s.durationS;
-    segments_ = std::move(segments);
-    segmentElapsedS_ = 0.0;
+ArmCommandResult SimulatedArm::start(std::vector<JacoJoints> via, const std::vector<double>& legS) {
+    motion_ = Motion{JointTrajectory(std::move(via), legS, options_.maxJointAccelRadPerS2), 0.0};
     fault_ = {};
-    return {true, {}, total};
+    return {true, {}, motion_->trajectory.durationS()};
 }
 
 ArmCommandResult SimulatedArm::executeJointMove(const CheckedJointMove& move) {
@@ -81,23 +80,22 @@ ArmCommandResult SimulatedArm::executeJointMove(const CheckedJointMove& move) {
     if (!withinLimits(move.target(), &why)) return refuse("target out of joint limits: " + why);
     const std::array<double, 6> delta = jointDelta(state_.joints, move.target());
     if (!jointPathWithinLimits(state_.joints, delta, &why)) return refuse(why);
-    return start({Segment{state_.joints, delta, jointMotionSeconds(delta, move.speedFraction())}});
+    return start({state_.joints, move.target()}, {jointMotionSeconds(delta, move.speedFraction())});
 }
 
 ArmCommandResult SimulatedArm::executeLinearPath(const CheckedLinearPath& checked) {
     if (const std::string why = refusalBeforeMotion(); !why.empty()) return refuse(why);
     const LinearPath& path = checked.path();
-    std::deque<Segment> segments;
+    std::vector<double> legS;
     for (std::size_t k = 1; k < path.joints.size(); ++k) {
         const std::array<double, 6> delta = jointDelta(path.joints[k - 1], path.joints[k]);
         const double alongLine =
             (path.poses[k].translation() - path.poses[k - 1].translation()).norm() /
             checked.speedMPerS();
         // The hand slows down where a joint would exceed its speed limit at the asked speed.
-        segments.push_back(
-            {path.joints[k - 1], delta, std::max(alongLine, jointMotionSeconds(delta, 1.0))});
+        legS.push_back(std::max(alongLine, jointMotionSeconds(delta, 1.0)));
     }
-    return start(std::move(segments));
+    return start(path.joints, legS);
 }
 
 ArmCommandResult SimulatedArm::executeFingers(const CheckedFingers& checked) {
@@ -126,7 +124,7 @@ void SimulatedArm::clearFault() {
 
 bool SimulatedArm::isMoving() const {
     if (stopRequested_.load()) return false;  // the next step does not move any more
-    return !segments_.empty() || state_.fingers.value != fingerTarget_.value;
+    return motion_.has_value() || state_.fingers.value != fingerTarget_.value;
 }
 
 ArmFault SimulatedArm::fault() const {
@@ -137,21 +135,10 @@ ArmFault SimulatedArm::fault() const {
 void SimulatedArm::advance(double dtSeconds) {
     applyPendingStop();
     if (!(dtSeconds > 0.0 && std::isfinite(dtSeconds))) return;
-    double left = dtSeconds;
-    while (!segments_.empty() && left > 0.0) {
-        const Segment& segment = segments_.front();
-        const double remaining = segment.durationS - segmentElapsedS_;
-        if (remaining <= left) {
-            state_.joints = jointsAlong(segment.from, segment.delta, 1.0);
-            left -= remaining;
-            segments_.pop_front();
-            segmentElapsedS_ = 0.0;
-        } else {
-            segmentElapsedS_ += left;
-            state_.joints =
-                jointsAlong(segment.from, segment.delta, segmentElapsedS_ / segment.durationS);
-            left = 0.0;
-        }
+    if (motion_) {
+        motion_->elapsedS += dtSeconds;
+        state_.joints = motion_->trajectory.at(motion_->elapsedS);
+        if (motion_->elapsedS >= motion_->trajectory.durationS()) motion_.reset();
     }
     const double fingerStep = options_.fingerSpeedPerS * dtSeconds;
     for (int f = 0; f < 3; ++f) {
@@ -172,8 +159,7 @@ ArmCommandResult SimulatedArm::resetTo(const ArmState& state) {
     forgetMotion();
     state_ = {canonicalJoints(state.joints), state.fingers};
     fingerTarget_ = state.fingers;
-    segments_.clear();
-    segmentElapsedS_ = 0.0;
+    motion_.reset();
     fault_ = {};
     return {true, {}, 0.0};
 }

@@ -1,7 +1,8 @@
 #pragma once
 
 #include <atomic>
-#include <deque>
+#include <optional>
+#include <vector>
 
 #include "arm/ArmDriver.h"
 #include "arm/ArmPath.h"
@@ -12,19 +13,23 @@ namespace lasergrasp::core {
 
 /// Settings of the simulated arm.
 struct SimulatedArmOptions {
-    double fingerSpeedPerS{};  ///< closure per second: 1 closes an open finger in 1 s
-    double controlStepS{};     ///< the period the owner advances the arm at
+    double fingerSpeedPerS{};        ///< closure per second: 1 closes an open finger in 1 s
+    double controlStepS{};           ///< the period the owner advances the arm at
+    double maxJointAccelRadPerS2{};  ///< every motion starts and ends within this acceleration
     LinearPathOptions linear;
     IkTolerance ik;
     SafetyEnvelopeOptions envelope;
 };
 
-/// The options from the parameter table (arm.sim.*, arm.linear.*, arm.ik.*, arm.envelope.*).
+/// The options from the parameter table (arm.sim.*, arm.limits.*, arm.linear.*, arm.ik.*,
+/// arm.envelope.*).
 SimulatedArmOptions simulatedArmOptionsFrom(const ParameterSet& params);
 
 /// The Jaco 2 simulated by time-stepped motion within its limits: joints move along joint-space
-/// segments (one per command, one per waypoint of a linear move), each at most at its speed
-/// limit times the speed fraction, all arriving together; fingers move at the finger speed. The
+/// legs (one per command, one per waypoint of a linear move), each at most at its speed limit
+/// times the speed fraction, all arriving together, from rest to rest with every change of
+/// velocity within the joint acceleration limit (JointTrajectory in arm/ArmPath.h; the E-stop
+/// halts at once); fingers move at the finger speed. The
 /// motion advances only in advance(dt), so a test or a bench runs as fast as it computes and the
 /// same commands always give the same trajectory.
 class SimulatedArm final : public ArmDriver {
@@ -58,23 +63,22 @@ protected:
     ArmCommandResult refuse(const std::string& reason) override;
 
 private:
-    /// One joint-space piece of a motion: from `from` by delta in durationS.
-    struct Segment {
-        JacoJoints from;
-        std::array<double, 6> delta{};
-        double durationS = 0.0;
+    /// One command's timed path and how far it has come.
+    struct Motion {
+        JointTrajectory trajectory;
+        double elapsedS = 0.0;
     };
 
     void applyPendingStop();
     /// The reason a motion command is refused before looking at it, or empty.
     std::string refusalBeforeMotion();
-    ArmCommandResult start(std::deque<Segment> segments);
+    /// Starts moving through the via points, leg k in legS[k] s at its nominal speed.
+    ArmCommandResult start(std::vector<JacoJoints> via, const std::vector<double>& legS);
 
     SimulatedArmOptions options_;
     JacoKinematics kinematics_;
     ArmState state_;
-    std::deque<Segment> segments_;
-    double segmentElapsedS_ = 0.0;
+    std::optional<Motion> motion_;
     FingerClosure fingerTarget_;
     ArmFault fault_;
     std::atomic<bool> stopRequested_{false};

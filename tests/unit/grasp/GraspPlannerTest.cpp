@@ -237,3 +237,34 @@ TEST(TableTop, FromAFittedPlaneItIsTheTableSeenFromTheCamera) {
     EXPECT_TRUE(known.isOverFootprint(beyondTheEdge, 0.06));
     EXPECT_FALSE(TableTop::fromPlane(Eigen::Vector4d::Zero()).frame.matrix().allFinite());
 }
+
+TEST_F(GraspPlannerTest, AnObjectOnTheApproachIsAnObservedCollisionAndOneAsideIsNot) {
+    const SceneObject& banana = object(ObjectKind::Banana);
+    GraspRequest request = requestFor(scene_, banana, topDown(banana));
+    const GraspPlan clear = planner_.plan(request);
+    ASSERT_TRUE(clear.feasible) << clear.reason << ": " << clear.detail;
+    // A 4 cm block halfway down the approach (base frame; the table is level in the demo), and
+    // the same block 35 cm to the side of the grasp, on the table.
+    const Eigen::Vector3d onTheWay =
+        0.5 * (clear.grasp.translation() + clear.pregrasp.translation());
+    const auto blockAt = [](const Eigen::Vector3d& centre) {
+        std::vector<Eigen::Vector3d> points;
+        for (int i = -4; i <= 4; ++i) {
+            for (int j = -4; j <= 4; ++j) {
+                for (int k = -4; k <= 4; ++k)
+                    points.push_back(centre + 0.005 * Eigen::Vector3d(i, j, k));
+            }
+        }
+        return std::make_shared<const ObstacleMap>(points, obstacleMapOptionsFrom(ParameterSet()),
+                                                   std::nullopt, std::nullopt);
+    };
+    request.obstacles = blockAt(onTheWay);
+    const GraspPlan blocked = planner_.plan(request);
+    EXPECT_FALSE(blocked.feasible);
+    EXPECT_EQ(blocked.reason, "collides with an observed object");
+    EXPECT_NE(blocked.detail.find(" would touch an observed object at ("), std::string::npos)
+        << blocked.detail;
+    request.obstacles = blockAt(clear.grasp.translation() + Eigen::Vector3d(0.0, 0.35, 0.0));
+    const GraspPlan aside = planner_.plan(request);
+    EXPECT_TRUE(aside.feasible) << aside.reason << ": " << aside.detail;
+}

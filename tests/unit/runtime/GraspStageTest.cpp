@@ -6,6 +6,8 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
 
 #include "eval/GraspTrials.h"
 #include "eval/PoseBenchmark.h"
@@ -74,6 +76,35 @@ protected:
         result.determination.cluster = locked ? 0 : -1;
         result.pose = std::move(pose);
         return result;
+    }
+
+    /// A block of points 8 cm wide around the cup's middle (camera frame): the cup's own cloud,
+    /// or a neighbour's that stands where the hand goes.
+    CloudXYZRGBConstPtr blockAtTheCup() const {
+        auto cloud = std::make_shared<CloudXYZRGB>();
+        const Eigen::Vector3d middle = cup_.worldFromObject * Eigen::Vector3d(0.0, 0.0, 0.05);
+        for (int i = -8; i <= 8; ++i) {
+            for (int j = -8; j <= 8; ++j) {
+                for (int k = -8; k <= 8; ++k) {
+                    pcl::PointXYZRGB p;
+                    p.getVector3fMap() =
+                        (cameraFromWorld() * (middle + 0.005 * Eigen::Vector3d(i, j, k)))
+                            .cast<float>();
+                    cloud->push_back(p);
+                }
+            }
+        }
+        return cloud;
+    }
+
+    /// The frame with these clouds as its clusters' (cluster 0 is the cup's, the locked one).
+    static FrameResult withClouds(FrameResult frame,
+                                  const std::vector<CloudXYZRGBConstPtr>& clouds) {
+        auto segmentation = std::make_shared<TabletopSegmentation>(*frame.segmentation);
+        segmentation->clusters.resize(std::max(segmentation->clusters.size(), clouds.size()));
+        for (std::size_t k = 0; k < clouds.size(); ++k) segmentation->clusters[k].cloud = clouds[k];
+        frame.segmentation = segmentation;
+        return frame;
     }
 
     std::shared_ptr<const PoseResult> poseOf(const Eigen::Matrix4f& targetFromInitial,
@@ -240,4 +271,34 @@ TEST(PipelineGrasp, TheWholePipelineFillsTheGraspAndTeachesIntoTheLibraryFolder)
     EXPECT_NE(result.grasp->executeUnavailable.rfind("no taught grasp", 0), 0u)
         << result.grasp->executeUnavailable;
     std::filesystem::remove_all(dir);
+}
+
+TEST_F(GraspStageTest, TheOtherObjectsSeenAreObstaclesAndTheLockedOneIsNot) {
+    handOverTheCup();
+    const auto still = poseOf(Eigen::Matrix4f::Identity());
+    stage_->update(frameAt(0.0, true, still), {untaught_});
+    const auto taught = std::make_shared<const TemplateLibrary>(stage_->taughtLibrary({untaught_}));
+    ASSERT_TRUE(arm_->resetTo(ArmState{homePose(), {}}).accepted);
+    const CloudXYZRGBConstPtr block = blockAtTheCup();
+
+    // The block as the cup's own points: the hand closes around it.
+    auto r = stage_->update(withClouds(frameAt(0.1, true, still), {block}), {taught});
+    EXPECT_TRUE(r->canExecute) << r->executeUnavailable;
+    // The same block as a second object where the hand goes: the plan is refused, and says why.
+    r = stage_->update(withClouds(frameAt(0.2, true, still), {nullptr, block}), {taught});
+    EXPECT_FALSE(r->canExecute);
+    EXPECT_EQ(r->executeUnavailable, "not feasible: collides with an observed object");
+    EXPECT_NE(r->planStatus.find(" would touch an observed object at ("), std::string::npos)
+        << r->planStatus;
+    // Nothing locked: every object seen is an obstacle to the driver too, the cup's included.
+    r = stage_->update(withClouds(frameAt(0.3, false, nullptr), {block}), {taught});
+    ASSERT_NE(arm_->envelope().obstacles(), nullptr);
+    EXPECT_GT(arm_->envelope().obstacles()->occupiedVoxels(), 100u);
+
+    ParameterSet off;
+    off.set(param::arm_collision_enabled, false);
+    stage_->setParameters(off);
+    r = stage_->update(withClouds(frameAt(0.4, true, still), {nullptr, block}), {taught});
+    EXPECT_EQ(arm_->envelope().obstacles(), nullptr);
+    EXPECT_TRUE(r->canExecute) << r->executeUnavailable;
 }

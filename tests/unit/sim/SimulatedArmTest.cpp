@@ -17,6 +17,8 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 constexpr double kStep = 0.01;
+/// How long joints 1-3 (36 deg/s) take to reach full speed at the default 120 deg/s^2.
+constexpr double kRampJoint1S = 36.0 / 120.0;
 
 /// Home with joint i (0-based) set to the angle.
 JacoJoints homeWith(int i, double angleRad) {
@@ -54,23 +56,29 @@ ArmState topDownStart(const JacoKinematics& kinematics) {
 
 }  // namespace
 
-TEST(SimulatedArm, Joint1Turns90DegreesIn2Point5SecondsAtItsSpeedLimit) {
+TEST(SimulatedArm, Joint1Turns90DegreesIn2Point8SecondsAtItsSpeedAndAccelerationLimits) {
     SimulatedArm arm;
     const JacoJoints start = arm.state().joints;
     const JacoJoints target = homeWith(0, start.q[0] + 90 * kDeg);
     const ArmCommandResult result = arm.moveToJoints(target, 1.0);
     ASSERT_TRUE(result.accepted) << result.reason;
-    EXPECT_NEAR(result.expectedDurationS, 2.5, 1e-9);
+    // 2.5 s at 36 deg/s, plus the 0.3 s it takes to reach that speed at 120 deg/s^2 and to
+    // brake from it (half of each ramp is covered at full speed's worth).
+    EXPECT_NEAR(result.expectedDurationS, 2.5 + kRampJoint1S, 1e-9);
     JacoJoints previous = start;
+    double previousSpeed = 0.0;
     int steps = 0;
     while (arm.isMoving() && steps < 1000) {
         arm.advance(kStep);
         ++steps;
-        const double moved = std::abs(jointDelta(previous, arm.state().joints)[0]);
-        EXPECT_LE(moved, 36 * kDeg * kStep + 1e-9) << "step " << steps;
+        const double speed = std::abs(jointDelta(previous, arm.state().joints)[0]) / kStep;
+        EXPECT_LE(speed, 36 * kDeg + 1e-9) << "step " << steps;
+        EXPECT_LE(std::abs(speed - previousSpeed) / kStep, 120 * kDeg * 1.001) << "step " << steps;
         previous = arm.state().joints;
+        previousSpeed = speed;
     }
-    EXPECT_NEAR(steps, 250, 1);
+    EXPECT_NEAR(steps, 280, 1);
+    EXPECT_LE(previousSpeed, 120 * kDeg * kStep * 1.001) << "it came to rest";
     EXPECT_LT(jointDistance(arm.state().joints, target), 1e-9);
 }
 
@@ -81,12 +89,13 @@ TEST(SimulatedArm, JointsArriveTogetherAndTheSpeedFractionSlowsThem) {
     target.q[3] -= 96 * kDeg;  // 2 s alone at 48 deg/s: sets the pace
     const ArmCommandResult result = arm.moveToJoints(target, 0.5);
     ASSERT_TRUE(result.accepted) << result.reason;
-    EXPECT_NEAR(result.expectedDurationS, 4.0, 1e-9);
-    for (int s = 0; s < 200; ++s) arm.advance(kStep);  // half way
+    // Joint 4 at 24 deg/s reaches it in 0.2 s at 120 deg/s^2.
+    EXPECT_NEAR(result.expectedDurationS, 4.0 + 0.2, 1e-9);
+    for (int s = 0; s < 210; ++s) arm.advance(kStep);  // half way
     const std::array<double, 6> done = jointDelta(homePose(), arm.state().joints);
     EXPECT_NEAR(done[0], 9 * kDeg, 1e-9);
     EXPECT_NEAR(done[3], -48 * kDeg, 1e-9);
-    EXPECT_NEAR(stepsUntilStill(arm), 200, 1);
+    EXPECT_NEAR(stepsUntilStill(arm), 210, 1);
 }
 
 TEST(SimulatedArm, ContinuousJointsTakeTheShortWayRound) {
@@ -94,7 +103,8 @@ TEST(SimulatedArm, ContinuousJointsTakeTheShortWayRound) {
                      ArmState{homeWith(0, 170 * kDeg), {}});
     const ArmCommandResult result = arm.moveToJoints(homeWith(0, -170 * kDeg), 1.0);
     ASSERT_TRUE(result.accepted) << result.reason;
-    EXPECT_NEAR(result.expectedDurationS, 20.0 / 36.0, 1e-9);  // 20 deg through 180, not 340
+    // 20 deg through 180, not 340.
+    EXPECT_NEAR(result.expectedDurationS, 20.0 / 36.0 + kRampJoint1S, 1e-9);
     while (arm.isMoving()) {
         arm.advance(kStep);
         EXPECT_GT(std::abs(arm.state().joints.q[0]), 169.9 * kDeg) << "went through 0";
@@ -105,7 +115,7 @@ TEST(SimulatedArm, LimitedJointsGoTheLongWayRatherThanThroughTheirGap) {
     SimulatedArm arm(simulatedArmOptionsFrom(ParameterSet()), ArmState{homeWith(1, 50 * kDeg), {}});
     const ArmCommandResult result = arm.moveToJoints(homeWith(1, 310 * kDeg), 1.0);
     ASSERT_TRUE(result.accepted) << result.reason;
-    EXPECT_NEAR(result.expectedDurationS, 260.0 / 36.0, 1e-9);
+    EXPECT_NEAR(result.expectedDurationS, 260.0 / 36.0 + kRampJoint1S, 1e-9);
     while (arm.isMoving()) {
         arm.advance(kStep);
         EXPECT_TRUE(withinLimits(arm.state().joints, nullptr));
@@ -255,10 +265,13 @@ TEST(SimulatedArm, OptionsComeFromTheParameterTable) {
     EXPECT_DOUBLE_EQ(options.fingerSpeedPerS, 0.5);
     EXPECT_DOUBLE_EQ(SimulatedArm(options).controlStepS(), 0.02);
     EXPECT_NEAR(options.linear.maxJointStepRad, 5.0 * kDeg, 1e-12);
+    EXPECT_NEAR(options.maxJointAccelRadPerS2, 120.0 * kDeg, 1e-12);
 }
 
 TEST(SimulatedArm, RefusesAMotionOutOfItsEnvelopeBeforeItMovesAndSlowsOneNearTheUser) {
     SimulatedArmOptions options = simulatedArmOptionsFrom(ParameterSet());
+    // So high that the ramps to speed take no time: the durations below are the speeds'.
+    options.maxJointAccelRadPerS2 = 1e9;
     const Eigen::Isometry3d home = JacoKinematics().forwardKinematics(homePose());
     // The user's box from 8 to 16 cm below the hand's tool point: a move there enters it.
     const Eigen::Vector3d below = home.translation() - Eigen::Vector3d(0, 0, 0.12);
@@ -282,7 +295,9 @@ TEST(SimulatedArm, RefusesAMotionOutOfItsEnvelopeBeforeItMovesAndSlowsOneNearThe
     const ArmCommandResult slowed = arm.moveLinear(littleDown, 0.05);
     ASSERT_TRUE(slowed.accepted) << slowed.reason;
     EXPECT_EQ(arm.checkedMotions(), 1u);
-    SimulatedArm unhindered;
+    SimulatedArmOptions free = options;
+    free.envelope = simulatedArmOptionsFrom(ParameterSet()).envelope;
+    SimulatedArm unhindered(free);
     const ArmCommandResult normal = unhindered.moveLinear(littleDown, 0.05);
     ASSERT_TRUE(normal.accepted);
     EXPECT_NEAR(slowed.expectedDurationS, normal.expectedDurationS / options.envelope.nearUserSpeed,
@@ -319,4 +334,22 @@ TEST(SimulatedArm, ClosingTheFingersIsCheckedAgainstTheEnvelopeToo) {
     FingerClosure half;
     half.value = {0.2, 0.2, 0.2};
     EXPECT_TRUE(arm.setFingers(half).accepted) << "a little closing stays clear of it";
+}
+
+TEST(SimulatedArm, AShortMoveAcceleratesAndBrakesWithoutReachingFullSpeed) {
+    SimulatedArm arm;
+    // 2 deg of joint 1: 0.056 s at full speed, shorter than the 0.3 s ramp to it.
+    const ArmCommandResult result = arm.moveToJoints(homeWith(0, homePose().q[0] + 2 * kDeg), 1.0);
+    ASSERT_TRUE(result.accepted) << result.reason;
+    const double nominal = 2.0 / 36.0;
+    EXPECT_NEAR(result.expectedDurationS, 2.0 * std::sqrt(nominal * kRampJoint1S), 1e-9);
+    JacoJoints previous = arm.state().joints;
+    double fastest = 0.0;
+    while (arm.isMoving()) {
+        arm.advance(kStep);
+        fastest = std::max(fastest, std::abs(jointDelta(previous, arm.state().joints)[0]) / kStep);
+        previous = arm.state().joints;
+    }
+    EXPECT_LT(fastest, 0.5 * 36 * kDeg);
+    EXPECT_NEAR(jointDelta(homePose(), arm.state().joints)[0], 2 * kDeg, 1e-9);
 }
