@@ -224,7 +224,12 @@ set(cli $<TARGET_FILE:lasergrasp-cli>)
 set(gui $<TARGET_FILE:lasergrasp>)
 foreach(kind params scene)
     file(GLOB inputs CONFIGURE_DEPENDS ${corpus}/${kind}/*)
-    foreach(input ${inputs})
+    # A FIFO, which git cannot hold: opening it for reading would wait for a writer.
+    set(fifo ${CMAKE_CURRENT_BINARY_DIR}/corpus-${kind}-made/a-fifo.json)
+    file(REMOVE_RECURSE ${CMAKE_CURRENT_BINARY_DIR}/corpus-${kind}-made)
+    file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/corpus-${kind}-made)
+    execute_process(COMMAND mkfifo ${fifo})
+    foreach(input ${inputs} ${fifo})
         get_filename_component(name ${input} NAME)
         lasergrasp_corpus_case(${kind}_${name}_cli ${name} ${cli} run --frames 2 --${kind} ${input})
         # The screenshot's name must not hold the input's: the GUI prints it.
@@ -264,4 +269,61 @@ foreach(input ${inputs})
     get_filename_component(name ${input} NAME)
     lasergrasp_corpus_case(model-config_${name} ${name} ${cli} eval-detection --frames 1
                            --model ${input})
+endforeach()
+# Template libraries, each a folder of corpus/library (or, for what git cannot hold, one made
+# here). pose.library_dir names a folder of its own holding only that library (by a link), named
+# by a hash so that a message naming the folder does not pass for one naming the library; a file
+# of corpus/library is itself given as pose.library_dir. Each runs through `run` and the GUI
+# (Pipeline loads pose.library_dir) and through bench-pose --library (loadTemplateLibrary).
+set(made ${CMAKE_CURRENT_BINARY_DIR}/corpus-library-made)
+file(REMOVE_RECURSE ${made})
+string(REPEAT "[" 80000 open)
+string(REPEAT "]" 80000 close)
+file(WRITE ${made}/metadata-deep-nesting/metadata.json "{\"schema\": 1, \"name\": ${open}${close}}")
+file(MAKE_DIRECTORY ${made}/metadata-a-fifo ${made}/metadata-huge-file)
+execute_process(COMMAND mkfifo ${made}/metadata-a-fifo/metadata.json)
+# Sparse: 2 GiB that take no disk.
+execute_process(COMMAND truncate -s 2G ${made}/metadata-huge-file/metadata.json)
+file(CREATE_LINK symlink-loop ${made}/symlink-loop SYMBOLIC)
+file(GLOB inputs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${corpus}/library/*)
+foreach(input ${inputs} ${made}/metadata-deep-nesting ${made}/metadata-a-fifo
+        ${made}/metadata-huge-file ${made}/symlink-loop)
+    get_filename_component(name ${input} NAME)
+    string(MD5 hash ${name})
+    set(dir ${CMAKE_CURRENT_BINARY_DIR}/corpus-library-${hash})
+    if(IS_DIRECTORY ${input} OR IS_SYMLINK ${input})
+        file(REMOVE_RECURSE ${dir})
+        file(MAKE_DIRECTORY ${dir})
+        file(CREATE_LINK ${input} ${dir}/${name} SYMBOLIC)
+        set(library ${dir}/${name})
+    else()
+        set(dir ${input})
+        set(library ${input})
+    endif()
+    set(params ${CMAKE_CURRENT_BINARY_DIR}/corpus-library-${hash}.json)
+    file(WRITE ${params} "{\"schema\": 1, \"parameters\": {\"pose.library_dir\": \"${dir}\"}}\n")
+    lasergrasp_corpus_case(library_${name}_cli ${name} ${cli} run --frames 2 --params ${params})
+    lasergrasp_corpus_case(library_${name}_bench ${name} ${cli} bench-pose --objects cup
+                           --repeats 1 --library ${library})
+    lasergrasp_corpus_case(library_${name}_gui ${name} ${gui} --params ${params} --frames 1
+                           --screenshot ${CMAKE_CURRENT_BINARY_DIR}/corpus-${hash}.png)
+endforeach()
+# Recordings, corpus/recording/SCHEME-CASE: a file or folder given as --source SCHEME:PATH, and
+# what git cannot hold made here (a FIFO, a path that does not exist).
+set(made ${CMAKE_CURRENT_BINARY_DIR}/corpus-recording-made)
+file(REMOVE_RECURSE ${made})
+file(COPY ${corpus}/recording/tum-depth-wrong-size/ DESTINATION ${made}/tum-rgb-txt-a-fifo)
+file(REMOVE ${made}/tum-rgb-txt-a-fifo/rgb.txt)
+execute_process(COMMAND mkfifo ${made}/tum-rgb-txt-a-fifo/rgb.txt ${made}/video-a-fifo.avi)
+file(GLOB inputs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${corpus}/recording/*)
+foreach(input ${inputs} ${made}/tum-rgb-txt-a-fifo ${made}/video-a-fifo.avi
+        ${made}/images-no-such-folder)
+    get_filename_component(name ${input} NAME)
+    string(REGEX REPLACE "-.*" "" scheme ${name})
+    string(MD5 hash ${name})
+    # The report to /dev/null: it names the source whatever happened.
+    lasergrasp_corpus_case(recording_${name}_cli ${name} ${cli} run --frames 2 --json /dev/null
+                           --source ${scheme}:${input})
+    lasergrasp_corpus_case(recording_${name}_gui ${name} ${gui} --source ${scheme}:${input}
+                           --frames 2 --screenshot ${CMAKE_CURRENT_BINARY_DIR}/corpus-${hash}.png)
 endforeach()

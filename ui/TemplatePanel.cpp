@@ -307,12 +307,11 @@ void TemplatePanel::retakeSelected() {
             setThumbnail(int(i), placeholder(), QString::number(i + 1));
         }
         progress_->setValue(capturedCount());
-        bridge_->post(
-            tr("guided capture: retake from view %1").arg(index + 1),
-            [guided = guided_, index](core::FrameProcessor&) -> std::function<void()> {
-                guided->retakeFrom(index);
-                return [] {};
-            });
+        bridge_->post(tr("guided capture: retake from view %1").arg(index + 1),
+                      [guided = guided_, index](core::FrameProcessor&) -> std::function<void()> {
+                          guided->retakeFrom(index);
+                          return [] {};
+                      });
         report(core::MessageLevel::Info,
                tr("Retaking from view %1: turn the object back to view %2 and on again")
                    .arg(index + 1)
@@ -522,7 +521,14 @@ void TemplatePanel::showLibraries(const core::TemplateLibraries& libraries) {
     }
     for (const std::string& error : libraries.errors) {
         lines << tr("Not loaded: %1").arg(QString::fromStdString(error));
+        // The list is shown again after every save: each reason is logged once.
+        if (std::find(shownLibraryErrors_.begin(), shownLibraryErrors_.end(), error) ==
+            shownLibraryErrors_.end()) {
+            emit logMessage(core::MessageLevel::Warning,
+                            tr("Template library left out: %1").arg(QString::fromStdString(error)));
+        }
     }
+    shownLibraryErrors_ = libraries.errors;
     libraries_->setText(lines.join('\n'));
 }
 

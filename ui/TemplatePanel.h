@@ -129,6 +129,8 @@ private:
     int capturedCount() const;
     void setThumbnail(int index, const QImage& image, const QString& text);
     void updateControls();
+    /// Lists the loaded libraries and why others were not loaded, and logs each such reason the
+    /// panel did not show before: in a tab of a dock alone, a refused library goes unnoticed.
     void showLibraries(const core::TemplateLibraries& libraries);
     /// Shows `text` in the panel and logs it.
     void report(core::MessageLevel level, const QString& text);
@@ -137,7 +139,8 @@ private:
     TurntableFactory turntables_;
     core::ParameterSet params_;
     bool haveParams_ = false;
-    CaptureSetup available_;             ///< for the next capture, from the newest result
+    std::vector<std::string> shownLibraryErrors_;  ///< of the last showLibraries()
+    CaptureSetup available_;                       ///< for the next capture, from the newest result
     std::optional<cv::Point> guidedAt_;  ///< the locked object's pixel: a guided capture can start
 
     // The capture in progress or last finished; views_ is empty when there is none.

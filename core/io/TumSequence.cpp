@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "common/WholeFile.h"
 #include "io/DepthImage.h"
 #include "io/FolderFiles.h"
 #include "io/ImageFolderSequence.h"
@@ -19,6 +19,15 @@ namespace lasergrasp::core {
 namespace fs = std::filesystem;
 
 namespace {
+
+/// A text file of the sequence, whole (readWholeFile: no FIFO, no file beyond its limit).
+std::string readListedFile(const fs::path& file) {
+    try {
+        return readWholeFile(file);
+    } catch (const WholeFileError& e) {
+        throw SourceError(file.string() + ": " + e.what());
+    }
+}
 
 /// The RGB intrinsics the TUM benchmark publishes per Kinect (its "Camera calibration" page).
 std::optional<CameraIntrinsics> freiburg(const std::string& name) {
@@ -40,9 +49,9 @@ CameraIntrinsics tumIntrinsics(const SourceUri& uri, const fs::path& folder,
                                double& unitsPerMetre) {
     const fs::path file = folder / "intrinsics.json";
     if (fs::exists(file)) {
+        const std::string text = readListedFile(file);
         try {
-            std::ifstream in(file);
-            const nlohmann::json j = nlohmann::json::parse(in);
+            const nlohmann::json j = nlohmann::json::parse(text);
             CameraIntrinsics c;
             c.fx = j.at("fx").get<double>(), c.fy = j.at("fy").get<double>();
             c.cx = j.at("cx").get<double>(), c.cy = j.at("cy").get<double>();
@@ -73,8 +82,7 @@ cv::Mat readDepthPng(const fs::path& file, double unitsPerMetre) {
 }  // namespace
 
 std::vector<TumEntry> readTumList(const fs::path& file) {
-    std::ifstream in(file);
-    if (!in) throw SourceError(file.string() + ": cannot read the file");
+    std::istringstream in(readListedFile(file));
     std::vector<TumEntry> entries;
     std::string line;
     for (int number = 1; std::getline(in, line); ++number) {

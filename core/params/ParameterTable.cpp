@@ -3,12 +3,12 @@
 #include <climits>
 #include <cmath>
 #include <cstdint>
-#include <fstream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "common/AtomicFile.h"
+#include "common/WholeFile.h"
 
 namespace lasergrasp::core {
 
@@ -240,12 +240,14 @@ ParameterSet ParameterSet::fromJson(const std::string& text) {
 }
 
 ParameterSet ParameterSet::load(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw ParameterError(path + ": cannot open the file");
-    std::stringstream buffer;
-    buffer << in.rdbuf();
+    std::string text;
     try {
-        return fromJson(buffer.str());
+        text = readWholeFile(path);
+    } catch (const WholeFileError& e) {
+        throw ParameterError(path + ": cannot open the file (" + e.what() + ")");
+    }
+    try {
+        return fromJson(text);
     } catch (const ParameterError& e) {
         throw ParameterError(path + ": " + e.what());
     }

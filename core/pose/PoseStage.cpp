@@ -27,26 +27,22 @@ CloudXYZRGBConstPtr movedTemplate(const TemplateLibrary& library, const PoseEsti
     return moved;
 }
 
-}  // namespace
-
-std::vector<std::shared_ptr<const TemplateLibrary>> loadTemplateLibraries(
-    const std::string& dir, std::vector<std::string>& errors) {
-    std::vector<std::shared_ptr<const TemplateLibrary>> libraries;
-    std::error_code ec;
-    if (!std::filesystem::is_directory(dir, ec)) return libraries;
+/// The library folders of `dir`: every subfolder but hidden ones (a file manager's or a version
+/// control's, never a library), sorted; entries that cannot be read are said in `errors`.
+std::vector<std::filesystem::path> libraryFolders(const std::string& dir,
+                                                  std::vector<std::string>& errors) {
     std::vector<std::filesystem::path> folders;
     // Every call with an error code: one entry that cannot be read (a symlink loop, a folder
     // without permission) is reported and the others still load.
     const auto unreadable = [&](const std::filesystem::path& path, const std::error_code& why) {
         errors.push_back(path.string() + ": cannot be read (" + why.message() + ")");
     };
+    std::error_code ec;
     for (std::filesystem::directory_iterator it(dir, ec), end; it != end; it.increment(ec)) {
         if (ec) break;
         std::error_code entryError;
-        const std::filesystem::path metadata = it->path() / "metadata.json";
-        if (!it->is_directory(entryError)) {
-            if (entryError) unreadable(it->path(), entryError);
-        } else if (std::filesystem::exists(metadata, entryError)) {
+        if (it->path().filename().string().front() == '.') continue;
+        if (it->is_directory(entryError)) {
             folders.push_back(it->path());
         } else if (entryError) {
             unreadable(it->path(), entryError);
@@ -54,7 +50,27 @@ std::vector<std::shared_ptr<const TemplateLibrary>> loadTemplateLibraries(
     }
     if (ec) unreadable(dir, ec);
     std::sort(folders.begin(), folders.end());
-    for (const auto& folder : folders) {
+    return folders;
+}
+
+}  // namespace
+
+std::vector<std::shared_ptr<const TemplateLibrary>> loadTemplateLibraries(
+    const std::string& dir, std::vector<std::string>& errors) {
+    std::vector<std::shared_ptr<const TemplateLibrary>> libraries;
+    std::error_code ec;
+    const std::filesystem::file_status status = std::filesystem::status(dir, ec);
+    if (status.type() == std::filesystem::file_type::not_found) return libraries;
+    if (!std::filesystem::is_directory(status)) {
+        // Set by hand (pose.library_dir) to a file, or unreadable: the user expects libraries.
+        errors.push_back(dir + ": " +
+                         (ec ? "cannot be read (" + ec.message() + ")"
+                             : std::string("not a folder of template libraries")));
+        return libraries;
+    }
+    // A subfolder without metadata.json is said too (loadTemplateLibrary names the file): an
+    // object whose library is left out is one the lock cannot name.
+    for (const auto& folder : libraryFolders(dir, errors)) {
         try {
             libraries.push_back(
                 std::make_shared<const TemplateLibrary>(loadTemplateLibrary(folder.string())));

@@ -27,9 +27,10 @@ struct PoseResult {
     std::vector<std::pair<std::string, double>> libraryDistances;
 };
 
-/// Loads every library folder under `dir` (each subfolder with a metadata.json). Libraries that
-/// fail to load are left out and their errors appended to `errors`. A missing `dir` is no error
-/// (nothing was captured yet).
+/// Loads every library folder under `dir` (each subfolder but hidden ones). Libraries that fail
+/// to load (a subfolder without metadata.json among them) are left out and their errors appended
+/// to `errors`, and so is a `dir` that is not a folder. A missing `dir` is no error (nothing was
+/// captured yet).
 std::vector<std::shared_ptr<const TemplateLibrary>> loadTemplateLibraries(
     const std::string& dir, std::vector<std::string>& errors);
 

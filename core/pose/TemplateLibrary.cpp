@@ -24,6 +24,7 @@
 
 #include "common/AtomicFile.h"
 #include "common/JsonMessage.h"
+#include "common/WholeFile.h"
 #include "io/CheckedPcd.h"
 
 namespace lasergrasp::core {
@@ -261,14 +262,16 @@ private:
 
 Json readJson(const fs::path& path, const MetadataReader& reader) {
     std::error_code ec;
-    if (!fs::exists(path, ec)) reader.fail("missing (the folder holds no template library)");
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream buffer;
-    if (in) buffer << in.rdbuf();
-    if (!in || in.bad()) reader.fail("cannot read the file");
+    if (!fs::exists(path, ec) && !ec) reader.fail("missing (the folder holds no template library)");
+    std::string text;
+    try {
+        text = readWholeFile(path);
+    } catch (const WholeFileError& e) {
+        reader.fail(e.what());
+    }
     Json root;
     try {
-        root = Json::parse(buffer.str());
+        root = Json::parse(text);
     } catch (const Json::exception& e) {
         reader.fail(std::string("not valid JSON (") + e.what() + ")");
     }
@@ -362,8 +365,12 @@ void saveTemplateLibrary(const TemplateLibrary& library, const std::string& dir)
 TemplateLibrary loadTemplateLibrary(const std::string& dir) {
     const fs::path folder(dir);
     std::error_code ec;
-    if (!fs::exists(folder, ec)) throw TemplateLibraryError(dir + ": no such folder");
-    if (!fs::is_directory(folder, ec)) throw TemplateLibraryError(dir + ": not a folder");
+    const fs::file_status status = fs::status(folder, ec);
+    // A symlink loop or a folder without permission is not "no such folder": say why.
+    if (ec && status.type() != fs::file_type::not_found)
+        throw TemplateLibraryError(dir + ": cannot be read (" + ec.message() + ")");
+    if (!fs::exists(status)) throw TemplateLibraryError(dir + ": no such folder");
+    if (!fs::is_directory(status)) throw TemplateLibraryError(dir + ": not a folder");
     const std::string metaFile = (folder / kMetadataFile).string();
     const MetadataReader reader(metaFile);
     const Json root = readJson(metaFile, reader);

@@ -6,13 +6,16 @@ FrameLimitSource::FrameLimitSource(std::unique_ptr<FrameSource> inner, std::uint
     : ForwardingSource(std::move(inner)), remaining_(frames) {}
 
 std::optional<Frame> FrameLimitSource::grab() {
-    if (remaining_ == 0) return std::nullopt;
+    if (remaining_ == 0) {
+        limitReached_ = true;
+        return std::nullopt;
+    }
     --remaining_;
     return inner().grab();
 }
 
 std::string FrameLimitSource::lastError() const {
-    return remaining_ == 0 ? std::string() : inner().lastError();
+    return limitReached_ ? std::string() : inner().lastError();
 }
 
 }  // namespace lasergrasp::core

@@ -4,7 +4,6 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 #include <sstream>
 #include <string_view>
@@ -14,6 +13,7 @@
 
 #include "common/JsonMessage.h"
 #include "common/MeshLoader.h"
+#include "common/WholeFile.h"
 #include "sim/ProceduralMeshes.h"
 
 namespace lasergrasp::core {
@@ -429,14 +429,16 @@ Scene loadScene(const std::string& path) {
     std::error_code ec;
     if (!fs::exists(path, ec)) throw SceneError(path + ": file not found");
     if (fs::is_directory(path, ec)) throw SceneError(path + ": is a directory, not a scene file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw SceneError(path + ": file cannot be read (permissions?)");
-    std::stringstream text;
-    text << in.rdbuf();
-    if (text.str().empty()) throw SceneError(path + ": file is empty");
+    std::string text;
+    try {
+        text = readWholeFile(path);
+    } catch (const WholeFileError& e) {
+        throw SceneError(path + ": file cannot be read (" + e.what() + ")");
+    }
+    if (text.empty()) throw SceneError(path + ": file is empty");
     json root;
     try {
-        root = json::parse(text.str());
+        root = json::parse(text);
     } catch (const json::exception& e) {  // a syntax error, or a number overflow (1e400)
         // Keep nlohmann's "at line L, column C: ..." and drop its "[json.exception...]" prefix.
         const std::string what = e.what();

@@ -286,6 +286,34 @@ TEST_F(TemplatePanelTest, AViewThatFailsIsReportedInThePanelAndTheLog) {
     EXPECT_TRUE(panel.retakeButton()->isEnabled()) << "the failed view is selected for a retake";
 }
 
+TEST_F(TemplatePanelTest, ALibraryLeftOutIsLoggedAsAWarningOnce) {
+    const fs::path metadata = libraryDir_ / "broken" / "metadata.json";
+    fs::create_directories(metadata.parent_path());
+    std::ofstream(metadata) << R"({"schema": "1"})";
+    WorkerBridge bridge(nullptr, std::make_unique<core::Pipeline>(params_));
+    bridge.start();
+    TemplatePanel panel(&bridge, {});
+    QStringList warnings;
+    QObject::connect(&panel, &TemplatePanel::logMessage,
+                     [&warnings](core::MessageLevel level, const QString& text) {
+                         if (level == core::MessageLevel::Warning) warnings << text;
+                     });
+    panel.setParameters(params_);
+    ASSERT_TRUE(QTest::qWaitFor([&] { return !warnings.isEmpty(); }, kCaptureTimeoutMs));
+    EXPECT_TRUE(warnings.first().startsWith(
+        "Template library left out: " + QString::fromStdString(metadata.string()) + ": schema"))
+        << warnings.first().toStdString();
+    // Listed again (a new set of turntables): the panel shows it, the log does not repeat it.
+    bool listed = false;
+    panel.setTurntables({});
+    bridge.post("test marker",
+                [&listed](core::FrameProcessor&) { return [&listed] { listed = true; }; });
+    ASSERT_TRUE(QTest::qWaitFor([&] { return listed; }, kCaptureTimeoutMs));
+    EXPECT_EQ(warnings.size(), 1) << warnings.join('\n').toStdString();
+    EXPECT_TRUE(panel.librariesLabel()->text().contains("Not loaded: "))
+        << panel.librariesLabel()->text().toStdString();
+}
+
 TEST(PosePanelTest, ShowsTheDistanceToEveryTemplateAndTheBestHighlighted) {
     PosePanel panel;
     panel.show();

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
@@ -372,20 +373,52 @@ TEST_F(TemplateLibraryTest, MissingOrCorruptCloudIsRejectedNamingThePcd) {
 
 TEST_F(TemplateLibraryTest, AFolderOfLibrariesLoadsTheGoodOnesAndNamesTheOthers) {
     saveTemplateLibrary(makeLibrary(3), dir_);
-    // A symlink loop, a library of an unknown schema, and a file that is no library.
+    // A symlink loop, a library of an unknown schema, a folder without metadata, a file that is
+    // no library and a hidden folder (neither said).
     fs::create_symlink(root_ / "loop-b", root_ / "loop-a");
     fs::create_symlink(root_ / "loop-a", root_ / "loop-b");
     fs::create_directories(root_ / "future");
     std::ofstream(root_ / "future" / "metadata.json") << R"({"schema": "1"})";
+    fs::create_directories(root_ / "empty");
+    fs::create_directories(root_ / ".hidden");
     std::ofstream(root_ / "notes.txt") << "not a library";
     std::vector<std::string> errors;
     const auto libraries = loadTemplateLibraries(root_.string(), errors);
     ASSERT_EQ(libraries.size(), 1u);
     EXPECT_EQ(libraries[0]->name, "cup");
     const std::string all = ::testing::PrintToString(errors);
-    EXPECT_EQ(errors.size(), 3u) << all;
+    EXPECT_EQ(errors.size(), 4u) << all;
     EXPECT_NE(all.find((root_ / "loop-a").string() + ": cannot be read"), std::string::npos) << all;
     EXPECT_NE(all.find((root_ / "future" / "metadata.json").string()), std::string::npos) << all;
+    EXPECT_NE(all.find((root_ / "empty" / "metadata.json").string() + ": missing"),
+              std::string::npos)
+        << all;
+}
+
+TEST_F(TemplateLibraryTest, AFolderOfLibrariesThatIsAFileIsSaid) {
+    const fs::path file = root_ / "libraries.txt";
+    std::ofstream(file) << "not a folder";
+    std::vector<std::string> errors;
+    EXPECT_TRUE(loadTemplateLibraries(file.string(), errors).empty());
+    ASSERT_EQ(errors.size(), 1u);
+    EXPECT_EQ(errors[0], file.string() + ": not a folder of template libraries");
+    errors.clear();
+    EXPECT_TRUE(loadTemplateLibraries((root_ / "nothing-captured-yet").string(), errors).empty());
+    EXPECT_TRUE(errors.empty()) << errors[0];
+}
+
+TEST_F(TemplateLibraryTest, MetadataThatIsNoRegularFileIsRefusedAtOnce) {
+    fs::create_directories(dir_);
+    ASSERT_EQ(mkfifo(metadataPath().c_str(), 0600), 0);  // opening it would wait for a writer
+    const auto start = std::chrono::steady_clock::now();
+    EXPECT_NE(loadError().find(metadataPath() + ": a FIFO, not a file"), std::string::npos)
+        << loadError();
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(2));
+    fs::remove(metadataPath());
+    fs::create_symlink(metadataPath(), metadataPath());
+    EXPECT_NE(loadError().find(metadataPath() + ": cannot be read (Too many levels of symbolic"),
+              std::string::npos)
+        << loadError();
 }
 
 TEST_F(TemplateLibraryTest, TwoSavesAtOnceLeaveOneWholeLibraryAndTheLoserIsTold) {
