@@ -190,7 +190,7 @@ std::vector<LaserPhoto> readLaserPhotos(const std::filesystem::path& csv,
             throw std::runtime_error(where + ": colour or scale differ from the file's first row");
         }
         if (c[3] == "none") continue;
-        const cv::Point2f p(float(number(c[4], where)), float(number(c[5], where)));
+        const cv::Point2f p(labelCoordinate(c[4], where, "x"), labelCoordinate(c[5], where, "y"));
         if (c[3] == "laser") {
             photo.dots.push_back(p);
         } else if (c[3] == "distractor") {

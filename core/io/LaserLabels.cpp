@@ -1,6 +1,9 @@
 #include "io/LaserLabels.h"
 
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -19,6 +22,17 @@ std::vector<std::string> splitCsvRow(const std::string& line) {
     return fields;
 }
 
+float labelCoordinate(const std::string& text, const std::string& where, const char* field) {
+    char* end = nullptr;
+    const double value = std::strtod(text.c_str(), &end);
+    if (text.empty() || end != text.c_str() + text.size() ||
+        !(std::abs(value) <= std::numeric_limits<float>::max())) {
+        throw std::runtime_error(where + ": " + field + " is '" + text +
+                                 "', not a finite pixel coordinate");
+    }
+    return static_cast<float>(value);
+}
+
 std::map<std::uint64_t, LaserLabel> readLaserLabels(const fs::path& file) {
     std::ifstream in(file);
     if (!in) throw std::runtime_error(file.string() + ": cannot read the labels");
@@ -31,18 +45,23 @@ std::map<std::uint64_t, LaserLabel> readLaserLabels(const fs::path& file) {
         if (!line.empty() && line.back() == '\r') line.pop_back();
         if (line.empty()) continue;
         const auto fields = splitCsvRow(line);
+        const std::string where = file.string() + ", line " + std::to_string(number);
+        LaserLabel label;
+        std::uint64_t frame = 0;
         try {
             if (fields.size() < 4) throw std::invalid_argument("too few fields");
-            LaserLabel label;
             label.visible = std::stoi(fields[1]) != 0;
-            label.pixel = {label.visible ? std::stof(fields[2]) : 0.0f,
-                           label.visible ? std::stof(fields[3]) : 0.0f};
             if (fields.size() > 4 && !fields[4].empty()) label.object = std::stoi(fields[4]);
-            labels[std::stoull(fields[0])] = label;
+            frame = std::stoull(fields[0]);
         } catch (const std::exception&) {
-            throw std::runtime_error(file.string() + ", line " + std::to_string(number) +
-                                     ": expected frame,visible,x,y[,object], got '" + line + "'");
+            throw std::runtime_error(where + ": expected frame,visible,x,y[,object], got '" + line +
+                                     "'");
         }
+        if (label.visible) {
+            label.pixel = {labelCoordinate(fields[2], where, "x"),
+                           labelCoordinate(fields[3], where, "y")};
+        }
+        labels[frame] = label;
     }
     return labels;
 }

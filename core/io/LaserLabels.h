@@ -22,6 +22,11 @@ struct LaserLabel {
 /// comma gives an empty last field.
 std::vector<std::string> splitCsvRow(const std::string& line);
 
+/// A pixel coordinate of a label file: a number, finite and within the range of a float (a
+/// label is a float: 1e300 would become an infinity, and "nan" or "inf" would pass as numbers).
+/// Throws std::runtime_error "WHERE: FIELD is 'TEXT', not a finite pixel coordinate".
+float labelCoordinate(const std::string& text, const std::string& where, const char* field);
+
 /// labels.csv: a header `frame,visible,x,y[,object]`, then one line per labelled frame (frame
 /// = the source's frame index from 0; visible 0/1; x, y in pixels, ignored when not visible).
 /// Throws std::runtime_error naming the file and line of the first bad line.

@@ -69,7 +69,9 @@ TEST(LaserPhotos, NamesTheLineOfABadLabel) {
     const std::string header = "file,color,scale,kind,x,y\n";
     const std::pair<std::string, std::string> cases[] = {
         {"file,x,y\n", "header"},
-        {header + "a.jpg,red,0.25,laser,ten,20\n", "'ten' is not a number"},
+        {header + "a.jpg,red,0.25,laser,ten,20\n", ":2: x is 'ten', not a finite pixel coordinate"},
+        {header + "a.jpg,red,0.25,laser,5,1e300\n",
+         ":2: y is '1e300', not a finite pixel coordinate"},
         {header + "a.jpg,blue,0.25,laser,1,2\n", "colour 'blue'"},
         {header + "a.jpg,red,2,laser,1,2\n", "scale"},
         {header + "a.jpg,red,0.5,dot,1,2\n", "kind 'dot'"},

@@ -31,3 +31,19 @@ TEST_F(LaserLabels, LabelsRoundTripAndABadLineNamesItsNumber) {
     write("headless.csv", "0,1,3,4\n");
     EXPECT_THROW(readLaserLabels(path("headless.csv")), std::runtime_error);
 }
+
+TEST_F(LaserLabels, ACoordinateNoFloatHoldsIsRefusedNamingFileAndLine) {
+    for (const char* bad : {"1e300", "-1e39", "inf", "nan", "12px", ""}) {
+        write("bad.csv", std::string("frame,visible,x,y\n0,1,3,4\n1,1,7,") + bad + "\n");
+        try {
+            readLaserLabels(path("bad.csv"));
+            ADD_FAILURE() << "y = '" << bad << "' must not read";
+        } catch (const std::runtime_error& e) {
+            EXPECT_EQ(std::string(e.what()), path("bad.csv") + ", line 3: y is '" + bad +
+                                                 "', not a finite pixel coordinate");
+        }
+    }
+    // The largest float is a coordinate still (however far outside any image).
+    write("edge.csv", "frame,visible,x,y\n0,1,3.4028234e38,-4\n");
+    EXPECT_FLOAT_EQ(readLaserLabels(path("edge.csv")).at(0).pixel.x, 3.4028234e38f);
+}
