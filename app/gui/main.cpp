@@ -233,12 +233,16 @@ void scheduleScreenshot(lasergrasp::ui::MainWindow& window, lasergrasp::ui::Work
     QObject::connect(poll, &QTimer::timeout, &window, [&window, &bridge, path, poll] {
         if (!bridge.drained()) return;
         poll->stop();
-        const QImage image = window.grabWindow();
+        // The worker queues its last messages (why the source stopped) to this thread before it
+        // reports itself drained; this timer may come first. Delivered now, they are in the log
+        // panel of the screenshot, not only on stderr after it.
+        QCoreApplication::sendPostedEvents();
+        // Logged before the grab: the screenshot shows the log panel, which must say it too.
         if (!bridge.latest().result) {
-            std::fprintf(stderr,
-                         "lasergrasp: the source delivered no frame; saving the window "
-                         "anyway\n");
+            window.log(MessageLevel::Warning,
+                       "the source delivered no frame; saving the window anyway");
         }
+        const QImage image = window.grabWindow();
         if (!image.save(path)) {
             std::fprintf(stderr, "lasergrasp: could not write the screenshot %s\n",
                          qPrintable(path));

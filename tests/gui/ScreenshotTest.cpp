@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include <gtest/gtest.h>
@@ -139,6 +140,9 @@ constexpr int kFramePixels = 300;
 // those baselines cannot match, so those tests skip.
 const std::string kArmMesh = "jaco/kinova-ros/meshes/hand_3finger.STL";
 constexpr int kStrayPixels = 60;
+// Pixels of the warnings' exact colour in the log panel: measured 136 for the one line "the
+// source delivered no frame; ..." (with its tag), about 300 with the source's reason above it.
+constexpr int kWarningPixels = 200;
 
 TEST(ScreenshotTest, MainWindowMatchesTheBaseline) {
     LASERGRASP_REQUIRE_SHARED_DATA(kArmMesh);
@@ -446,6 +450,30 @@ TEST(ScreenshotTest, ASourceThatCannotBeOpenedFallsBackToTheDemoWithItsReason) {
         << run.err.toStdString();
     EXPECT_TRUE(run.err.contains("using the demo scene")) << run.err.toStdString();
     EXPECT_FALSE(cv::imread(path).empty());
+}
+
+TEST(ScreenshotTest, ARecordingThatFailsOnItsFirstFrameSaysWhyInTheLogPanelToo) {
+    const fs::path folder = fs::path(LASERGRASP_GUI_TEST_OUTPUT) / "corrupt-images";
+    fs::remove_all(folder);
+    fs::create_directories(folder);
+    std::ofstream(folder / "0.png", std::ios::binary) << "\x89PNG\r\n\x1a\n not a PNG body";
+    const std::string path = outputPath("corrupt_recording.png");
+    const GuiRun run =
+        runGui({"--screenshot", QString::fromStdString(path), "--size", "1280x800", "--frames", "1",
+                "--source", "images:" + QString::fromStdString(folder.string())});
+    EXPECT_EQ(run.exitCode, 1) << run.err.toStdString();  // no frame: no picture of a result
+    const std::string err = run.err.toStdString();
+    EXPECT_NE(err.find("warning: the source stopped: " + (folder / "0.png").string() +
+                       ": not an image OpenCV can read"),
+              std::string::npos)
+        << err;
+    EXPECT_NE(err.find("warning: the source delivered no frame"), std::string::npos) << err;
+    // What stderr says, the log panel of the screenshot shows: both warnings, drawn whole in
+    // the warnings' colour (info lines only their tag, in blue).
+    const cv::Mat shot = cv::imread(path);
+    ASSERT_FALSE(shot.empty());
+    const cv::Rect logPanel(0, 650, 840, 120);
+    EXPECT_GT(countColour(shot(logPanel), QColor("#c77700")), kWarningPixels);
 }
 
 TEST(ScreenshotTest, TheExecutableReplaysARecordingGivenAsSource) {
