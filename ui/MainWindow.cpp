@@ -161,6 +161,8 @@ MainWindow::MainWindow(WorkerBridge& bridge, const core::ParameterSet& params,
     connect(cloudView_, &CloudView::logMessage, this, &MainWindow::log);
     connect(&bridge_, &WorkerBridge::resultReady, this, &MainWindow::showResult);
     connect(&bridge_, &WorkerBridge::message, this, &MainWindow::workerMessage);
+    connect(&bridge_, &WorkerBridge::frameFailed, this,
+            [this](const QString& error) { log(core::MessageLevel::Error, error); });
     if (!options_.screenshotMode) {
         // In screenshots the pointer of the X server may sit anywhere over the window.
         connect(imageView_, &ImageView::imagePointHovered, &bridge_, &WorkerBridge::aimLaserAt);
@@ -208,7 +210,7 @@ void MainWindow::createMenus() {
                   tr("Show the image the detectors see (median filter, "
                      "saturation boost) instead of the camera's"));
     connect(showPreprocessed_, &QAction::toggled, this, [this] {
-        if (bridge_.latest().result) showImage(bridge_.latest());
+        if (shown_.result) showImage(shown_);
     });
     showFilteredCloud_ = addToggle(view, tr("&Filtered cloud"), "showFilteredCloud", Qt::Key_F,
                                    tr("Show the cloud the table plane is fit to (pass-through, "
@@ -361,11 +363,19 @@ void MainWindow::closeEvent(QCloseEvent* event) {
 
 void MainWindow::showResult(const DisplayResult& display) {
     const core::FrameResult& result = *display.result;
-    showImage(display);
-    cloudView_->setResult(display.result);
-    templatePanel_->setResult(display.result);
-    graspPanel_->setResult(display.result);
-    posePanel_->setResult(display.result);
+    // A frame a stage threw on has no detections, cloud or pose: the views and panels keep the
+    // newest good result (what the user acts on; it may have been coalesced away behind the
+    // failed one), and the error is said in the status bar, over the image and in the log
+    // (frameFailed).
+    const DisplayResult& good = result.ok() ? display : bridge_.latestGood();
+    if (good.result && good.result != shown_.result) {
+        shown_ = good;
+        showImage(good);
+        cloudView_->setResult(good.result);
+        templatePanel_->setResult(good.result);
+        graspPanel_->setResult(good.result);
+        posePanel_->setResult(good.result);
+    }
 
     const QString error = QString::fromStdString(result.error);
     resultStatus_->setText(result.ok() ? QString::fromStdString(result.status) : error);
@@ -376,8 +386,7 @@ void MainWindow::showResult(const DisplayResult& display) {
             ? QStringLiteral("color: %1; font-weight: bold").arg(DetectionOverlay::kLocked.name())
             : QString();
     if (resultStatus_->styleSheet() != style) resultStatus_->setStyleSheet(style);
-    if (error != lastResultError_ && !error.isEmpty()) log(core::MessageLevel::Error, error);
-    lastResultError_ = error;  // logged once per distinct error, not once per frame
+    lastResultError_ = error;
     updateImageMessage();
 }
 

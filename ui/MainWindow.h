@@ -143,6 +143,7 @@ private:
     QTimer statusTimer_;
     QString sourceProblem_;  ///< the worker's last warning or error, shown once the source ended
     QString lastResultError_;
+    DisplayResult shown_;  ///< the last good result, which the views show
 };
 
 }  // namespace lasergrasp::ui

@@ -34,6 +34,7 @@ void WorkerBridge::makeWorker(std::unique_ptr<core::FrameSource> source,
     std::unique_ptr<core::FrameSource> wrapped;  // none: a worker for commands only
     tee_ = nullptr;
     playback_ = nullptr;
+    lastFrameError_.clear();
     if (source) {
         auto tee = std::make_unique<core::RecordingTee>(std::move(source));
         tee_ = tee.get();
@@ -203,6 +204,10 @@ void WorkerBridge::onWorkerResult(core::FrameResultPtr result) {
     for (const core::LockEvent event : result->lock.events) {
         emit message(core::MessageLevel::Info, describeLockEvent(event, *result));
     }
+    if (result->error != lastFrameError_) {
+        lastFrameError_ = result->error;
+        if (!result->ok()) emit frameFailed(QString::fromStdString(result->error));
+    }
     {
         std::lock_guard<std::mutex> lock(eventsMutex_);
         if (events_) events_->frame(*result);
@@ -213,6 +218,7 @@ void WorkerBridge::onWorkerResult(core::FrameResultPtr result) {
     display.result = std::move(result);
     {
         std::lock_guard<std::mutex> lock(pendingMutex_);
+        if (display.result->ok()) pendingGood_ = display;  // shares the images, copies none
         pending_ = std::move(display);
     }
     ++results_;
@@ -232,6 +238,8 @@ void WorkerBridge::takePending() {
         if (!pending_.result) return;  // an earlier wake-up already took it
         latest_ = std::move(pending_);
         pending_ = {};
+        if (pendingGood_.result) latestGood_ = std::move(pendingGood_);
+        pendingGood_ = {};
     }
     if (!coalesceTimer_.isActive()) coalesceTimer_.start();
 

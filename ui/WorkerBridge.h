@@ -87,6 +87,9 @@ public:
     bool drained() const;
     /// The newest result emitted by resultReady (null before the first).
     const DisplayResult& latest() const { return latest_; }
+    /// The newest result without an error, up to latest() (null before the first): what the
+    /// views show while frames fail, though it may never have been the newest of a redraw.
+    const DisplayResult& latestGood() const { return latestGood_; }
 
     /// Converts a BGR cv::Mat into an RGB32 QImage that owns its pixels (deep copy).
     static QImage toQImage(const cv::Mat& bgr);
@@ -120,6 +123,9 @@ signals:
     void resultReady(const lasergrasp::ui::DisplayResult& result);
     /// A message of the worker (errors of stages, end of the source, lock events) for the log.
     void message(lasergrasp::core::MessageLevel level, const QString& text);
+    /// The error of a frame a stage threw on, once per run of frames failing alike: said where
+    /// every result passes, since resultReady carries only the newest of each redraw interval.
+    void frameFailed(const QString& error);
 
 private:
     /// The worker command that runs `job` and queues its continuation to the GUI thread.
@@ -143,6 +149,8 @@ private:
 
     std::mutex pendingMutex_;
     DisplayResult pending_;                ///< newest result not yet taken by the GUI thread
+    DisplayResult pendingGood_;            ///< newest good one of those, if any
+    std::string lastFrameError_;           ///< of the previous result; worker thread only
     std::atomic<bool> wakePosted_{false};  ///< a takePending() call is queued
 
     QTimer coalesceTimer_;
@@ -152,6 +160,7 @@ private:
     /// From the parameters; the lockstep mode turns the watchdog off (frames at a test's pace).
     core::WatchdogOptions watchdog_;
     DisplayResult latest_;
+    DisplayResult latestGood_;
     std::atomic<std::uint64_t> results_{0};  ///< results published by the worker
     std::atomic<std::uint64_t> emergencyStops_{0};
     /// (time, results_) samples of about the last second, for the fps estimate.

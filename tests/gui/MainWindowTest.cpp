@@ -2,6 +2,7 @@
 #include <atomic>
 #include <filesystem>
 #include <functional>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 #include <pcl/point_cloud.h>
@@ -94,6 +95,24 @@ private:
     std::function<bool(std::uint64_t)> laserOn_;
     core::LockTracker tracker_;
     std::array<std::atomic<int>, 4> events_{};
+};
+
+/// ScriptedLockProcessor with the laser on the cup throughout, whose stage throws a
+/// std::runtime_error on the frames `throwsOn` says.
+class ThrowingLockProcessor : public ScriptedLockProcessor {
+public:
+    ThrowingLockProcessor(std::function<bool(std::uint64_t)> throwsOn,
+                          const core::ParameterSet& params)
+        : ScriptedLockProcessor([](std::uint64_t) { return true; }, params),
+          throwsOn_(std::move(throwsOn)) {}
+
+    core::FrameResult process(const core::FramePtr& frame) override {
+        if (throwsOn_(frame->sequence)) throw std::runtime_error("the test's stage threw");
+        return ScriptedLockProcessor::process(frame);
+    }
+
+private:
+    std::function<bool(std::uint64_t)> throwsOn_;
 };
 
 /// Colours in a region of an image: a blank 3D view has one or two, a drawn cloud many.
@@ -219,6 +238,35 @@ TEST_F(MainWindowTest, EachLockEventIsLoggedOnceAndTheStatusFollowsTheLock) {
     ASSERT_NE(status, nullptr);
     EXPECT_EQ(status->text(), "locked: cup 0.93");
     EXPECT_TRUE(status->styleSheet().contains(DetectionOverlay::kLocked.name()));
+    window.close();
+}
+
+TEST_F(MainWindowTest, AStageThatThrowsIsReportedAndTheLastGoodResultStaysShown) {
+    core::ParameterSet params;
+    // Once in the middle, then on the last two frames: the cup is locked before either.
+    WorkerBridge bridge(std::make_unique<SyntheticSource>(16),
+                        std::make_unique<ThrowingLockProcessor>(
+                            [](std::uint64_t frame) { return frame == 6 || frame >= 14; }, params));
+    bridge.setLockstep(true);  // every frame processed, the throwing ones too
+    MainWindow window(bridge, params, {/*screenshotMode=*/true});
+    window.show();
+    bridge.start();
+    ASSERT_TRUE(QTest::qWaitFor([&] { return bridge.drained(); }, 30000));
+
+    // It kept running past the throw.
+    EXPECT_EQ(bridge.stats().worker.processed, 16u);
+    EXPECT_EQ(bridge.stats().worker.errors, 3u);
+    // Said in the log (once per run of failing frames), the status bar and over the image.
+    const QString log = window.logPanel()->text();
+    EXPECT_EQ(log.count("pipeline failed: the test's stage threw"), 2) << log.toStdString();
+    auto* status = window.findChild<QLabel*>("resultStatus");
+    ASSERT_NE(status, nullptr);
+    EXPECT_EQ(status->text(), "pipeline failed: the test's stage threw");
+    EXPECT_EQ(window.imageView()->message(),
+              "Pipeline error: pipeline failed: the test's stage threw");
+    // The views keep frame 13's good result: its lock, not the empty one of a failed frame.
+    EXPECT_EQ(window.imageView()->lockStatus(), "locked: cup 0.93");
+    EXPECT_FALSE(window.imageView()->image().isNull());
     window.close();
 }
 
