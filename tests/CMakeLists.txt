@@ -142,6 +142,13 @@ set_tests_properties(cli_capture_templates PROPERTIES
 add_test(NAME cli_json_to_a_full_disk_fails COMMAND lasergrasp-cli bench-arm --poses 2 --json /dev/full)
 set_tests_properties(cli_json_to_a_full_disk_fails PROPERTIES LABELS cli
                      PASS_REGULAR_EXPRESSION "/dev/full: cannot write the file")
+# Two good-looking images of different sizes: the source stops on the second. The run processed a
+# frame, but lost the rest: exit 1.
+add_test(NAME cli_run_fails_when_the_source_stops_on_an_error
+         COMMAND lasergrasp-cli run --frames 5 --json /dev/null
+                 --source images:${CMAKE_CURRENT_SOURCE_DIR}/corpus/recording/images-different-sizes)
+set_tests_properties(cli_run_fails_when_the_source_stops_on_an_error PROPERTIES LABELS cli
+                     WILL_FAIL TRUE)
 add_test(NAME cli_find_model_missing_file
          COMMAND lasergrasp-cli find-model --model /nonexistent/milk.pcd --scene /nonexistent/s.pcd)
 set_tests_properties(cli_find_model_missing_file PROPERTIES

@@ -88,7 +88,8 @@ int runOnSource(const SourceArgs& args, const core::ParameterSet& params, std::u
                   << " frames with the dot resting on an object\n";
     }
     if (!report.lastError.empty()) std::cerr << "last error: " << report.lastError << '\n';
-    return report.errors == 0 && report.frames > 0 ? 0 : 1;
+    // A source that stopped on an error lost the frames after it: not a good run.
+    return report.errors == 0 && report.frames > 0 && report.sourceError.empty() ? 0 : 1;
 }
 
 int recordCommand(const SourceArgs& args, const core::ParameterSet& params, const std::string& out,

@@ -208,7 +208,8 @@ std::string HeadlessRunReport::toJson() const {
                               {"resting_frames", restingFrames},
                               {"locked_while_resting", lockedWhileResting},
                               {"last_status", lastStatus},
-                              {"last_error", lastError}};
+                              {"last_error", lastError},
+                              {"source_error", sourceError}};
     return j.dump(2);
 }
 
@@ -264,6 +265,7 @@ HeadlessRunReport runHeadless(std::unique_ptr<FrameSource> source,
     report.grabbed = stats.grabbed;
     report.dropped = stats.dropped;
     report.errors = stats.errors;
+    report.sourceError = stats.sourceError;
     report.late = stats.late;
     report.fps = report.wallS > 0 ? stats.processed / report.wallS : 0.0;
     report.sourceFps = report.wallS > 0 ? stats.grabbed / report.wallS : 0.0;

@@ -48,6 +48,7 @@ struct HeadlessRunReport {
     std::uint64_t lockedWhileResting = 0;
     std::string lastStatus;
     std::string lastError;
+    std::string sourceError;  ///< why the source stopped, when on an error (WorkerStats)
 
     /// The report as a JSON object (keys in snake_case).
     std::string toJson() const;

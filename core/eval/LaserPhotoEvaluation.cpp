@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <functional>
 #include <map>
 #include <sstream>
@@ -11,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "common/WholeFile.h"
 #include "io/ImageFolderSequence.h"
 #include "io/LaserLabels.h"
 #include "io/OpenSource.h"
@@ -154,8 +154,12 @@ nlohmann::json pointJson(const std::optional<cv::Point2f>& p) {
 
 std::vector<LaserPhoto> readLaserPhotos(const std::filesystem::path& csv,
                                         const std::filesystem::path& dataRoot) {
-    std::ifstream in(csv);
-    if (!in) throw std::runtime_error(csv.string() + ": cannot read the photo labels");
+    std::istringstream in;
+    try {
+        in.str(readWholeFile(csv));
+    } catch (const WholeFileError& e) {
+        throw std::runtime_error(csv.string() + ": cannot read the photo labels: " + e.what());
+    }
     std::vector<LaserPhoto> photos;
     std::map<std::string, std::size_t> index;
     std::string line;

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "common/WholeFile.h"
+
 namespace lasergrasp::core {
 
 namespace fs = std::filesystem;
@@ -34,8 +36,12 @@ float labelCoordinate(const std::string& text, const std::string& where, const c
 }
 
 std::map<std::uint64_t, LaserLabel> readLaserLabels(const fs::path& file) {
-    std::ifstream in(file);
-    if (!in) throw std::runtime_error(file.string() + ": cannot read the labels");
+    std::istringstream in;
+    try {
+        in.str(readWholeFile(file));
+    } catch (const WholeFileError& e) {
+        throw std::runtime_error(file.string() + ": cannot read the labels: " + e.what());
+    }
     std::string line;
     if (!std::getline(in, line) || line.rfind("frame,visible,x,y", 0) != 0) {
         throw std::runtime_error(file.string() + ": the first line must be frame,visible,x,y");

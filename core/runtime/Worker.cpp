@@ -85,15 +85,20 @@ WorkerStats Worker::stats() const {
 void Worker::captureLoop() {
     while (!stopRequested_) {
         std::optional<Frame> frame;
+        std::string failure;
         try {
             frame = source_->grab();
         } catch (const std::exception& e) {
-            message(MessageLevel::Error, std::string("camera failed: ") + e.what());
+            failure = std::string("camera failed: ") + e.what();
+            message(MessageLevel::Error, failure);
         }
         if (!frame) {
             const std::string why = source_->lastError();
-            message(why.empty() ? MessageLevel::Info : MessageLevel::Warning,
-                    why.empty() ? "the source has no more frames" : "the source stopped: " + why);
+            if (!why.empty()) failure = "the source stopped: " + why;
+            message(failure.empty() ? MessageLevel::Info : MessageLevel::Warning,
+                    failure.empty() ? "the source has no more frames" : failure);
+            std::lock_guard<std::mutex> lock(mutex_);
+            stats_.sourceError = failure;
             break;
         }
         auto shared = std::make_shared<const Frame>(std::move(*frame));

@@ -29,6 +29,8 @@ struct WorkerStats {
     /// Frames that took the pipeline longer than the source's frame period (FrameResult::late).
     std::uint64_t late = 0;
     std::uint64_t commands = 0;  ///< commands run
+    /// Why the source stopped, when it stopped on an error (empty at its end or while it runs).
+    std::string sourceError;
 };
 
 /// A command for the worker thread (capture templates, teach grasp, set parameters, ...).

@@ -1,8 +1,9 @@
 #include "vision/CnnClassMap.h"
 
 #include <algorithm>
-#include <fstream>
+#include <sstream>
 
+#include "common/WholeFile.h"
 #include "vision/CnnModelConfig.h"
 
 namespace lasergrasp::core {
@@ -35,8 +36,12 @@ bool CnnClassMap::hasLaser() const {
 }
 
 std::vector<std::string> readClassNames(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw CnnModelError(path + ": cannot open the class names file");
+    std::istringstream in;
+    try {
+        in.str(readWholeFile(path));
+    } catch (const WholeFileError& e) {
+        throw CnnModelError(path + ": cannot open the class names file: " + e.what());
+    }
     std::vector<std::string> names;
     std::string line;
     while (std::getline(in, line)) {

@@ -1,15 +1,14 @@
 #include "vision/CnnModelConfig.h"
 
 #include <filesystem>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "common/JsonMessage.h"
+#include "common/WholeFile.h"
 
 namespace lasergrasp::core {
 
@@ -87,13 +86,15 @@ std::string resolve(const std::string& path, const std::string& dataRoot) {
 }  // namespace
 
 CnnModelConfig loadCnnModelConfig(const std::string& jsonPath, const std::string& dataRoot) {
-    std::ifstream in(jsonPath);
-    if (!in) throw CnnModelError(jsonPath + ": cannot open the model config file");
-    std::stringstream buffer;
-    buffer << in.rdbuf();
+    std::string text;
+    try {
+        text = readWholeFile(jsonPath);
+    } catch (const WholeFileError& e) {
+        throw CnnModelError(jsonPath + ": cannot open the model config file: " + e.what());
+    }
     json root;
     try {
-        root = json::parse(buffer.str());
+        root = json::parse(text);
     } catch (const json::exception& e) {  // a syntax error, or a number overflow (1e400)
         throw CnnModelError(jsonPath + ": not valid JSON: " + e.what());
     }

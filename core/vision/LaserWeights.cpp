@@ -1,14 +1,14 @@
 #include "vision/LaserWeights.h"
 
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <mutex>
-#include <sstream>
 #include <stdexcept>
 #include <utility>
 
 #include <nlohmann/json.hpp>
+
+#include "common/WholeFile.h"
 
 namespace lasergrasp::core {
 
@@ -41,12 +41,14 @@ LaserWeights weightsOf(const nlohmann::json& root, const std::string& name) {
 }
 
 LaserWeightSet parse(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error(path + ": cannot open the laser detector's weights");
-    std::stringstream text;
-    text << in.rdbuf();
+    std::string text;
     try {
-        const nlohmann::json root = nlohmann::json::parse(text.str(), nullptr, true, false);
+        text = readWholeFile(path);
+    } catch (const WholeFileError& e) {
+        throw std::runtime_error(path + ": cannot open the laser detector's weights: " + e.what());
+    }
+    try {
+        const nlohmann::json root = nlohmann::json::parse(text, nullptr, true, false);
         if (!root.is_object() || root.value("schema", 0) != 1) {
             throw std::runtime_error("not a schema 1 weights file");
         }

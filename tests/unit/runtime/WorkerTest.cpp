@@ -42,6 +42,20 @@ private:
     std::uint64_t next_ = 0;
 };
 
+/// A recording whose third frame cannot be read: it stops there, saying why.
+class FailingSource : public CountingSource {
+public:
+    FailingSource() : CountingSource(std::chrono::milliseconds(1)) {}
+    std::optional<Frame> grab() override {
+        if (++grabs_ == 3) return std::nullopt;
+        return CountingSource::grab();
+    }
+    std::string lastError() const override { return grabs_ >= 3 ? "frame 3: not a PNG" : ""; }
+
+private:
+    int grabs_ = 0;
+};
+
 /// A processor that takes a fixed time and can be told to throw on some frames.
 class SlowProcessor : public FrameProcessor {
 public:
@@ -214,4 +228,24 @@ TEST(Worker, ReportsTheEndOfTheSource) {
     worker.stop();
     ASSERT_FALSE(out.messages.empty());
     EXPECT_NE(out.messages.back().find("no more frames"), std::string::npos);
+}
+
+TEST(Worker, SaysWhenTheSourceStoppedOnAnErrorRatherThanAtItsEnd) {
+    Collector out;
+    Worker worker(std::make_unique<FailingSource>(), std::make_unique<SlowProcessor>(0ms, 0),
+                  out.callbacks());
+    worker.start();
+    ASSERT_TRUE(worker.waitUntilDrained(5s));
+    worker.stop();
+    EXPECT_EQ(worker.stats().sourceError, "the source stopped: frame 3: not a PNG");
+    EXPECT_EQ(worker.stats().grabbed, 2u);
+    ASSERT_FALSE(out.messages.empty());
+    EXPECT_NE(out.messages.back().find("frame 3: not a PNG"), std::string::npos);
+
+    Worker ended(std::make_unique<FrameLimitSource>(std::make_unique<CountingSource>(1ms), 2),
+                 std::make_unique<SlowProcessor>(0ms, 0), out.callbacks());
+    ended.start();
+    ASSERT_TRUE(ended.waitUntilDrained(5s));
+    ended.stop();
+    EXPECT_EQ(ended.stats().sourceError, "");
 }
