@@ -21,6 +21,7 @@
 
 #include "io/OpenSource.h"
 #include "lasergrasp/Version.h"
+#include "params/InputLimitParameters.h"
 #include "ui/CloudView.h"
 #include "ui/DetectionOverlay.h"
 #include "ui/GraspPanel.h"
@@ -143,6 +144,7 @@ MainWindow::MainWindow(WorkerBridge& bridge, const core::ParameterSet& params,
     if (!options_.screenshotMode) restoreLayout();
 
     logPanel_->setTimestampsShown(!options_.screenshotMode);
+    core::setInputLimits(core::inputLimitsFrom(params));
     parameterPanel_->setParameters(params);  // before connecting: the worker has them already
     cloudView_->setParameters(params);
     templatePanel_->setParameters(params);
@@ -152,6 +154,7 @@ MainWindow::MainWindow(WorkerBridge& bridge, const core::ParameterSet& params,
     // pipeline's reload of a new pose.library_dir.
     connect(parameterPanel_, &ParameterPanel::parametersChanged, this,
             [this](const core::ParameterSet& changed) {
+                core::setInputLimits(core::inputLimitsFrom(changed));
                 cloudView_->setParameters(changed);
                 templatePanel_->setParameters(changed);
             });

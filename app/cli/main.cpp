@@ -33,6 +33,7 @@
 #include "eval/SafetyBench.h"
 #include "eval/SegmentationEvaluation.h"
 #include "lasergrasp/Version.h"
+#include "params/InputLimitParameters.h"
 #include "params/ParameterTable.h"
 #include "pose/TemplateCapture.h"
 #include "pose/TemplateLibrary.h"
@@ -61,11 +62,12 @@ void addWorldOptions(CLI::App& cmd, WorldOptions& o) {
     cmd.add_option("--seed", o.seed, "Seed of the simulation (overrides sim.seed)");
 }
 
-/// Loads the parameters and the scene; problems with the scene fall back to the demo scene.
+/// The parameters of --params and --seed, whose input limits are then in force.
 core::ParameterSet loadParameters(const WorldOptions& o) {
     core::ParameterSet params =
         o.params.empty() ? core::ParameterSet() : core::ParameterSet::load(o.params);
     if (o.seed >= 0) params.set(core::param::sim_seed, o.seed);
+    core::setInputLimits(core::inputLimitsFrom(params));
     return params;
 }
 
@@ -78,7 +80,8 @@ core::Scene loadWorld(const WorldOptions& o) {
 /// Writes the colour image, the depth in millimetres (16-bit PNG, 0 = invalid) and the
 /// ground-truth labels of simulated frame `index`.
 int snapshotCommand(const WorldOptions& world, std::uint64_t index, const std::string& prefix) {
-    core::SimulatedSource source(loadWorld(world), loadParameters(world), false);
+    const core::ParameterSet params = loadParameters(world);  // first: its limits apply
+    core::SimulatedSource source(loadWorld(world), params, false);
     std::optional<core::SimulatedFrame> simulated;
     for (std::uint64_t i = 0; i <= index; ++i) simulated = source.grabWithTruth();
     if (!simulated) {
@@ -143,8 +146,8 @@ int evalDetectionCommand(const WorldOptions& world, int frames, bool randomCamer
 /// Fits the laser detector's score weights on simulated frames and writes the weights file.
 int fitLaserWeightsCommand(const WorldOptions& world, const core::LaserFitOptions& options,
                            const std::string& checkedOn, const std::string& out) {
-    const core::LaserFitResult fit =
-        core::fitLaserWeights(loadWorld(world), loadParameters(world), options);
+    const core::ParameterSet params = loadParameters(world);  // first: its limits apply
+    const core::LaserFitResult fit = core::fitLaserWeights(loadWorld(world), params, options);
     writeJson(fit.toJson(checkedOn), out);
     for (const core::LaserCoreKind kind : core::kLaserCoreKinds) {
         std::cerr << core::laserCoreKindName(kind) << ": "

@@ -10,6 +10,8 @@
 #include <assimp/scene.h>
 #include <assimp/Importer.hpp>
 
+#include "common/InputLimits.h"
+
 namespace lasergrasp::core {
 
 namespace {
@@ -17,9 +19,6 @@ namespace {
 [[noreturn]] void fail(const std::string& path, const std::string& problem) {
     throw SceneError(path + ": " + problem);
 }
-
-/// The largest mesh file read: a household object's scan is a few MB, a detailed CAD model tens.
-constexpr std::uintmax_t kMaxMeshFileBytes = std::uintmax_t(1) << 30;
 
 /// Bytes one value of a PLY property type takes at least: its size in a binary file, a digit and
 /// a separator in an ASCII one.
@@ -76,9 +75,9 @@ void checkReadable(const std::string& path) {
     if (!std::ifstream(path, std::ios::binary)) fail(path, "file cannot be read (permissions?)");
     const std::uintmax_t bytes = fs::file_size(path, ec);
     if (bytes == 0) fail(path, "file is empty");
-    if (bytes > kMaxMeshFileBytes) {
-        fail(path, "file is larger than the " + std::to_string(kMaxMeshFileBytes >> 20) +
-                       " MB a mesh may have");
+    if (const std::uintmax_t most = inputLimits().meshFileBytes(); bytes > most) {
+        fail(path, "file is larger than the " + std::to_string(most >> 20) +
+                       " MiB a mesh may have (io.limits.mesh_file_mib)");
     }
     if (const std::string why = plyAnnouncementProblem(path, bytes); !why.empty()) fail(path, why);
 }

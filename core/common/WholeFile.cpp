@@ -1,5 +1,7 @@
 #include "common/WholeFile.h"
 
+#include "common/InputLimits.h"
+
 #include <fstream>
 #include <sstream>
 
@@ -29,6 +31,10 @@ std::string kindOfEntry(const fs::file_status& status) {
 }
 
 }  // namespace
+
+std::string readWholeFile(const fs::path& path) {
+    return readWholeFile(path, inputLimits().textFileBytes());
+}
 
 std::string readWholeFile(const fs::path& path, std::uintmax_t maxBytes) {
     std::error_code ec;

@@ -14,14 +14,11 @@ public:
     using std::runtime_error::runtime_error;
 };
 
-/// The size above which a JSON or text file of the project (a library's metadata, a parameter
-/// file, a TUM list) is refused: the largest real one is well under 1 MiB.
-constexpr std::uintmax_t kMaxTextFileBytes = std::uintmax_t{64} << 20;
-
 /// The whole content of `path`. Refuses, before opening it, anything but a regular file (opening
 /// a FIFO blocks until a writer comes, a directory reads as empty) and a file of more than
-/// `maxBytes` (read whole, it would be held two or three times in memory). Throws WholeFileError.
-std::string readWholeFile(const std::filesystem::path& path,
-                          std::uintmax_t maxBytes = kMaxTextFileBytes);
+/// `maxBytes` (read whole, it would be held two or three times in memory); by default the text
+/// file limit in force (io.limits.text_file_mib). Throws WholeFileError.
+std::string readWholeFile(const std::filesystem::path& path);
+std::string readWholeFile(const std::filesystem::path& path, std::uintmax_t maxBytes);
 
 }  // namespace lasergrasp::core

@@ -183,7 +183,7 @@ pcl::PCLPointCloud2 readPcdChecked(const std::string& file, const PcdRequirement
     const std::uintmax_t size = std::filesystem::file_size(file, ec);
     if (!ec && size > need.maxFileBytes) {
         fail("too large (" + std::to_string(size >> 20) + " MiB, the limit is " +
-             std::to_string(need.maxFileBytes >> 20) + " MiB)");
+             std::to_string(need.maxFileBytes >> 20) + " MiB: io.limits.pcd_file_mib)");
     }
     // Read once into memory, so the header checks and the body read see the same bytes.
     std::ifstream in(file, std::ios::binary);
@@ -198,11 +198,13 @@ pcl::PCLPointCloud2 readPcdChecked(const std::string& file, const PcdRequirement
     }
     if (announced.points > need.maxPoints) {
         fail("its header announces " + std::to_string(announced.points) +
-             " points, more than the " + std::to_string(need.maxPoints) + " allowed");
+             " points, more than the " + std::to_string(need.maxPoints) +
+             " allowed (io.limits.cloud_points)");
     }
     if (announced.cloudBytes > need.maxCloudBytes) {
         fail("its header announces a cloud of " + std::to_string(announced.cloudBytes >> 20) +
-             " MiB, more than the " + std::to_string(need.maxCloudBytes >> 20) + " MiB allowed");
+             " MiB, more than the " + std::to_string(need.maxCloudBytes >> 20) +
+             " MiB allowed (io.limits.cloud_mib)");
     }
     // A compressed body may hold more points than bytes: it is bounded by the limits alone.
     if (!announced.compressed &&

@@ -6,6 +6,8 @@
 
 #include <pcl/PCLPointCloud2.h>
 
+#include "common/InputLimits.h"
+
 namespace lasergrasp::core {
 
 /// A PCD file that cannot be read; what() names the file and the problem.
@@ -18,15 +20,16 @@ public:
 struct PcdRequirements {
     bool rgb = false;              ///< an rgb or rgba field
     bool allowCompressed = false;  ///< binary_compressed data (its sizes are checked by PCL only)
-    /// Larger files are refused before they are read: a 4K organized cloud is about 130 MB.
-    std::uint64_t maxFileBytes = std::uint64_t{1} << 30;
-    /// Headers announcing more points are refused before anything is allocated for them:
-    /// 50 million points are six 4K frames.
-    std::uint64_t maxPoints = 50'000'000;
+    /// Larger files are refused before they are read (io.limits.pcd_file_mib).
+    std::uint64_t maxFileBytes = inputLimits().pcdFileBytes();
+    /// Headers announcing more points are refused before anything is allocated for them
+    /// (io.limits.cloud_points).
+    std::uint64_t maxPoints = std::uint64_t(inputLimits().cloudPoints);
     /// Headers announcing a larger cloud (points x the SIZE x COUNT of its fields) are refused
     /// before PCL's header reader allocates and zero-fills it: a 4K organized x, y, z, rgb cloud
-    /// takes 130 MB, but one field with COUNT 10^9 makes a point take gigabytes.
-    std::uint64_t maxCloudBytes = std::uint64_t{1} << 30;
+    /// takes 130 MB, but one field with COUNT 10^9 makes a point take gigabytes
+    /// (io.limits.cloud_mib).
+    std::uint64_t maxCloudBytes = inputLimits().cloudBytes();
 };
 
 /// Reads a PCD file (ASCII or binary) after checking every size PCL's body reader relies on:

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "common/JsonInput.h"
 #include "common/WholeFile.h"
 #include "io/DepthImage.h"
 #include "io/FolderFiles.h"
@@ -51,7 +52,7 @@ CameraIntrinsics tumIntrinsics(const SourceUri& uri, const fs::path& folder,
     if (fs::exists(file)) {
         const std::string text = readListedFile(file);
         try {
-            const nlohmann::json j = nlohmann::json::parse(text);
+            const nlohmann::json j = parseJsonWithin<nlohmann::json>(text);
             CameraIntrinsics c;
             c.fx = j.at("fx").get<double>(), c.fy = j.at("fy").get<double>();
             c.cx = j.at("cx").get<double>(), c.cy = j.at("cy").get<double>();

@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "common/AtomicFile.h"
+#include "common/InputLimits.h"
+#include "common/JsonInput.h"
 #include "common/WholeFile.h"
 
 namespace lasergrasp::core {
@@ -208,15 +210,13 @@ std::string ParameterSet::toJson() const {
 ParameterSet ParameterSet::fromJson(const std::string& text) {
     nlohmann::json root;
     try {
-        root = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::exception& e) {  // a syntax error, a number overflow, ...
+        root = parseJsonWithin<nlohmann::json>(text);
+    } catch (const JsonInputError& e) {  // a syntax error, a number overflow, too deep
         throw ParameterError(std::string("not valid JSON: ") + e.what());
     }
     if (!root.is_object() || !root.contains("parameters") || !root["parameters"].is_object()) {
         throw ParameterError("expected an object with a \"parameters\" object");
     }
-    // By reference, never copied or dumped whole: copies and dump() recurse, and a value may be
-    // nested thousands of levels deep.
     const auto schema = root.find("schema");
     if (schema == root.end() || !schema->is_number_integer() ||
         schema->get<std::int64_t>() != kSchemaVersion) {

@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/AtomicFile.h"
+#include "common/JsonInput.h"
 #include "common/JsonMessage.h"
 #include "common/WholeFile.h"
 #include "io/CheckedPcd.h"
@@ -271,8 +272,8 @@ Json readJson(const fs::path& path, const MetadataReader& reader) {
     }
     Json root;
     try {
-        root = Json::parse(text);
-    } catch (const Json::exception& e) {
+        root = parseJsonWithin<Json>(text);
+    } catch (const JsonInputError& e) {
         reader.fail(std::string("not valid JSON (") + e.what() + ")");
     }
     if (!root.is_object())

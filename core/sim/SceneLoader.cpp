@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include "common/JsonInput.h"
 #include "common/JsonMessage.h"
 #include "common/MeshLoader.h"
 #include "common/WholeFile.h"
@@ -438,8 +439,8 @@ Scene loadScene(const std::string& path) {
     if (text.empty()) throw SceneError(path + ": file is empty");
     json root;
     try {
-        root = json::parse(text);
-    } catch (const json::exception& e) {  // a syntax error, or a number overflow (1e400)
+        root = parseJsonWithin<json>(text);
+    } catch (const JsonInputError& e) {  // a syntax error, a number overflow (1e400), too deep
         // Keep nlohmann's "at line L, column C: ..." and drop its "[json.exception...]" prefix.
         const std::string what = e.what();
         const auto at = what.find(" at line ");

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/JsonInput.h"
 #include "common/JsonMessage.h"
 #include "common/WholeFile.h"
 
@@ -94,8 +95,8 @@ CnnModelConfig loadCnnModelConfig(const std::string& jsonPath, const std::string
     }
     json root;
     try {
-        root = json::parse(text);
-    } catch (const json::exception& e) {  // a syntax error, or a number overflow (1e400)
+        root = parseJsonWithin<json>(text);
+    } catch (const JsonInputError& e) {  // a syntax error, a number overflow (1e400), too deep
         throw CnnModelError(jsonPath + ": not valid JSON: " + e.what());
     }
     const JsonReader reader(root, jsonPath);

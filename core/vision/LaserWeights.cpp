@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/JsonInput.h"
 #include "common/WholeFile.h"
 
 namespace lasergrasp::core {
@@ -48,7 +49,7 @@ LaserWeightSet parse(const std::string& path) {
         throw std::runtime_error(path + ": cannot open the laser detector's weights: " + e.what());
     }
     try {
-        const nlohmann::json root = nlohmann::json::parse(text, nullptr, true, false);
+        const nlohmann::json root = parseJsonWithin<nlohmann::json>(text);
         if (!root.is_object() || root.value("schema", 0) != 1) {
             throw std::runtime_error("not a schema 1 weights file");
         }
@@ -65,6 +66,8 @@ LaserWeightSet parse(const std::string& path) {
             }
         }
         return set;
+    } catch (const JsonInputError& e) {
+        throw std::runtime_error(path + ": not valid JSON (" + e.what() + ")");
     } catch (const nlohmann::json::exception& e) {
         throw std::runtime_error(path + ": not valid JSON (" + e.what() + ")");
     } catch (const std::runtime_error& e) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include "common/InputLimits.h"
 #include "common/WholeFile.h"
 
 namespace lasergrasp::core {
@@ -23,8 +24,10 @@ protected:
     }
     void TearDown() override { fs::remove_all(dir_); }
 
-    /// readWholeFile's refusal of `path`, or "" when it read the file.
-    static std::string refusal(const fs::path& path, std::uintmax_t maxBytes = kMaxTextFileBytes) {
+    /// readWholeFile's refusal of `path`, or "" when it read the file; by default within the
+    /// text file limit in force.
+    static std::string refusal(const fs::path& path,
+                               std::uintmax_t maxBytes = inputLimits().textFileBytes()) {
         try {
             readWholeFile(path, maxBytes);
         } catch (const WholeFileError& e) {

@@ -111,11 +111,15 @@ TEST(ParameterSet, HostileJsonIsAnErrorNeverACrashOrAWrappedValue) {
               "sim.seed: -4294967303 does not fit an integer");
     EXPECT_NE(problem(R"({"schema": 1, "parameters": {"sim.seed": 1e400}})").find("not valid JSON"),
               std::string::npos);
-    // 80 000 levels: dumped or copied whole, it overflowed the stack.
+    // 80 000 levels are refused while parsing; a value nested within the depth limit is named by
+    // its type (dumped or copied whole, it overflowed the stack).
     const std::string deep = std::string(80000, '[') + std::string(80000, ']');
     EXPECT_EQ(problem(R"({"schema": 1, "parameters": {"sim.seed": )" + deep + "}}"),
+              "not valid JSON: nested more than 64 levels deep (io.limits.json_depth)");
+    const std::string nested = std::string(20, '[') + std::string(20, ']');
+    EXPECT_EQ(problem(R"({"schema": 1, "parameters": {"sim.seed": )" + nested + "}}"),
               "sim.seed: unsupported JSON value (array)");
-    EXPECT_EQ(problem(R"({"schema": )" + deep + R"(, "parameters": {}})"),
+    EXPECT_EQ(problem(R"({"schema": )" + nested + R"(, "parameters": {}})"),
               "unsupported schema version array (this build reads 1)");
 }
 

@@ -323,12 +323,18 @@ TEST_P(BadSceneFile, IsRejectedWithAPreciseMessage) {
     std::filesystem::remove(file);
 }
 
-// The message names a nested value's type only: dump() recursed until the stack overflowed.
-TEST(SceneLoader, DeeplyNestedSchemaIsRejectedByItsType) {
+// Nesting beyond io.limits.json_depth is refused while parsing; within it, the message names a
+// nested value's type only (dump() recursed until the stack overflowed).
+TEST(SceneLoader, DeeplyNestedSchemaIsRejectedByItsDepthOrType) {
     const std::string file =
         (std::filesystem::temp_directory_path() / "lasergrasp-deep-schema.json").string();
-    const std::string deep = std::string(80000, '[') + std::string(80000, ']');
-    std::ofstream(file) << R"({"schema": )" + deep + R"(, "objects": []})";
+    const auto nested = [](int levels) {
+        return std::string(std::size_t(levels), '[') + std::string(std::size_t(levels), ']');
+    };
+    std::ofstream(file) << R"({"schema": )" + nested(80000) + R"(, "objects": []})";
+    EXPECT_EQ(sceneError(file),
+              file + ": invalid JSON: nested more than 64 levels deep (io.limits.json_depth)");
+    std::ofstream(file) << R"({"schema": )" + nested(20) + R"(, "objects": []})";
     EXPECT_EQ(sceneError(file),
               file + ": schema an array is not supported (this version reads schema 1)");
     std::filesystem::remove(file);

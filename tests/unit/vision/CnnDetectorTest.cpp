@@ -366,11 +366,16 @@ TEST(CnnModelConfig, BadFilesGiveErrorsNamingTheFile) {
     expectModelError([&] { loadCnnModelConfig(badResize, "/d"); }, {badResize, "\"crop\""});
     const std::string overflow = edited("0.25", "1e400");
     expectModelError([&] { loadCnnModelConfig(overflow, "/d"); }, {overflow, "not valid JSON"});
-    // A nested value is named by its type only: dump() recursed until the stack overflowed.
+    // 80 000 levels are refused while parsing; a nested value within the depth limit is named by
+    // its type only (dump() recursed until the stack overflowed).
     const std::string deepName =
         edited("\"yolo-fastest-1.1-coco\"", std::string(80000, '[') + std::string(80000, ']'));
     expectModelError([&] { loadCnnModelConfig(deepName, "/d"); },
-                     {deepName, "\"name\" must be a non-empty string, got an array"});
+                     {deepName, "nested more than 64 levels deep"});
+    const std::string nestedName =
+        edited("\"yolo-fastest-1.1-coco\"", std::string(20, '[') + std::string(20, ']'));
+    expectModelError([&] { loadCnnModelConfig(nestedName, "/d"); },
+                     {nestedName, "\"name\" must be a non-empty string, got an array"});
 }
 
 TEST(CnnModelConfig, TableValuesOverrideOnlyWhenNotZero) {
