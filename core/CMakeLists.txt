@@ -30,7 +30,12 @@ lasergrasp_core_library(common FOLDERS common params
 target_include_directories(lasergrasp_core_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${CMAKE_BINARY_DIR}/generated)
 target_include_directories(lasergrasp_core_common SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
-target_compile_definitions(lasergrasp_core_common PUBLIC ${PCL_DEFINITIONS}
+# EIGEN_HAS_CXX17_OVERALIGN=0: Debian builds PCL as C++14, where Eigen's aligned types (PCL's
+# clouds, models, searches) get class-specific operator new/delete (malloc/free). In this C++17
+# code they would get none, so the same inline class would delete with the global operator
+# delete an object PCL allocated with malloc (a virtual destructor of our copy of the vtable
+# interposes PCL's): one definition of each class, as PCL's, is kept by building with 0.
+target_compile_definitions(lasergrasp_core_common PUBLIC ${PCL_DEFINITIONS} EIGEN_HAS_CXX17_OVERALIGN=0
                            PRIVATE LASERGRASP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # The stages.

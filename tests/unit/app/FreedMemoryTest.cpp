@@ -29,6 +29,9 @@ long faultsOfABlock(std::size_t bytes) {
 
 TEST(FreedMemory, AFreedFrameBufferIsReusedWithoutFaultingItsPagesAgain) {
     constexpr std::size_t kBlock = 4 << 20;  // 1024 pages of 4 KiB
+#ifdef __SANITIZE_ADDRESS__
+    GTEST_SKIP() << "AddressSanitizer replaces glibc's malloc, whose thresholds this tunes";
+#endif
     ASSERT_TRUE(lasergrasp::app::keepFreedMemoryInProcess());
     faultsOfABlock(kBlock);  // the first time, the heap grows and its pages come in
     // glibc's default would map this block fresh and give it back every time: 1024 faults.
