@@ -274,9 +274,10 @@ double unexplainedShare(const CloudN& model, const Eigen::Matrix4f& cameraFromMo
     const auto cell = [&](const PointN& p) {
         const auto u = std::int64_t(std::floor(p.x / p.z / raySpacingRad));
         const auto v = std::int64_t(std::floor(p.y / p.z / raySpacingRad));
-        return (u << 32) ^ (v & 0xffffffff);
+        // Packed unsigned: shifting a negative value left is undefined before C++20.
+        return (std::uint64_t(u) << 32) ^ (std::uint64_t(v) & 0xffffffffu);
     };
-    std::unordered_map<std::int64_t, float> nearest;
+    std::unordered_map<std::uint64_t, float> nearest;
     for (const auto& p : placed.points) {
         if (p.z <= 0.0f) continue;
         auto [it, inserted] = nearest.emplace(cell(p), p.z);
