@@ -23,7 +23,7 @@ include(cmake/LaserGraspWarnings.cmake)
 include(cmake/LaserGraspLayers.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs dnn videoio)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs dnn videoio ml)
 find_package(assimp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)

@@ -56,7 +56,7 @@ lasergrasp_core_library(cloud FOLDERS cloud
             ${PCL_SEARCH_LIBRARIES} ${PCL_KDTREE_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES})
 lasergrasp_core_library(vision FOLDERS vision
     PUBLIC lasergrasp_core_sensor
-    PRIVATE opencv_dnn opencv_imgcodecs nlohmann_json::nlohmann_json)
+    PRIVATE opencv_dnn opencv_imgcodecs opencv_ml nlohmann_json::nlohmann_json)
 # Pose estimation (template matching, registration): the heaviest PCL templates.
 lasergrasp_core_library(pose FOLDERS pose
     PUBLIC lasergrasp_core_cloud lasergrasp_core_io
@@ -87,8 +87,8 @@ lasergrasp_core_library(sim FOLDERS sim
 # The evaluations: every stage, the runtime and the simulation together.
 lasergrasp_core_library(eval FOLDERS eval
     PUBLIC lasergrasp_core_runtime lasergrasp_core_sim
-    PRIVATE nlohmann_json::nlohmann_json opencv_imgcodecs ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES}
-            ${PCL_KDTREE_LIBRARIES})
+    PRIVATE nlohmann_json::nlohmann_json opencv_imgcodecs opencv_ml ${PCL_COMMON_LIBRARIES}
+            ${PCL_IO_LIBRARIES} ${PCL_KDTREE_LIBRARIES})
 
 # What a product (the GUI) links: the runtime and the simulation, never the evaluations.
 add_library(lasergrasp_core INTERFACE)

@@ -25,6 +25,7 @@
 #include "eval/HandTurnedRecording.h"
 #include "eval/HeadlessRun.h"
 #include "eval/LaserPhotoEvaluation.h"
+#include "eval/LaserSpotFit.h"
 #include "eval/LaserWeightFit.h"
 #include "eval/ModelSearch.h"
 #include "eval/PoseBenchmark.h"
@@ -42,6 +43,7 @@
 #include "sim/SimulatedSource.h"
 #include "sim/SimulatedTurntable.h"
 #include "vision/LaserDetector.h"
+#include "vision/LearnedLaserDetector.h"
 
 namespace core = lasergrasp::core;
 namespace cli = lasergrasp::cli;
@@ -104,19 +106,27 @@ int snapshotCommand(const WorldOptions& world, std::uint64_t index, const std::s
     return 0;
 }
 
-/// The detector configurations eval-detection compares; the first is the app's default.
+/// The detector configurations eval-detection compares; the first is the parameters' own
+/// (the app's default when they are).
 std::vector<core::DetectorVariant> detectionVariants(const core::ParameterSet& base,
                                                      const std::string& model) {
     std::vector<core::DetectorVariant> variants;
-    variants.push_back({"classic+depth", base});
-    core::ParameterSet autoColor = base;
-    autoColor.set(core::param::vision_laser_color, std::string("auto"));
-    variants.push_back({"classic-auto-colour+depth", autoColor, false});
+    const std::string own = base.get(core::param::vision_laser_detector);
+    for (const std::string& detector :
+         {own, std::string(own == "classic" ? "learned" : "classic")}) {
+        core::ParameterSet p = base;
+        p.set(core::param::vision_laser_detector, detector);
+        variants.push_back({detector + "+depth", p});
+        p.set(core::param::vision_laser_color, std::string("auto"));
+        variants.push_back({detector + "-auto-colour+depth", p, false});
+    }
     core::ParameterSet preprocessed = base;
+    preprocessed.set(core::param::vision_laser_detector, std::string("classic"));
     preprocessed.set(core::param::vision_laser_input, std::string("preprocessed"));
     variants.push_back({"classic-on-preprocessed+depth", preprocessed});
     if (!model.empty()) {
         core::ParameterSet cnn = base;
+        cnn.set(core::param::vision_laser_detector, std::string("classic"));
         cnn.set(core::param::vision_objects_source, std::string("cnn"));
         cnn.set(core::param::vision_cnn_enabled, true);
         cnn.set(core::param::vision_cnn_model_config, model);
@@ -159,6 +169,19 @@ int fitLaserWeightsCommand(const WorldOptions& world, const core::LaserFitOption
     return 0;
 }
 
+/// Fits the learned laser detector's classifier and writes it (fit-laser-model).
+int fitLaserModelCommand(const WorldOptions& world, const core::LaserSpotFitOptions& options,
+                         const std::string& checkedOn, const std::string& out) {
+    const core::ParameterSet params = loadParameters(world);  // first: its limits apply
+    const core::LaserSpotFitResult fit = core::fitLaserSpotModel(loadWorld(world), params, options);
+    core::saveLaserSpotModel(*fit.model, out, fit.fitJson(), checkedOn);
+    std::cerr << fit.dots << " dots, " << fit.others << " other spots; "
+              << fit.dotsAboveHalf * 100.0 << " % of dots and " << fit.othersBelowHalf * 100.0
+              << " % of others on their side of 0.5; " << fit.seconds << " s\n"
+              << "wrote " << out << "\n";
+    return 0;
+}
+
 /// Segmentation figures on mOSD scenes or on random simulated table-tops.
 int evalSegmentationCommand(const WorldOptions& world, const std::string& mosdDir, int simScenes,
                             const std::string& imagesDir, const std::string& jsonPath) {
@@ -187,16 +210,8 @@ int evalLockCommand(const WorldOptions& world, const std::string& mosdDir,
     return 0;
 }
 
-/// Runs the classical laser detector on one image file and reports its decision and its best
-/// candidates with every feature, to see why a dot was missed or a glint taken.
-int detectLaserCommand(const std::string& imagePath, const std::string& paramsPath, int top,
-                       const std::string& jsonPath) {
-    const cv::Mat image = cv::imread(imagePath, cv::IMREAD_COLOR);
-    if (image.empty()) throw std::runtime_error(imagePath + ": not a readable image");
-    const core::ParameterSet params =
-        paramsPath.empty() ? core::ParameterSet() : core::ParameterSet::load(paramsPath);
-    core::LaserDetector detector(params);
-    const core::LaserResult result = detector.detect(image);
+/// The classical detector's best candidates with every feature it gates and scores.
+nlohmann::json classicCandidatesJson(const core::LaserDetector& detector, int top) {
     nlohmann::json candidates = nlohmann::json::array();
     for (const auto& c : detector.lastCandidates()) {
         if (static_cast<int>(candidates.size()) >= top) break;
@@ -214,10 +229,47 @@ int detectLaserCommand(const std::string& imagePath, const std::string& paramsPa
                               {"saturated_far", c.saturatedFar},
                               {"merged_core", c.mergedCore}});
     }
-    nlohmann::json report = {{"image", imagePath},
-                             {"status", result.status},
-                             {"candidates_examined", result.candidates},
-                             {"candidates", candidates}};
+    return candidates;
+}
+
+/// The learned detector's best spots with the features its classifier weighs.
+nlohmann::json learnedSpotsJson(const core::LearnedLaserDetector& detector, int top) {
+    nlohmann::json spots = nlohmann::json::array();
+    for (const core::LaserSpot& s : detector.lastSpots()) {
+        if (static_cast<int>(spots.size()) >= top) break;
+        nlohmann::json features = nlohmann::json::object();
+        for (int i = 0; i < core::kLaserSpotFeatureCount; ++i) {
+            features[core::laserSpotFeatureNames()[std::size_t(i)]] = s.features[std::size_t(i)];
+        }
+        spots.push_back({{"centre", {s.centre.x, s.centre.y}},
+                         {"color", core::laserColorName(s.color)},
+                         {"confidence", s.confidence},
+                         {"from_added_light", s.fromAddedLight},
+                         {"features", features}});
+    }
+    return spots;
+}
+
+/// Runs the laser detector vision.laser.detector names on one image file and reports its
+/// decision and its best candidates with every feature, to see why a dot was missed or a glint
+/// taken.
+int detectLaserCommand(const std::string& imagePath, const std::string& paramsPath, int top,
+                       const std::string& jsonPath) {
+    const cv::Mat image = cv::imread(imagePath, cv::IMREAD_COLOR);
+    if (image.empty()) throw std::runtime_error(imagePath + ": not a readable image");
+    const core::ParameterSet params =
+        paramsPath.empty() ? core::ParameterSet() : core::ParameterSet::load(paramsPath);
+    const auto detector = core::makeLaserDetector(params);
+    const core::LaserResult result = detector->detect(image);
+    const auto* learned = dynamic_cast<const core::LearnedLaserDetector*>(detector.get());
+    nlohmann::json report = {
+        {"image", imagePath},
+        {"detector", detector->name()},
+        {"status", result.status},
+        {"candidates_examined", result.candidates},
+        {"candidates", learned ? learnedSpotsJson(*learned, top)
+                               : classicCandidatesJson(
+                                     dynamic_cast<const core::LaserDetector&>(*detector), top)}};
     if (result.laser) {
         const cv::Point2f centre = result.laser->centre();
         report["laser"] = {{"centre", {centre.x, centre.y}}, {"confidence", result.laser->score}};
@@ -628,6 +680,49 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"plain", "merged", "tinted"}))
         ->needs(keepFrom);
     fitWeights->add_option("--checked-on", fitCheckedOn, "Where the weights were checked (text)");
+
+    std::vector<int> modelSeeds{1, 2, 3, 4, 5, 6, 7, 8};
+    core::LaserSpotFitOptions modelOptions;
+    std::string modelCheckedOn = "not checked yet", modelOut;
+    CLI::App* fitModel = app.add_subcommand(
+        "fit-laser-model",
+        "Fit the learned laser detector's classifier on randomised simulated frames (a model "
+        "JSON and its trees beside it)");
+    fitModel->add_option("--scene", world.scene, "Scene: 'demo' or a scene JSON file");
+    fitModel->add_option("--params", world.params, "Parameter JSON file (the seeds to examine)");
+    fitModel->add_option("--seeds", modelSeeds, "Seeds of the detection benchmark to fit on")
+        ->delimiter(',')
+        ->capture_default_str();
+    fitModel->add_option("--frames", modelOptions.framesPerSeed, "Frames per seed")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+    fitModel
+        ->add_option("--rounds", modelOptions.rounds,
+                     "Fits, each after the first run with "
+                     "the model before")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 5));
+    fitModel->add_option("--trees", modelOptions.trees, "Weak trees of the boosting")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 5000));
+    fitModel->add_option("--depth", modelOptions.depth, "Depth of each tree")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 10));
+    fitModel->add_option("--other-share", modelOptions.otherShare, "Share of the other spots kept")
+        ->capture_default_str()
+        ->check(CLI::Range(0.001, 1.0));
+    fitModel
+        ->add_option("--background", modelOptions.realBackgrounds,
+                     "A real frame (organized PCD or image) to paint dots on; repeatable. Never "
+                     "one a benchmark scores")
+        ->check(CLI::ExistingFile);
+    fitModel
+        ->add_option("--background-episodes", modelOptions.backgroundEpisodes,
+                     "Episodes per real frame")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 10000));
+    fitModel->add_option("--checked-on", modelCheckedOn, "Where the model was checked (text)");
+    fitModel->add_option("--out", modelOut, "The model JSON to write")->required();
     fitWeights->add_option("--out", fitOut, "The weights file to write")->required();
 
     std::string photoLabels = "resources/labels/laser-photos.csv", photoData;
@@ -853,6 +948,10 @@ int main(int argc, char** argv) {
             return makeHandTurnedCommand(world, captureKind, captureK, handTurnedDir, jsonPath);
         if (detectLaser->parsed())
             return detectLaserCommand(imagePath, world.params, top, jsonPath);
+        if (fitModel->parsed()) {
+            modelOptions.seeds.assign(modelSeeds.begin(), modelSeeds.end());
+            return fitLaserModelCommand(world, modelOptions, modelCheckedOn, modelOut);
+        }
         if (fitWeights->parsed()) {
             fitOptions.seeds.assign(fitSeeds.begin(), fitSeeds.end());
             fitOptions.idealSeeds.assign(fitIdealSeeds.begin(), fitIdealSeeds.end());

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -14,7 +15,7 @@
 #include "io/ImageFolderSequence.h"
 #include "io/LaserLabels.h"
 #include "io/OpenSource.h"
-#include "vision/LaserDetector.h"
+#include "vision/LearnedLaserDetector.h"
 
 namespace lasergrasp::core {
 
@@ -126,20 +127,20 @@ std::optional<cv::Point2f> scoreFrame(const PhotoFrame& frame, const DotFinder& 
     return found;
 }
 
-/// The classical detector with vision.laser.color from `colourOf(frame)`, fresh per frame.
-DotFinder classicFinder(const ParameterSet& params,
-                        std::function<std::string(const PhotoFrame&)> colourOf) {
-    auto detectors = std::make_shared<std::map<std::string, LaserDetector>>();
+/// The detector of `params` with vision.laser.color from `colourOf(frame)`, fresh per frame.
+DotFinder detectorFinder(const ParameterSet& params,
+                         std::function<std::string(const PhotoFrame&)> colourOf) {
+    auto detectors = std::make_shared<std::map<std::string, std::unique_ptr<LaserDetectorStage>>>();
     return [=](const PhotoFrame& frame) -> std::optional<cv::Point2f> {
         const std::string colour = colourOf(frame);
         auto it = detectors->find(colour);
         if (it == detectors->end()) {
             ParameterSet p = params;
             p.set(param::vision_laser_color, colour);
-            it = detectors->emplace(colour, LaserDetector(p)).first;
+            it = detectors->emplace(colour, makeLaserDetector(p)).first;
         }
-        it->second.reset();
-        const LaserResult r = it->second.detect(frame.bgr);
+        it->second->reset();
+        const LaserResult r = it->second->detect(frame.bgr);
         if (!r.laser) return std::nullopt;
         return r.laser->centre();
     };
@@ -243,21 +244,32 @@ LaserPhotoReport evaluateLaserPhotos(const std::vector<LaserPhoto>& photos,
     const auto pointerColour = [](const PhotoFrame& f) {
         return f.color.empty() ? "red" : f.color;
     };
-    const DotFinder classic = classicFinder(params, pointerColour);
-    const DotFinder automatic = classicFinder(params, [](const PhotoFrame&) { return "auto"; });
+    const auto autoColour = [](const PhotoFrame&) { return "auto"; };
+    const std::string own = params.get(param::vision_laser_detector);
+    ParameterSet otherParams = params;
+    const std::string other = own == "classic" ? "learned" : "classic";
+    otherParams.set(param::vision_laser_detector, other);
+    const DotFinder set = detectorFinder(params, pointerColour);
+    const DotFinder automatic = detectorFinder(params, autoColour);
+    const DotFinder otherSet = detectorFinder(otherParams, pointerColour);
+    const DotFinder otherAutomatic = detectorFinder(otherParams, autoColour);
     const DotFinder hsv = [&](const PhotoFrame& f) {
         return hsvBaselineDot(f.bgr, pointerColour(f));
     };
 
     LaserPhotoReport report;
-    report.pointerColour.source = "LaserGrasp, colour set to the pointer's";
-    report.autoColour.source = "LaserGrasp, colour auto";
+    report.pointerColour.source = "LaserGrasp (" + own + "), colour set to the pointer's";
+    report.autoColour.source = "LaserGrasp (" + own + "), colour auto";
+    report.otherPointerColour.source = "LaserGrasp (" + other + "), colour set to the pointer's";
+    report.otherAutoColour.source = "LaserGrasp (" + other + "), colour auto";
     report.hsvBaseline.source = "HSV threshold + blob size (baseline)";
     for (const PhotoFrame& frame : frames) {
-        const auto a = scoreFrame(frame, classic, report.pointerColour);
+        const auto a = scoreFrame(frame, set, report.pointerColour);
         const auto b = scoreFrame(frame, automatic, report.autoColour);
         const auto c = scoreFrame(frame, hsv, report.hsvBaseline);
-        if (frame.dots.empty() && frame.distractors.empty() && !(a || b || c)) continue;
+        const auto d = scoreFrame(frame, otherSet, report.otherPointerColour);
+        const auto e = scoreFrame(frame, otherAutomatic, report.otherAutoColour);
+        if (frame.dots.empty() && frame.distractors.empty() && !(a || b || c || d || e)) continue;
         const auto pointsJson = [](const std::vector<cv::Point2f>& points) {
             nlohmann::json list = nlohmann::json::array();
             for (const cv::Point2f& p : points) list.push_back(pointJson(p));
@@ -270,6 +282,8 @@ LaserPhotoReport evaluateLaserPhotos(const std::vector<LaserPhoto>& photos,
             {"distractors", pointsJson(frame.distractors)},
             {"pointer_colour", pointJson(a)},
             {"auto_colour", pointJson(b)},
+            {"other_pointer_colour", pointJson(d)},
+            {"other_auto_colour", pointJson(e)},
             {"hsv_baseline",
              pointJson(c)}}.dump());
     }
@@ -279,11 +293,14 @@ LaserPhotoReport evaluateLaserPhotos(const std::vector<LaserPhoto>& photos,
 std::string LaserPhotoReport::toJson() const {
     nlohmann::json frames = nlohmann::json::array();
     for (const std::string& f : perPhotoJson) frames.push_back(nlohmann::json::parse(f));
-    const nlohmann::json j = {{"laser_photos",
-                               {{"pointer_colour", nlohmann::json::parse(pointerColour.toJson())},
-                                {"auto_colour", nlohmann::json::parse(autoColour.toJson())},
-                                {"hsv_baseline", nlohmann::json::parse(hsvBaseline.toJson())},
-                                {"frames_with_a_dot_or_a_detection", frames}}}};
+    const nlohmann::json j = {
+        {"laser_photos",
+         {{"pointer_colour", nlohmann::json::parse(pointerColour.toJson())},
+          {"auto_colour", nlohmann::json::parse(autoColour.toJson())},
+          {"other_pointer_colour", nlohmann::json::parse(otherPointerColour.toJson())},
+          {"other_auto_colour", nlohmann::json::parse(otherAutoColour.toJson())},
+          {"hsv_baseline", nlohmann::json::parse(hsvBaseline.toJson())},
+          {"frames_with_a_dot_or_a_detection", frames}}}};
     return j.dump(2);
 }
 

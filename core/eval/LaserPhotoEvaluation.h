@@ -46,12 +46,15 @@ struct LaserPhotoOptions {
 /// the shrunk photos away from every dot (distractors kept), and every frame of the dot-less
 /// sources.
 struct LaserPhotoReport {
-    FootageScore pointerColour;  ///< LaserGrasp with vision.laser.color set to the pointer's
-    FootageScore autoColour;     ///< LaserGrasp with vision.laser.color = auto
-    FootageScore hsvBaseline;    ///< hsvBaselineDot() with the pointer's colour
-    /// {"laser_photos": {"pointer_colour": ..., "auto_colour": ..., "hsv_baseline": ... (each a
-    /// FootageScore), "frames_with_a_dot_or_a_detection": [frame, size, dots, distractors, each
-    /// detector's detection]}}: a detection on a distractor is a false positive to look at.
+    FootageScore pointerColour;  ///< the parameters' detector, vision.laser.color the pointer's
+    FootageScore autoColour;     ///< the parameters' detector with vision.laser.color = auto
+    FootageScore otherPointerColour;  ///< the other vision.laser.detector, the pointer's colour
+    FootageScore otherAutoColour;     ///< the other vision.laser.detector, colour auto
+    FootageScore hsvBaseline;         ///< hsvBaselineDot() with the pointer's colour
+    /// {"laser_photos": {"pointer_colour", "auto_colour", "other_pointer_colour",
+    /// "other_auto_colour", "hsv_baseline" (each a FootageScore, "source" naming it),
+    /// "frames_with_a_dot_or_a_detection": [frame, size, dots, distractors, each detector's
+    /// detection]}}: a detection on a distractor is a false positive to look at.
     std::string toJson() const;
     std::vector<std::string> perPhotoJson;  ///< one JSON object per frame with a dot or a detection
 };

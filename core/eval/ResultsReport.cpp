@@ -81,14 +81,29 @@ std::string table(const std::vector<Row>& rows) {
     return out.str();
 }
 
-nlohmann::json detection(const Sizes& sizes, const ParameterSet& params, bool randomCamera) {
+/// The other laser detector than the parameters' own (vision.laser.detector).
+std::string otherDetector(const ParameterSet& params) {
+    return params.get(param::vision_laser_detector) == "classic" ? "learned" : "classic";
+}
+
+/// The detection benchmark's figures of the parameters' laser detector ("own") and of the other
+/// one ("other"), on the same frames.
+struct DetectionFigures {
+    nlohmann::json own, other;
+};
+
+DetectionFigures detection(const Sizes& sizes, const ParameterSet& params, bool randomCamera) {
     DetectionEvalOptions options;
     options.frames = sizes.detectionFrames;
     options.seed = kDetectionSeed;
     options.randomCamera = randomCamera;
-    options.variants = {{"classic+depth", params}};
-    options.defaultVariant = "classic+depth";
-    return nlohmann::json::parse(runDetectionEvaluation(demoScene(), params, options));
+    ParameterSet other = params;
+    other.set(param::vision_laser_detector, otherDetector(params));
+    options.variants = {{"own", params}, {"other", other}};
+    options.defaultVariant = "own";
+    const nlohmann::json r =
+        nlohmann::json::parse(runDetectionEvaluation(demoScene(), params, options));
+    return {r["detectors"]["own"], r["detectors"]["other"]};
 }
 
 /// The camera move of the report's jittered pose figures: a wheelchair's camera between sessions.
@@ -225,7 +240,8 @@ ResultsReport runResultsReport(const ResultsReportOptions& options, const Parame
         if (progress) progress(what);
     };
     step("detection");
-    const nlohmann::json det = detection(sizes, params, false)["detectors"]["classic+depth"];
+    const DetectionFigures ideal = detection(sizes, params, false);
+    const nlohmann::json& det = ideal.own;
     // The timed benchmarks first, while the machine is as quiet as at the start.
     step("live loop");
     const HeadlessRunReport run = liveLoop(sizes.runFrames, params);
@@ -254,7 +270,8 @@ ResultsReport runResultsReport(const ResultsReportOptions& options, const Parame
     simSeg.seed = kSegmentationSeed;
     const nlohmann::json seg = nlohmann::json::parse(runSimSegmentationEvaluation(simSeg, params));
     step("detection, random camera");
-    const nlohmann::json randomDet = detection(sizes, params, true)["detectors"]["classic+depth"];
+    const DetectionFigures randomCamera = detection(sizes, params, true);
+    const nlohmann::json& randomDet = randomCamera.own;
     std::optional<nlohmann::json> photos;
     if (!options.laserPhotoLabels.empty()) {
         step("real laser photos");
@@ -303,14 +320,25 @@ ResultsReport runResultsReport(const ResultsReportOptions& options, const Parame
          ms(det["ms_per_frame_p50"]) + " / " + ms(det["ms_per_frame_p95"]), simDet},
     };
     const std::string randomCam = simDet + ", a camera and pointer drawn per episode";
+    const std::string other = otherDetector(params);
+    const auto randomRows = [&](const nlohmann::json& d, const std::string& which) {
+        headline.push_back({"laser recall / precision, random camera" + which,
+                            percent(d["laser_recall"]) + " / " + percent(d["laser_precision"]),
+                            randomCam});
+        headline.push_back({"false locks / time to lock p50, random camera" + which,
+                            percent(d["false_lock_rate"]) + " / " + ms(d["time_to_lock_ms_p50"]),
+                            randomCam});
+        headline.push_back(
+            {"laser stage p50 / p95, random camera" + which,
+             ms(d["stages"]["laser"]["ms_p50"]) + " / " + ms(d["stages"]["laser"]["ms_p95"]),
+             randomCam});
+    };
+    randomRows(randomDet, "");
+    randomRows(randomCamera.other, ", " + other + " detector");
     headline.push_back(
-        {"laser recall / precision, random camera",
-         percent(randomDet["laser_recall"]) + " / " + percent(randomDet["laser_precision"]),
-         randomCam});
-    headline.push_back(
-        {"false locks / time to lock p50, random camera",
-         percent(randomDet["false_lock_rate"]) + " / " + ms(randomDet["time_to_lock_ms_p50"]),
-         randomCam});
+        {"laser recall / precision, " + other + " detector",
+         percent(ideal.other["laser_recall"]) + " / " + percent(ideal.other["laser_precision"]),
+         simDet});
     if (photos) {
         const auto photoRow = [&](const char* key, const std::string& name) {
             const nlohmann::json& s = (*photos)[key];
@@ -325,6 +353,8 @@ ResultsReport runResultsReport(const ResultsReportOptions& options, const Parame
         };
         photoRow("pointer_colour", "colour set");
         photoRow("auto_colour", "colour auto");
+        photoRow("other_pointer_colour", other + " detector, colour set");
+        photoRow("other_auto_colour", other + " detector, colour auto");
         photoRow("hsv_baseline", "HSV threshold baseline");
     }
     if (realLock) {

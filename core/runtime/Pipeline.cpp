@@ -13,7 +13,7 @@
 #include "common/Paths.h"
 #include "vision/CnnDetector.h"
 #include "vision/CnnModelConfig.h"
-#include "vision/LaserDetector.h"
+#include "vision/LearnedLaserDetector.h"
 
 namespace lasergrasp::core {
 
@@ -64,7 +64,7 @@ Detections proposalsFromClusters(const TabletopSegmentation& segmentation, int l
 Pipeline::Pipeline(const ParameterSet& params)
     : params_(params),
       preprocessor_(params),
-      laser_(std::make_unique<LaserDetector>(params)),
+      laser_(makeLaserDetector(params)),
       segmenter_(params),
       lock_(params) {
     configure(params, true);
@@ -124,7 +124,7 @@ void Pipeline::setParameters(const ParameterSet& params) {
     // The laser's temporal prior and the lock are state: a change elsewhere (a cloud filter, the
     // simulation) must not drop the user's lock.
     if (changedUnder("vision.laser.", params, params_)) {
-        laser_ = std::make_unique<LaserDetector>(params);
+        laser_ = makeLaserDetector(params);
     }
     if (changedUnder("vision.lock.", params, params_)) lock_ = LockTracker(params);
     configure(params, reload);
@@ -142,7 +142,7 @@ void Pipeline::configure(const ParameterSet& params, bool reloadCnn) {
     preprocessor_ = Preprocessor(params);
     segmenter_ = TabletopSegmenter(params);
     lastSegmentation_.reset();
-    laserChannel_ = laserChannel(LaserDetectorSettings::fromParameters(params).color);
+    laserChannel_ = laserChannel(laserColorNamed(params.get(param::vision_laser_color)));
     pose_.setParameters(params);
     const std::string dir = params.get(param::pose_library_dir);
     if (const std::string resolved = dir.empty() ? defaultTemplateDir() : dir;

@@ -119,18 +119,6 @@ double logistic(double x) {
     return 1.0 / (1.0 + std::exp(-x));
 }
 
-std::string formatPoint(const cv::Point2f& p) {
-    char text[64];
-    std::snprintf(text, sizeof text, "(%.1f, %.1f)", p.x, p.y);
-    return text;
-}
-
-std::string formatNumber(double value, const char* format) {
-    char text[32];
-    std::snprintf(text, sizeof text, format, value);
-    return text;
-}
-
 /// The strongest reason a gated candidate failed, in words, or "no <colour> halo" for one that
 /// passed the gates but scored low.
 std::string reasonOf(const LaserCandidate& c) {
@@ -167,6 +155,12 @@ LaserFeatures laserFeaturesOf(const LaserCandidate& c) {
             c.addedKnown ? std::min(c.addedLight, kScoredAddedLightCap) : 0.0};
 }
 
+LaserColor laserColorNamed(const std::string& name) {
+    return name == "green"  ? LaserColor::Green
+           : name == "blue" ? LaserColor::Blue
+                            : LaserColor::Red;
+}
+
 std::string laserColorName(LaserColor color) {
     switch (color) {
         case LaserColor::Blue:
@@ -182,9 +176,7 @@ std::string laserColorName(LaserColor color) {
 LaserDetectorSettings LaserDetectorSettings::fromParameters(const ParameterSet& params) {
     LaserDetectorSettings s;
     const std::string color = params.get(param::vision_laser_color);
-    s.color = color == "green"  ? LaserColor::Green
-              : color == "blue" ? LaserColor::Blue
-                                : LaserColor::Red;
+    s.color = laserColorNamed(color);
     s.autoColor = color == "auto";
     s.coreTint = params.get(param::vision_laser_core_tint);
     s.tintedCoreTint = params.get(param::vision_laser_tinted_core_tint);
@@ -442,7 +434,7 @@ LaserCandidate LaserDetector::measureAt(const cv::Mat& bgr, const cv::Point2f& c
 
 std::string LaserDetector::gate(const LaserCandidate& c) const {
     if (c.coreLevel < settings_.minCoreLevel && !c.tintedCore) {
-        return "core not white (" + formatNumber(c.coreLevel, "%.1f") + " < " +
+        return "core not white (" + numberText(c.coreLevel, "%.1f") + " < " +
                std::to_string(settings_.minCoreLevel) + ")";
     }
     if (c.mergedCore) {
@@ -463,16 +455,16 @@ std::string LaserDetector::gate(const LaserCandidate& c) const {
                : settings_.minCoreContrast;
     const double maxRadius = bright ? settings_.brightMaxCoreRadiusPx : settings_.maxCoreRadiusPx;
     if (c.coreContrast < minContrast) {
-        return "core too faint (contrast " + formatNumber(c.coreContrast, "%.0f") + ")";
+        return "core too faint (contrast " + numberText(c.coreContrast, "%.0f") + ")";
     }
     if (c.coreRadiusPx > maxRadius) {
-        return "too large (" + formatNumber(c.coreRadiusPx, "%.1f") + " px)";
+        return "too large (" + numberText(c.coreRadiusPx, "%.1f") + " px)";
     }
     if (c.coreRadiusPx < settings_.minCoreRadiusPx) {
-        return "too small (" + formatNumber(c.coreRadiusPx, "%.1f") + " px)";
+        return "too small (" + numberText(c.coreRadiusPx, "%.1f") + " px)";
     }
     if (c.roundness < settings_.minRoundness) {
-        return "not round (" + formatNumber(c.roundness, "%.2f") + ")";
+        return "not round (" + numberText(c.roundness, "%.2f") + ")";
     }
     return "";
 }
@@ -582,7 +574,7 @@ void LaserDetector::score(LaserCandidate& c) const {
         c.addedKnown = change_.knownNear(c.centre, centroidPx_);
         if (c.rejection.empty() && c.addedLight < settings_.minAddedLight && c.addedKnown) {
             c.rejection = "static: adds no light to the scene (" +
-                          formatNumber(c.addedLight, "%.0f") + " levels), a highlight";
+                          numberText(c.addedLight, "%.0f") + " levels), a highlight";
         }
     }
     // A fitted linear score (vision.laser.weights, with its provenance) rather than hand-set
@@ -653,15 +645,14 @@ std::optional<LaserCandidate> LaserDetector::addedLightCandidate(const cv::Mat& 
     };
     if (c.addedAreaPx > settings_.changeMaxAreaPx) {
         c.rejection =
-            "added light too large for a dot (" + formatNumber(c.addedAreaPx, "%.0f") + " px)";
+            "added light too large for a dot (" + numberText(c.addedAreaPx, "%.0f") + " px)";
     } else if (!near(lastBlob) && !near(prior_)) {
         c.rejection = "added light not here in the last frame: noise or compression";
     } else if (total >= kAddedColourMinLevels &&
                (share < kAddedClearShare ||
                 (share < kAddedLaserShare && !clippedNear(bgr, c.centre, laserChannel(color))))) {
         c.rejection = "added light not " + laserColorName(color) + " (" +
-                      formatNumber(100.0 * share, "%.0f") +
-                      " % in its channel): flicker or exposure";
+                      numberText(100.0 * share, "%.0f") + " % in its channel): flicker or exposure";
     }
     applyPrior(c);
     c.confidence = logistic(c.score);
@@ -669,11 +660,7 @@ std::optional<LaserCandidate> LaserDetector::addedLightCandidate(const cv::Mat& 
 }
 
 LaserResult LaserDetector::detect(const cv::Mat& bgr) {
-    if (bgr.empty() || bgr.type() != CV_8UC3) {
-        throw std::invalid_argument(
-            "laser detector: the image must be 8-bit BGR (CV_8UC3), got " +
-            (bgr.empty() ? std::string("an empty image") : "type " + std::to_string(bgr.type())));
-    }
+    requireBgrImage(bgr, "laser detector");
     candidates_.clear();
     change_.measure(bgr);
     // A light blur so that one noisy pixel cannot outshine a dot's core.
@@ -747,23 +734,15 @@ LaserResult LaserDetector::decide() {
     result.candidates = int(candidates_.size());
     const LaserCandidate* best = candidates_.empty() ? nullptr : &candidates_.front();
     if (best && best->rejection.empty() && best->confidence >= settings_.minConfidence) {
-        Detection d;
-        d.laser = true;
-        d.score = float(best->confidence);
-        d.source = name();
         // The dot's box, centred on it (the lock tests box-in-box): of the dot's own size, or
         // just larger than the core measured.
         const double core = std::min(best->coreRadiusPx, settings_.maxCoreRadiusPx);
         const float halfSide =
             float(settings_.boxHalfPx > 0.0 ? settings_.boxHalfPx : std::max(2.0, core + 1.0));
-        d.box = cv::Rect2f(best->centre.x - halfSide, best->centre.y - halfSide, 2 * halfSide,
-                           2 * halfSide);
-        result.laser = d;
-        result.channel = laserChannel(best->color);
-        result.status = laserFoundStatus(best->centre, best->confidence);
         prior_ = best->centre;
         framesSincePrior_ = 0;
-        return result;
+        return laserFoundAt(best->centre, halfSide, best->confidence, laserChannel(best->color),
+                            result.candidates, name());
     }
     if (prior_ && ++framesSincePrior_ >= settings_.priorFrames) prior_.reset();
     if (!best) {
@@ -771,9 +750,9 @@ LaserResult LaserDetector::decide() {
     } else {
         result.status = "no laser: " + std::to_string(result.candidates) + " bright spot" +
                         (result.candidates == 1 ? "" : "s") + ", best at " +
-                        formatPoint(best->centre) + ": " + reasonOf(*best);
+                        pixelText(best->centre) + ": " + reasonOf(*best);
         if (best->rejection.empty()) {
-            result.status += " (confidence " + formatNumber(best->confidence, "%.2f") + ")";
+            result.status += " (confidence " + numberText(best->confidence, "%.2f") + ")";
         }
     }
     return result;

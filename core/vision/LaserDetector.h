@@ -208,6 +208,8 @@ private:
 
 /// The channel index (0 = B, 1 = G, 2 = R) a laser of this colour lifts most.
 int laserChannel(LaserColor color);
+/// The colour "green" or "blue" names; red for anything else ("red", and "auto"'s first).
+LaserColor laserColorNamed(const std::string& name);
 /// "red", "green", "blue".
 std::string laserColorName(LaserColor color);
 /// The features the weights score (LaserFeatures' order); the added light is capped at 300

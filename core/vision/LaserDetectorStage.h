@@ -41,6 +41,17 @@ public:
     virtual void reset() {}
 };
 
+/// Throws std::invalid_argument naming `who` unless `bgr` is a non-empty 8-bit BGR image.
+void requireBgrImage(const cv::Mat& bgr, const std::string& who);
+/// The result of a stage that found the dot at `centre` with this confidence: a laser
+/// Detection whose square box of half side `halfSide` is centred on it, the channel its light
+/// lifts, and laserFoundStatus(); `candidates` as LaserResult::candidates.
+LaserResult laserFoundAt(const cv::Point2f& centre, float halfSide, double confidence, int channel,
+                         int candidates, const std::string& source);
+/// "(x, y)" to a tenth of a pixel, as the status lines write a point.
+std::string pixelText(const cv::Point2f& p);
+/// `value` printed with a printf `format` ("%.2f"), for the status lines.
+std::string numberText(double value, const char* format);
 /// "laser at (x, y), confidence c": the status line of a stage that found the dot.
 std::string laserFoundStatus(const cv::Point2f& centre, double confidence);
 

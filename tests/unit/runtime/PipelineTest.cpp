@@ -127,6 +127,23 @@ TEST(Pipeline, LocksTheObjectUnderTheLaserAfterTheDwell) {
     EXPECT_EQ(r.determination.status.rfind("object: cluster", 0), 0u) << r.determination.status;
 }
 
+TEST(Pipeline, TheLearnedLaserDetectorLocksTooAndIsChosenByItsParameter) {
+    ParameterSet params;
+    params.set(param::vision_laser_detector, std::string("learned"));
+    Pipeline pipeline(params);
+    std::optional<SimulatedFrame> last;
+    // The cup: a red dot on the orange, whose red is clipped already, is the learned detector's
+    // weak case (docs/results.md).
+    const FrameResult r = runAimed(pipeline, boxCentreOf(ObjectKind::Cup), 8, &last);
+    ASSERT_TRUE(r.detections.laser) << r.status;
+    EXPECT_EQ(r.detections.laser->source, "laser-learned");
+    EXPECT_LT(cv::norm(r.detections.laser->centre() - last->truth.laser.pixel), 2.0);
+    EXPECT_TRUE(r.lock.locked) << r.status;
+    params.set(param::vision_laser_learned_model, std::string("/nonexistent/model.json"));
+    EXPECT_THROW(pipeline.setParameters(params), std::runtime_error)
+        << "a missing model is refused with its reason, as a missing weights file is";
+}
+
 TEST(Pipeline, ALockSurvivesParameterChangesThatAreNotTheLocksOwn) {
     ParameterSet params;
     SimulatedSource source(demoScene(), params, false);
