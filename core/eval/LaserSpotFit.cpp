@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -37,6 +39,31 @@ struct SpotSamples {
     }
 };
 
+/// A learned detector set to `color` (as its user sets it to the pointer's) scoring with
+/// `model` (none in a first round).
+std::unique_ptr<LearnedLaserDetector> detectorFor(
+    ParameterSet params, const std::string& color,
+    const std::shared_ptr<const LaserSpotModel>& model) {
+    params.set(param::vision_laser_color, color);
+    LearnedLaserSettings s = LearnedLaserSettings::withoutModel(params);
+    s.model = model;
+    return std::make_unique<LearnedLaserDetector>(std::move(s));
+}
+
+/// Adds the spots the detector measured in its last frame, labelled by their distance to the
+/// dot (none: no dot in the frame): the dot within options.hitRadiusPx when it is observable,
+/// left out a little farther (its halo's peaks), another spot beyond, kept when `keepOther`.
+void addLabelledSpots(const LearnedLaserDetector& detector, std::optional<cv::Point2f> dot,
+                      bool observable, const LaserSpotFitOptions& options,
+                      const std::function<bool()>& keepOther, SpotSamples& samples) {
+    for (const LaserSpot& s : detector.lastSpots()) {
+        const double d = dot ? cv::norm(s.centre - *dot) : 1e9;
+        const bool isDot = observable && d <= options.hitRadiusPx;
+        if (!isDot && (d <= options.ignoreRadiusPx || !keepOther())) continue;
+        samples.add(s.features, isDot);
+    }
+}
+
 /// Adds the spots of one seed's benchmark frames, run through a detector with `model`.
 void addSpots(const Scene& scene, const ParameterSet& params, std::uint64_t seed,
               const std::shared_ptr<const LaserSpotModel>& model,
@@ -45,30 +72,20 @@ void addSpots(const Scene& scene, const ParameterSet& params, std::uint64_t seed
     frames.seed = seed;
     frames.frames = options.framesPerSeed;
     frames.randomCamera = true;
-    ParameterSet detectorParams = params;
-    const auto detectorFor = [&](const std::string& color) {
-        detectorParams.set(param::vision_laser_color, color);
-        LearnedLaserSettings s = LearnedLaserSettings::withoutModel(detectorParams);
-        s.model = model;
-        return std::make_unique<LearnedLaserDetector>(std::move(s));
-    };
     std::unique_ptr<LearnedLaserDetector> detector;
+    std::string detectorColor;
     cv::RNG keep(seed * 2654435761u + 3);
+    const auto keepOther = [&] { return keep.uniform(0.0, 1.0) < options.otherShare; };
     forEachEvaluationFrame(scene, params, frames, [&](const EvaluationFrame& f) {
-        // Set to each episode's pointer colour, as the user sets it.
-        if (!detector || detectorParams.get(param::vision_laser_color) != f.pointerColor) {
-            detector = detectorFor(f.pointerColor);
+        if (!detector || detectorColor != f.pointerColor) {
+            detector = detectorFor(params, f.pointerColor, model);
+            detectorColor = f.pointerColor;
         }
         detector->detect(f.simulated.frame.color);
         const LaserTruth& truth = f.simulated.truth.laser;
-        const bool observable = laserObservable(truth, frames.minObservableLevels);
-        for (const LaserSpot& s : detector->lastSpots()) {
-            const double d = truth.visible ? cv::norm(s.centre - truth.pixel) : 1e9;
-            const bool dot = observable && d <= options.hitRadiusPx;
-            if (!dot && d <= options.ignoreRadiusPx) continue;  // the dot's own halo
-            if (!dot && keep.uniform(0.0, 1.0) >= options.otherShare) continue;
-            samples.add(s.features, dot);
-        }
+        addLabelledSpots(*detector, truth.visible ? std::optional(truth.pixel) : std::nullopt,
+                         laserObservable(truth, frames.minObservableLevels), options, keepOther,
+                         samples);
     });
 }
 
@@ -135,10 +152,7 @@ void addRealBackgroundSpots(const cv::Mat& background, std::uint64_t seed,
     for (int e = 0; e < options.backgroundEpisodes; ++e) {
         ParameterSet episode = params;
         randomiseCamera(episode, rng);
-        episode.set(param::vision_laser_color, episode.get(param::sim_laser_color));
-        LearnedLaserSettings settings = LearnedLaserSettings::withoutModel(episode);
-        settings.model = model;
-        LearnedLaserDetector detector(std::move(settings));
+        const auto detector = detectorFor(episode, episode.get(param::sim_laser_color), model);
         cv::Mat view = backgroundView(background, rng);
         paintHighlights(view, rng);
         CameraPipeline camera(CameraPipelineSettings::fromParameters(episode), view.size(),
@@ -158,13 +172,10 @@ void addRealBackgroundSpots(const cv::Mat& background, std::uint64_t seed,
             const bool observable =
                 withDot && LaserPointer::drawDot(image, dot, coreRadiusPx, light) >= 30.0;
             camera.develop(image, rng);
-            detector.detect(image);
-            for (const LaserSpot& s : detector.lastSpots()) {
-                const double d = withDot ? cv::norm(s.centre - dot) : 1e9;
-                const bool isDot = observable && d <= options.hitRadiusPx;
-                if (!isDot && d <= options.ignoreRadiusPx) continue;
-                samples.add(s.features, isDot);
-            }
+            detector->detect(image);
+            addLabelledSpots(
+                *detector, withDot ? std::optional(dot) : std::nullopt, observable, options,
+                [] { return true; }, samples);
         }
     }
 }

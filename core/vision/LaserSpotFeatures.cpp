@@ -101,17 +101,17 @@ const std::array<const char*, kLaserSpotFeatureCount>& laserSpotFeatureNames() {
 }
 
 LaserSpotFinder::LaserSpotFinder(int seedContrast, int maxSeeds)
-    : seedContrast_(seedContrast), maxSeeds_(maxSeeds) {}
+    : seedContrast_(seedContrast),
+      maxSeeds_(maxSeeds),
+      // A square aperture: separable, so the opening costs the same at any size.
+      aperture_(cv::getStructuringElement(cv::MORPH_RECT, {kTopHatAperture, kTopHatAperture})) {}
 
 std::vector<LaserSpot> LaserSpotFinder::spots(const cv::Mat& bgr) {
     requireBgrImage(bgr, "laser spots");
     // B + G + R in 16 bits (the sum of three 8-bit levels would saturate in 8).
     bgr.convertTo(wide_, CV_16UC3);
     cv::transform(wide_, sum_, cv::Matx13f(1.0f, 1.0f, 1.0f));
-    // A square aperture: separable, so the opening costs the same at any size.
-    const cv::Mat aperture =
-        cv::getStructuringElement(cv::MORPH_RECT, {kTopHatAperture, kTopHatAperture});
-    cv::morphologyEx(sum_, topHat_, cv::MORPH_TOPHAT, aperture);
+    cv::morphologyEx(sum_, topHat_, cv::MORPH_TOPHAT, aperture_);
     cv::dilate(topHat_, dilated_, cv::Mat::ones(kPeakAperture, kPeakAperture, CV_8U));
     cv::compare(topHat_, dilated_, peaks_, cv::CMP_GE);
     cv::compare(topHat_, seedContrast_, strong_, cv::CMP_GE);

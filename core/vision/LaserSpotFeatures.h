@@ -62,6 +62,7 @@ private:
 
     int seedContrast_;
     int maxSeeds_;
+    cv::Mat aperture_;  ///< the top-hat's structuring element
     cv::Mat wide_, sum_, topHat_, dilated_, peaks_, strong_;
     std::vector<cv::Point> points_;
     // Per-spot working memory, kept between spots so that it is reused.

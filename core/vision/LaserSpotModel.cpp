@@ -94,7 +94,7 @@ std::shared_ptr<const LaserSpotModel> parse(const std::string& path) {
 LaserSpotModel::LaserSpotModel(cv::Ptr<cv::ml::Boost> trees, std::string provenance)
     : trees_(std::move(trees)), provenance_(std::move(provenance)) {}
 
-std::vector<double> LaserSpotModel::confidences(const cv::Mat& features) const {
+std::vector<double> LaserSpotModel::logOdds(const cv::Mat& features) const {
     std::vector<double> out(std::size_t(features.rows));
     if (features.rows == 0) return out;
     // PREDICT_SUM: the summed vote (RAW_OUTPUT alone gives the class index); all rows in one
@@ -102,8 +102,14 @@ std::vector<double> LaserSpotModel::confidences(const cv::Mat& features) const {
     cv::Mat votes;
     trees_->predict(features, votes, cv::ml::DTrees::PREDICT_SUM | cv::ml::StatModel::RAW_OUTPUT);
     for (int i = 0; i < features.rows; ++i) {
-        out[std::size_t(i)] = 1.0 / (1.0 + std::exp(-2.0 * double(votes.at<float>(i))));
+        out[std::size_t(i)] = 2.0 * double(votes.at<float>(i));
     }
+    return out;
+}
+
+std::vector<double> LaserSpotModel::confidences(const cv::Mat& features) const {
+    std::vector<double> out = logOdds(features);
+    for (double& v : out) v = 1.0 / (1.0 + std::exp(-v));
     return out;
 }
 

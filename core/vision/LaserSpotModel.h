@@ -20,9 +20,11 @@ public:
     /// A model of these trees (two classes, labels 0: other spot, 1: the dot).
     LaserSpotModel(cv::Ptr<cv::ml::Boost> trees, std::string provenance);
 
-    /// The confidence, 0..1, that each row of `features` (CV_32FC1, one row of
-    /// kLaserSpotFeatureCount per spot) is the dot: the logistic of twice the trees' summed
-    /// vote, which Gentle AdaBoost fits to half the log-odds.
+    /// The log-odds that each row of `features` (CV_32FC1, one row of kLaserSpotFeatureCount
+    /// per spot) is the dot: twice the trees' summed vote, which Gentle AdaBoost fits to half
+    /// the log-odds.
+    std::vector<double> logOdds(const cv::Mat& features) const;
+    /// The confidences, 0..1: the logistic of logOdds().
     std::vector<double> confidences(const cv::Mat& features) const;
     /// What data and seeds it was fitted on.
     const std::string& provenance() const { return provenance_; }

@@ -21,10 +21,6 @@ constexpr float kDefaultBoxHalfPx = 3.0f;  // px: the dot's box when box_half_px
 double logistic(double x) {
     return 1.0 / (1.0 + std::exp(-x));
 }
-double logit(double p) {
-    const double q = std::clamp(p, 1e-12, 1.0 - 1e-12);
-    return std::log(q / (1.0 - q));
-}
 
 }  // namespace
 
@@ -121,12 +117,12 @@ void LearnedLaserDetector::score() {
         std::copy(spots_[i].features.begin(), spots_[i].features.end(),
                   features_.ptr<float>(int(i)));
     }
-    const std::vector<double> confidence = settings_.model->confidences(features_);
+    const std::vector<double> logOdds = settings_.model->logOdds(features_);
     for (std::size_t i = 0; i < spots_.size(); ++i) {
         LaserSpot& s = spots_[i];
         s.nearPrior = settings_.priorEnabled && prior_ &&
                       cv::norm(s.centre - *prior_) <= settings_.priorRadiusPx;
-        s.confidence = logistic(logit(confidence[i]) + (s.nearPrior ? settings_.priorBonus : 0.0));
+        s.confidence = logistic(logOdds[i] + (s.nearPrior ? settings_.priorBonus : 0.0));
     }
     std::stable_sort(spots_.begin(), spots_.end(), [](const LaserSpot& a, const LaserSpot& b) {
         return a.confidence > b.confidence;
