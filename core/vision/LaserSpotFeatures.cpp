@@ -100,11 +100,12 @@ const std::array<const char*, kLaserSpotFeatureCount>& laserSpotFeatureNames() {
     return names;
 }
 
-LaserSpotFinder::LaserSpotFinder(int seedContrast, int maxSeeds)
-    : seedContrast_(seedContrast),
-      maxSeeds_(maxSeeds),
-      // A square aperture: separable, so the opening costs the same at any size.
-      aperture_(cv::getStructuringElement(cv::MORPH_RECT, {kTopHatAperture, kTopHatAperture})) {}
+LaserSpotFinder::LaserSpotFinder(SeedLimits limits)
+    : limits_(limits),
+      // Square and line apertures: separable, so the openings cost the same at any size.
+      aperture_(cv::getStructuringElement(cv::MORPH_RECT, {kTopHatAperture, kTopHatAperture})),
+      rowAperture_(cv::getStructuringElement(cv::MORPH_RECT, {kTopHatAperture, 1})),
+      columnAperture_(cv::getStructuringElement(cv::MORPH_RECT, {1, kTopHatAperture})) {}
 
 std::vector<LaserSpot> LaserSpotFinder::spots(const cv::Mat& bgr) {
     requireBgrImage(bgr, "laser spots");
@@ -112,28 +113,39 @@ std::vector<LaserSpot> LaserSpotFinder::spots(const cv::Mat& bgr) {
     bgr.convertTo(wide_, CV_16UC3);
     cv::transform(wide_, sum_, cv::Matx13f(1.0f, 1.0f, 1.0f));
     cv::morphologyEx(sum_, topHat_, cv::MORPH_TOPHAT, aperture_);
-    cv::dilate(topHat_, dilated_, cv::Mat::ones(kPeakAperture, kPeakAperture, CV_8U));
-    cv::compare(topHat_, dilated_, peaks_, cv::CMP_GE);
-    cv::compare(topHat_, seedContrast_, strong_, cv::CMP_GE);
+    // A spot is brighter than its surroundings along both a row and a column; an edge or a
+    // cable is not along its own direction, so the smaller of the two top-hats keeps spots.
+    cv::morphologyEx(sum_, rowTopHat_, cv::MORPH_TOPHAT, rowAperture_);
+    cv::morphologyEx(sum_, compact_, cv::MORPH_TOPHAT, columnAperture_);
+    cv::min(rowTopHat_, compact_, compact_);
+    std::vector<LaserSpot> out;
+    for (const cv::Point& p : strongestPeaks()) out.push_back(spotAt(cv::Point2f(p)));
+    return out;
+}
+
+std::vector<cv::Point> LaserSpotFinder::strongestPeaks() {
+    cv::dilate(compact_, dilated_, cv::Mat::ones(kPeakAperture, kPeakAperture, CV_8U));
+    cv::compare(compact_, dilated_, peaks_, cv::CMP_GE);
+    cv::compare(compact_, limits_.contrast, strong_, cv::CMP_GE);
     cv::bitwise_and(peaks_, strong_, peaks_);
     cv::findNonZero(peaks_, points_);
     // Only the strongest peaks can be kept (a few per spot: a clipped core is a plateau).
     const auto higher = [&](const cv::Point& a, const cv::Point& b) {
-        return topHat_.at<std::uint16_t>(a) > topHat_.at<std::uint16_t>(b);
+        return compact_.at<std::uint16_t>(a) > compact_.at<std::uint16_t>(b);
     };
-    const std::size_t examined = std::min(points_.size(), std::size_t(4 * maxSeeds_));
+    const std::size_t examined = std::min(points_.size(), std::size_t(4 * limits_.limit));
     std::partial_sort(points_.begin(), points_.begin() + std::ptrdiff_t(examined), points_.end(),
                       higher);
     points_.resize(examined);
-    std::vector<LaserSpot> out;
+    std::vector<cv::Point> seeds;
     for (const cv::Point& p : points_) {
-        if (int(out.size()) >= maxSeeds_) break;
-        const bool near = std::any_of(out.begin(), out.end(), [&](const LaserSpot& s) {
-            return cv::norm(s.centre - cv::Point2f(p)) < kSeedSpacing;
+        if (int(seeds.size()) >= limits_.limit) break;
+        const bool near = std::any_of(seeds.begin(), seeds.end(), [&](const cv::Point& s) {
+            return cv::norm(cv::Point2f(s - p)) < kSeedSpacing;
         });
-        if (!near) out.push_back(spotAt(cv::Point2f(p)));
+        if (!near) seeds.push_back(p);
     }
-    return out;
+    return seeds;
 }
 
 LaserSpot LaserSpotFinder::spotAt(const cv::Point2f& centre) const {

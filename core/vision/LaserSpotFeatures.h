@@ -41,11 +41,17 @@ struct LaserSpot {
 /// green pointers.
 class LaserSpotFinder {
 public:
-    /// Seeds: white top-hat of B + G + R at least `seedContrast` (levels), `maxSeeds` at most.
-    LaserSpotFinder(int seedContrast, int maxSeeds);
+    /// Which spots are examined: the compact top-hat (the smaller of the row and column
+    /// white top-hats) of B + G + R at least `contrast` (levels), the `limit` strongest.
+    struct SeedLimits {
+        int contrast{};  ///< levels of B + G + R a seed needs
+        int limit{};     ///< seeds at most, strongest first
+    };
 
-    /// The centres of the frame's bright spots, highest top-hat first, at most one within 3 px
-    /// of another. Throws std::invalid_argument for an empty or non-CV_8UC3 image.
+    explicit LaserSpotFinder(SeedLimits limits);
+
+    /// The centres of the frame's compact bright spots, strongest first, at most one within
+    /// 3 px of another. Throws std::invalid_argument for an empty or non-CV_8UC3 image.
     std::vector<LaserSpot> spots(const cv::Mat& bgr);
     /// A spot at `centre` (seeded elsewhere, e.g. by added light), with its top-hat.
     LaserSpot spotAt(const cv::Point2f& centre) const;
@@ -59,11 +65,13 @@ private:
     struct PatchStats;
     /// The per-channel profile, clipping and shape of the patch around `centre`.
     PatchStats patchStats(const cv::Mat& bgr, const cv::Point2f& centre) const;
+    /// The seeds: compact_'s strongest local maxima, at most one within 3 px of another.
+    std::vector<cv::Point> strongestPeaks();
 
-    int seedContrast_;
-    int maxSeeds_;
-    cv::Mat aperture_;  ///< the top-hat's structuring element
-    cv::Mat wide_, sum_, topHat_, dilated_, peaks_, strong_;
+    SeedLimits limits_;
+    cv::Mat aperture_;  ///< the square top-hat's structuring element (the top_hat feature)
+    cv::Mat rowAperture_, columnAperture_;
+    cv::Mat wide_, sum_, topHat_, rowTopHat_, compact_, dilated_, peaks_, strong_;
     std::vector<cv::Point> points_;
     // Per-spot working memory, kept between spots so that it is reused.
     mutable cv::Mat patch_, contrast_;

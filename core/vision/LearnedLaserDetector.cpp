@@ -36,8 +36,8 @@ LearnedLaserSettings LearnedLaserSettings::withoutModel(const ParameterSet& para
     const std::string color = params.get(param::vision_laser_color);
     s.colors = color == "auto" ? std::vector<LaserColor>{LaserColor::Red, LaserColor::Green}
                                : std::vector<LaserColor>{laserColorNamed(color)};
-    s.seedContrast = params.get(param::vision_laser_learned_seed_contrast);
-    s.maxSeeds = params.get(param::vision_laser_learned_max_seeds);
+    s.seeds.contrast = params.get(param::vision_laser_learned_seed_contrast);
+    s.seeds.limit = params.get(param::vision_laser_learned_max_seeds);
     s.minConfidence = params.get(param::vision_laser_learned_min_confidence);
     s.boxHalfPx = params.get(param::vision_laser_box_half_px);
     s.priorEnabled = params.get(param::vision_laser_prior_enabled);
@@ -53,9 +53,7 @@ LearnedLaserDetector::LearnedLaserDetector(const ParameterSet& params)
     : LearnedLaserDetector(LearnedLaserSettings::fromParameters(params)) {}
 
 LearnedLaserDetector::LearnedLaserDetector(LearnedLaserSettings settings)
-    : settings_(std::move(settings)),
-      finder_(settings_.seedContrast, settings_.maxSeeds),
-      change_(settings_.change) {}
+    : settings_(std::move(settings)), finder_(settings_.seeds), change_(settings_.change) {}
 
 std::string LearnedLaserDetector::name() const {
     return "laser-learned";

@@ -18,9 +18,8 @@ namespace lasergrasp::core {
 /// The tunable values of the learned detector (vision.laser.learned.*, and the colour, prior,
 /// box and added-light rows it shares with the classical one).
 struct LearnedLaserSettings {
-    std::vector<LaserColor> colors;  ///< the colours tried: the set one, or red and green (auto)
-    int seedContrast{};
-    int maxSeeds{};
+    std::vector<LaserColor> colors;     ///< the colours tried: the set one, or red and green (auto)
+    LaserSpotFinder::SeedLimits seeds;  ///< which spots are examined
     double minConfidence{};
     double boxHalfPx{};
     bool priorEnabled{};

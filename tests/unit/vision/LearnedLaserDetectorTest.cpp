@@ -1,5 +1,6 @@
 // The learned laser detector: its spots and features, its model file, and the shipped model on
 // synthetic and real dots.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -60,6 +61,11 @@ fs::path tempDir(const std::string& name) {
     return dir;
 }
 
+/// The seed limits of the parameter table's defaults.
+LaserSpotFinder::SeedLimits defaultSeeds() {
+    return LearnedLaserSettings::withoutModel(ParameterSet()).seeds;
+}
+
 ParameterSet learnedParams(const std::string& colour = "red") {
     ParameterSet params;
     params.set(param::vision_laser_detector, std::string("learned"));
@@ -78,7 +84,7 @@ TEST(LaserSpotFinder, FindsADotThatClipsNoChannelAndCentresItToASubPixel) {
     const cv::Point2f at(150.4f, 101.7f);
     addDot(image, 2, 90.0, at);
     ASSERT_LT(image.at<cv::Vec3b>(102, 150)[2], 250) << "the dot must not clip";
-    LaserSpotFinder finder(24, 200);
+    LaserSpotFinder finder(defaultSeeds());
     const auto spots = finder.spots(image);
     ASSERT_FALSE(spots.empty());
     EXPECT_LT(cv::norm(spots.front().centre - at), 0.5);
@@ -86,17 +92,42 @@ TEST(LaserSpotFinder, FindsADotThatClipsNoChannelAndCentresItToASubPixel) {
 }
 
 TEST(LaserSpotFinder, APlainSurfaceHasNoSpotAndABadImageIsRefused) {
-    LaserSpotFinder finder(24, 200);
+    LaserSpotFinder finder(defaultSeeds());
     EXPECT_TRUE(finder.spots(greySurface()).empty());
     EXPECT_THROW(finder.spots(cv::Mat()), std::invalid_argument);
     EXPECT_THROW(finder.spots(cv::Mat(10, 10, CV_8UC1, cv::Scalar(0))), std::invalid_argument);
+}
+
+TEST(LaserSpotFinder, RowsAndColumnsOfLightAreNotSpots) {
+    cv::Mat image = greySurface();
+    cv::line(image, {20, 60}, {300, 60}, cv::Scalar::all(250), 1);    // a glossy edge
+    cv::line(image, {200, 10}, {200, 230}, cv::Scalar::all(250), 2);  // a cable
+    LaserSpotFinder finder(defaultSeeds());
+    EXPECT_TRUE(finder.spots(image).empty());
+}
+
+TEST(LaserSpotFinder, AFaintDotIsSeededBesideMoreEdgesThanThereAreSeeds) {
+    // A cluttered room: brighter edges, cables and shelves than a faint dot on a white wall.
+    cv::Mat image = greySurface(180);
+    LaserSpotFinder::SeedLimits limits = defaultSeeds();
+    limits.limit = 5;
+    for (int i = 0; i < 12; ++i) {
+        cv::line(image, {10, 10 + 8 * i}, {310, 10 + 8 * i}, cv::Scalar::all(255), 1);
+        cv::line(image, {10 + 8 * i, 120}, {10 + 8 * i, 230}, cv::Scalar::all(255), 1);
+    }
+    const cv::Point2f at(250.0f, 180.0f);
+    cv::circle(image, at, 1, cv::Scalar(210, 195, 225), cv::FILLED);  // as on 2.jpg's wall
+    LaserSpotFinder finder(limits);
+    const auto spots = finder.spots(image);
+    ASSERT_EQ(spots.size(), 1u) << "the dot is the only compact spot";
+    EXPECT_LT(cv::norm(spots.front().centre - at), 1.0);
 }
 
 TEST(LaserSpotFinder, FeaturesNameTheChannelsRelativeToThePointersColour) {
     cv::Mat image = greySurface();
     const cv::Point2f at(160.0f, 120.0f);
     addDot(image, 2, 120.0, at);
-    LaserSpotFinder finder(24, 200);
+    LaserSpotFinder finder(defaultSeeds());
     const LaserSpot spot = finder.spots(image).front();
     const auto both = finder.measure(image, spot, {LaserColor::Red, LaserColor::Green}, nullptr);
     ASSERT_EQ(both.size(), 2u);
