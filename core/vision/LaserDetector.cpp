@@ -192,10 +192,7 @@ LaserDetectorSettings LaserDetectorSettings::fromParameters(const ParameterSet& 
     s.minConfidence = params.get(param::vision_laser_min_confidence);
     s.maxCandidates = params.get(param::vision_laser_max_candidates);
     s.boxHalfPx = params.get(param::vision_laser_box_half_px);
-    s.priorEnabled = params.get(param::vision_laser_prior_enabled);
-    s.priorRadiusPx = params.get(param::vision_laser_prior_radius_px);
-    s.priorBonus = params.get(param::vision_laser_prior_bonus);
-    s.priorFrames = params.get(param::vision_laser_prior_frames);
+    s.prior = TemporalPrior::Settings::fromParameters(params);
     s.change = AddedLightSettings::fromParameters(params);
     s.minAddedLight = params.get(param::vision_laser_change_min_added);
     s.changeDotLight = params.get(param::vision_laser_change_dot_added);
@@ -208,7 +205,7 @@ LaserDetector::LaserDetector(const ParameterSet& params)
     : LaserDetector(LaserDetectorSettings::fromParameters(params)) {}
 
 LaserDetector::LaserDetector(const LaserDetectorSettings& settings)
-    : settings_(settings), change_(settings.change) {
+    : settings_(settings), change_(settings.change), prior_(settings.prior) {
     colors_ = settings_.autoColor ? std::vector<LaserColor>{LaserColor::Red, LaserColor::Green}
                                   : std::vector<LaserColor>{settings_.color};
     const double r = std::max(0.5, settings_.windowScalePx);
@@ -244,7 +241,6 @@ std::string LaserDetector::name() const {
 void LaserDetector::reset() {
     prior_.reset();
     lastAddedBlob_.reset();
-    framesSincePrior_ = 0;
     candidates_.clear();
     change_.reset();
 }
@@ -559,10 +555,9 @@ LaserCandidate LaserDetector::measureBest(const cv::Mat& bgr, const cv::Point2f&
 }
 
 void LaserDetector::applyPrior(LaserCandidate& c) const {
-    if (settings_.priorEnabled && prior_ &&
-        cv::norm(c.centre - *prior_) <= settings_.priorRadiusPx) {
+    if (prior_.favours(c.centre)) {
         c.nearPrior = true;
-        c.score += settings_.priorBonus;
+        c.score += prior_.bonus();
     }
 }
 
@@ -641,12 +636,12 @@ std::optional<LaserCandidate> LaserDetector::addedLightCandidate(const cv::Mat& 
     // path finds.
     lastAddedBlob_ = c.centre;
     const auto near = [&](const std::optional<cv::Point2f>& p) {
-        return p && cv::norm(c.centre - *p) <= settings_.priorRadiusPx;
+        return p && cv::norm(c.centre - *p) <= settings_.prior.radiusPx;
     };
     if (c.addedAreaPx > settings_.changeMaxAreaPx) {
         c.rejection =
             "added light too large for a dot (" + numberText(c.addedAreaPx, "%.0f") + " px)";
-    } else if (!near(lastBlob) && !near(prior_)) {
+    } else if (!near(lastBlob) && !prior_.near(c.centre)) {
         c.rejection = "added light not here in the last frame: noise or compression";
     } else if (total >= kAddedColourMinLevels &&
                (share < kAddedClearShare ||
@@ -739,12 +734,11 @@ LaserResult LaserDetector::decide() {
         const double core = std::min(best->coreRadiusPx, settings_.maxCoreRadiusPx);
         const float halfSide =
             float(settings_.boxHalfPx > 0.0 ? settings_.boxHalfPx : std::max(2.0, core + 1.0));
-        prior_ = best->centre;
-        framesSincePrior_ = 0;
+        prior_.found(best->centre);
         return laserFoundAt(best->centre, halfSide, best->confidence, laserChannel(best->color),
                             result.candidates, name());
     }
-    if (prior_ && ++framesSincePrior_ >= settings_.priorFrames) prior_.reset();
+    prior_.missed();
     if (!best) {
         result.status = "no laser: no bright spot";
     } else {

@@ -10,6 +10,7 @@
 #include "vision/AddedLight.h"
 #include "vision/LaserDetectorStage.h"
 #include "vision/LaserWeights.h"
+#include "vision/TemporalPrior.h"
 
 namespace lasergrasp::core {
 
@@ -33,16 +34,13 @@ struct LaserDetectorSettings {
     double minRoundness{};           ///< share of rays whose core edge is near the median radius
     double minConfidence{};          ///< a candidate below this is no detection
     int maxCandidates{};             ///< bright spots examined per frame, highest contrast first
-    double boxHalfPx{};         ///< half side of the laser box; 0: the measured core radius + 1 px
-    bool priorEnabled{};        ///< favour candidates near the last detection
-    double priorRadiusPx{};     ///< how far the dot may move between frames
-    double priorBonus{};        ///< added to the score (log-odds) of a candidate near it
-    int priorFrames{};          ///< frames without a detection before the prior is dropped
-    AddedLightSettings change;  ///< the model of the static scene the dot adds light to
-    double minAddedLight{};     ///< least light a candidate adds to the scene (levels, 3 ch.)
-    double changeDotLight{};    ///< added light that makes a dot on its own (levels, 3 ch.)
-    double changeMaxAreaPx{};   ///< larger added-light blobs are not a dot (hand, object)
-    LaserWeightSet weights;     ///< the candidates' fitted score (vision.laser.weights)
+    double boxHalfPx{};  ///< half side of the laser box; 0: the measured core radius + 1 px
+    TemporalPrior::Settings prior;  ///< favour candidates near the last detection
+    AddedLightSettings change;      ///< the model of the static scene the dot adds light to
+    double minAddedLight{};         ///< least light a candidate adds to the scene (levels, 3 ch.)
+    double changeDotLight{};        ///< added light that makes a dot on its own (levels, 3 ch.)
+    double changeMaxAreaPx{};       ///< larger added-light blobs are not a dot (hand, object)
+    LaserWeightSet weights;         ///< the candidates' fitted score (vision.laser.weights)
 
     /// The settings stored in a parameter set.
     static LaserDetectorSettings fromParameters(const ParameterSet& params);
@@ -201,9 +199,8 @@ private:
     std::vector<cv::Point> points_;
     AddedLight change_;
     cv::Mat addedBlur_;
-    std::optional<cv::Point2f> prior_;
+    TemporalPrior prior_;
     std::optional<cv::Point2f> lastAddedBlob_;  ///< the last frame's strongest added light
-    int framesSincePrior_ = 0;
 };
 
 /// The channel index (0 = B, 1 = G, 2 = R) a laser of this colour lifts most.

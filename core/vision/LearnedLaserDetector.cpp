@@ -40,10 +40,7 @@ LearnedLaserSettings LearnedLaserSettings::withoutModel(const ParameterSet& para
     s.seeds.limit = params.get(param::vision_laser_learned_max_seeds);
     s.minConfidence = params.get(param::vision_laser_learned_min_confidence);
     s.boxHalfPx = params.get(param::vision_laser_box_half_px);
-    s.priorEnabled = params.get(param::vision_laser_prior_enabled);
-    s.priorRadiusPx = params.get(param::vision_laser_prior_radius_px);
-    s.priorBonus = params.get(param::vision_laser_prior_bonus);
-    s.priorFrames = params.get(param::vision_laser_prior_frames);
+    s.prior = TemporalPrior::Settings::fromParameters(params);
     s.change = AddedLightSettings::fromParameters(params);
     s.addedSeedLight = params.get(param::vision_laser_change_dot_added);
     return s;
@@ -53,7 +50,10 @@ LearnedLaserDetector::LearnedLaserDetector(const ParameterSet& params)
     : LearnedLaserDetector(LearnedLaserSettings::fromParameters(params)) {}
 
 LearnedLaserDetector::LearnedLaserDetector(LearnedLaserSettings settings)
-    : settings_(std::move(settings)), finder_(settings_.seeds), change_(settings_.change) {}
+    : settings_(std::move(settings)),
+      finder_(settings_.seeds),
+      change_(settings_.change),
+      prior_(settings_.prior) {}
 
 std::string LearnedLaserDetector::name() const {
     return "laser-learned";
@@ -61,7 +61,6 @@ std::string LearnedLaserDetector::name() const {
 
 void LearnedLaserDetector::reset() {
     prior_.reset();
-    framesSincePrior_ = 0;
     change_.reset();
 }
 
@@ -118,9 +117,8 @@ void LearnedLaserDetector::score() {
     const std::vector<double> logOdds = settings_.model->logOdds(features_);
     for (std::size_t i = 0; i < spots_.size(); ++i) {
         LaserSpot& s = spots_[i];
-        s.nearPrior = settings_.priorEnabled && prior_ &&
-                      cv::norm(s.centre - *prior_) <= settings_.priorRadiusPx;
-        s.confidence = logistic(logOdds[i] + (s.nearPrior ? settings_.priorBonus : 0.0));
+        s.nearPrior = prior_.favours(s.centre);
+        s.confidence = logistic(logOdds[i] + (s.nearPrior ? prior_.bonus() : 0.0));
     }
     std::stable_sort(spots_.begin(), spots_.end(), [](const LaserSpot& a, const LaserSpot& b) {
         return a.confidence > b.confidence;
@@ -134,12 +132,11 @@ LaserResult LearnedLaserDetector::decide(int seeds) {
     if (best && settings_.model && best->confidence >= settings_.minConfidence) {
         const float half =
             settings_.boxHalfPx > 0.0 ? float(settings_.boxHalfPx) : kDefaultBoxHalfPx;
-        prior_ = best->centre;
-        framesSincePrior_ = 0;
+        prior_.found(best->centre);
         return laserFoundAt(best->centre, half, best->confidence, laserChannel(best->color), seeds,
                             name());
     }
-    if (prior_ && ++framesSincePrior_ >= settings_.priorFrames) prior_.reset();
+    prior_.missed();
     if (!settings_.model) {
         result.status = "no laser: the learned detector has no model";
     } else if (!best) {

@@ -12,6 +12,7 @@
 #include "vision/LaserDetectorStage.h"
 #include "vision/LaserSpotFeatures.h"
 #include "vision/LaserSpotModel.h"
+#include "vision/TemporalPrior.h"
 
 namespace lasergrasp::core {
 
@@ -22,10 +23,7 @@ struct LearnedLaserSettings {
     LaserSpotFinder::SeedLimits seeds;  ///< which spots are examined
     double minConfidence{};
     double boxHalfPx{};
-    bool priorEnabled{};
-    double priorRadiusPx{};
-    double priorBonus{};  ///< log-odds added near the last detection
-    int priorFrames{};
+    TemporalPrior::Settings prior;  ///< log-odds added near the last detection
     AddedLightSettings change;
     double addedSeedLight{};  ///< added light (B + G + R) that seeds a spot of its own
     /// The classifier; null: spots are measured but none is taken for the dot (fitting).
@@ -74,8 +72,7 @@ private:
     AddedLight change_;
     cv::Mat addedBlur_, features_;
     std::vector<LaserSpot> spots_;
-    std::optional<cv::Point2f> prior_;
-    int framesSincePrior_ = 0;
+    TemporalPrior prior_;
 };
 
 /// The laser stage vision.laser.detector names: LaserDetector (classic) or

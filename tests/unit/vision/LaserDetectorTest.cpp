@@ -290,7 +290,7 @@ TEST(LaserDetector, AHighlightOnAnOrangeIsNoGreenDot) {
     // A green dot's halo raises green alone.
     LaserDetectorSettings green = LaserDetectorSettings::fromParameters(ParameterSet());
     green.color = LaserColor::Green;
-    green.priorEnabled = false;
+    green.prior.enabled = false;
     cv::Mat highlight = surface(cv::Scalar(40, 140, 250));
     addHighlight(highlight, {320.0f, 240.0f}, 1.6, 1.2);
     const LaserResult r = LaserDetector(green).detect(highlight);
@@ -368,7 +368,7 @@ TEST(LaserDetector, ReadsItsParametersFromTheTable) {
     EXPECT_EQ(s.color, LaserColor::Green);
     EXPECT_DOUBLE_EQ(s.maxCoreRadiusPx, 5.0);
     EXPECT_DOUBLE_EQ(s.minConfidence, 0.9);
-    EXPECT_FALSE(s.priorEnabled);
+    EXPECT_FALSE(s.prior.enabled);
     EXPECT_EQ(laserChannel(LaserColor::Green), 1);
     EXPECT_EQ(laserColorName(LaserColor::Red), "red");
     // A confidence threshold above every candidate turns a found dot into none.
